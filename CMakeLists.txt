@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.16)
+project(formation VERSION 0.1.0 DESCRIPTION "RBF-BSMC formation control for quadrotors (Bui & Phung 2024)" LANGUAGES CXX)
+
+# Top-level detection: tests, apps, benchmarks and install rules are on only when this is
+# the project being built, not when a consumer pulls it in with add_subdirectory().
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(FORMATION_IS_TOP_LEVEL ON)
+else()
+  set(FORMATION_IS_TOP_LEVEL OFF)
+endif()
+
+option(FORMATION_BUILD_TESTS "Build the Catch2 tests" ${FORMATION_IS_TOP_LEVEL})
+option(FORMATION_BUILD_APPS "Build formation_sim (needs yaml-cpp)" ${FORMATION_IS_TOP_LEVEL})
+option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark programs (not run by ctest)" ${FORMATION_IS_TOP_LEVEL})
+option(FORMATION_INSTALL "Generate install rules" ${FORMATION_IS_TOP_LEVEL})
+
+if(FORMATION_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# ---- the library: header-only, its only dependency is Eigen -------------------------------
+add_library(formation INTERFACE)
+add_library(formation::formation ALIAS formation)
+target_include_directories(formation INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(formation INTERFACE Eigen3::Eigen)
+target_compile_features(formation INTERFACE cxx_std_17)
+
+# Warnings for the project's own compiled targets (not imposed on consumers).
+add_library(formation_warnings INTERFACE)
+target_compile_options(formation_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+
+if(FORMATION_BUILD_APPS)
+  add_subdirectory(src)
+  add_subdirectory(apps)
+endif()
+
+if(FORMATION_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(FORMATION_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- install: headers, exported targets, config and version files -------------------------
+if(FORMATION_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS formation EXPORT formationTargets)
+  install(DIRECTORY include/formation DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT formationTargets
+    NAMESPACE formation::
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/formation/cmake)
+  configure_package_config_file(cmake/formationConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/formationConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/formation/cmake)
+  # Header-only and architecture-independent: any pointer size may consume it.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/formationConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  install(FILES
+    ${CMAKE_CURRENT_BINARY_DIR}/formationConfig.cmake
+    ${CMAKE_CURRENT_BINARY_DIR}/formationConfigVersion.cmake
+    DESTINATION ${CMAKE_INSTALL_DATADIR}/formation/cmake)
+  if(FORMATION_BUILD_APPS)
+    install(TARGETS formation_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endif()

@@ -1,0 +1,120 @@
+#pragma once
+/// \file closed_loop.hpp
+/// One UAV in closed loop: position controller -> converter (eq. 19) -> attitude loop
+/// (eqs. 20-29) -> plant (eq. 2). Model (constant) and Data (mutable) are kept apart, as in
+/// Pinocchio: `UavModel<C>` holds every parameter, `UavData<C>` the vehicle's state, the
+/// controller's state and the last step's signals; `step(model, data, reference, wind, t)`
+/// advances by one position-loop step dt and allocates nothing.
+///
+/// Within a step the position loop, the estimator and the converter run once; the attitude
+/// loop and the plant run `plant.attitude_substeps` times at dt / attitude_substeps, the
+/// thrust and desired angles held (zero-order hold), the wind evaluated at every integrator
+/// stage. With `AttitudeCoupling::commanded` the translational dynamics are driven by the
+/// converter's commanded angles and thrust (the authors' wiring): xi_dd = U + d/m exactly
+/// when thrust is unlimited; the attitude loop then runs beside it without touching position.
+
+#include <cstdint>
+
+#include "formation/attitude_control.hpp"
+#include "formation/converter.hpp"
+#include "formation/position_loop.hpp"
+#include "formation/quadrotor.hpp"
+#include "formation/virtual_leader.hpp"
+
+namespace formation {
+
+template <class Controller> struct UavModel {
+  using Scalar = typename Controller::Scalar;
+  QuadrotorParams<Scalar> vehicle;            ///< defaults: paper Table 1
+  PlantOptions<Scalar> plant;                 ///< coupling, thrust limits, substeps, integrator
+  AttitudeGains<Scalar> attitude;             ///< defaults: paper Table 2
+  typename Controller::Params position;       ///< the position controller's parameters
+  Scalar dt = Scalar(0.01);                   ///< position-loop step [s]
+};
+
+template <class Controller> struct UavData {
+  using Scalar = typename Controller::Scalar;
+  QuadrotorState<Scalar> state;               ///< the simulated vehicle
+  typename Controller::State controller;      ///< e.g. the RBF weights
+  CommandFilterModel<Scalar> filter_model;    ///< derived from model.attitude and the substep
+  CommandFilterState<Scalar> filter_phi, filter_theta;
+  // Signals of the last step, for logging:
+  PositionLoopInput<Scalar> position_input;
+  PositionLoopOutput<Scalar> position_output;
+  AttitudeCommand<Scalar> command;            ///< converter output
+  AttitudeReference<Scalar> attitude_reference;  ///< at the last substep
+  QuadrotorInput<Scalar> input;               ///< thrust (after limits) and torques, last substep
+};
+
+/// Result of one closed-loop step.
+struct StepReport {
+  bool finite = true;                                    ///< the state is finite after the step
+  ConverterStatus converter = ConverterStatus::ok;
+  ControlStatus control = ControlStatus::ok;
+  bool thrust_limited = false;                           ///< thrust was clamped at some substep
+};
+
+/// Sets up the data for `initial` state; `seed` feeds the controller's random choices.
+template <class Controller>
+UavData<Controller> makeUavData(const UavModel<Controller>& model,
+                                const QuadrotorState<typename Controller::Scalar>& initial, std::uint64_t seed) {
+  using Scalar = typename Controller::Scalar;
+  UavData<Controller> data;
+  data.state = initial;
+  data.controller = Controller::init(model.position, seed);
+  const Scalar h = model.dt / Scalar(model.plant.attitude_substeps);
+  data.filter_model = CommandFilterModel<Scalar>::make(model.attitude.filter_frequency, h);
+  return data;
+}
+
+/// Advances one UAV by one position-loop step from time t. `wind(t)` gives the disturbance
+/// force [N] (world frame) and is evaluated at integrator stages inside [t, t + dt].
+template <class Controller, class WindFn>
+StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
+                const FollowerReference<typename Controller::Scalar>& reference, const WindFn& wind,
+                typename Controller::Scalar t) {
+  using Scalar = typename Controller::Scalar;
+  StepReport report;
+
+  // Position loop (eqs. 5-15) with its estimator.
+  PositionLoopInput<Scalar>& in = data.position_input;
+  in.t = t;
+  in.dt = model.dt;
+  in.position = data.state.position;
+  in.velocity = data.state.velocity;
+  in.reference = reference.translation;
+  Controller::update(model.position, data.controller, in, data.position_output);
+  report.control = data.position_output.status;
+
+  // Converter (eq. 19).
+  data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U, reference.yaw);
+  report.converter = data.command.status;
+  const Scalar thrust = model.plant.clampThrust(data.command.thrust);
+  report.thrust_limited = thrust != data.command.thrust;
+  const Vec3<Scalar> commanded_euler(data.command.phi, data.command.theta, data.command.psi);
+
+  // Attitude loop (eqs. 20-29) and plant (eq. 2) at the substep.
+  const int n = model.plant.attitude_substeps;
+  const Scalar h = model.dt / Scalar(n);
+  AttitudeReference<Scalar>& ref = data.attitude_reference;
+  for (int k = 0; k < n; ++k) {
+    const Scalar tau = h * Scalar(k);
+    commandFilterStep(data.filter_model, data.filter_phi, data.command.phi, ref.angle.x(), ref.rate.x(),
+                      ref.acceleration.x());
+    commandFilterStep(data.filter_model, data.filter_theta, data.command.theta, ref.angle.y(), ref.rate.y(),
+                      ref.acceleration.y());
+    // Yaw: the analytic reference, carried across the step by its own derivatives.
+    ref.angle.z() = reference.yaw + reference.yaw_rate * tau + Scalar(0.5) * reference.yaw_acceleration * tau * tau;
+    ref.rate.z() = reference.yaw_rate + reference.yaw_acceleration * tau;
+    ref.acceleration.z() = reference.yaw_acceleration;
+
+    data.input.thrust = thrust;
+    data.input.torque =
+        bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
+    integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
+  }
+  report.finite = data.state.allFinite();
+  return report;
+}
+
+}  // namespace formation

@@ -1,0 +1,58 @@
+#pragma once
+/// \file converter.hpp
+/// The converter of eq. 19 (with the mass, as the authors' code has it): from the position
+/// loop's U and the desired yaw to the desired roll, pitch and total thrust,
+///   theta_d = atan((ux cos psi_d + uy sin psi_d) / (uz + g))
+///   phi_d   = atan(cos theta_d (ux sin psi_d - uy cos psi_d) / (uz + g))
+///   ft      = m (uz + g) / (cos phi_d cos theta_d)
+/// It inverts eq. 18 exactly: R(phi_d, theta_d, psi_d) e3 ft/m - g e3 = U, also when
+/// uz + g < 0 (then ft < 0, which the paper's model allows). At uz + g = 0 it does not
+/// divide: it reports ConverterStatus::vertical_singular (see convertToAttitude).
+
+#include <cmath>
+
+#include "formation/types.hpp"
+
+namespace formation {
+
+enum class ConverterStatus {
+  ok = 0,
+  vertical_singular,  ///< |uz + g| below the threshold: no thrust direction realises U
+};
+
+template <class Scalar> struct AttitudeCommand {
+  Scalar phi = 0;     ///< phi_d [rad]
+  Scalar theta = 0;   ///< theta_d [rad]
+  Scalar psi = 0;     ///< psi_d [rad] (passed through)
+  Scalar thrust = 0;  ///< ft [N]
+  ConverterStatus status = ConverterStatus::ok;
+};
+
+/// eq. 19. `singular_threshold` [m/s^2]: below |uz + g| of this the command is singular; then
+/// theta_d and phi_d take their limits (+-pi/2 towards the horizontal demand, 0 where there
+/// is none) and ft = 0, and the status says so.
+template <class Scalar>
+AttitudeCommand<Scalar> convertToAttitude(Scalar mass, NonDeducedT<Scalar> gravity, const NonDeducedT<Vec3<Scalar>>& U,
+                                          NonDeducedT<Scalar> psi_d,
+                                          NonDeducedT<Scalar> singular_threshold = Scalar(1e-9)) {
+  AttitudeCommand<Scalar> cmd;
+  cmd.psi = psi_d;
+  const Scalar cpsi = std::cos(psi_d), spsi = std::sin(psi_d);
+  const Scalar a = U.x() * cpsi + U.y() * spsi;  // demand along the heading
+  const Scalar b = U.x() * spsi - U.y() * cpsi;  // demand across it
+  const Scalar w = U.z() + gravity;
+  if (!(std::abs(w) > singular_threshold)) {
+    const Scalar half_pi = Scalar(M_PI / 2);
+    cmd.theta = a > 0 ? half_pi : (a < 0 ? -half_pi : Scalar(0));
+    cmd.phi = a == 0 ? (b > 0 ? half_pi : (b < 0 ? -half_pi : Scalar(0))) : Scalar(0);
+    cmd.thrust = 0;
+    cmd.status = ConverterStatus::vertical_singular;
+    return cmd;
+  }
+  cmd.theta = std::atan(a / w);
+  cmd.phi = std::atan(std::cos(cmd.theta) * b / w);
+  cmd.thrust = mass * w / (std::cos(cmd.phi) * std::cos(cmd.theta));
+  return cmd;
+}
+
+}  // namespace formation

@@ -1,0 +1,34 @@
+#pragma once
+/// \file formation.hpp
+/// Umbrella header: every module of the formation library.
+///
+/// formation: a header-only C++17 implementation of RBF-BSMC, the formation controller of
+/// Bui & Phung, "Radial Basis Function Neural Networks for Formation Control of Unmanned
+/// Aerial Vehicles", Robotica 2024, with its baselines. Depends on Eigen 3.4 only.
+
+#include "formation/types.hpp"
+#include "formation/random.hpp"
+#include "formation/quadrotor.hpp"
+#include "formation/wind.hpp"
+#include "formation/trajectory.hpp"
+#include "formation/virtual_leader.hpp"
+#include "formation/position_loop.hpp"
+#include "formation/bsmc_position.hpp"
+#include "formation/rbf_estimator.hpp"
+#include "formation/rbf_bsmc.hpp"
+#include "formation/converter.hpp"
+#include "formation/attitude_control.hpp"
+#include "formation/closed_loop.hpp"
+#if __has_include("formation/smc_position.hpp")
+#include "formation/smc_position.hpp"
+#endif
+#if __has_include("formation/mpc_position.hpp")
+#include "formation/mpc_position.hpp"
+#endif
+#if __has_include("formation/qp_box.hpp")
+#include "formation/qp_box.hpp"
+#endif
+
+#define FORMATION_VERSION_MAJOR 0
+#define FORMATION_VERSION_MINOR 1
+#define FORMATION_VERSION_PATCH 0

@@ -1,0 +1,149 @@
+#pragma once
+/// \file quadrotor.hpp
+/// Quadrotor rigid-body model, paper eq. 2, and fixed-step integrators (RK4, explicit Euler).
+///
+/// Translational (world frame, z up):  xi_dd = R(phi, theta, psi) e3 ft/m - g e3 + d/m
+/// Rotational (as printed in eq. 2, Euler-angle accelerations driven by the torques):
+///   phi_dd   = (theta_d psi_d (Iy - Iz) + tau_phi)   / Ix
+///   theta_dd = (phi_d   psi_d (Iz - Ix) + tau_theta) / Iy
+///   psi_dd   = (phi_d theta_d (Ix - Iy) + tau_psi)   / Iz
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "formation/types.hpp"
+
+namespace formation {
+
+/// Vehicle parameters. Defaults: paper Table 1 (AscTec Hummingbird).
+template <class Scalar> struct QuadrotorParams {
+  Scalar mass = Scalar(0.68);     ///< m [kg]
+  Scalar gravity = Scalar(9.81);  ///< g [m/s^2]
+  Vec3<Scalar> inertia = Vec3<Scalar>(Scalar(0.007), Scalar(0.007), Scalar(0.012));  ///< Ix, Iy, Iz [kg m^2]
+  Scalar arm_length = Scalar(0.17);  ///< l [m] (not used by eq. 2, kept for allocation / reporting)
+};
+
+/// State of one vehicle: position, velocity, Euler angles (roll, pitch, yaw) and their rates.
+template <class Scalar> struct QuadrotorState {
+  Vec3<Scalar> position = Vec3<Scalar>::Zero();    ///< xi = [x, y, z] [m]
+  Vec3<Scalar> velocity = Vec3<Scalar>::Zero();    ///< xi_dot [m/s]
+  Vec3<Scalar> euler = Vec3<Scalar>::Zero();       ///< Xi = [phi, theta, psi] [rad]
+  Vec3<Scalar> euler_rate = Vec3<Scalar>::Zero();  ///< Xi_dot [rad/s]
+
+  bool allFinite() const {
+    return position.allFinite() && velocity.allFinite() && euler.allFinite() && euler_rate.allFinite();
+  }
+};
+
+/// Control inputs of eq. 1: total thrust and body torques.
+template <class Scalar> struct QuadrotorInput {
+  Scalar thrust = 0;                           ///< ft [N]
+  Vec3<Scalar> torque = Vec3<Scalar>::Zero();  ///< tau_phi, tau_theta, tau_psi [N m]
+};
+
+/// Body z axis in the world frame, R(phi, theta, psi) e3 (ZYX Euler angles), as in eq. 2.
+template <class Scalar> Vec3<Scalar> thrustDirection(const Vec3<Scalar>& euler) {
+  const Scalar cphi = std::cos(euler.x()), sphi = std::sin(euler.x());
+  const Scalar cth = std::cos(euler.y()), sth = std::sin(euler.y());
+  const Scalar cpsi = std::cos(euler.z()), spsi = std::sin(euler.z());
+  return Vec3<Scalar>(cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth);
+}
+
+/// Translational acceleration of eq. 2 for thrust direction given by `euler` [m/s^2].
+template <class Scalar>
+Vec3<Scalar> translationalAcceleration(const QuadrotorParams<Scalar>& p, const NonDeducedT<Vec3<Scalar>>& euler,
+                                       NonDeducedT<Scalar> thrust,
+                                       const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
+  Vec3<Scalar> a = thrustDirection(euler) * (thrust / p.mass) + disturbance_force / p.mass;
+  a.z() -= p.gravity;
+  return a;
+}
+
+/// Rotational acceleration of eq. 2 [rad/s^2].
+template <class Scalar>
+Vec3<Scalar> rotationalAcceleration(const QuadrotorParams<Scalar>& p, const NonDeducedT<Vec3<Scalar>>& euler_rate,
+                                    const NonDeducedT<Vec3<Scalar>>& torque) {
+  const Scalar Ix = p.inertia.x(), Iy = p.inertia.y(), Iz = p.inertia.z();
+  const Scalar dphi = euler_rate.x(), dth = euler_rate.y(), dpsi = euler_rate.z();
+  return Vec3<Scalar>((dth * dpsi * (Iy - Iz) + torque.x()) / Ix, (dphi * dpsi * (Iz - Ix) + torque.y()) / Iy,
+                      (dphi * dth * (Ix - Iy) + torque.z()) / Iz);
+}
+
+/// How the simulated vehicle is closed around the controller (INTERFACES.md `plant`).
+enum class AttitudeCoupling {
+  actual,     ///< eq. 2 as is: the translational dynamics see the simulated attitude
+  commanded,  ///< translational dynamics driven by the converter's commanded angles (ideal inner loop),
+              ///< as the authors' Simulink model that produced the paper's figures is wired
+};
+
+enum class Integrator { rk4, euler };
+
+/// Plant options. Thrust limits are off unless `limit_thrust`.
+template <class Scalar> struct PlantOptions {
+  AttitudeCoupling attitude_coupling = AttitudeCoupling::actual;
+  bool limit_thrust = false;
+  Scalar thrust_min = 0;                   ///< [N], used when limit_thrust
+  Scalar thrust_max = Scalar(20);          ///< [N], used when limit_thrust
+  int attitude_substeps = 1;               ///< attitude loop + plant run at dt / attitude_substeps
+  Integrator integrator = Integrator::rk4;
+
+  Scalar clampThrust(Scalar ft) const { return limit_thrust ? std::clamp(ft, thrust_min, thrust_max) : ft; }
+};
+
+/// Time derivative of the state. `translational_euler` is the attitude that drives the
+/// translational dynamics: the state's own angles (actual coupling) or the commanded ones.
+template <class Scalar>
+QuadrotorState<Scalar> stateDerivative(const QuadrotorParams<Scalar>& p, const QuadrotorState<Scalar>& x,
+                                       const QuadrotorInput<Scalar>& u, const Vec3<Scalar>& translational_euler,
+                                       const Vec3<Scalar>& disturbance_force) {
+  QuadrotorState<Scalar> dx;
+  dx.position = x.velocity;
+  dx.velocity = translationalAcceleration(p, translational_euler, u.thrust, disturbance_force);
+  dx.euler = x.euler_rate;
+  dx.euler_rate = rotationalAcceleration(p, x.euler_rate, u.torque);
+  return dx;
+}
+
+/// x + h * dx, component by component.
+template <class Scalar>
+QuadrotorState<Scalar> addScaled(const QuadrotorState<Scalar>& x, Scalar h, const QuadrotorState<Scalar>& dx) {
+  QuadrotorState<Scalar> y;
+  y.position = x.position + h * dx.position;
+  y.velocity = x.velocity + h * dx.velocity;
+  y.euler = x.euler + h * dx.euler;
+  y.euler_rate = x.euler_rate + h * dx.euler_rate;
+  return y;
+}
+
+/// Advances the plant by h with the input held (zero-order hold) and the disturbance force
+/// evaluated at each integrator stage: `wind(t)` returns a force [N] in the world frame.
+/// `commanded_euler` is used for the translational dynamics when the coupling is `commanded`.
+template <class Scalar, class WindFn>
+void integratePlant(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>& options, QuadrotorState<Scalar>& x,
+                    const QuadrotorInput<Scalar>& u, const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
+                    NonDeducedT<Scalar> t, NonDeducedT<Scalar> h) {
+  const bool commanded = options.attitude_coupling == AttitudeCoupling::commanded;
+  auto f = [&](const QuadrotorState<Scalar>& s, Scalar ts) {
+    return stateDerivative(p, s, u, commanded ? commanded_euler : s.euler, Vec3<Scalar>(wind(ts)));
+  };
+  if (options.integrator == Integrator::euler) {
+    x = addScaled(x, h, f(x, t));
+    return;
+  }
+  const Scalar half = h / 2;
+  const QuadrotorState<Scalar> k1 = f(x, t);
+  const QuadrotorState<Scalar> k2 = f(addScaled(x, half, k1), t + half);
+  const QuadrotorState<Scalar> k3 = f(addScaled(x, half, k2), t + half);
+  const QuadrotorState<Scalar> k4 = f(addScaled(x, h, k3), t + h);
+  const Scalar w = h / 6;
+  x.position += w * (k1.position + 2 * k2.position + 2 * k3.position + k4.position);
+  x.velocity += w * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);
+  x.euler += w * (k1.euler + 2 * k2.euler + 2 * k3.euler + k4.euler);
+  x.euler_rate += w * (k1.euler_rate + 2 * k2.euler_rate + 2 * k3.euler_rate + k4.euler_rate);
+}
+
+using QuadrotorParamsd = QuadrotorParams<double>;
+using QuadrotorStated = QuadrotorState<double>;
+
+}  // namespace formation

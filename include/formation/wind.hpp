@@ -1,0 +1,79 @@
+#pragma once
+/// \file wind.hpp
+/// Wind disturbance models: a force [N] in the world frame as a function of time, the sum of
+/// components (INTERFACES.md `wind`). Shapes after the standard gust models the paper cites
+/// (rectangle, full/half-wavelength "1-cosine") plus steps and sinusoids.
+
+#include <cmath>
+#include <vector>
+
+#include "formation/types.hpp"
+
+namespace formation {
+
+enum class WindType { constant, step, rectangle, one_minus_cosine, sine };
+enum class GustWavelength { full, half };
+
+/// One wind component. Which fields matter depends on `type`:
+/// - constant:          A for all t
+/// - step:              A for t >= start, 0 before
+/// - rectangle:         A on [start, start + duration), 0 elsewhere
+/// - one_minus_cosine:  tau = t - start; full: A/2 (1 - cos(2 pi tau / duration)) on [0, duration], 0 elsewhere;
+///                                        half: A/2 (1 - cos(pi tau / duration)) on [0, duration], A after
+/// - sine:              A sin(angular_frequency t + phase)
+template <class Scalar> struct WindComponent {
+  WindType type = WindType::constant;
+  Vec3<Scalar> amplitude = Vec3<Scalar>::Zero();  ///< A [N]
+  Scalar start = 0;                               ///< [s]
+  Scalar duration = 0;                            ///< [s], rectangle and 1-cosine
+  GustWavelength wavelength = GustWavelength::full;
+  Scalar angular_frequency = 0;                   ///< [rad/s], sine
+  Scalar phase = 0;                               ///< [rad], sine
+
+  /// The component's force at time t [N].
+  Vec3<Scalar> operator()(Scalar t) const {
+    switch (type) {
+      case WindType::constant:
+        return amplitude;
+      case WindType::step:
+        return t >= start ? amplitude : Vec3<Scalar>::Zero();
+      case WindType::rectangle:
+        return (t >= start && t < start + duration) ? amplitude : Vec3<Scalar>::Zero();
+      case WindType::one_minus_cosine: {
+        const Scalar tau = t - start;
+        if (tau < 0) return Vec3<Scalar>::Zero();
+        if (tau > duration) return wavelength == GustWavelength::half ? amplitude : Vec3<Scalar>::Zero();
+        const Scalar k = wavelength == GustWavelength::full ? Scalar(2 * M_PI) : Scalar(M_PI);
+        return amplitude * (Scalar(0.5) * (Scalar(1) - std::cos(k * tau / duration)));
+      }
+      case WindType::sine:
+        return amplitude * std::sin(angular_frequency * t + phase);
+    }
+    return Vec3<Scalar>::Zero();
+  }
+};
+
+/// A sum of wind components. Built once; evaluating it allocates nothing.
+template <class Scalar> struct Wind {
+  std::vector<WindComponent<Scalar>> components;
+
+  Vec3<Scalar> operator()(Scalar t) const {
+    Vec3<Scalar> f = Vec3<Scalar>::Zero();
+    for (const auto& c : components) f += c(t);
+    return f;
+  }
+
+  /// Multiplies every component's amplitude by k (a whole-wind scale factor).
+  void scale(Scalar k) {
+    for (auto& c : components) c.amplitude *= k;
+  }
+};
+
+/// No wind: a callable that always returns zero.
+template <class Scalar> struct NoWind {
+  Vec3<Scalar> operator()(Scalar) const { return Vec3<Scalar>::Zero(); }
+};
+
+using Windd = Wind<double>;
+
+}  // namespace formation

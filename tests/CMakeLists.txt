@@ -1,0 +1,36 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Every tests/test_*.cpp is part of the unit-test program; one TEST_CASE = one ctest test.
+file(GLOB FORMATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(formation_tests test_main.cpp ${FORMATION_TEST_SOURCES})
+target_link_libraries(formation_tests PRIVATE formation::formation formation_warnings)
+# Lets a test forbid Eigen heap allocation (Eigen::internal::set_is_malloc_allowed(false)).
+target_compile_definitions(formation_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC
+  FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET formation_sim_core)
+  target_link_libraries(formation_tests PRIVATE formation_sim_core)
+  target_compile_definitions(formation_tests PRIVATE FORMATION_HAVE_SIM_CORE=1)
+endif()
+catch_discover_tests(formation_tests)
+
+# ---- the package as a consumer sees it: add_subdirectory() and find_package() -------------
+add_test(NAME consumer_add_subdirectory
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_subdir
+    -DMODE=subdirectory
+    -DCXX=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_install
+    -DMODE=install
+    -DCXX=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES TIMEOUT 600)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET formation_sim)
+  add_subdirectory(cli)
+endif()
