@@ -1,0 +1,2 @@
+add_executable(formation_sim formation_sim.cpp)
+target_link_libraries(formation_sim PRIVATE formation_sim_core formation_warnings)

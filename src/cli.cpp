@@ -1,0 +1,126 @@
+#include "cli.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "output.hpp"
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+namespace formation::sim {
+
+namespace {
+
+constexpr const char* kVersion = "0.1.0";
+
+void printHelp(std::ostream& out) {
+  out << "formation_sim " << kVersion << ": multi-quadrotor formation flight under wind, RBF-BSMC and baselines\n"
+         "\n"
+         "usage:\n"
+         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--quiet]\n"
+         "  formation_sim --help | --version\n"
+         "\n"
+         "Runs every listed controller on every UAV of the scenario and writes errors.csv,\n"
+         "disturbance.csv, states.csv, summary.csv and scenario.yaml into DIR\n"
+         "(default results/<name>/).\n"
+         "\n"
+         "options:\n"
+         "  --out DIR            output folder\n"
+         "  --controllers LIST   comma-separated subset of: rbf_bsmc,bsmc,smc,mpc\n"
+         "  --quiet              no summary table on stdout\n"
+         "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
+         "\n"
+         "exit status: 0 done, 2 bad input, 3 a simulation diverged, 1 anything else.\n";
+}
+
+struct UsageError {
+  std::string message;
+};
+
+}  // namespace
+
+int runMain(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string scenario_path, out_dir, controllers;
+  bool quiet = false, have_controllers = false;
+  unsigned threads = 0;
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&](const char* opt) -> std::string {
+        if (i + 1 >= args.size()) throw UsageError{std::string(opt) + " needs a value"};
+        return args[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        printHelp(std::cout);
+        return exit_ok;
+      } else if (a == "--version") {
+        std::cout << "formation_sim " << kVersion << "\n";
+        return exit_ok;
+      } else if (a == "--out") {
+        out_dir = value("--out");
+      } else if (a == "--controllers") {
+        controllers = value("--controllers");
+        have_controllers = true;
+      } else if (a == "--quiet" || a == "-q") {
+        quiet = true;
+      } else if (a == "--threads") {
+        const std::string v = value("--threads");
+        try {
+          std::size_t used = 0;
+          const long n = std::stol(v, &used);
+          if (used != v.size() || n < 1 || n > 1024) throw std::invalid_argument(v);
+          threads = static_cast<unsigned>(n);
+        } catch (const std::exception&) {
+          throw UsageError{"--threads: expected an integer from 1 to 1024, got '" + v + "'"};
+        }
+      } else if (!a.empty() && a[0] == '-') {
+        throw UsageError{"unknown option '" + a + "' (see --help)"};
+      } else if (scenario_path.empty()) {
+        scenario_path = a;
+      } else {
+        throw UsageError{"more than one scenario file given ('" + scenario_path + "', '" + a + "')"};
+      }
+    }
+    if (scenario_path.empty()) throw UsageError{"no scenario file given (see --help)"};
+  } catch (const UsageError& e) {
+    std::cerr << "formation_sim: error: " << e.message << "\n";
+    return exit_input;
+  }
+
+  Scenario s;
+  try {
+    std::vector<Warning> warnings;
+    s = loadScenario(scenario_path, warnings);
+    for (const auto& w : warnings) std::cerr << w.format() << "\n";
+    if (have_controllers) s.controllers = parseControllerList(controllers, "--controllers");
+  } catch (const InputError& e) {
+    std::cerr << e.format() << "\n";
+    return exit_input;
+  }
+
+  const std::filesystem::path out = out_dir.empty() ? std::filesystem::path("results") / s.name : std::filesystem::path(out_dir);
+  try {
+    RunOptions options;
+    options.threads = threads;
+    const std::vector<UavRun> runs = runScenario(s, options);
+    writeOutputs(out, s, runs);
+    if (!quiet) printSummary(std::cout, s, runs);
+    bool diverged = false;
+    for (const auto& r : runs)
+      if (r.diverged()) {
+        diverged = true;
+        std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav << " diverged at t = " << r.metrics.diverged_at
+                  << " s (traces kept up to then)\n";
+      }
+    if (!quiet) std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary}.csv, scenario.yaml\n";
+    return diverged ? exit_diverged : exit_ok;
+  } catch (const std::exception& e) {
+    std::cerr << "formation_sim: error: " << e.what() << "\n";
+    return exit_other;
+  }
+}
+
+}  // namespace formation::sim

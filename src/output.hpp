@@ -1,0 +1,31 @@
+#pragma once
+// Output files (INTERFACES.md "Output files"): errors.csv, disturbance.csv, states.csv,
+// summary.csv and scenario.yaml, each written aside and renamed into place.
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "simulation.hpp"
+
+namespace formation::sim {
+
+/// Writes every output file into `dir` (created if needed). All files are first written to
+/// temporary names in `dir`, then renamed; on failure the temporaries are removed and a
+/// std::runtime_error says what failed.
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs);
+
+/// The summary.csv text (also used by the batch runner and the golden tests).
+std::string summaryCsv(const std::vector<UavRun>& runs);
+
+/// The summary as an aligned table for a terminal.
+void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun>& runs);
+
+/// Writes `content` to `path` atomically (temporary file in the same folder, then rename).
+void writeFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+/// Appends `x` in shortest round-trip form (empty for NaN when `nan_empty`).
+void appendNumber(std::string& out, double x, bool nan_empty = false);
+
+}  // namespace formation::sim

@@ -1,0 +1,735 @@
+// Strict loader for scenario files: every key is checked (unknown keys with "did you mean",
+// missing required keys, types, ranges, list lengths) and reported as
+// FILE:LINE:COLUMN: error: KEY: WHAT.
+#include "scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace formation::sim {
+
+std::string InputError::format() const {
+  return file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": error: " + what();
+}
+
+std::string Warning::format() const {
+  return file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": warning: " + message;
+}
+
+std::string formatDouble(double x) {
+  if (std::isnan(x)) return ".nan";
+  if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, r.ptr);
+  // Keep it a YAML float (1 -> 1.0) unless it has an exponent or a point already.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+const std::vector<std::string>& knownControllers() {
+  static const std::vector<std::string> names = {"rbf_bsmc", "bsmc", "smc", "mpc"};
+  return names;
+}
+
+long Scenario::steps() const { return std::lround(duration / dt); }
+long Scenario::outputStride() const { return std::lround(output_dt / dt); }
+
+LeaderTrajectory<double> LeaderSpec::build() const {
+  switch (type) {
+    case LeaderType::spiral: return spiral;
+    case LeaderType::harmonic: return harmonic;
+    case LeaderType::waypoints: return WaypointTrajectory<double>::make(waypoints, speed, yaw, turn_rate);
+    case LeaderType::hover: return hover;
+  }
+  return hover;
+}
+
+namespace {
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = editDistance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
+  return out;
+}
+
+/// Reads one YAML file with positions for every message.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
+    const YAML::Mark m = at.Mark();
+    throw InputError(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
+  }
+  [[noreturn]] void fail(const YAML::Mark& m, const std::string& what) const {
+    throw InputError(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
+  }
+  void warn(const YAML::Node& at, const std::string& what, std::vector<Warning>& out) const {
+    const YAML::Mark m = at.Mark();
+    out.push_back({file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what});
+  }
+
+  /// Checks that `node` is a mapping whose keys are all in `allowed`, with no duplicates.
+  void checkMap(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
+    if (!node.IsMap()) fail(node, (path.empty() ? std::string("the scenario") : path) + ": expected a mapping");
+    std::set<std::string> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) fail(it->first, path + ": keys must be plain words");
+      const std::string key = it->first.Scalar();
+      const std::string full = path.empty() ? key : path + "." + key;
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        fail(it->first, "unknown key '" + full + "'" + didYouMean(key, allowed) + "; expected one of: " + join(allowed));
+      if (!seen.insert(key).second) fail(it->first, "duplicate key '" + full + "'");
+    }
+  }
+
+  static std::string keyPath(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) const {
+    const YAML::Node n = map[key];
+    if (!n) fail(map, "missing required key '" + keyPath(path, key) + "'");
+    return n;
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a number");
+    double v = 0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, key + ": expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) fail(n, key + ": expected a finite number, got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  double number(const YAML::Node& map, const std::string& path, const std::string& key, double fallback,
+                const char* range = nullptr, const std::function<bool(double)>& ok = {}) const {
+    const YAML::Node n = map[key];
+    if (!n) return fallback;
+    return checked(n, keyPath(path, key), number(n, keyPath(path, key)), range, ok);
+  }
+
+  double requiredNumber(const YAML::Node& map, const std::string& path, const std::string& key,
+                        const char* range = nullptr, const std::function<bool(double)>& ok = {}) const {
+    const YAML::Node n = required(map, path, key);
+    return checked(n, keyPath(path, key), number(n, keyPath(path, key)), range, ok);
+  }
+
+  double checked(const YAML::Node& n, const std::string& key, double v, const char* range,
+                 const std::function<bool(double)>& ok) const {
+    if (ok && !ok(v)) fail(n, key + ": expected a number " + range + ", got " + n.Scalar());
+    return v;
+  }
+
+  long long integer(const YAML::Node& map, const std::string& path, const std::string& key, long long fallback,
+                    long long min_value) const {
+    const YAML::Node n = map[key];
+    if (!n) return fallback;
+    const std::string full = keyPath(path, key);
+    if (!n.IsScalar()) fail(n, full + ": expected an integer");
+    long long v = 0;
+    const std::string& text = n.Scalar();
+    auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size())
+      fail(n, full + ": expected an integer, got '" + text + "'");
+    if (v < min_value) fail(n, full + ": expected an integer >= " + std::to_string(min_value) + ", got " + text);
+    return v;
+  }
+
+  bool boolean(const YAML::Node& map, const std::string& path, const std::string& key, bool fallback) const {
+    const YAML::Node n = map[key];
+    if (!n) return fallback;
+    if (!n.IsScalar()) fail(n, keyPath(path, key) + ": expected true or false");
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(n, keyPath(path, key) + ": expected true or false, got '" + n.Scalar() + "'");
+    }
+  }
+
+  std::string string(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a string");
+    return n.Scalar();
+  }
+
+  std::string choice(const YAML::Node& n, const std::string& key, const std::vector<std::string>& options) const {
+    const std::string v = string(n, key);
+    if (std::find(options.begin(), options.end(), v) == options.end())
+      fail(n, key + ": unknown value '" + v + "'" + didYouMean(v, options) + "; expected one of: " + join(options));
+    return v;
+  }
+
+  V3 vec3(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence()) fail(n, key + ": expected a list of 3 numbers [x, y, z]");
+    if (n.size() != 3)
+      fail(n, key + ": expected a list of 3 numbers [x, y, z], got " + std::to_string(n.size()) + " values");
+    V3 v;
+    for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = number(n[i], key + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  std::vector<V3> vec3List(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsSequence()) fail(n, key + ": expected a list of [x, y, z] points");
+    std::vector<V3> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(vec3(n[i], key + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+const auto positive = [](double v) { return v > 0; };
+const auto nonnegative = [](double v) { return v >= 0; };
+
+BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon"});
+  BsmcPositionGains<double> g;
+  g.lambda = r.number(n, path, "lambda", g.lambda, "> 0", positive);
+  g.gamma = r.number(n, path, "gamma", g.gamma, "> 0", positive);
+  g.c1 = r.number(n, path, "c1", g.c1, "> 0", positive);
+  g.c2 = r.number(n, path, "c2", g.c2, "> 0", positive);
+  g.epsilon = r.number(n, path, "epsilon", g.epsilon, "> 0", positive);
+  return g;
+}
+
+AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon", "filter_frequency"});
+  AttitudeGains<double> g;
+  g.lambda = r.number(n, path, "lambda", g.lambda, "> 0", positive);
+  g.gamma = r.number(n, path, "gamma", g.gamma, "> 0", positive);
+  g.c1 = r.number(n, path, "c1", g.c1, "> 0", positive);
+  g.c2 = r.number(n, path, "c2", g.c2, "> 0", positive);
+  g.epsilon = r.number(n, path, "epsilon", g.epsilon, "> 0", positive);
+  g.filter_frequency = r.number(n, path, "filter_frequency", g.filter_frequency, "> 0", positive);
+  return g;
+}
+
+RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights"});
+  RbfParams<double> p;
+  p.neurons = static_cast<int>(r.integer(n, path, "neurons", p.neurons, 1));
+  if (p.neurons > 100000) r.fail(n["neurons"], path + ".neurons: expected at most 100000 neurons");
+  p.a = r.number(n, path, "a", p.a, "> 0", positive);
+  p.b = r.number(n, path, "b", p.b, "> 0", positive);
+  p.eta = r.number(n, path, "eta", p.eta, ">= 0", nonnegative);
+  p.beta = r.number(n, path, "beta", p.beta, "in [0, 1)", [](double v) { return v >= 0 && v < 1; });
+  p.center_range = r.number(n, path, "center_range", p.center_range, "> 0", positive);
+  if (n["initial_weights"])
+    p.initial_weights = r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
+                            ? RbfInitialWeights::zero
+                            : RbfInitialWeights::uniform;
+  return p;
+}
+
+SmcPositionController<double>::Params readSmc(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"lambda", "k_p", "k_s", "epsilon"});
+  SmcPositionController<double>::Params p;
+  p.lambda = r.number(n, path, "lambda", p.lambda, "> 0", positive);
+  p.k_p = r.number(n, path, "k_p", p.k_p, ">= 0", nonnegative);
+  p.k_s = r.number(n, path, "k_s", p.k_s, ">= 0", nonnegative);
+  p.epsilon = r.number(n, path, "epsilon", p.epsilon, "> 0", positive);
+  return p;
+}
+
+MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight", "u_min",
+                       "u_max", "max_iterations", "tolerance", "warm_start"});
+  MpcPositionController<double>::Params p;
+  p.horizon = static_cast<int>(r.integer(n, path, "horizon", p.horizon, 1));
+  if (p.horizon > 1000) r.fail(n["horizon"], path + ".horizon: expected at most 1000 steps");
+  p.prediction_dt = r.number(n, path, "prediction_dt", p.prediction_dt, "> 0", positive);
+  p.q_position = r.number(n, path, "q_position", p.q_position, ">= 0", nonnegative);
+  p.q_velocity = r.number(n, path, "q_velocity", p.q_velocity, ">= 0", nonnegative);
+  p.r_input = r.number(n, path, "r_input", p.r_input, "> 0", positive);
+  p.terminal_weight = r.number(n, path, "terminal_weight", p.terminal_weight, ">= 0", nonnegative);
+  if (n["u_min"]) p.u_min = r.vec3(n["u_min"], path + ".u_min");
+  if (n["u_max"]) p.u_max = r.vec3(n["u_max"], path + ".u_max");
+  for (int k = 0; k < 3; ++k)
+    if (!(p.u_min[k] < p.u_max[k]))
+      r.fail(n["u_max"] ? n["u_max"] : n["u_min"], path + ": u_min must be below u_max on every axis");
+  p.max_iterations = static_cast<int>(r.integer(n, path, "max_iterations", p.max_iterations, 1));
+  p.tolerance = r.number(n, path, "tolerance", p.tolerance, "> 0", positive);
+  p.warm_start = r.boolean(n, path, "warm_start", p.warm_start);
+  return p;
+}
+
+YawMode<double> readYaw(const Reader& r, const YAML::Node& n, const std::string& key) {
+  YawMode<double> y;
+  if (!n) return y;
+  if (n.IsScalar() && n.Scalar() == "heading") return y;
+  if (!n.IsScalar()) r.fail(n, key + ": expected 'heading' or a number in rad");
+  try {
+    y.fixed = n.as<double>();
+  } catch (const YAML::Exception&) {
+    r.fail(n, key + ": expected 'heading' or a number in rad, got '" + n.Scalar() + "'");
+  }
+  if (!std::isfinite(y.fixed)) r.fail(n, key + ": expected a finite number");
+  y.heading = false;
+  return y;
+}
+
+LeaderSpec readLeader(const Reader& r, const YAML::Node& n) {
+  const std::string path = "leader";
+  if (!n.IsMap()) r.fail(n, "leader: expected a mapping with a 'type'");
+  LeaderSpec spec;
+  const std::string type =
+      r.choice(r.required(n, path, "type"), "leader.type", {"spiral", "harmonic", "waypoints", "hover"});
+  if (type == "spiral") {
+    r.checkMap(n, path, {"type", "center", "radius", "period", "climb_rate", "phase", "yaw_offset"});
+    spec.type = LeaderType::spiral;
+    auto& s = spec.spiral;
+    s.center = r.vec3(r.required(n, path, "center"), "leader.center");
+    s.radius = r.requiredNumber(n, path, "radius", ">= 0", nonnegative);
+    s.period = r.requiredNumber(n, path, "period", "> 0", positive);
+    s.climb_rate = r.requiredNumber(n, path, "climb_rate");
+    s.phase = r.number(n, path, "phase", 0.0);
+    s.yaw_offset = r.number(n, path, "yaw_offset", 0.0);
+  } else if (type == "harmonic") {
+    r.checkMap(n, path, {"type", "offset", "x", "y", "z", "yaw"});
+    spec.type = LeaderType::harmonic;
+    auto& h = spec.harmonic;
+    h.offset = r.vec3(r.required(n, path, "offset"), "leader.offset");
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      const YAML::Node terms = n[axes[k]];
+      if (!terms) continue;
+      const std::string key = std::string("leader.") + axes[k];
+      if (!terms.IsSequence()) r.fail(terms, key + ": expected a list of {amplitude, angular_frequency, phase}");
+      for (std::size_t i = 0; i < terms.size(); ++i) {
+        const std::string tk = key + "[" + std::to_string(i) + "]";
+        r.checkMap(terms[i], tk, {"amplitude", "angular_frequency", "phase"});
+        HarmonicTerm<double> term;
+        term.amplitude = r.requiredNumber(terms[i], tk, "amplitude");
+        term.angular_frequency = r.requiredNumber(terms[i], tk, "angular_frequency");
+        term.phase = r.number(terms[i], tk, "phase", 0.0);
+        h.axis[k].push_back(term);
+      }
+    }
+    h.yaw = readYaw(r, n["yaw"], "leader.yaw");
+    spec.yaw = h.yaw;
+  } else if (type == "waypoints") {
+    r.checkMap(n, path, {"type", "points", "speed", "yaw", "turn_rate"});
+    spec.type = LeaderType::waypoints;
+    const YAML::Node pts = r.required(n, path, "points");
+    spec.waypoints = r.vec3List(pts, "leader.points");
+    if (spec.waypoints.size() < 2)
+      r.fail(pts, "leader.points: expected at least 2 waypoints, got " + std::to_string(spec.waypoints.size()));
+    spec.speed = r.requiredNumber(n, path, "speed", "> 0", positive);
+    spec.turn_rate = r.number(n, path, "turn_rate", 1.0, "> 0", positive);
+    spec.yaw = readYaw(r, n["yaw"], "leader.yaw");
+  } else {
+    r.checkMap(n, path, {"type", "position", "yaw"});
+    spec.type = LeaderType::hover;
+    spec.hover.position = r.vec3(r.required(n, path, "position"), "leader.position");
+    spec.hover.yaw = r.number(n, path, "yaw", 0.0);
+  }
+  return spec;
+}
+
+WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::string& path) {
+  if (!n.IsMap()) r.fail(n, path + ": expected a mapping with a 'type'");
+  const std::string type = r.choice(r.required(n, path, "type"), path + ".type",
+                                    {"constant", "step", "rectangle", "one_minus_cosine", "sine"});
+  WindComponent<double> w;
+  if (type == "constant") {
+    r.checkMap(n, path, {"type", "amplitude"});
+    w.type = WindType::constant;
+  } else if (type == "step") {
+    r.checkMap(n, path, {"type", "start", "amplitude"});
+    w.type = WindType::step;
+    w.start = r.requiredNumber(n, path, "start");
+  } else if (type == "rectangle" || type == "one_minus_cosine") {
+    if (type == "rectangle") {
+      r.checkMap(n, path, {"type", "start", "duration", "amplitude"});
+      w.type = WindType::rectangle;
+    } else {
+      r.checkMap(n, path, {"type", "start", "duration", "amplitude", "wavelength"});
+      w.type = WindType::one_minus_cosine;
+      if (n["wavelength"])
+        w.wavelength = r.choice(n["wavelength"], path + ".wavelength", {"full", "half"}) == "half"
+                           ? GustWavelength::half
+                           : GustWavelength::full;
+    }
+    w.start = r.requiredNumber(n, path, "start");
+    w.duration = r.requiredNumber(n, path, "duration", "> 0", positive);
+  } else {
+    r.checkMap(n, path, {"type", "amplitude", "angular_frequency", "phase"});
+    w.type = WindType::sine;
+    w.angular_frequency = r.requiredNumber(n, path, "angular_frequency");
+    w.phase = r.number(n, path, "phase", 0.0);
+  }
+  w.amplitude = r.vec3(r.required(n, path, "amplitude"), path + ".amplitude");
+  return w;
+}
+
+bool isWholeMultiple(double a, double b) {
+  const double k = a / b;
+  return k >= 1 - 1e-9 && std::abs(k - std::round(k)) < 1e-9 * std::max(1.0, k);
+}
+
+Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
+  Reader r(file);
+  if (!root || root.IsNull()) throw InputError(file, 1, 1, "the file is empty; expected a scenario mapping");
+  r.checkMap(root, "",
+             {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
+              "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
+              "gains"});
+  Scenario s;
+  s.file = file;
+  const YAML::Node name = r.required(root, "", "name");
+  s.name = r.string(name, "name");
+  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_-]+")))
+    r.fail(name, "name: expected letters, digits, '_' or '-' only, got '" + s.name + "'");
+  if (root["description"]) s.description = r.string(root["description"], "description");
+  s.duration = r.requiredNumber(root, "", "duration", "> 0", positive);
+  s.dt = r.requiredNumber(root, "", "dt", "> 0", positive);
+  if (s.dt > s.duration) r.fail(root["dt"], "dt: must not exceed duration (" + formatDouble(s.duration) + " s)");
+  if (!isWholeMultiple(s.duration, s.dt))
+    r.fail(root["duration"], "duration: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
+  if (s.duration / s.dt > 1e8) r.fail(root["duration"], "duration: more than 1e8 steps of dt");
+  s.attitude_substeps = static_cast<int>(r.integer(root, "", "attitude_substeps", 1, 1));
+  if (s.attitude_substeps > 10000) r.fail(root["attitude_substeps"], "attitude_substeps: expected at most 10000");
+  s.output_dt = r.number(root, "", "output_dt", s.dt, "> 0", positive);
+  if (!isWholeMultiple(s.output_dt, s.dt))
+    r.fail(root["output_dt"], "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
+  s.seed = static_cast<std::uint64_t>(r.integer(root, "", "seed", 1, 0));
+  s.settle_time = r.number(root, "", "settle_time", 2.0, ">= 0", nonnegative);
+  if (s.settle_time >= s.duration)
+    r.fail(root["settle_time"], "settle_time: must be below duration (" + formatDouble(s.duration) + " s)");
+  s.divergence_limit = r.number(root, "", "divergence_limit", 1000.0, "> 0", positive);
+  if (root["integrator"])
+    s.integrator = r.choice(root["integrator"], "integrator", {"rk4", "euler"}) == "euler" ? Integrator::euler
+                                                                                        : Integrator::rk4;
+
+  if (const YAML::Node v = root["vehicle"]) {
+    r.checkMap(v, "vehicle", {"mass", "gravity", "inertia", "arm_length"});
+    s.vehicle.mass = r.number(v, "vehicle", "mass", s.vehicle.mass, "> 0", positive);
+    s.vehicle.gravity = r.number(v, "vehicle", "gravity", s.vehicle.gravity, "> 0", positive);
+    if (v["inertia"]) {
+      s.vehicle.inertia = r.vec3(v["inertia"], "vehicle.inertia");
+      if (!(s.vehicle.inertia.minCoeff() > 0)) r.fail(v["inertia"], "vehicle.inertia: expected 3 numbers > 0");
+    }
+    s.vehicle.arm_length = r.number(v, "vehicle", "arm_length", s.vehicle.arm_length, "> 0", positive);
+  }
+
+  const YAML::Node plant = root["plant"];
+  if (plant) {
+    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits"});
+    if (plant["attitude_coupling"])
+      s.plant.attitude_coupling =
+          r.choice(plant["attitude_coupling"], "plant.attitude_coupling", {"actual", "commanded"}) == "commanded"
+              ? AttitudeCoupling::commanded
+              : AttitudeCoupling::actual;
+    if (const YAML::Node tl = plant["thrust_limits"]) {
+      if (!tl.IsSequence() || tl.size() != 2) r.fail(tl, "plant.thrust_limits: expected [min, max] in N");
+      s.plant.limit_thrust = true;
+      s.plant.thrust_min = r.number(tl[0], "plant.thrust_limits[0]");
+      s.plant.thrust_max = r.number(tl[1], "plant.thrust_limits[1]");
+      if (!(s.plant.thrust_min < s.plant.thrust_max))
+        r.fail(tl, "plant.thrust_limits: expected min < max, got [" + formatDouble(s.plant.thrust_min) + ", " +
+                       formatDouble(s.plant.thrust_max) + "]");
+      const double weight = s.vehicle.mass * s.vehicle.gravity;
+      if (s.plant.thrust_max < weight)
+        r.warn(tl, "plant.thrust_limits: the maximum thrust " + formatDouble(s.plant.thrust_max) +
+                       " N is below the vehicle's weight " + formatDouble(weight) + " N: it cannot hover",
+               warnings);
+    }
+  }
+  s.plant.attitude_substeps = s.attitude_substeps;
+  s.plant.integrator = s.integrator;
+
+  s.leader = readLeader(r, r.required(root, "", "leader"));
+
+  const YAML::Node f = r.required(root, "", "formation");
+  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws"});
+  const YAML::Node offsets = r.required(f, "formation", "offsets");
+  s.offsets = r.vec3List(offsets, "formation.offsets");
+  if (s.offsets.empty()) r.fail(offsets, "formation.offsets: expected at least one UAV");
+  if (s.offsets.size() > 1000) r.fail(offsets, "formation.offsets: at most 1000 UAVs");
+  const YAML::Node starts = r.required(f, "formation", "initial_positions");
+  s.initial_positions = r.vec3List(starts, "formation.initial_positions");
+  if (s.initial_positions.size() != s.offsets.size())
+    r.fail(starts, "formation.initial_positions: " + std::to_string(s.initial_positions.size()) +
+                       " positions for " + std::to_string(s.offsets.size()) + " offsets; expected one per UAV");
+  s.initial_yaws.assign(s.offsets.size(), 0.0);
+  if (const YAML::Node yaws = f["initial_yaws"]) {
+    if (!yaws.IsSequence()) r.fail(yaws, "formation.initial_yaws: expected a list of numbers (rad)");
+    if (yaws.size() != s.offsets.size())
+      r.fail(yaws, "formation.initial_yaws: " + std::to_string(yaws.size()) + " yaws for " +
+                       std::to_string(s.offsets.size()) + " offsets; expected one per UAV");
+    for (std::size_t i = 0; i < yaws.size(); ++i)
+      s.initial_yaws[i] = r.number(yaws[i], "formation.initial_yaws[" + std::to_string(i) + "]");
+  }
+
+  if (const YAML::Node wind = root["wind"]) {
+    if (!wind.IsSequence()) r.fail(wind, "wind: expected a list of components");
+    for (std::size_t i = 0; i < wind.size(); ++i)
+      s.wind.push_back(readWind(r, wind[i], "wind[" + std::to_string(i) + "]"));
+    // Warn where the upward wind exceeds the weight: no positive thrust can hold the vehicle.
+    const Wind<double> total{s.wind};
+    const double weight = s.vehicle.mass * s.vehicle.gravity;
+    double worst = -1e300, when = 0;
+    for (long k = 0; k <= s.steps(); ++k) {
+      const double t = static_cast<double>(k) * s.dt;
+      const double fz = total(t).z();
+      if (fz > worst) {
+        worst = fz;
+        when = t;
+      }
+    }
+    if (worst > weight)
+      r.warn(wind, "wind: the vertical wind reaches " + formatDouble(std::round(worst * 1000) / 1000) + " N at t = " +
+                       formatDouble(std::round(when * 1000) / 1000) + " s, above the vehicle's weight " +
+                       formatDouble(weight) + " N: holding position then needs negative thrust",
+             warnings);
+  }
+
+  s.controllers = knownControllers();
+  if (const YAML::Node c = root["controllers"]) {
+    if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
+    s.controllers.clear();
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const std::string key = "controllers[" + std::to_string(i) + "]";
+      const std::string name_i = r.choice(c[i], key, knownControllers());
+      if (std::find(s.controllers.begin(), s.controllers.end(), name_i) != s.controllers.end())
+        r.fail(c[i], key + ": '" + name_i + "' is listed twice");
+      s.controllers.push_back(name_i);
+    }
+  }
+
+  if (const YAML::Node g = root["gains"]) {
+    r.checkMap(g, "gains", {"position", "attitude", "rbf", "smc", "mpc"});
+    if (g["position"]) s.position_gains = readPositionGains(r, g["position"], "gains.position");
+    if (g["attitude"]) s.attitude_gains = readAttitudeGains(r, g["attitude"], "gains.attitude");
+    if (g["rbf"]) s.rbf = readRbf(r, g["rbf"], "gains.rbf");
+    if (g["smc"]) s.smc = readSmc(r, g["smc"], "gains.smc");
+    if (g["mpc"]) s.mpc = readMpc(r, g["mpc"], "gains.mpc");
+  }
+  return s;
+}
+
+}  // namespace
+
+Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
+  }
+  try {
+    return parse(root, file, warnings);
+  } catch (const YAML::Exception& e) {  // anything the schema did not foresee
+    throw InputError(file, e.mark.line + 1, e.mark.column + 1, e.msg);
+  }
+}
+
+Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw InputError(path, 1, 1, "cannot open the scenario file: no such file");
+  if (fs::is_directory(status)) throw InputError(path, 1, 1, "is a directory, not a scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 1, 1, "cannot open the scenario file: permission denied or unreadable");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, 1, 1, "cannot read the scenario file");
+  const std::string text = ss.str();
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(path, 1, 1, "the file is empty; expected a scenario mapping");
+  return loadScenarioFromString(text, path, warnings);
+}
+
+std::vector<std::string> parseControllerList(const std::string& list, const std::string& origin) {
+  std::vector<std::string> out;
+  std::size_t pos = 0, column = 1;
+  while (pos <= list.size()) {
+    const std::size_t comma = list.find(',', pos);
+    const std::string item = list.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const auto& known = knownControllers();
+    if (item.empty()) throw InputError(origin, 1, static_cast<int>(column), "--controllers: empty controller name");
+    if (std::find(known.begin(), known.end(), item) == known.end())
+      throw InputError(origin, 1, static_cast<int>(column),
+                       "--controllers: unknown controller '" + item + "'" + didYouMean(item, known) +
+                           "; expected one of: " + join(known));
+    if (std::find(out.begin(), out.end(), item) != out.end())
+      throw InputError(origin, 1, static_cast<int>(column), "--controllers: '" + item + "' is listed twice");
+    out.push_back(item);
+    if (comma == std::string::npos) break;
+    column += comma - pos + 1;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+// ---- echo --------------------------------------------------------------------------------
+
+namespace {
+std::string v3(const V3& v) {
+  return "[" + formatDouble(v.x()) + ", " + formatDouble(v.y()) + ", " + formatDouble(v.z()) + "]";
+}
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+std::string yawText(const YawMode<double>& y) { return y.heading ? "heading" : formatDouble(y.fixed); }
+}  // namespace
+
+std::string scenarioToYaml(const Scenario& s) {
+  std::ostringstream o;
+  auto num = [](double x) { return formatDouble(x); };
+  o << "# The scenario as it was run by formation_sim, every default filled in.\n";
+  o << "name: " << s.name << "\n";
+  o << "description: " << quoted(s.description) << "\n";
+  o << "duration: " << num(s.duration) << "\n";
+  o << "dt: " << num(s.dt) << "\n";
+  o << "attitude_substeps: " << s.attitude_substeps << "\n";
+  o << "output_dt: " << num(s.output_dt) << "\n";
+  o << "seed: " << s.seed << "\n";
+  o << "settle_time: " << num(s.settle_time) << "\n";
+  o << "divergence_limit: " << num(s.divergence_limit) << "\n";
+  o << "integrator: " << (s.integrator == Integrator::rk4 ? "rk4" : "euler") << "\n";
+  o << "vehicle:\n  mass: " << num(s.vehicle.mass) << "\n  gravity: " << num(s.vehicle.gravity)
+    << "\n  inertia: " << v3(s.vehicle.inertia) << "\n  arm_length: " << num(s.vehicle.arm_length) << "\n";
+  o << "plant:\n  attitude_coupling: "
+    << (s.plant.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual") << "\n";
+  if (s.plant.limit_thrust)
+    o << "  thrust_limits: [" << num(s.plant.thrust_min) << ", " << num(s.plant.thrust_max) << "]\n";
+  o << "leader:\n";
+  const LeaderSpec& l = s.leader;
+  switch (l.type) {
+    case LeaderType::spiral:
+      o << "  type: spiral\n  center: " << v3(l.spiral.center) << "\n  radius: " << num(l.spiral.radius)
+        << "\n  period: " << num(l.spiral.period) << "\n  climb_rate: " << num(l.spiral.climb_rate)
+        << "\n  phase: " << num(l.spiral.phase) << "\n  yaw_offset: " << num(l.spiral.yaw_offset) << "\n";
+      break;
+    case LeaderType::harmonic: {
+      o << "  type: harmonic\n  offset: " << v3(l.harmonic.offset) << "\n";
+      const char* axes[3] = {"x", "y", "z"};
+      for (int k = 0; k < 3; ++k) {
+        o << "  " << axes[k] << ":";
+        if (l.harmonic.axis[k].empty()) o << " []";
+        o << "\n";
+        for (const auto& t : l.harmonic.axis[k])
+          o << "    - {amplitude: " << num(t.amplitude) << ", angular_frequency: " << num(t.angular_frequency)
+            << ", phase: " << num(t.phase) << "}\n";
+      }
+      o << "  yaw: " << yawText(l.harmonic.yaw) << "\n";
+      break;
+    }
+    case LeaderType::waypoints:
+      o << "  type: waypoints\n  points:\n";
+      for (const auto& p : l.waypoints) o << "    - " << v3(p) << "\n";
+      o << "  speed: " << num(l.speed) << "\n  turn_rate: " << num(l.turn_rate) << "\n  yaw: " << yawText(l.yaw)
+        << "\n";
+      break;
+    case LeaderType::hover:
+      o << "  type: hover\n  position: " << v3(l.hover.position) << "\n  yaw: " << num(l.hover.yaw) << "\n";
+      break;
+  }
+  o << "formation:\n  offsets:\n";
+  for (const auto& d : s.offsets) o << "    - " << v3(d) << "\n";
+  o << "  initial_positions:\n";
+  for (const auto& p : s.initial_positions) o << "    - " << v3(p) << "\n";
+  o << "  initial_yaws: [";
+  for (std::size_t i = 0; i < s.initial_yaws.size(); ++i) o << (i ? ", " : "") << num(s.initial_yaws[i]);
+  o << "]\n";
+  o << "wind:";
+  if (s.wind.empty()) o << " []";
+  o << "\n";
+  for (const auto& w : s.wind) {
+    switch (w.type) {
+      case WindType::constant: o << "  - {type: constant, amplitude: " << v3(w.amplitude) << "}\n"; break;
+      case WindType::step:
+        o << "  - {type: step, start: " << num(w.start) << ", amplitude: " << v3(w.amplitude) << "}\n";
+        break;
+      case WindType::rectangle:
+        o << "  - {type: rectangle, start: " << num(w.start) << ", duration: " << num(w.duration)
+          << ", amplitude: " << v3(w.amplitude) << "}\n";
+        break;
+      case WindType::one_minus_cosine:
+        o << "  - {type: one_minus_cosine, start: " << num(w.start) << ", duration: " << num(w.duration)
+          << ", amplitude: " << v3(w.amplitude)
+          << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half") << "}\n";
+        break;
+      case WindType::sine:
+        o << "  - {type: sine, amplitude: " << v3(w.amplitude) << ", angular_frequency: " << num(w.angular_frequency)
+          << ", phase: " << num(w.phase) << "}\n";
+        break;
+    }
+  }
+  o << "controllers: [" << join(s.controllers) << "]\n";
+  const auto& p = s.position_gains;
+  const auto& a = s.attitude_gains;
+  const auto& r = s.rbf;
+  o << "gains:\n";
+  o << "  position: {lambda: " << num(p.lambda) << ", gamma: " << num(p.gamma) << ", c1: " << num(p.c1)
+    << ", c2: " << num(p.c2) << ", epsilon: " << num(p.epsilon) << "}\n";
+  o << "  attitude: {lambda: " << num(a.lambda) << ", gamma: " << num(a.gamma) << ", c1: " << num(a.c1)
+    << ", c2: " << num(a.c2) << ", epsilon: " << num(a.epsilon) << ", filter_frequency: " << num(a.filter_frequency)
+    << "}\n";
+  o << "  rbf:\n    neurons: " << r.neurons << "\n    a: " << num(r.a) << "\n    b: " << num(r.b)
+    << "\n    eta: " << num(r.eta) << "\n    beta: " << num(r.beta) << "\n    center_range: " << num(r.center_range)
+    << "\n    initial_weights: " << (r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform") << "\n";
+  o << "  smc: {lambda: " << num(s.smc.lambda) << ", k_p: " << num(s.smc.k_p) << ", k_s: " << num(s.smc.k_s)
+    << ", epsilon: " << num(s.smc.epsilon) << "}\n";
+  const auto& m = s.mpc;
+  o << "  mpc:\n    horizon: " << m.horizon << "\n    prediction_dt: " << num(m.prediction_dt)
+    << "\n    q_position: " << num(m.q_position) << "\n    q_velocity: " << num(m.q_velocity)
+    << "\n    r_input: " << num(m.r_input) << "\n    terminal_weight: " << num(m.terminal_weight)
+    << "\n    u_min: " << v3(m.u_min) << "\n    u_max: " << v3(m.u_max) << "\n    max_iterations: " << m.max_iterations
+    << "\n    tolerance: " << num(m.tolerance) << "\n    warm_start: " << (m.warm_start ? "true" : "false") << "\n";
+  return o.str();
+}
+
+}  // namespace formation::sim

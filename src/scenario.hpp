@@ -1,0 +1,98 @@
+#pragma once
+// Scenario files (INTERFACES.md "Scenario file"): the in-memory scenario, its strict loader
+// and its echo. Program-side code: the library in include/ knows nothing of YAML.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <formation/formation.hpp>
+
+namespace formation::sim {
+
+using V3 = Vec3<double>;
+
+/// An input error with its place: printed as `FILE:LINE:COLUMN: error: WHAT`.
+struct InputError : std::runtime_error {
+  InputError(std::string file_, int line_, int column_, const std::string& what_)
+      : std::runtime_error(what_), file(std::move(file_)), line(line_), column(column_) {}
+  std::string file;
+  int line, column;  // 1-based
+  std::string format() const;
+};
+
+/// A warning: a valid but physically questionable scenario.
+struct Warning {
+  std::string file;
+  int line = 1, column = 1;
+  std::string message;
+  std::string format() const;
+};
+
+enum class LeaderType { spiral, harmonic, waypoints, hover };
+
+/// The leader as written in the file (kept for the echo) and as built.
+struct LeaderSpec {
+  LeaderType type = LeaderType::spiral;
+  SpiralTrajectory<double> spiral;
+  HarmonicTrajectory<double> harmonic;
+  std::vector<V3> waypoints;
+  double speed = 1.0;
+  double turn_rate = 1.0;
+  YawMode<double> yaw;  // harmonic and waypoints
+  HoverTrajectory<double> hover;
+
+  LeaderTrajectory<double> build() const;
+};
+
+struct Scenario {
+  std::string file;  ///< where it was loaded from (for messages)
+  std::string name;
+  std::string description;
+  double duration = 0;
+  double dt = 0;
+  int attitude_substeps = 1;
+  double output_dt = 0;
+  std::uint64_t seed = 1;
+  double settle_time = 2.0;
+  double divergence_limit = 1000.0;
+  Integrator integrator = Integrator::rk4;
+  QuadrotorParams<double> vehicle;
+  PlantOptions<double> plant;
+  LeaderSpec leader;
+  std::vector<V3> offsets;
+  std::vector<V3> initial_positions;
+  std::vector<double> initial_yaws;
+  std::vector<WindComponent<double>> wind;
+  std::vector<std::string> controllers;
+  BsmcPositionGains<double> position_gains;
+  AttitudeGains<double> attitude_gains;
+  RbfParams<double> rbf;
+  SmcPositionController<double>::Params smc;
+  MpcPositionController<double>::Params mpc;
+
+  std::size_t uavCount() const { return offsets.size(); }
+  long steps() const;          ///< number of position-loop steps
+  long outputStride() const;   ///< output_dt / dt
+};
+
+/// The controllers this build knows, in the default order.
+const std::vector<std::string>& knownControllers();
+
+/// Loads and validates a scenario file. Throws InputError; appends warnings.
+Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings);
+
+/// Loads a scenario from YAML text (`file` names it in messages).
+Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings);
+
+/// Validates a `--controllers` list; throws InputError naming `origin`.
+std::vector<std::string> parseControllerList(const std::string& list, const std::string& origin);
+
+/// The scenario as YAML, every default filled in, numbers in shortest round-trip form.
+std::string scenarioToYaml(const Scenario& s);
+
+/// Shortest decimal string that reads back to exactly `x`.
+std::string formatDouble(double x);
+
+}  // namespace formation::sim

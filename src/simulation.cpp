@@ -1,0 +1,130 @@
+#include "simulation.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace formation::sim {
+
+namespace {
+
+template <class C> typename C::Params controllerParams(const Scenario& s);
+template <> RbfBsmcController<double>::Params controllerParams<RbfBsmcController<double>>(const Scenario& s) {
+  return {s.position_gains, s.rbf};
+}
+template <> BsmcPositionController<double>::Params controllerParams<BsmcPositionController<double>>(const Scenario& s) {
+  return s.position_gains;
+}
+template <> SmcPositionController<double>::Params controllerParams<SmcPositionController<double>>(const Scenario& s) {
+  return s.smc;
+}
+template <> MpcPositionController<double>::Params controllerParams<MpcPositionController<double>>(const Scenario& s) {
+  return s.mpc;
+}
+
+template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces) {
+  UavModel<C> model;
+  model.vehicle = s.vehicle;
+  model.plant = s.plant;
+  model.attitude = s.attitude_gains;
+  model.position = controllerParams<C>(s);
+  model.dt = s.dt;
+
+  const LeaderTrajectory<double> leader = s.leader.build();
+  const Wind<double> wind{s.wind};
+  QuadrotorState<double> x0;
+  x0.position = s.initial_positions[i];
+  x0.euler.z() = s.initial_yaws[i];
+  UavData<C> data = makeUavData(model, x0, deriveSeed(s.seed, i));
+
+  UavRun run;
+  run.controller = C::name;
+  run.uav = static_cast<int>(i) + 1;
+  const long steps = s.steps(), stride = s.outputStride();
+  if (keep_traces) run.samples.reserve(static_cast<std::size_t>(steps / stride + 1));
+  Metrics& m = run.metrics;
+  double sum_e2 = 0, sum_e2_settled = 0, sum_dhat2_settled = 0;
+  const V3& delta = s.offsets[i];
+
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * s.dt;
+    const FollowerReference<double> ref = followerReference(evaluate(leader, t), delta);
+    const V3 e = data.state.position - ref.translation.position;
+    if (!data.state.allFinite() || !(e.norm() <= s.divergence_limit)) {
+      m.diverged_at = t;
+      break;
+    }
+    const QuadrotorState<double> before = data.state;
+    const StepReport rep = step(model, data, ref, wind, t);
+    if (rep.converter != ConverterStatus::ok) ++m.converter_singular_steps;
+    if (rep.thrust_limited) ++m.thrust_limited_steps;
+    if (rep.control != ControlStatus::ok) ++m.solver_warning_steps;
+    if (k % stride != 0) continue;
+
+    // The sample at t: the state before the step, the signals applied over [t, t + dt).
+    const V3 d = wind(t);
+    const V3 dhat = C::has_estimator ? V3(s.vehicle.mass * data.position_output.D_hat) : V3::Zero();
+    const double e2 = e.squaredNorm();
+    ++m.samples;
+    sum_e2 += e2;
+    if (t >= s.settle_time - 1e-9 * s.dt) {
+      ++m.settled_samples;
+      sum_e2_settled += e2;
+      m.max_settled = std::max(m.max_settled, std::sqrt(e2));
+      sum_dhat2_settled += (dhat - d).squaredNorm();
+    }
+    if (keep_traces) {
+      Sample smp;
+      smp.t = t;
+      smp.error = e;
+      smp.disturbance = d;
+      smp.estimate = dhat;
+      smp.state = before;
+      smp.reference = ref.translation.position;
+      smp.yaw_reference = ref.yaw;
+      smp.thrust = data.input.thrust;
+      smp.torque = data.input.torque;
+      run.samples.push_back(smp);
+    }
+  }
+  m.rmse = m.samples ? std::sqrt(sum_e2 / static_cast<double>(m.samples)) : std::nan("");
+  m.rmse_settled = m.settled_samples ? std::sqrt(sum_e2_settled / static_cast<double>(m.settled_samples)) : std::nan("");
+  if (!m.settled_samples) m.max_settled = std::nan("");
+  if (C::has_estimator)
+    m.dhat_rmse_settled =
+        m.settled_samples ? std::sqrt(sum_dhat2_settled / static_cast<double>(m.settled_samples)) : std::nan("");
+  return run;
+}
+
+}  // namespace
+
+UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces) {
+  if (controller == "rbf_bsmc") return fly<RbfBsmcController<double>>(s, uav, keep_traces);
+  if (controller == "bsmc") return fly<BsmcPositionController<double>>(s, uav, keep_traces);
+  if (controller == "smc") return fly<SmcPositionController<double>>(s, uav, keep_traces);
+  if (controller == "mpc") return fly<MpcPositionController<double>>(s, uav, keep_traces);
+  throw std::invalid_argument("unknown controller '" + controller + "'");
+}
+
+std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options) {
+  const std::size_t n_uav = s.uavCount(), n_jobs = s.controllers.size() * n_uav;
+  std::vector<UavRun> results(n_jobs);
+  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, n_jobs));
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t j; (j = next.fetch_add(1)) < n_jobs;)
+      results[j] = runUav(s, s.controllers[j / n_uav], j % n_uav, options.keep_traces);
+  };
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+  }
+  return results;
+}
+
+}  // namespace formation::sim
