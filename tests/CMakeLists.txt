@@ -34,3 +34,15 @@ set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET formation_sim)
   add_subdirectory(cli)
 endif()
+
+# ---- the plotting script on a real output folder (skipped when matplotlib is missing) ----
+if(TARGET formation_sim)
+  add_test(NAME plot_results_input
+    COMMAND $<TARGET_FILE:formation_sim> ${PROJECT_SOURCE_DIR}/config/scenario1.yaml
+            --out ${CMAKE_CURRENT_BINARY_DIR}/plot_input --quiet)
+  set_tests_properties(plot_results_input PROPERTIES FIXTURES_SETUP plot_input)
+  add_test(NAME plot_results
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_results.sh
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_input ${CMAKE_CURRENT_BINARY_DIR}/plot_scratch)
+  set_tests_properties(plot_results PROPERTIES FIXTURES_REQUIRED plot_input SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()

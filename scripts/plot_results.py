@@ -1,0 +1,821 @@
+#!/usr/bin/env python3
+"""Figures like the paper's from one formation_sim output folder.
+
+usage: plot_results.py RESULTS_DIR [--out FIG_DIR] [--dpi N]
+
+Reads errors.csv, disturbance.csv, states.csv and summary.csv (columns as in
+INTERFACES.md; extra columns are ignored) and, if present, scenario.yaml (for the
+scenario's name), for any number of UAVs and controllers, and writes into FIG_DIR
+(default RESULTS_DIR/figures):
+
+  trajectories_3d.png  3D paths, one subplot per controller: each UAV's reference
+                       (x_ref, y_ref, z_ref, dashed) and flown path (solid), with the
+                       formation shape (lines joining the UAVs at the same instant)
+                       drawn at regular intervals
+  errors.png           tracking errors e = xi - xi_d: one row per UAV, columns
+                       e_x, e_y, e_z and |e|, every controller on each subplot
+  disturbance.png      true disturbance d against each estimating controller's
+                       estimate d_hat (N), one row per UAV, columns x, y, z
+  wind.png             the wind profile: the true disturbance on UAV 1 per axis
+  errors_norm.png      |e| of every UAV and controller on one log-scale axis
+
+A run that diverged (summary.csv diverged_at non-empty) is marked in the titles and
+legends; its traces end early, and the axis limits are set by the runs that did not
+diverge so that the others stay readable.
+
+Exit status: 0 done; 2 bad input (missing folder or file, wrong columns, unreadable
+values) or matplotlib missing; 1 anything else. Every error is one line on stderr.
+Needs matplotlib and numpy; when the interpreter running it lacks them, it re-runs
+itself under /usr/bin/python3 (Debian's, where python3-matplotlib installs).
+"""
+
+import argparse
+import csv
+import math
+import os
+import sys
+import tempfile
+
+PROG = "plot_results.py"
+REEXEC_GUARD = "FORMATION_PLOT_RESULTS_REEXEC"
+SYSTEM_PYTHON = "/usr/bin/python3"
+FIGURES = ("trajectories_3d.png", "errors.png", "disturbance.png", "wind.png", "errors_norm.png")
+
+COLUMNS = {
+    "errors.csv": ["controller", "uav", "t", "ex", "ey", "ez", "norm"],
+    "disturbance.csv": ["controller", "uav", "t", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z"],
+    "states.csv": ["controller", "uav", "t", "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi",
+                   "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi", "tau_theta", "tau_psi"],
+    "summary.csv": ["controller", "uav", "rmse", "rmse_settled", "max_settled", "dhat_rmse_settled",
+                    "diverged_at"],
+}
+# The columns the figures use (the others are checked for presence only).
+USED = {
+    "errors.csv": ["t", "ex", "ey", "ez", "norm"],
+    "disturbance.csv": ["t", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z"],
+    "states.csv": ["t", "x", "y", "z", "x_ref", "y_ref", "z_ref"],
+}
+
+DISPLAY = {"rbf_bsmc": "RBF-BSMC", "bsmc": "BSMC", "smc": "SMC", "mpc": "MPC"}
+CONTROLLER_COLORS = {"rbf_bsmc": "tab:blue", "bsmc": "tab:orange", "smc": "tab:green", "mpc": "tab:purple"}
+SPARE_COLORS = ["tab:red", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+UAV_LINESTYLES = ["-", "--", ":", "-.", (0, (6, 1.5, 1, 1.5, 1, 1.5)), (0, (9, 3)), (0, (1, 1)),
+                  (0, (4, 1, 1, 1, 1, 1, 1, 1)), (0, (6, 3, 1, 3)), (0, (2, 4))]
+
+
+class InputError(Exception):
+    """Bad input: reported as one line, exit status 2."""
+
+
+def fail(msg, status=2):
+    msg = " ".join(str(msg).split())  # one line
+    print(f"{PROG}: error: {msg}", file=sys.stderr)
+    sys.exit(status)
+
+
+# ----------------------------------------------------------------------------------------
+# interpreter: find matplotlib, re-running under Debian's python3 when needed
+# ----------------------------------------------------------------------------------------
+def ensure_matplotlib():
+    if "MPLCONFIGDIR" not in os.environ and not os.access(os.path.expanduser("~"), os.W_OK):
+        os.environ["MPLCONFIGDIR"] = tempfile.mkdtemp(prefix="mpl-")  # quiet, no cache warning
+    try:
+        import numpy  # noqa: F401
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot  # noqa: F401
+        return
+    except ImportError:
+        pass
+    here = os.path.realpath(sys.executable) if sys.executable else ""
+    if (os.environ.get(REEXEC_GUARD) != "1" and os.path.isfile(SYSTEM_PYTHON)
+            and os.access(SYSTEM_PYTHON, os.X_OK) and os.path.realpath(SYSTEM_PYTHON) != here):
+        env = dict(os.environ)
+        env[REEXEC_GUARD] = "1"
+        sys.stdout.flush()
+        sys.stderr.flush()
+        try:
+            os.execve(SYSTEM_PYTHON, [SYSTEM_PYTHON, os.path.abspath(__file__)] + sys.argv[1:], env)
+        except OSError:
+            pass
+    fail(f"matplotlib is not available to {sys.executable or 'this python'}; "
+         f"install it with: sudo bash scripts/install_deps.sh --plot")
+
+
+# ----------------------------------------------------------------------------------------
+# input
+# ----------------------------------------------------------------------------------------
+def check_inputs(results_dir):
+    if not os.path.exists(results_dir):
+        raise InputError(f"{results_dir}: no such folder")
+    if not os.path.isdir(results_dir):
+        raise InputError(f"{results_dir}: not a folder")
+    missing = [f for f in COLUMNS if not os.path.isfile(os.path.join(results_dir, f))]
+    if missing:
+        raise InputError(f"{results_dir}: missing {', '.join(missing)} "
+                         f"(is it a formation_sim output folder?)")
+
+
+def read_header(path, reader):
+    try:
+        header = next(reader)
+    except StopIteration:
+        raise InputError(f"{path}: empty file (expected a header row)")
+    header = [h.strip() for h in header]
+    if header and header[0].startswith("\ufeff"):
+        header[0] = header[0][1:]
+    name = os.path.basename(path)
+    absent = [c for c in COLUMNS[name] if c not in header]
+    if absent:
+        raise InputError(f"{path}:1: missing column(s) {', '.join(absent)}; "
+                         f"expected header {','.join(COLUMNS[name])}")
+    return {c: header.index(c) for c in header}
+
+
+def parse_uav(path, line, text):
+    try:
+        u = int(text)
+    except ValueError:
+        raise InputError(f"{path}:{line}: uav '{text}' is not an integer")
+    if u < 1:
+        raise InputError(f"{path}:{line}: uav {u} (uav counts from 1)")
+    return u
+
+
+def read_trace(results_dir, name):
+    """{(controller, uav): {column: float array}}, and the controllers in order of appearance."""
+    import numpy as np
+    from array import array
+    path = os.path.join(results_dir, name)
+    cols = USED[name]
+    groups, order = {}, []
+    line = 1
+    try:
+        with open(path, newline="") as f:
+            reader = csv.reader(f)
+            idx = read_header(path, reader)
+            ci, ui = idx["controller"], idx["uav"]
+            sel = [idx[c] for c in cols]
+            width = max(idx.values()) + 1
+            key_text, buf = None, None
+            for line, row in enumerate(reader, start=2):
+                if len(row) < width:
+                    if not row or (len(row) == 1 and not row[0].strip()):
+                        continue
+                    raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(idx)}")
+                kt = (row[ci], row[ui])
+                if kt != key_text:  # rows come in blocks of one controller and UAV
+                    key = (row[ci].strip(), parse_uav(path, line, row[ui].strip()))
+                    buf = groups.get(key)
+                    if buf is None:
+                        buf = groups[key] = array("d")
+                        if key[0] not in order:
+                            order.append(key[0])
+                    key_text = kt
+                buf.extend([float(row[k]) for k in sel])  # compact: 8 bytes a value
+    except ValueError:
+        for c, k in zip(cols, sel):
+            try:
+                float(row[k])
+            except ValueError:
+                raise InputError(f"{path}:{line}: {c} '{row[k].strip()}' is not a number")
+        raise
+    except OSError as e:
+        raise InputError(f"{path}: {e.strerror}")
+    except csv.Error as e:
+        raise InputError(f"{path}:{line}: {e}")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text file")
+    if not groups:
+        raise InputError(f"{path}: no data rows")
+    out = {}
+    for key, buf in groups.items():
+        a = np.frombuffer(buf, dtype=float).reshape(-1, len(cols)).copy()
+        a = a[np.argsort(a[:, 0], kind="stable")]
+        a[~np.isfinite(a)] = np.nan  # +-inf cannot be drawn; nan leaves a gap
+        out[key] = {c: a[:, j] for j, c in enumerate(cols)}
+    return out, order
+
+
+def read_summary(results_dir):
+    """{(controller, uav): diverged_at or None}, controllers in order."""
+    path = os.path.join(results_dir, "summary.csv")
+    res, order = {}, []
+    try:
+        with open(path, newline="") as f:
+            reader = csv.reader(f)
+            idx = read_header(path, reader)
+            for line, row in enumerate(reader, start=2):
+                if not row or (len(row) == 1 and not row[0].strip()):
+                    continue
+                if len(row) <= max(idx.values()):
+                    raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(idx)}")
+                c = row[idx["controller"]].strip()
+                u = parse_uav(path, line, row[idx["uav"]].strip())
+                d = row[idx["diverged_at"]].strip()
+                if d:
+                    try:
+                        d = float(d)
+                    except ValueError:
+                        raise InputError(f"{path}:{line}: diverged_at '{d}' is not a number")
+                else:
+                    d = None
+                res[(c, u)] = d
+                if c not in order:
+                    order.append(c)
+    except OSError as e:
+        raise InputError(f"{path}: {e.strerror}")
+    except csv.Error as e:
+        raise InputError(f"{path}: {e}")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text file")
+    return res, order
+
+
+def read_scenario(results_dir):
+    """A few top-level scalars of scenario.yaml (no YAML library needed); {} if absent."""
+    path = os.path.join(results_dir, "scenario.yaml")
+    info = {}
+    try:
+        with open(path) as f:
+            for line in f:
+                if not line or line[0] in " \t#-":
+                    continue
+                key, sep, val = line.partition(":")
+                if not sep:
+                    continue
+                val = val.strip()
+                if val and val[0] in "\"'":
+                    q = val[0]
+                    end = val.find(q, 1)
+                    val = val[1:end] if end > 0 else val[1:]
+                else:
+                    val = val.split(" #")[0].split("\t#")[0].strip()
+                info[key.strip()] = val
+    except (OSError, UnicodeDecodeError, ValueError, IndexError):  # optional: never fatal
+        return {}
+    return info
+
+
+# ----------------------------------------------------------------------------------------
+# figures
+# ----------------------------------------------------------------------------------------
+class Run:
+    """Everything the figures need, read from one output folder."""
+
+    def __init__(self, results_dir):
+        check_inputs(results_dir)
+        self.dir = results_dir
+        self.errors, order_e = read_trace(results_dir, "errors.csv")
+        self.dist, order_d = read_trace(results_dir, "disturbance.csv")
+        self.states, order_s = read_trace(results_dir, "states.csv")
+        self.diverged, order_sum = read_summary(results_dir)
+        self.scenario = read_scenario(results_dir)
+        self.name = self.scenario.get("name") or os.path.basename(os.path.normpath(results_dir))
+        try:
+            self.settle_time = float(self.scenario.get("settle_time", "2.0"))
+        except ValueError:
+            self.settle_time = None
+        self.controllers = []
+        for c in order_sum + order_e + order_d + order_s:
+            if c not in self.controllers:
+                self.controllers.append(c)
+        keys = set(self.errors) | set(self.dist) | set(self.states)
+        self.uavs = sorted({u for _, u in keys})
+        for label, table in (("errors.csv", self.errors), ("disturbance.csv", self.dist),
+                             ("states.csv", self.states)):
+            absent = sorted(keys - set(table))
+            if absent:
+                c, u = absent[0]
+                print(f"{PROG}: warning: {label} has no rows for controller {c} UAV {u}"
+                      + (f" (and {len(absent) - 1} more)" if len(absent) > 1 else ""), file=sys.stderr)
+        spare = iter(SPARE_COLORS * 4)
+        self.color = {}
+        for c in self.controllers:
+            self.color[c] = CONTROLLER_COLORS.get(c) or next(spare)
+
+    def div_uavs(self, c):
+        return [(u, t) for (cc, u), t in sorted(self.diverged.items()) if cc == c and t is not None]
+
+    def is_diverged(self, c):
+        return bool(self.div_uavs(c))
+
+    def label(self, c, long=False):
+        name = DISPLAY.get(c, c)
+        d = self.div_uavs(c)
+        if not d:
+            return name
+        if long:  # two lines: a subplot title
+            what = ", ".join(f"UAV {u} at {t:.3g} s" for u, t in d[:3]) + (" ..." if len(d) > 3 else "")
+            return f"{name}\ndiverged: {what}"
+        return f"{name} (diverged at {min(t for _, t in d):.3g} s)"
+
+    def divergence_note(self):
+        parts = []
+        for c in self.controllers:
+            d = self.div_uavs(c)
+            if d:
+                parts.append(f"{DISPLAY.get(c, c)} UAV {d[0][0]} at {d[0][1]:.3g} s"
+                             + (f" (+{len(d) - 1} UAVs)" if len(d) > 1 else ""))
+        return ("diverged: " + "; ".join(parts)) if parts else ""
+
+    def title(self, what):
+        note = self.divergence_note()
+        return f"{what} — {self.name}" + (f"\n{note}" if note else "")
+
+
+def finish(fig, path, dpi, top_in, bottom_in=0.0, right_in=0.0, tight=True):
+    """Lay out leaving top_in / bottom_in / right_in inches free (titles, legends); write the
+    PNG atomically, quantized to a 256-colour palette when Pillow is there (a third the size)."""
+    import io
+    import warnings
+    import matplotlib.pyplot as plt
+    w, h = fig.get_figwidth(), fig.get_figheight()
+    rect = (0, min(0.4, bottom_in / h), max(0.5, 1 - right_in / w), max(0.5, 1 - top_in / h))
+    if tight:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            fig.tight_layout(rect=rect, pad=0.5, h_pad=0.6, w_pad=0.8)
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, format="png")
+    plt.close(fig)
+    data = buf.getvalue()
+    try:
+        from PIL import Image
+        rgb = Image.open(io.BytesIO(data)).convert("RGB")
+        for colors in (256, 64):  # fewer colours only when the figure is still big
+            out = io.BytesIO()
+            rgb.quantize(colors=colors).save(out, format="PNG", optimize=True)
+            if out.tell() < len(data):
+                data = out.getvalue()
+            if len(data) <= 200_000:
+                break
+    except Exception:  # no Pillow, or an old one: keep matplotlib's PNG
+        pass
+    tmp = path + ".tmp"
+    with open(tmp, "wb") as f:
+        f.write(data)
+    os.replace(tmp, path)
+
+
+def head_in(run, lines=1):
+    """Inches the suptitle needs (one more line when something diverged)."""
+    return 0.12 + 0.24 * (lines + bool(run.divergence_note()))
+
+
+def suptitle(fig, text):
+    fig.suptitle(text, fontsize=12, y=1 - 0.08 / fig.get_figheight(), va="top")
+
+
+LEGEND_ROW_IN = 0.27
+
+
+def finite_range(arrays):
+    import numpy as np
+    lo, hi = math.inf, -math.inf
+    for a in arrays:
+        a = a[np.isfinite(a)]
+        if a.size:
+            lo, hi = min(lo, float(a.min())), max(hi, float(a.max()))
+    return (lo, hi) if lo <= hi else None
+
+
+def readable_limits(ax, kept, all_arrays, pad=0.05):
+    """If some traces (diverged runs) reach far beyond the others, limit the axis to the others."""
+    r_kept, r_all = finite_range(kept), finite_range(all_arrays)
+    if r_kept is None or r_all is None:
+        return
+    span = max(r_kept[1] - r_kept[0], 1e-9 + 1e-6 * max(abs(r_kept[0]), abs(r_kept[1])))
+    if r_all[0] < r_kept[0] - 0.5 * span or r_all[1] > r_kept[1] + 0.5 * span:
+        ax.set_ylim(r_kept[0] - pad * span * 3, r_kept[1] + pad * span * 3)
+
+
+def clip_to_truth(ax, truth, estimates, min_span=2.0):
+    """Scale the axis to the true disturbance when estimates (the transient of an untrained
+    network, a diverged run) reach far beyond it; say how far they went."""
+    r_true, r_all = finite_range(truth), finite_range(truth + estimates)
+    if r_true is None or r_all is None:
+        return
+    span = max(r_true[1] - r_true[0], min_span)
+    if r_all[0] < r_true[0] - 0.5 * span or r_all[1] > r_true[1] + 0.5 * span:
+        ax.set_ylim(r_true[0] - 0.35 * span, r_true[1] + 0.35 * span)
+        r_est = finite_range(estimates)
+        ax.text(0.99, 0.03, f"d̂ off scale: {r_est[0]:.3g} to {r_est[1]:.3g} N",
+                transform=ax.transAxes, ha="right", va="bottom", fontsize=7, color="0.35",
+                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.8", alpha=0.85))
+
+
+def mark_end(ax, t, y, color):
+    """An x at the last finite sample of a diverged trace."""
+    import numpy as np
+    ok = np.isfinite(y)
+    if ok.any():
+        i = np.nonzero(ok)[0][-1]
+        ax.plot([t[i]], [y[i]], marker="x", color=color, ms=6, mew=1.5, clip_on=True)
+
+
+def nice_interval(duration, max_count=10):
+    for step in (0.1, 0.2, 0.25, 0.5, 1, 2, 2.5, 5, 10, 15, 20, 25, 30, 50, 60, 100, 120, 200, 250,
+                 300, 500, 600, 1000, 1200, 2000, 3600, 7200):
+        if duration / step <= max_count:
+            return step
+    return duration / max_count
+
+
+def decimate(n, limit=4000):
+    return max(1, int(math.ceil(n / limit)))
+
+
+def plot_trajectories(run, path, dpi):
+    import numpy as np
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    ctrls = [c for c in run.controllers if any((c, u) in run.states for u in run.uavs)]
+    if not ctrls:
+        raise InputError(f"{run.dir}/states.csv: no trajectories")
+    n = len(ctrls)
+    ncols = n if n <= 3 else int(math.ceil(math.sqrt(n)))
+    nrows = int(math.ceil(n / ncols))
+    uav_color = {u: plt.cm.tab10(k % 10) for k, u in enumerate(run.uavs)}
+    head = head_in(run)
+    fig = plt.figure(figsize=(4.8 * ncols, 4.6 * nrows + head + 1.1))
+
+    # One box for all subplots: the references plus the paths of the runs that did not diverge.
+    ref_pts, kept_pts, t_end = [], [], 0.0
+    for c in ctrls:
+        for u in run.uavs:
+            s = run.states.get((c, u))
+            if s is None:
+                continue
+            ref_pts.append(np.column_stack([s["x_ref"], s["y_ref"], s["z_ref"]]))
+            if run.diverged.get((c, u)) is None:
+                kept_pts.append(np.column_stack([s["x"], s["y"], s["z"]]))
+            t_end = max(t_end, float(np.nanmax(s["t"])) if np.isfinite(s["t"]).any() else 0.0)
+    pts = np.vstack(ref_pts + kept_pts)
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
+    if pts.size == 0:
+        lo, hi = np.zeros(3) - 1, np.zeros(3) + 1
+    else:
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+    span = hi - lo
+    pad = np.maximum(0.08 * span.max(), 0.5)
+    lo, hi = lo - pad, hi + pad
+    span = hi - lo
+    aspect = np.maximum(span, 0.45 * span.max())  # equal scales, but no axis squashed flat
+
+    interval = nice_interval(t_end) if t_end > 0 else 1.0
+    for k, c in enumerate(ctrls):
+        ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d")
+        for u in run.uavs:
+            s = run.states.get((c, u))
+            if s is None:
+                continue
+            st = decimate(len(s["t"]), 3000)
+            r = np.column_stack([s["x_ref"], s["y_ref"], s["z_ref"]])
+            ax.plot(r[::st, 0], r[::st, 1], r[::st, 2], ls="--", lw=0.9, color=uav_color[u], alpha=0.75)
+            rr = r[np.isfinite(r).all(axis=1)]
+            if rr.size and np.ptp(rr, axis=0).max() < 1e-3 * max(1.0, span.max()):  # hover: a point
+                ax.scatter([rr[0, 0]], [rr[0, 1]], [rr[0, 2]], marker="*", s=60, color=uav_color[u],
+                           depthshade=False)
+            p = np.column_stack([s["x"], s["y"], s["z"]])
+            outside = np.any((p < lo) | (p > hi), axis=1)  # 3D axes do not clip: mask by hand
+            p[outside] = np.nan
+            ax.plot(p[::st, 0], p[::st, 1], p[::st, 2], ls="-", lw=1.3, color=uav_color[u])
+            if np.isfinite(p[0]).all():
+                ax.scatter([p[0, 0]], [p[0, 1]], [p[0, 2]], marker="o", s=18, color=uav_color[u],
+                           depthshade=False)
+            if run.diverged.get((c, u)) is not None:
+                ok = np.nonzero(np.isfinite(p).all(axis=1))[0]
+                if ok.size:
+                    q = p[ok[-1]]
+                    ax.scatter([q[0]], [q[1]], [q[2]], marker="x", s=40, color=uav_color[u],
+                               depthshade=False)
+        # formation shape: the UAVs' positions at the same instant, joined in UAV order
+        traces = [run.states[(c, u)] for u in run.uavs if (c, u) in run.states]
+        if traces:
+            common_end = min(float(np.nanmax(s["t"])) for s in traces)
+            for j in range(int(math.floor(common_end / interval + 1e-9)) + 1):
+                tj = j * interval
+                shape = []
+                for s in traces:
+                    i = int(np.clip(np.searchsorted(s["t"], tj), 0, len(s["t"]) - 1))
+                    if i > 0 and abs(s["t"][i - 1] - tj) < abs(s["t"][i] - tj):
+                        i -= 1
+                    shape.append([s["x"][i], s["y"][i], s["z"][i]])
+                shape = np.array(shape)
+                if not np.isfinite(shape).all() or np.any((shape < lo) | (shape > hi)):
+                    continue
+                if len(shape) >= 3:
+                    shape = np.vstack([shape, shape[:1]])
+                if len(shape) >= 2:
+                    ax.plot(shape[:, 0], shape[:, 1], shape[:, 2], color="k", lw=0.8, alpha=0.85)
+                ax.scatter(shape[:, 0], shape[:, 1], shape[:, 2], color="k", s=5, depthshade=False)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_zlim(lo[2], hi[2])
+        try:
+            ax.set_box_aspect(tuple(aspect))
+        except AttributeError:  # matplotlib < 3.3
+            pass
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_zlabel("z [m]")
+        ax.set_title(run.label(c, long=True), fontsize=10,
+                     color="firebrick" if run.is_diverged(c) else "black")
+        ax.tick_params(labelsize=7, pad=0)
+
+    # two legend rows: the UAVs' colours, then what the line styles mean
+    uav_handles = [Line2D([], [], color=uav_color[u], lw=2, label=f"UAV {u}") for u in run.uavs]
+    style_handles = [
+        Line2D([], [], color="0.3", ls="-", lw=1.3, label="flown path"),
+        Line2D([], [], color="0.3", ls="--", lw=0.9, label="reference (x_ref, y_ref, z_ref)"),
+        Line2D([], [], color="k", lw=0.8 if len(run.uavs) > 1 else 0, marker=".",
+               label=(f"formation every {interval:g} s" if len(run.uavs) > 1
+                      else f"position every {interval:g} s")),
+        Line2D([], [], color="0.3", ls="", marker="o", ms=4, label="start")]
+    if any(run.is_diverged(c) for c in ctrls):
+        style_handles.append(Line2D([], [], color="0.3", ls="", marker="x", ms=6, label="diverged"))
+    per_row = 10 if ncols > 1 else 5
+    uav_rows = int(math.ceil(len(uav_handles) / per_row))
+    style_rows = 1 if ncols > 1 else 2
+    leg_rows = uav_rows + style_rows
+    h = fig.get_figheight()
+    fig.legend(handles=style_handles, loc="lower center", fontsize=8, frameon=False,
+               ncol=int(math.ceil(len(style_handles) / style_rows)), bbox_to_anchor=(0.5, 0.0))
+    fig.legend(handles=uav_handles, loc="lower center", fontsize=8, frameon=False,
+               ncol=min(len(uav_handles), per_row),
+               bbox_to_anchor=(0.5, (0.05 + LEGEND_ROW_IN * style_rows) / h))
+    suptitle(fig, run.title("Formation trajectories"))
+    bottom = (0.35 + LEGEND_ROW_IN * leg_rows) / h
+    two_line = any(run.is_diverged(c) for c in ctrls[:ncols])  # first-row titles of two lines
+    fig.subplots_adjust(left=0.04, right=0.96, bottom=bottom, top=1 - (head + 0.3 + 0.2 * two_line) / h,
+                        wspace=0.08, hspace=0.2)
+    finish(fig, path, dpi, top_in=0, tight=False)
+
+
+def controller_legend(fig, run, ctrls, extra=(), top_in=0.0):
+    from matplotlib.lines import Line2D
+    handles = list(extra) + [Line2D([], [], color=run.color[c], lw=1.6, label=run.label(c))
+                             for c in ctrls]
+    h = fig.get_figheight()
+    fig.legend(handles=handles, loc="upper center", ncol=min(len(handles), 5), fontsize=9,
+               frameon=False, bbox_to_anchor=(0.5, 1 - top_in / h))
+    return int(math.ceil(len(handles) / 5))
+
+
+def plot_errors(run, path, dpi):
+    import matplotlib.pyplot as plt
+    ctrls = [c for c in run.controllers if any((c, u) in run.errors for u in run.uavs)]
+    nu = len(run.uavs)
+    cols = [("ex", "$e_x$ [m]"), ("ey", "$e_y$ [m]"), ("ez", "$e_z$ [m]"), ("norm", r"$\|e\|$ [m]")]
+    head = head_in(run)
+    rows_leg = int(math.ceil(len(ctrls) / 5))
+    top_in = head + LEGEND_ROW_IN * rows_leg
+    fig, axes = plt.subplots(nu, 4, figsize=(14, 2.0 * nu + top_in + 0.4), sharex=True, squeeze=False)
+    for r, u in enumerate(run.uavs):
+        for k, (col, lab) in enumerate(cols):
+            ax = axes[r][k]
+            kept, every = [], []
+            for c in ctrls:
+                e = run.errors.get((c, u))
+                if e is None:
+                    continue
+                ax.plot(e["t"], e[col], color=run.color[c], lw=1.0)
+                every.append(e[col])
+                if run.diverged.get((c, u)) is not None:
+                    mark_end(ax, e["t"], e[col], run.color[c])
+                    ax.axvline(run.diverged[(c, u)], color=run.color[c], ls=":", lw=1.0)
+                else:
+                    kept.append(e[col])
+            readable_limits(ax, kept, every)
+            ax.axhline(0, color="0.6", lw=0.5, zorder=0)
+            ax.grid(True, lw=0.3, alpha=0.6)
+            ax.tick_params(labelsize=8)
+            div = [c for c in ctrls if run.diverged.get((c, u)) is not None]
+            title = f"UAV {u}: {lab.split(' [')[0]}"
+            if div:
+                title += (" (diverged: " + ", ".join(DISPLAY.get(c, c) for c in div) + ")" if len(div) <= 2
+                          else f" ({len(div)} diverged)")
+            ax.set_title(title, fontsize=9, color="firebrick" if div else "black")
+            ax.set_ylabel(lab, fontsize=9)
+            if r == nu - 1:
+                ax.set_xlabel("t [s]", fontsize=9)
+    suptitle(fig, run.title("Tracking errors e = ξ − ξ_d"))
+    controller_legend(fig, run, ctrls, top_in=head)
+    finish(fig, path, dpi, top_in=top_in)
+
+
+def reference_disturbance(run, u):
+    """The true disturbance on UAV u: from the longest trace (a run that did not diverge)."""
+    best = None
+    for c in run.controllers:
+        d = run.dist.get((c, u))
+        if d is None:
+            continue
+        if best is None or len(d["t"]) > len(run.dist[(best, u)]["t"]):
+            best = c
+    return best
+
+
+def is_estimating(run, c):
+    import numpy as np
+    for u in run.uavs:
+        d = run.dist.get((c, u))
+        if d is None:
+            continue
+        for k in ("dhat_x", "dhat_y", "dhat_z"):
+            v = d[k]
+            if np.any(v[np.isfinite(v)] != 0):
+                return True
+    return False
+
+
+def plot_disturbance(run, path, dpi):
+    import numpy as np
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    est = [c for c in run.controllers if is_estimating(run, c)]
+    nu = len(run.uavs)
+    head = head_in(run)
+    true_handle = Line2D([], [], color="k", lw=1.8, label="true d")
+    est_handles = [Line2D([], [], color=run.color[c], lw=1.2, ls="--",
+                          label=f"{run.label(c)} estimate d̂") for c in est]
+    other_true = []
+    rows_leg = int(math.ceil((1 + len(est)) / 5))
+    top_in = head + LEGEND_ROW_IN * rows_leg
+    fig, axes = plt.subplots(nu, 3, figsize=(13, 2.0 * nu + top_in + 0.4), sharex=True, squeeze=False)
+    for r, u in enumerate(run.uavs):
+        ref = reference_disturbance(run, u)
+        for k, ax_name in enumerate("xyz"):
+            ax = axes[r][k]
+            truth, estimates = [], []
+            if ref is not None:
+                d = run.dist[(ref, u)]
+                ax.plot(d["t"], d["d" + ax_name], color="k", lw=1.8, zorder=2)
+                truth.append(d["d" + ax_name])
+                # a disturbance that depends on the flight differs between controllers: show it
+                for c in run.controllers:
+                    o = run.dist.get((c, u))
+                    if c == ref or o is None:
+                        continue
+                    m = min(len(o["t"]), len(d["t"]))
+                    a, b = o["d" + ax_name][:m], d["d" + ax_name][:m]
+                    tol = 1e-6 * (1 + np.nanmax(np.abs(b))) if m and np.isfinite(b).any() else 1e-6
+                    if m and np.nanmax(np.abs(a - b), initial=0.0) > tol:
+                        ax.plot(o["t"], o["d" + ax_name], color=run.color[c], lw=0.9, ls=":")
+                        if c not in other_true:
+                            other_true.append(c)
+            for c in est:
+                o = run.dist.get((c, u))
+                if o is None:
+                    continue
+                v = o["dhat_" + ax_name]
+                ax.plot(o["t"], v, color=run.color[c], lw=1.2, ls="--", zorder=3)
+                estimates.append(v)
+                if run.diverged.get((c, u)) is not None:
+                    mark_end(ax, o["t"], v, run.color[c])
+                    ax.axvline(run.diverged[(c, u)], color=run.color[c], ls=":", lw=1.0)
+            clip_to_truth(ax, truth, estimates)
+            ax.grid(True, lw=0.3, alpha=0.6)
+            ax.tick_params(labelsize=8)
+            ax.set_title(f"UAV {u}: $d_{ax_name}$" + (f" and $\\hat d_{ax_name}$" if est else ""),
+                         fontsize=9)
+            ax.set_ylabel(f"force {ax_name} [N]", fontsize=9)
+            if r == nu - 1:
+                ax.set_xlabel("t [s]", fontsize=9)
+    extra = [true_handle] + est_handles + [
+        Line2D([], [], color=run.color[c], lw=0.9, ls=":", label=f"true d in the {run.label(c)} run")
+        for c in other_true]
+    h = fig.get_figheight()
+    fig.legend(handles=extra, loc="upper center", ncol=min(len(extra), 5), fontsize=9, frameon=False,
+               bbox_to_anchor=(0.5, 1 - head / h))
+    what = "Disturbance d and its estimates d̂ (force, N)" if est else \
+        "Disturbance d (force, N) — no controller estimates it"
+    suptitle(fig, run.title(what))
+    finish(fig, path, dpi, top_in=top_in)
+
+
+def plot_wind(run, path, dpi):
+    import matplotlib.pyplot as plt
+    u = run.uavs[0]
+    ref = reference_disturbance(run, u)
+    fig, axes = plt.subplots(3, 1, figsize=(9, 6.6), sharex=True)
+    colors = ["tab:red", "tab:green", "tab:blue"]
+    for k, ax_name in enumerate("xyz"):
+        ax = axes[k]
+        if ref is not None:
+            d = run.dist[(ref, u)]
+            ax.plot(d["t"], d["d" + ax_name], color=colors[k], lw=1.5)
+        ax.axhline(0, color="0.6", lw=0.5, zorder=0)
+        ax.grid(True, lw=0.3, alpha=0.6)
+        ax.set_ylabel(f"$d_{ax_name}$ [N]")
+    axes[-1].set_xlabel("t [s]")
+    sub = ""
+    if ref is not None:
+        sub = f"true disturbance force on UAV {u}"
+        if run.diverged.get((ref, u)) is not None:
+            sub += f" (every run diverged; shown up to {run.diverged[(ref, u)]:.3g} s)"
+    suptitle(fig, f"Wind profile — {run.name}" + (f"\n{sub}" if sub else ""))
+    finish(fig, path, dpi, top_in=0.12 + 0.24 * (1 + bool(sub)))
+
+
+def plot_errors_norm(run, path, dpi):
+    import numpy as np
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    ctrls = [c for c in run.controllers if any((c, u) in run.errors for u in run.uavs)]
+    fig, ax = plt.subplots(figsize=(10, 6.2))
+    ls = {u: UAV_LINESTYLES[k % len(UAV_LINESTYLES)] for k, u in enumerate(run.uavs)}
+    drawn = False
+    for c in ctrls:
+        for u in run.uavs:
+            e = run.errors.get((c, u))
+            if e is None:
+                continue
+            v = np.where(e["norm"] > 0, e["norm"], np.nan)
+            if np.isfinite(v).any():
+                drawn = True
+            ax.plot(e["t"], v, color=run.color[c], ls=ls[u], lw=1.0)
+            if run.diverged.get((c, u)) is not None:
+                mark_end(ax, e["t"], v, run.color[c])
+    if drawn:
+        ax.set_yscale("log")
+    if run.settle_time is not None and run.settle_time > 0:
+        ax.axvline(run.settle_time, color="0.5", lw=0.8, ls="--")
+        ax.text(run.settle_time, 1.0, " settle_time", transform=ax.get_xaxis_transform(),
+                fontsize=8, color="0.4", va="top", ha="left")
+    ax.grid(True, which="major", lw=0.4, alpha=0.7)
+    ax.grid(True, which="minor", lw=0.2, alpha=0.4)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(r"$\|e\|$ [m] (log scale)")
+    # one legend outside the axes, right: it never hides a trace, whatever the data
+    handles = [Line2D([], [], color=run.color[c], lw=1.6, label=run.label(c)) for c in ctrls]
+    if len(run.uavs) > 1:
+        handles += [Line2D([], [], ls="", label=" "), Line2D([], [], ls="", label="UAV (line style)")]
+        handles += [Line2D([], [], color="0.2", ls=ls[u], lw=1.2, label=f"UAV {u}") for u in run.uavs]
+    fig.legend(handles=handles, loc="upper left", fontsize=8, frameon=False,
+               title="controller (colour)" if len(run.uavs) > 1 else f"controller (UAV {run.uavs[0]})",
+               title_fontsize=8, bbox_to_anchor=(1 - 2.3 / fig.get_figwidth() + 0.01,
+                                                 1 - (head_in(run) + 0.2) / fig.get_figheight()))
+    suptitle(fig, run.title("Tracking error norm |e|, every UAV and controller"))
+    finish(fig, path, dpi, top_in=head_in(run), right_in=2.3)
+
+
+# ----------------------------------------------------------------------------------------
+class Parser(argparse.ArgumentParser):
+    def error(self, message):
+        fail(f"{message} (usage: {PROG} RESULTS_DIR [--out FIG_DIR] [--dpi N])")
+
+
+def main():
+    ap = Parser(prog=PROG, description="Figures like the paper's from one formation_sim output folder.")
+    ap.add_argument("results_dir", metavar="RESULTS_DIR", help="a formation_sim output folder")
+    ap.add_argument("--out", metavar="FIG_DIR", help="where the PNGs go (default RESULTS_DIR/figures)")
+    ap.add_argument("--dpi", type=int, default=100, help="resolution of the PNGs (default 100)")
+    args = ap.parse_args()
+    if not 20 <= args.dpi <= 600:
+        fail(f"--dpi {args.dpi}: expected 20 to 600")
+    try:
+        check_inputs(args.results_dir)  # before anything slow: bad input is reported at once
+    except InputError as e:
+        fail(e)
+    ensure_matplotlib()
+    import matplotlib.pyplot as plt
+    plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "savefig.facecolor": "white"})
+
+    try:
+        run = Run(args.results_dir)
+    except InputError as e:
+        fail(e)
+    out = args.out or os.path.join(args.results_dir, "figures")
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        fail(f"{out}: cannot create the folder: {e.strerror}", 1)
+    plots = [(plot_trajectories, "trajectories_3d.png"), (plot_errors, "errors.png"),
+             (plot_disturbance, "disturbance.png"), (plot_wind, "wind.png"),
+             (plot_errors_norm, "errors_norm.png")]
+    for fn, name in plots:
+        try:
+            fn(run, os.path.join(out, name), args.dpi)
+        except InputError as e:
+            fail(e)
+        except OSError as e:
+            fail(f"{os.path.join(out, name)}: cannot write: {e.strerror}", 1)
+    print(f"{PROG}: wrote {len(plots)} figures to {out}/ "
+          f"({len(run.controllers)} controller(s), {len(run.uavs)} UAV(s))")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except KeyboardInterrupt:
+        sys.exit(130)
+    except Exception as e:  # a bug: still one line, but say where (set the variable for a traceback)
+        if os.environ.get("FORMATION_PLOT_DEBUG"):
+            raise
+        tb = e.__traceback__
+        while tb.tb_next:
+            tb = tb.tb_next
+        fail(f"internal error: {type(e).__name__}: {e} (line {tb.tb_lineno}; "
+             f"set FORMATION_PLOT_DEBUG=1 for a traceback)", 1)
