@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "batch.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
@@ -20,6 +21,8 @@ void printHelp(std::ostream& out) {
          "\n"
          "usage:\n"
          "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--quiet]\n"
+         "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
+         "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
          "\n"
          "Runs every listed controller on every UAV of the scenario and writes errors.csv,\n"
@@ -32,6 +35,10 @@ void printHelp(std::ostream& out) {
          "  --quiet              no summary table on stdout\n"
          "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
          "\n"
+         "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all cores\n"
+         "(runs.csv, aggregate.csv; resumable, shardable); merge combines shard folders.\n"
+         "See formation_sim batch --help and formation_sim merge --help.\n"
+         "\n"
          "exit status: 0 done, 2 bad input, 3 a simulation diverged, 1 anything else.\n";
 }
 
@@ -43,6 +50,10 @@ struct UsageError {
 
 int runMain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && (args[0] == "batch" || args[0] == "merge")) {
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
+  }
   std::string scenario_path, out_dir, controllers;
   bool quiet = false, have_controllers = false;
   unsigned threads = 0;

@@ -92,16 +92,37 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
-    const YAML::Mark m = at.Mark();
-    throw InputError(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
-  }
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const { fail(placeOf(at), what); }
   [[noreturn]] void fail(const YAML::Mark& m, const std::string& what) const {
     throw InputError(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
   }
   void warn(const YAML::Node& at, const std::string& what, std::vector<Warning>& out) const {
-    const YAML::Mark m = at.Mark();
+    const YAML::Mark m = placeOf(at);
     out.push_back({file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what});
+  }
+
+  /// Remembers the key of every empty value (`key:` with nothing after it) under `node`: the
+  /// parser marks an empty value at the next token, often on a later line, so messages about
+  /// it point at its key instead.
+  void indexEmptyValues(const YAML::Node& node, int depth = 0) {
+    if (depth > 64) return;
+    if (node.IsMap()) {
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        if (it->second.IsNull()) empty_values_.emplace_back(it->second, it->first.Mark());
+        indexEmptyValues(it->second, depth + 1);
+      }
+    } else if (node.IsSequence()) {
+      for (const auto& item : node) indexEmptyValues(item, depth + 1);
+    }
+  }
+
+  /// The place to report for `at`: its own mark, its key's for an empty value, 1:1 if absent.
+  YAML::Mark placeOf(const YAML::Node& at) const {
+    if (!at.IsDefined()) return YAML::Mark::null_mark();
+    if (at.IsNull())
+      for (const auto& [value, key_mark] : empty_values_)
+        if (value.is(at)) return key_mark;
+    return at.Mark();
   }
 
   /// Checks that `node` is a mapping whose keys are all in `allowed`, with no duplicates.
@@ -109,7 +130,8 @@ class Reader {
     if (!node.IsMap()) fail(node, (path.empty() ? std::string("the scenario") : path) + ": expected a mapping");
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
-      if (!it->first.IsScalar()) fail(it->first, path + ": keys must be plain words");
+      if (!it->first.IsScalar())
+        fail(it->first, (path.empty() ? std::string("the scenario") : path) + ": keys must be plain words");
       const std::string key = it->first.Scalar();
       const std::string full = path.empty() ? key : path + "." + key;
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
@@ -217,6 +239,7 @@ class Reader {
 
  private:
   std::string file_;
+  std::vector<std::pair<YAML::Node, YAML::Mark>> empty_values_;
 };
 
 const auto positive = [](double v) { return v > 0; };
@@ -411,6 +434,7 @@ bool isWholeMultiple(double a, double b) {
 Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
   Reader r(file);
   if (!root || root.IsNull()) throw InputError(file, 1, 1, "the file is empty; expected a scenario mapping");
+  r.indexEmptyValues(root);
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
@@ -435,8 +459,12 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     r.fail(root["output_dt"], "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
   s.seed = static_cast<std::uint64_t>(r.integer(root, "", "seed", 1, 0));
   s.settle_time = r.number(root, "", "settle_time", 2.0, ">= 0", nonnegative);
-  if (s.settle_time >= s.duration)
-    r.fail(root["settle_time"], "settle_time: must be below duration (" + formatDouble(s.duration) + " s)");
+  if (s.settle_time >= s.duration) {
+    if (root["settle_time"])
+      r.fail(root["settle_time"], "settle_time: must be below duration (" + formatDouble(s.duration) + " s)");
+    r.fail(root["duration"], "duration: must exceed settle_time (default " + formatDouble(s.settle_time) +
+                                 " s); give a smaller settle_time");
+  }
   s.divergence_limit = r.number(root, "", "divergence_limit", 1000.0, "> 0", positive);
   if (root["integrator"])
     s.integrator = r.choice(root["integrator"], "integrator", {"rk4", "euler"}) == "euler" ? Integrator::euler
@@ -552,16 +580,26 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 }  // namespace
 
 Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings) {
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);  // every document, so that nothing after a '---' goes unread
   } catch (const YAML::ParserException& e) {
     throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
   }
+  for (std::size_t i = 1; i < documents.size(); ++i)
+    if (!documents[i].IsNull()) {
+      const YAML::Mark m = documents[i].Mark();
+      throw InputError(file, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1,
+                       "a second YAML document; a scenario file holds exactly one");
+    }
+  return loadScenarioFromNode(documents.empty() ? YAML::Node() : documents[0], file, warnings);
+}
+
+Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
   try {
     return parse(root, file, warnings);
   } catch (const YAML::Exception& e) {  // anything the schema did not foresee
-    throw InputError(file, e.mark.line + 1, e.mark.column + 1, e.msg);
+    throw InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 1, e.mark.column >= 0 ? e.mark.column + 1 : 1, e.msg);
   }
 }
 

@@ -9,6 +9,10 @@
 
 #include <formation/formation.hpp>
 
+namespace YAML {
+class Node;
+}
+
 namespace formation::sim {
 
 using V3 = Vec3<double>;
@@ -85,6 +89,10 @@ Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings);
 
 /// Loads a scenario from YAML text (`file` names it in messages).
 Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings);
+
+/// Loads a scenario from an already parsed YAML document (the batch runner edits the base
+/// scenario's tree, then validates it with the same strict rules). `file` names it in messages.
+Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings);
 
 /// Validates a `--controllers` list; throws InputError naming `origin`.
 std::vector<std::string> parseControllerList(const std::string& list, const std::string& origin);

@@ -8,6 +8,9 @@ target_link_libraries(formation_tests PRIVATE formation::formation formation_war
 # Lets a test forbid Eigen heap allocation (Eigen::internal::set_is_malloc_allowed(false)).
 target_compile_definitions(formation_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC
   FORMATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Eigen's no-malloc check works through eigen_assert, which NDEBUG removes: keep assertions on
+# in the test program whatever the build type, so that the allocation tests can fail.
+target_compile_options(formation_tests PRIVATE -UNDEBUG)
 if(TARGET formation_sim_core)
   target_link_libraries(formation_tests PRIVATE formation_sim_core)
   target_compile_definitions(formation_tests PRIVATE FORMATION_HAVE_SIM_CORE=1)
@@ -45,4 +48,8 @@ if(TARGET formation_sim)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_results.sh
             ${CMAKE_CURRENT_BINARY_DIR}/plot_input ${CMAKE_CURRENT_BINARY_DIR}/plot_scratch)
   set_tests_properties(plot_results PROPERTIES FIXTURES_REQUIRED plot_input SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch/CMakeLists.txt AND TARGET formation_sim)
+  add_subdirectory(batch)
 endif()

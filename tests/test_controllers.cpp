@@ -95,7 +95,7 @@ TEST_CASE("BSMC position law (eqs. 5-15) at a hand-computed point", "[bsmc]") {
   CHECK(U2.z() == Approx(1.0));
 }
 
-TEST_CASE("BSMC controller holds the estimate at zero; RBF-BSMC feeds its estimate", "[bsmc]") {
+TEST_CASE("BSMC controller holds the estimate at zero, RBF-BSMC feeds its estimate", "[bsmc]") {
   PositionLoopInput<double> in;
   in.position = V3(0.2, -0.1, 0.3);
   PositionLoopOutput<double> out_b, out_r;

@@ -22,7 +22,7 @@ TEST_CASE("sg saturates outside the boundary layer and is linear inside", "[type
   CHECK(v.z() == 0.0);
 }
 
-TEST_CASE("wrapAngle maps to (-pi, pi]", "[types]") {
+TEST_CASE("wrapAngle maps to the half-open interval from -pi to pi", "[types]") {
   CHECK(wrapAngle(3 * M_PI) == Approx(M_PI));
   CHECK(wrapAngle(-M_PI) == Approx(M_PI));
   CHECK(wrapAngle(0.5 + 4 * M_PI) == Approx(0.5));
@@ -49,7 +49,7 @@ TEST_CASE("eq. 2 at hand-computed points", "[quadrotor]") {
   CHECK(acc.z() == Approx((1.0 * 2.0 * 0.0 + 0.03) / 0.012));
 }
 
-TEST_CASE("RK4 is exact for free fall; Euler has its known first-order error", "[quadrotor]") {
+TEST_CASE("RK4 is exact for free fall, Euler has its known first-order error", "[quadrotor]") {
   QuadrotorParams<double> p;
   for (Integrator integ : {Integrator::rk4, Integrator::euler}) {
     PlantOptions<double> opt;

@@ -53,7 +53,7 @@ TEST_CASE("harmonic: the authors' inspection path exactly", "[trajectory]") {
   checkDerivatives(h, 0.0, 32.0, 64, 1e-5);
 }
 
-TEST_CASE("waypoints: continuous position, velocity, acceleration; peak speed; holds the end", "[trajectory]") {
+TEST_CASE("waypoints: continuous position, velocity, acceleration, peak speed, holds the end", "[trajectory]") {
   const std::vector<V3> pts = {V3(0, 0, 2), V3(4, 0, 2), V3(4, 3, 3), V3(4, 3, 6), V3(0, 0, 6)};
   YawMode<double> yaw;  // heading
   const auto w = WaypointTrajectory<double>::make(pts, 1.5, yaw, 1.0);

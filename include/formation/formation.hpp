@@ -19,15 +19,9 @@
 #include "formation/converter.hpp"
 #include "formation/attitude_control.hpp"
 #include "formation/closed_loop.hpp"
-#if __has_include("formation/smc_position.hpp")
 #include "formation/smc_position.hpp"
-#endif
-#if __has_include("formation/mpc_position.hpp")
-#include "formation/mpc_position.hpp"
-#endif
-#if __has_include("formation/qp_box.hpp")
 #include "formation/qp_box.hpp"
-#endif
+#include "formation/mpc_position.hpp"
 
 #define FORMATION_VERSION_MAJOR 0
 #define FORMATION_VERSION_MINOR 1

@@ -1,0 +1,776 @@
+// Batch files: strict loader, run construction, runs.csv rows, statistics and aggregate.csv.
+// The runner, the progress display, sharding and merging are in batch_run.cpp.
+#include "batch.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "output.hpp"
+
+namespace formation::sim {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr long kMaxRuns = 100000000;  // 1e8: far beyond any real campaign; guards against typos
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = editDistance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
+  return out;
+}
+
+Place placeOf(const YAML::Mark& m) { return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1}; }
+Place placeOf(const YAML::Node& n) { return n.IsDefined() ? placeOf(n.Mark()) : Place{}; }
+
+/// Reads the batch file, with its positions for every message.
+class BatchReader {
+ public:
+  explicit BatchReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const Place& p, const std::string& what) const { throw InputError(file_, p.line, p.column, what); }
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
+    if (at.IsDefined() && at.IsNull())  // an empty value is marked at the next token: use its key
+      for (const auto& [value, key] : empty_values_)
+        if (value.is(at)) fail(placeOf(key), what);
+    fail(placeOf(at), what);
+  }
+
+  /// Remembers the key of every empty value (`key:` with nothing after it) under `node`.
+  void indexEmptyValues(const YAML::Node& node, int depth = 0) {
+    if (depth > 64) return;
+    if (node.IsMap()) {
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        if (it->second.IsNull()) empty_values_.emplace_back(it->second, it->first.Mark());
+        indexEmptyValues(it->second, depth + 1);
+      }
+    } else if (node.IsSequence()) {
+      for (const auto& item : node) indexEmptyValues(item, depth + 1);
+    }
+  }
+
+  void checkMap(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
+    if (!node.IsMap()) fail(node, (path.empty() ? std::string("the batch file") : path) + ": expected a mapping");
+    std::set<std::string> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) fail(it->first, (path.empty() ? std::string("the batch file") : path) + ": keys must be plain words");
+      const std::string key = it->first.Scalar();
+      const std::string full = path.empty() ? key : path + "." + key;
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        fail(it->first, "unknown key '" + full + "'" + didYouMean(key, allowed) + "; expected one of: " + join(allowed));
+      if (!seen.insert(key).second) fail(it->first, "duplicate key '" + full + "'");
+    }
+  }
+
+  /// A mapping whose keys are dotted scenario keys: returns (key node, value node) pairs in order.
+  std::vector<std::pair<YAML::Node, YAML::Node>> dottedMap(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsMap() || node.size() == 0)
+      fail(node, path + ": expected a mapping of dotted scenario keys (e.g. gains.rbf.a) to " +
+                     (path == "grid" ? "lists of values" : "distributions"));
+    std::vector<std::pair<YAML::Node, YAML::Node>> out;
+    std::set<std::string> seen;
+    static const std::regex dotted("[A-Za-z0-9_]+(\\.[A-Za-z0-9_]+)*");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) fail(it->first, path + ": keys must be dotted scenario keys");
+      const std::string key = it->first.Scalar();
+      if (!std::regex_match(key, dotted))
+        fail(it->first, path + ": '" + key + "' is not a dotted scenario key (words joined by '.', e.g. gains.rbf.a)");
+      if (!seen.insert(key).second) fail(it->first, "duplicate key '" + path + "." + key + "'");
+      out.emplace_back(it->first, it->second);
+    }
+    return out;
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a number");
+    double v = 0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, key + ": expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) fail(n, key + ": expected a finite number, got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& key, std::uint64_t min_value,
+                                std::uint64_t max_value) const {
+    if (!n.IsScalar()) fail(n, key + ": expected an integer");
+    std::uint64_t v = 0;
+    const std::string& text = n.Scalar();
+    auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size())
+      fail(n, key + ": expected an integer from " + std::to_string(min_value) + " to " + std::to_string(max_value) +
+                  ", got '" + text + "'");
+    if (v < min_value || v > max_value)
+      fail(n, key + ": expected an integer from " + std::to_string(min_value) + " to " + std::to_string(max_value) +
+                  ", got " + text);
+    return v;
+  }
+
+  std::string string(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key + ": expected a string");
+    return n.Scalar();
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::vector<std::pair<YAML::Node, YAML::Mark>> empty_values_;
+};
+
+/// Numbers in shortest round-trip form, other scalars as written; sequences/maps in flow style.
+std::string valueText(const YAML::Node& n) {
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    double v = 0;
+    auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (!s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(v)) {
+      std::string out;
+      appendNumber(out, v);
+      return out;
+    }
+    return s;
+  }
+  if (n.IsSequence()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < n.size(); ++i) out += (i ? ", " : "") + valueText(n[i]);
+    return out + "]";
+  }
+  if (n.IsMap()) {
+    std::string out = "{";
+    bool first = true;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      out += (first ? "" : ", ") + valueText(it->first) + ": " + valueText(it->second);
+      first = false;
+    }
+    return out + "}";
+  }
+  return "";  // null
+}
+
+/// A CSV field: quoted (RFC 4180) when it holds a comma, a quote, a line break or edge spaces.
+std::string csvField(const std::string& s) {
+  const bool quote = s.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!s.empty() && (s.front() == ' ' || s.back() == ' '));
+  if (!quote) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> splitDotted(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', pos);
+    parts.push_back(key.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos));
+    if (dot == std::string::npos) return parts;
+    pos = dot + 1;
+  }
+}
+
+/// Sets `key` (dotted) of `root` to `value`, creating mappings as needed. Returns an error text
+/// when a part of the path exists and is not a mapping.
+std::string setDotted(YAML::Node root, const std::string& key, const YAML::Node& value) {
+  const std::vector<std::string> parts = splitDotted(key);
+  YAML::Node cur;
+  cur.reset(root);
+  std::string path;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    path += (i ? "." : "") + parts[i];
+    const YAML::Node& ccur = cur;
+    const YAML::Node child = ccur[parts[i]];
+    if (!child || child.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    } else if (!child.IsMap()) {
+      return "'" + path + "' is " + (child.IsSequence() ? "a list" : "a single value") +
+             " in the scenario, not a mapping, so '" + key + "' cannot be set";
+    }
+    YAML::Node next = cur[parts[i]];
+    cur.reset(next);
+  }
+  cur[parts.back()] = value;
+  return "";
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+
+/// Keys the batch runner sets itself: varying them in the batch would be silently overridden.
+std::string reservedKeyMessage(const std::string& key) {
+  if (key == "seed")
+    return "'seed' cannot be varied: each run's scenario seed is derived from the batch seed and the run id "
+           "(set the batch's 'seed', or 'scenario_seed' for one fixed scenario seed)";
+  if (key == "controllers") return "'controllers' cannot be varied: list them in the batch's 'controllers'";
+  return "";
+}
+
+Distribution readDistribution(const BatchReader& r, const YAML::Node& n, const std::string& key) {
+  static const std::vector<std::string> kinds = {"uniform", "normal"};
+  if (!n.IsMap() || n.size() != 1)
+    r.fail(n, key + ": expected one distribution, {uniform: [lo, hi]} or {normal: [mean, stddev]}");
+  const auto it = n.begin();
+  if (!it->first.IsScalar()) r.fail(it->first, key + ": expected {uniform: [lo, hi]} or {normal: [mean, stddev]}");
+  const std::string kind = it->first.Scalar();
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
+    r.fail(it->first, key + ": unknown distribution '" + kind + "'" + didYouMean(kind, kinds) +
+                          "; expected uniform: [lo, hi] or normal: [mean, stddev]");
+  const YAML::Node v = it->second;
+  const bool uniform = kind == "uniform";
+  const std::string what = uniform ? "[lo, hi]" : "[mean, stddev]";
+  if (!v.IsSequence() || v.size() != 2) r.fail(v, key + "." + kind + ": expected a list of 2 numbers " + what);
+  Distribution d;
+  d.kind = uniform ? Distribution::Kind::uniform : Distribution::Kind::normal;
+  d.a = r.number(v[0], key + "." + kind + "[0]");
+  d.b = r.number(v[1], key + "." + kind + "[1]");
+  d.place = placeOf(n);
+  if (uniform && !(d.a <= d.b))
+    r.fail(v, key + ".uniform: expected lo <= hi, got [" + formatDouble(d.a) + ", " + formatDouble(d.b) + "]");
+  if (!uniform && !(d.b >= 0)) r.fail(v[1], key + ".normal: expected a stddev >= 0, got " + v[1].Scalar());
+  return d;
+}
+
+Jitter readJitter(const BatchReader& r, const YAML::Node& n, const std::string& key) {
+  static const std::vector<std::string> kinds = {"normal", "uniform"};
+  if (!n.IsMap() || n.size() != 1)
+    r.fail(n, key + ": expected {normal: sigma} or {uniform: half_width} (metres, per UAV and axis)");
+  const auto it = n.begin();
+  if (!it->first.IsScalar()) r.fail(it->first, key + ": expected {normal: sigma} or {uniform: half_width}");
+  const std::string kind = it->first.Scalar();
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
+    r.fail(it->first, key + ": unknown distribution '" + kind + "'" + didYouMean(kind, kinds) +
+                          "; expected normal: sigma or uniform: half_width");
+  Jitter j;
+  j.kind = kind == "normal" ? Distribution::Kind::normal : Distribution::Kind::uniform;
+  j.size = r.number(it->second, key + "." + kind);
+  if (!(j.size >= 0))
+    r.fail(it->second, key + "." + kind + ": expected a " + (kind == "normal" ? "sigma" : "half width") +
+                           " >= 0 in metres, got " + it->second.Scalar());
+  j.place = placeOf(n);
+  return j;
+}
+
+std::string readFile(const std::string& path, const std::string& what, const std::function<void(const std::string&)>& fail) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) fail("cannot open the " + what + " '" + path + "': no such file");
+  if (fs::is_directory(status)) fail("the " + what + " '" + path + "' is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot open the " + what + " '" + path + "': permission denied or unreadable");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) fail("cannot read the " + what + " '" + path + "'");
+  return ss.str();
+}
+
+/// Applies a grid point's values (and nothing else) to a clone of `base`.
+YAML::Node gridDocument(const YAML::Node& base, const std::vector<GridAxis>& grid,
+                        const std::vector<std::vector<YAML::Node>>& values, const std::vector<std::size_t>& index) {
+  YAML::Node doc = YAML::Clone(base);
+  for (std::size_t k = 0; k < grid.size(); ++k) setDotted(doc, grid[k].key, YAML::Clone(values[k][index[k]]));
+  return doc;
+}
+
+/// An override's error that belongs to the batch key rather than to its value: the loader
+/// rejects the key itself, or a part of its path ("unknown key 'gains.rbf.alpha'", or
+/// "unknown key 'gain'" for gain.rbf.a).
+bool isKeyError(const std::string& message, const std::string& key) {
+  const std::string lead = "unknown key '";
+  if (!startsWith(message, lead)) return false;
+  const std::size_t end = message.find('\'', lead.size());
+  if (end == std::string::npos) return false;
+  const std::string named = message.substr(lead.size(), end - lead.size());
+  return key == named || startsWith(key, named + ".");
+}
+
+}  // namespace
+
+// ---- distributions and grid ---------------------------------------------------------------
+
+double Distribution::draw(Random& rng) const {
+  return kind == Kind::uniform ? rng.uniform(a, b) : rng.normal(a, b);
+}
+
+std::vector<std::size_t> BatchSpec::gridIndex(long g) const {
+  std::vector<std::size_t> index(grid.size());
+  auto rest = static_cast<std::size_t>(g);
+  for (std::size_t k = grid.size(); k-- > 0;) {
+    index[k] = rest % grid[k].values.size();
+    rest /= grid[k].values.size();
+  }
+  return index;
+}
+
+std::string fnv1a64Hex(const std::string& data) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : data) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// ---- the loader ---------------------------------------------------------------------------
+
+BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
+  namespace fs = std::filesystem;
+  BatchReader r(path);
+  BatchSpec spec;
+  spec.file = path;
+  const std::string text = readFile(path, "batch file", [&](const std::string& m) { r.fail(Place{}, m); });
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) r.fail(Place{}, "the file is empty; expected a batch mapping");
+  YAML::Node loaded;
+  try {
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);  // so that nothing after '---' goes unread
+    for (std::size_t i = 1; i < documents.size(); ++i)
+      if (!documents[i].IsNull()) r.fail(documents[i], "a second YAML document; a batch file holds exactly one");
+    if (!documents.empty()) loaded = documents[0];
+  } catch (const YAML::ParserException& e) {
+    r.fail(placeOf(e.mark), "YAML syntax: " + e.msg);
+  }
+  const YAML::Node& root = loaded;  // const: look-ups must not insert keys
+  try {
+    if (!root || root.IsNull()) r.fail(Place{}, "the file is empty; expected a batch mapping");
+    r.indexEmptyValues(root);
+    r.checkMap(root, "", {"name", "description", "scenario", "seed", "scenario_seed", "controllers", "grid", "monte_carlo"});
+
+    // name, description, seeds
+    spec.name = fs::path(path).stem().string();
+    if (const YAML::Node n = root["name"]) {
+      spec.name = r.string(n, "name");
+      if (!std::regex_match(spec.name, std::regex("[A-Za-z0-9_-]+")))
+        r.fail(n, "name: expected letters, digits, '_' or '-' only, got '" + spec.name + "'");
+    } else if (!std::regex_match(spec.name, std::regex("[A-Za-z0-9_-]+"))) {
+      r.fail(Place{}, "the file name '" + spec.name + "' is not a valid batch name (letters, digits, '_', '-'); add a 'name:'");
+    }
+    if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
+    if (const YAML::Node n = root["seed"]) spec.seed = r.unsignedInteger(n, "seed", 0, std::numeric_limits<std::uint64_t>::max());
+    if (const YAML::Node n = root["scenario_seed"]) {
+      if (!(n.IsScalar() && n.Scalar() == "derived"))
+        spec.scenario_seed = r.unsignedInteger(n, "scenario_seed", 0, static_cast<std::uint64_t>(std::numeric_limits<long long>::max()));
+    }
+
+    // the base scenario
+    const YAML::Node sc = root["scenario"];
+    if (!sc) r.fail(root, "missing required key 'scenario' (the base scenario file, relative to the batch file)");
+    const std::string rel = r.string(sc, "scenario");
+    if (rel.empty()) r.fail(sc, "scenario: expected the path of a scenario file");
+    const fs::path rel_path(rel);
+    spec.scenario_path = rel_path.is_absolute() ? rel : (fs::path(path).parent_path() / rel_path).lexically_normal().string();
+    spec.base_text = readFile(spec.scenario_path, "base scenario", [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
+    spec.hash = fnv1a64Hex(text + '\0' + spec.base_text);
+    const Scenario base_scenario = loadScenarioFromString(spec.base_text, spec.scenario_path, warnings);
+    std::set<std::string> base_warnings;
+    for (const auto& w : warnings) base_warnings.insert(w.message);
+    const YAML::Node base = YAML::Load(spec.base_text);
+
+    // controllers
+    spec.controllers = base_scenario.controllers;
+    if (const YAML::Node c = root["controllers"]) {
+      if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
+      spec.controllers.clear();
+      const auto& known = knownControllers();
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const std::string key = "controllers[" + std::to_string(i) + "]";
+        const std::string name = r.string(c[i], key);
+        if (std::find(known.begin(), known.end(), name) == known.end())
+          r.fail(c[i], key + ": unknown controller '" + name + "'" + didYouMean(name, known) + "; expected one of: " + join(known));
+        if (std::find(spec.controllers.begin(), spec.controllers.end(), name) != spec.controllers.end())
+          r.fail(c[i], key + ": '" + name + "' is listed twice");
+        spec.controllers.push_back(name);
+      }
+    }
+
+    // Validates `value` for `key` alone on the base scenario; errors go to the batch file.
+    auto check = [&](const std::string& batch_key, const std::string& key, const YAML::Node& key_node,
+                     const YAML::Node& value, const Place& value_place, const std::string& what) {
+      YAML::Node doc = YAML::Clone(base);
+      const std::string path_error = setDotted(doc, key, YAML::Clone(value));
+      if (!path_error.empty()) r.fail(key_node, batch_key + ": not a key of the scenario: " + path_error);
+      std::vector<Warning> ignored;
+      try {
+        loadScenarioFromNode(doc, spec.scenario_path, ignored);
+      } catch (const InputError& e) {
+        const std::string m = e.what();
+        if (isKeyError(m, key)) r.fail(key_node, batch_key + ": not a key of the scenario: " + m);
+        r.fail(value_place, batch_key + ": " + what + ": " + m);
+      }
+    };
+    auto checkKey = [&](const YAML::Node& key_node, const std::string& batch_key) {
+      const std::string key = key_node.Scalar();
+      const std::string reserved = reservedKeyMessage(key);
+      if (!reserved.empty()) r.fail(key_node, batch_key + ": " + reserved);
+    };
+    std::vector<std::string> varied;  // every dotted key varied anywhere, to catch overlaps
+    auto checkOverlap = [&](const YAML::Node& key_node, const std::string& batch_key) {
+      const std::string key = key_node.Scalar();
+      for (const auto& other : varied) {
+        if (other == key) r.fail(key_node, batch_key + ": '" + key + "' is varied twice (in grid and monte_carlo.draws)");
+        if (startsWith(key, other + ".") || startsWith(other, key + "."))
+          r.fail(key_node, batch_key + ": '" + key + "' overlaps '" + other + "', also varied");
+      }
+      varied.push_back(key);
+    };
+
+    // grid
+    std::vector<std::vector<YAML::Node>> grid_nodes;
+    if (const YAML::Node g = root["grid"]) {
+      for (const auto& [key_node, list] : r.dottedMap(g, "grid")) {
+        const std::string key = key_node.Scalar(), batch_key = "grid." + key;
+        checkKey(key_node, batch_key);
+        checkOverlap(key_node, batch_key);
+        if (!list.IsSequence()) r.fail(list, batch_key + ": expected a list of values, e.g. [0.05, 0.1]");
+        if (list.size() == 0) r.fail(list, batch_key + ": expected a non-empty list of values");
+        GridAxis axis;
+        axis.key = key;
+        axis.place = placeOf(key_node);
+        std::vector<YAML::Node> nodes;
+        std::set<std::string> seen;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          const YAML::Node v = list[i];
+          GridValue gv;
+          gv.place = placeOf(v);
+          gv.text = valueText(v);
+          YAML::Emitter e;
+          e << v;
+          gv.yaml = e.c_str();
+          check(batch_key, key, key_node, v, gv.place, "value " + std::to_string(i + 1) + " (" + gv.text + ")");
+          if (!seen.insert(gv.text).second) r.fail(v, batch_key + ": the value " + gv.text + " is listed twice");
+          axis.values.push_back(gv);
+          nodes.push_back(v);
+        }
+        spec.grid.push_back(axis);
+        grid_nodes.push_back(nodes);
+      }
+    }
+
+    // monte_carlo
+    if (const YAML::Node mc = root["monte_carlo"]) {
+      r.checkMap(mc, "monte_carlo", {"runs", "draws", "wind_scale", "initial_position_jitter"});
+      spec.monte_carlo = true;
+      const YAML::Node runs = mc["runs"];
+      if (!runs) r.fail(mc, "missing required key 'monte_carlo.runs' (runs per grid point)");
+      spec.runs_per_point = static_cast<long>(r.unsignedInteger(runs, "monte_carlo.runs", 1, kMaxRuns));
+      if (const YAML::Node d = mc["draws"]) {
+        for (const auto& [key_node, dist] : r.dottedMap(d, "monte_carlo.draws")) {
+          const std::string key = key_node.Scalar(), batch_key = "monte_carlo.draws." + key;
+          checkKey(key_node, batch_key);
+          checkOverlap(key_node, batch_key);
+          KeyDraw kd;
+          kd.key = key;
+          kd.place = placeOf(key_node);
+          kd.distribution = readDistribution(r, dist, batch_key);
+          const Distribution& dd = kd.distribution;
+          // Range check: both ends of a uniform range, the mean of a normal one (every run's own
+          // draw is checked again before anything runs).
+          std::vector<double> probes = {dd.a};
+          if (dd.kind == Distribution::Kind::uniform) probes.push_back(dd.b);
+          for (double x : probes)
+            check(batch_key, key, key_node, YAML::Node(formatDouble(x)), dd.place,
+                  "the draws are real numbers, e.g. " + formatDouble(x));
+          spec.draws.push_back(kd);
+        }
+      }
+      if (const YAML::Node w = mc["wind_scale"]) spec.wind_scale = readDistribution(r, w, "monte_carlo.wind_scale");
+      if (const YAML::Node j = mc["initial_position_jitter"])
+        spec.jitter = readJitter(r, j, "monte_carlo.initial_position_jitter");
+    }
+    if (!root["grid"] && !root["monte_carlo"])
+      r.fail(root, "the batch varies nothing: expected 'grid:' and/or 'monte_carlo:'");
+
+    // every grid point's scenario
+    long points = 1;
+    for (const auto& axis : spec.grid) {
+      points *= static_cast<long>(axis.values.size());
+      if (points > kMaxRuns) r.fail(root["grid"], "grid: more than 1e8 grid points");
+    }
+    if (points * spec.runs_per_point > kMaxRuns)
+      r.fail(root["monte_carlo"]["runs"], "monte_carlo.runs: more than 1e8 runs in all (" + std::to_string(points) +
+                                              " grid points x " + std::to_string(spec.runs_per_point) + ")");
+    std::set<std::string> seen_warnings;
+    for (long g = 0; g < points; ++g) {
+      const std::vector<std::size_t> index = spec.gridIndex(g);
+      std::string label;
+      for (std::size_t k = 0; k < spec.grid.size(); ++k)
+        label += (k ? ", " : "") + spec.grid[k].key + " = " + spec.grid[k].values[index[k]].text;
+      std::vector<Warning> point_warnings;
+      try {
+        spec.grid_scenarios.push_back(
+            loadScenarioFromNode(gridDocument(base, spec.grid, grid_nodes, index), spec.scenario_path, point_warnings));
+      } catch (const InputError& e) {
+        r.fail(root["grid"], "grid point " + std::to_string(g) + " (" + label + "): " + e.what());
+      }
+      for (const auto& w : point_warnings)
+        if (!base_warnings.count(w.message) && seen_warnings.insert(w.message).second) {
+          const Place p = placeOf(root["grid"]);
+          warnings.push_back({path, p.line, p.column, "grid point " + std::to_string(g) + " (" + label + "): " + w.message});
+        }
+      spec.grid_scenarios.back().controllers = spec.controllers;
+    }
+  } catch (const YAML::Exception& e) {  // anything the schema did not foresee
+    r.fail(placeOf(e.mark), e.msg);
+  }
+  return spec;
+}
+
+// ---- runs ---------------------------------------------------------------------------------
+
+struct RunBuilder::Impl {
+  YAML::Node base;
+  std::vector<std::vector<YAML::Node>> values;  // per axis, per value
+};
+
+RunBuilder::RunBuilder(const BatchSpec& spec) : spec_(spec), impl_(nullptr) {
+  if (spec.draws.empty()) return;  // runs start from the validated grid scenarios: no YAML needed
+  impl_ = new Impl;
+  impl_->base = YAML::Load(spec.base_text);
+  for (const auto& axis : spec.grid) {
+    impl_->values.emplace_back();
+    for (const auto& v : axis.values) impl_->values.back().push_back(YAML::Load(v.yaml));
+  }
+}
+
+RunBuilder::~RunBuilder() { delete impl_; }
+
+RunInstance RunBuilder::build(long run_id) const {
+  const BatchSpec& s = spec_;
+  RunInstance run;
+  run.run_id = run_id;
+  const long g = run_id / s.runs_per_point;
+  const std::uint64_t run_seed = deriveSeed(s.seed, static_cast<std::uint64_t>(run_id));
+  Random rng(run_seed);
+  for (const auto& d : s.draws) run.drawn.push_back(d.distribution.draw(rng));
+  if (s.draws.empty()) {
+    run.scenario = s.grid_scenarios[static_cast<std::size_t>(g)];
+  } else {
+    YAML::Node doc = gridDocument(impl_->base, s.grid, impl_->values, s.gridIndex(g));
+    for (std::size_t k = 0; k < s.draws.size(); ++k) setDotted(doc, s.draws[k].key, YAML::Node(formatDouble(run.drawn[k])));
+    std::vector<Warning> ignored;
+    try {
+      run.scenario = loadScenarioFromNode(doc, s.scenario_path, ignored);
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      std::size_t culprit = 0;
+      for (std::size_t k = 0; k < s.draws.size(); ++k)
+        if (startsWith(m, s.draws[k].key + ":") || m.find("'" + s.draws[k].key + "'") != std::string::npos) culprit = k;
+      const KeyDraw& d = s.draws[culprit];
+      throw InputError(s.file, d.distribution.place.line, d.distribution.place.column,
+                       "monte_carlo.draws." + d.key + ": run " + std::to_string(run_id) + " draws " +
+                           formatDouble(run.drawn[culprit]) + ", which the scenario rejects: " + m +
+                           " (narrow the distribution)");
+    }
+    run.scenario.controllers = s.controllers;
+  }
+  Scenario& sc = run.scenario;
+  if (s.wind_scale) {
+    run.wind_scale = s.wind_scale->draw(rng);
+    for (auto& w : sc.wind) w.amplitude *= run.wind_scale;
+  }
+  if (s.jitter) {
+    for (auto& p : sc.initial_positions)
+      for (int k = 0; k < 3; ++k)
+        p[k] += s.jitter->kind == Distribution::Kind::normal ? rng.normal(0.0, s.jitter->size)
+                                                             : rng.uniform(-s.jitter->size, s.jitter->size);
+  }
+  // 63 bits, so that the run's scenario.yaml (with --traces) loads again as a scenario file.
+  sc.seed = s.scenario_seed ? *s.scenario_seed : (run_seed >> 1);
+  return run;
+}
+
+std::string runsHeader(const BatchSpec& spec) {
+  std::string h = "run_id";
+  for (const auto& a : spec.grid) h += "," + a.key;
+  for (const auto& d : spec.draws) h += "," + d.key;
+  if (spec.wind_scale) h += ",wind_scale";
+  h += ",controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at\n";
+  return h;
+}
+
+std::string runRows(const BatchSpec& spec, const RunInstance& run, const std::vector<UavRun>& results) {
+  std::string prefix = std::to_string(run.run_id);
+  const std::vector<std::size_t> index = spec.gridIndex(run.run_id / spec.runs_per_point);
+  for (std::size_t k = 0; k < spec.grid.size(); ++k) prefix += "," + csvField(spec.grid[k].values[index[k]].text);
+  for (double x : run.drawn) {
+    prefix += ',';
+    appendNumber(prefix, x);
+  }
+  if (spec.wind_scale) {
+    prefix += ',';
+    appendNumber(prefix, run.wind_scale);
+  }
+  prefix += ',';
+  // summary.csv's rows (controller,uav,rmse,...), each prefixed: one formatting for both files.
+  const std::string summary = summaryCsv(results);
+  std::string out;
+  std::size_t pos = summary.find('\n') + 1;
+  while (pos < summary.size()) {
+    const std::size_t end = summary.find('\n', pos);
+    out += prefix;
+    out.append(summary, pos, end - pos + 1);
+    pos = end + 1;
+  }
+  return out;
+}
+
+// ---- CSV rows, statistics, aggregate.csv ---------------------------------------------------
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string cur;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;  // "" inside quotes toggles twice: stays quoted, keeps both
+    if (c == ',' && !quoted) {
+      fields.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  fields.push_back(cur);
+  return fields;
+}
+
+std::vector<RunRow> parseRunRows(const std::string& text, std::size_t columns, const std::string& origin) {
+  std::vector<RunRow> rows;
+  std::size_t pos = 0, line_no = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) throw std::runtime_error(origin + ": the last line is incomplete (no newline)");
+    ++line_no;
+    RunRow row;
+    row.line = text.substr(pos, end - pos);
+    pos = end + 1;
+    row.fields = splitCsvLine(row.line);
+    if (row.fields.size() != columns)
+      throw std::runtime_error(origin + ": row " + std::to_string(line_no) + " has " + std::to_string(row.fields.size()) +
+                               " fields, expected " + std::to_string(columns));
+    const std::string& id = row.fields[0];
+    auto r = std::from_chars(id.data(), id.data() + id.size(), row.run_id);
+    if (r.ec != std::errc() || r.ptr != id.data() + id.size() || row.run_id < 0)
+      throw std::runtime_error(origin + ": row " + std::to_string(line_no) + ": bad run_id '" + id + "'");
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+double quantileType7(const std::vector<double>& sorted, double p) {
+  const double h = static_cast<double>(sorted.size() - 1) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
+SummaryStats summarize(const std::vector<double>& values) {
+  SummaryStats st{static_cast<long>(values.size()), kNaN, kNaN, kNaN, kNaN, kNaN};
+  if (values.empty()) return st;
+  double sum = 0;
+  for (double x : values) sum += x;
+  st.mean = sum / static_cast<double>(values.size());
+  if (values.size() >= 2) {
+    double ss = 0;
+    for (double x : values) ss += (x - st.mean) * (x - st.mean);
+    st.std = std::sqrt(ss / static_cast<double>(values.size() - 1));
+  }
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  st.median = quantileType7(sorted, 0.5);
+  st.p95 = quantileType7(sorted, 0.95);
+  st.max = sorted.back();
+  return st;
+}
+
+std::string aggregateCsv(const std::string& header, const std::vector<RunRow>& rows, const BatchLayout& layout) {
+  const std::vector<std::string> names = splitCsvLine(header.substr(0, header.find('\n')));
+  auto column = [&](const std::string& n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end()) throw std::runtime_error("runs.csv has no column '" + n + "'");
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t c_controller = column("controller"), c_rmse = column("rmse_settled"), c_div = column("diverged_at");
+  std::string o;
+  for (std::size_t k = 1; k <= layout.grid_columns; ++k) o += names[k] + ",";
+  o += "controller,runs,pairs,diverged,rmse_settled_mean,rmse_settled_std,rmse_settled_median,rmse_settled_p95,"
+       "rmse_settled_max,divergence_rate\n";
+  std::size_t i = 0;
+  while (i < rows.size()) {
+    const long g = rows[i].run_id / layout.runs_per_point;
+    std::size_t end = i;
+    std::set<long> run_ids;
+    while (end < rows.size() && rows[end].run_id / layout.runs_per_point == g) run_ids.insert(rows[end++].run_id);
+    for (const auto& c : layout.controllers) {
+      std::vector<double> values;
+      long pairs = 0, diverged = 0;
+      for (std::size_t j = i; j < end; ++j) {
+        const RunRow& row = rows[j];
+        if (row.fields[c_controller] != c) continue;
+        ++pairs;
+        if (!row.fields[c_div].empty()) {
+          ++diverged;
+          continue;
+        }
+        const std::string& f = row.fields[c_rmse];
+        double v = kNaN;
+        std::from_chars(f.data(), f.data() + f.size(), v);
+        if (std::isfinite(v)) values.push_back(v);
+      }
+      const SummaryStats st = summarize(values);
+      for (std::size_t k = 1; k <= layout.grid_columns; ++k) o += rows[i].fields[k] + ",";
+      o += c + "," + std::to_string(run_ids.size()) + "," + std::to_string(pairs) + "," + std::to_string(diverged);
+      for (double x : {st.mean, st.std, st.median, st.p95, st.max}) {
+        o += ',';
+        appendNumber(o, x, true);
+      }
+      o += ',';
+      appendNumber(o, pairs ? static_cast<double>(diverged) / static_cast<double>(pairs) : kNaN, true);
+      o += '\n';
+    }
+    i = end;
+  }
+  return o;
+}
+
+}  // namespace formation::sim

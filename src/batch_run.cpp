@@ -1,0 +1,804 @@
+// `formation_sim batch` and `formation_sim merge`: the parallel runner with per-run completion
+// records (resume), progress on stderr, sharding (--shard, Slurm arrays) and merging.
+//
+// Output folder of a batch:
+//   runs.csv, aggregate.csv         the results (a shard: runs.csv with its rows, and shard.yaml)
+//   runs/<run_id>/                  with --traces: the normal outputs of each run
+//   .partial/batch.hash             the batch's hash (batch file + base scenario)
+//   .partial/<run_id>.csv           each finished run's rows, written atomically when it ends;
+//                                   a run whose record is there is skipped when the batch is run
+//                                   again, and the final files are assembled from the records.
+#include <sched.h>
+#include <unistd.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <charconv>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "batch.hpp"
+#include "cli.hpp"
+#include "output.hpp"
+
+namespace formation::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct UsageError {
+  std::string message;
+};
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void onStopSignal(int sig) { g_signal = sig; }
+
+/// Installs SIGINT/SIGTERM handlers for its lifetime: a signal lets the running runs finish
+/// (their records are kept), then the process ends by that signal.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+    // A signal the parent set to be ignored (e.g. SIGINT for a shell's background job) stays ignored.
+    if (old_int_.sa_handler == SIG_IGN) sigaction(SIGINT, &old_int_, nullptr);
+    if (old_term_.sa_handler == SIG_IGN) sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+unsigned availableCpus() {
+#ifdef CPU_COUNT
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return static_cast<unsigned>(n);
+  }
+#endif
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+bool parseLong(const std::string& s, long& v) {
+  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+struct Shard {
+  long index = 1, count = 1;  ///< shard I of N, 1 <= I <= N
+  bool sharded = false;       ///< given by --shard or by a Slurm array
+  std::string origin;         ///< for messages: "--shard 2/3" or "SLURM_ARRAY_TASK_ID=..."
+};
+
+constexpr long kMaxShards = 1000000;
+
+Shard parseShard(const std::string& text) {
+  const std::string expected = "expected I/N with integers 1 <= I <= N <= " + std::to_string(kMaxShards);
+  const std::size_t slash = text.find('/');
+  long i = 0, n = 0;
+  if (slash == std::string::npos || !parseLong(text.substr(0, slash), i) || !parseLong(text.substr(slash + 1), n))
+    throw InputError("--shard", 1, 1, "--shard: " + expected + ", got '" + text + "'");
+  if (n < 1 || n > kMaxShards) throw InputError("--shard", 1, static_cast<int>(slash + 2), "--shard: " + expected + ", got '" + text + "'");
+  if (i < 1) throw InputError("--shard", 1, 1, "--shard: " + expected + ", got '" + text + "' (shards count from 1)");
+  if (i > n) throw InputError("--shard", 1, 1, "--shard: " + expected + ", got '" + text + "' (I is above N)");
+  return {i, n, true, "--shard " + text};
+}
+
+/// A Slurm array task's shard: N = SLURM_ARRAY_TASK_COUNT and
+/// I = (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP + 1
+/// (MIN 0 and STEP 1 when unset), so --array=0-9, --array=1-10 and --array=0-18:2 all give
+/// shards 1..10. An array given as a list with gaps (--array=1,5,9) does not map onto shards.
+std::optional<Shard> shardFromSlurm() {
+  const char* id_text = std::getenv("SLURM_ARRAY_TASK_ID");
+  if (!id_text) return std::nullopt;
+  auto get = [](const char* name, long fallback, bool required) {
+    const char* v = std::getenv(name);
+    if (!v) {
+      if (required)
+        throw InputError(name, 1, 1, std::string(name) + ": not set although SLURM_ARRAY_TASK_ID is; give --shard I/N");
+      return fallback;
+    }
+    long x = 0;
+    if (!parseLong(v, x)) throw InputError(name, 1, 1, std::string(name) + ": expected an integer, got '" + v + "'");
+    return x;
+  };
+  const long id = get("SLURM_ARRAY_TASK_ID", 0, true), count = get("SLURM_ARRAY_TASK_COUNT", 0, true);
+  const long min = get("SLURM_ARRAY_TASK_MIN", 0, false), step = get("SLURM_ARRAY_TASK_STEP", 1, false);
+  const std::string origin = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + " (MIN " + std::to_string(min) + ", STEP " +
+                             std::to_string(step) + ", COUNT " + std::to_string(count) + ")";
+  if (count < 1 || count > kMaxShards || step < 1 || id < min || (id - min) % step != 0 || (id - min) / step >= count)
+    throw InputError("SLURM_ARRAY_TASK_ID", 1, 1,
+                     origin + " does not map onto a shard I/N: use a plain range such as --array=1-N, or pass --shard I/N");
+  return Shard{(id - min) / step + 1, count, true, origin};
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Progress on stderr: a bar updated in place on a terminal, plain lines (every 10 % or 10 s)
+/// otherwise, nothing when quiet.
+class Progress {
+ public:
+  Progress(long total, bool quiet) : total_(total), quiet_(quiet), tty_(::isatty(2) != 0) {
+    start_ = last_line_ = std::chrono::steady_clock::now();
+  }
+  void update(long done, bool last) {
+    if (quiet_ || total_ == 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0;
+    const double left = rate > 0 ? static_cast<double>(total_ - done) / rate : 0;
+    char line[200];
+    if (tty_) {
+      const int width = 30, filled = static_cast<int>(width * done / total_);
+      std::string bar(static_cast<std::size_t>(filled), '=');
+      if (filled < width) bar += '>' + std::string(static_cast<std::size_t>(width - filled - 1), ' ');
+      std::snprintf(line, sizeof line, "\r[%s] %ld/%ld  %.1f runs/s  %s left\033[K", bar.c_str(), done, total_, rate,
+                    clock(left).c_str());
+      std::cerr << line;
+      if (last) std::cerr << "\n";
+      std::cerr.flush();
+      return;
+    }
+    const long decile = 10 * done / total_;
+    const bool due = decile > last_decile_ || std::chrono::duration<double>(now - last_line_).count() >= 10.0;
+    if (!(due && done > last_done_) && !(last && done != last_done_)) return;
+    std::snprintf(line, sizeof line, "formation_sim: batch: %ld/%ld runs (%ld%%), %.1f runs/s, %s left\n", done, total_,
+                  100 * done / total_, rate, clock(left).c_str());
+    std::cerr << line;
+    last_decile_ = decile;
+    last_done_ = done;
+    last_line_ = now;
+  }
+
+ private:
+  static std::string clock(double s) {
+    const long t = std::lround(s);
+    char b[32];
+    if (t >= 3600)
+      std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    else
+      std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+    return b;
+  }
+  long total_;
+  bool quiet_, tty_;
+  long last_decile_ = 0, last_done_ = 0;
+  std::chrono::steady_clock::time_point start_, last_line_;
+};
+
+std::string yamlQuoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+/// What a shard folder records in shard.yaml.
+struct ShardInfo {
+  std::string batch, name, hash;
+  long shard = 1, shards = 1, total_runs = 0, runs_per_point = 1, uavs = 0;
+  std::vector<std::string> grid_keys, controllers;
+  std::vector<long> run_ids;
+};
+
+std::string shardYaml(const ShardInfo& s) {
+  std::ostringstream o;
+  o << "# A shard of a formation_sim batch. Combine the shard folders into the single-machine outputs\n"
+       "# (runs.csv, aggregate.csv) with: formation_sim merge SHARD_DIR... --out DIR\n";
+  o << "batch: " << yamlQuoted(s.batch) << "\n";
+  o << "name: " << s.name << "\n";
+  o << "batch_hash: " << yamlQuoted(s.hash) << "   # FNV-1a 64 of the batch file and the base scenario file\n";
+  o << "shard: " << s.shard << "\n";
+  o << "shards: " << s.shards << "\n";
+  o << "total_runs: " << s.total_runs << "\n";
+  o << "runs_per_point: " << s.runs_per_point << "\n";
+  o << "grid_keys: [";
+  for (std::size_t i = 0; i < s.grid_keys.size(); ++i) o << (i ? ", " : "") << s.grid_keys[i];
+  o << "]\ncontrollers: [";
+  for (std::size_t i = 0; i < s.controllers.size(); ++i) o << (i ? ", " : "") << s.controllers[i];
+  o << "]\nuavs: " << s.uavs << "\n";
+  o << "runs_done: " << s.run_ids.size() << "\n";
+  o << "run_ids: [";
+  for (std::size_t i = 0; i < s.run_ids.size(); ++i) o << (i ? ", " : "") << s.run_ids[i];
+  o << "]\n";
+  return o.str();
+}
+
+std::string fileOf(const fs::path& p) { return p.string(); }
+
+/// Reads and checks a shard.yaml (InputError at its positions).
+ShardInfo readShardYaml(const fs::path& path) {
+  const std::string file = fileOf(path);
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+    throw InputError(file, 1, 1, "not a batch shard folder: no shard.yaml (run 'formation_sim batch ... --shard I/N' into it)");
+  YAML::Node loaded;
+  try {
+    loaded = YAML::Load(readText(path));
+  } catch (const YAML::ParserException& e) {
+    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
+  } catch (const std::exception& e) {
+    throw InputError(file, 1, 1, e.what());
+  }
+  const YAML::Node& root = loaded;
+  auto fail = [&](const YAML::Node& n, const std::string& what) -> void {
+    const YAML::Mark m = n.IsDefined() ? n.Mark() : YAML::Mark::null_mark();
+    throw InputError(file, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
+  };
+  if (!root.IsMap()) fail(root, "expected a shard.yaml mapping");
+  static const std::vector<std::string> keys = {"batch",    "name",      "batch_hash", "shard",     "shards",  "total_runs",
+                                                "runs_per_point", "grid_keys", "controllers", "uavs", "runs_done", "run_ids"};
+  for (auto it = root.begin(); it != root.end(); ++it)
+    if (!it->first.IsScalar() || std::find(keys.begin(), keys.end(), it->first.Scalar()) == keys.end())
+      fail(it->first, "unknown key in shard.yaml");
+  auto need = [&](const char* k) {
+    const YAML::Node n = root[k];
+    if (!n) fail(root, std::string("missing key '") + k + "'");
+    return n;
+  };
+  auto integer = [&](const char* k, long min) {
+    const YAML::Node n = need(k);
+    long v = 0;
+    if (!n.IsScalar() || !parseLong(n.Scalar(), v) || v < min) fail(n, std::string(k) + ": expected an integer >= " + std::to_string(min));
+    return v;
+  };
+  auto words = [&](const char* k) {
+    const YAML::Node n = need(k);
+    if (!n.IsSequence()) fail(n, std::string(k) + ": expected a list");
+    std::vector<std::string> v;
+    for (const auto& x : n) {
+      if (!x.IsScalar()) fail(x, std::string(k) + ": expected words");
+      v.push_back(x.Scalar());
+    }
+    return v;
+  };
+  ShardInfo s;
+  for (const char* k : {"batch", "name", "batch_hash"})
+    if (!need(k).IsScalar()) fail(need(k), std::string(k) + ": expected a string");
+  s.batch = root["batch"].Scalar();
+  s.name = root["name"].Scalar();
+  s.hash = root["batch_hash"].Scalar();
+  s.shard = integer("shard", 1);
+  s.shards = integer("shards", 1);
+  if (s.shard > s.shards) fail(root["shard"], "shard: above shards");
+  s.total_runs = integer("total_runs", 1);
+  s.runs_per_point = integer("runs_per_point", 1);
+  s.uavs = integer("uavs", 1);
+  s.grid_keys = words("grid_keys");
+  s.controllers = words("controllers");
+  const YAML::Node ids = need("run_ids");
+  if (!ids.IsSequence()) fail(ids, "run_ids: expected a list");
+  for (const auto& x : ids) {
+    long v = -1;
+    if (!x.IsScalar() || !parseLong(x.Scalar(), v) || v < 0 || v >= s.total_runs || v % s.shards != s.shard - 1)
+      fail(x, "run_ids: run id not in this shard");
+    s.run_ids.push_back(v);
+  }
+  if (integer("runs_done", 0) != static_cast<long>(s.run_ids.size())) fail(root["runs_done"], "runs_done: disagrees with run_ids");
+  return s;
+}
+
+/// Rows of a finished run's record, or empty when it is missing or not whole.
+std::vector<RunRow> readRecord(const fs::path& p, long run_id, std::size_t columns, std::size_t rows_per_run) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return {};
+  try {
+    std::vector<RunRow> rows = parseRunRows(readText(p), columns, p.string());
+    if (rows.size() != rows_per_run) return {};
+    for (const auto& r : rows)
+      if (r.run_id != run_id) return {};
+    return rows;
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::string runsCsv(const std::string& header, const std::vector<RunRow>& rows) {
+  std::string o = header;
+  for (const auto& r : rows) {
+    o += r.line;
+    o += '\n';
+  }
+  return o;
+}
+
+/// The aggregate as a terminal table (numbers to 4 significant digits).
+void printAggregate(std::ostream& out, const std::string& aggregate) {
+  std::istringstream in(aggregate);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> names = splitCsvLine(line);
+  const std::size_t first_stat = static_cast<std::size_t>(std::find(names.begin(), names.end(), "controller") - names.begin());
+  std::vector<std::vector<std::string>> table;
+  std::vector<std::string> head(names.begin(), names.begin() + static_cast<long>(first_stat));
+  for (const char* h : {"controller", "runs", "mean[m]", "std[m]", "median[m]", "p95[m]", "max[m]", "diverged"}) head.push_back(h);
+  table.push_back(head);
+  auto g4 = [](const std::string& f) {
+    if (f.empty()) return std::string("-");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", std::strtod(f.c_str(), nullptr));
+    return std::string(b);
+  };
+  while (std::getline(in, line)) {
+    std::vector<std::string> f = splitCsvLine(line);
+    for (auto& x : f)  // unquote for display
+      if (x.size() >= 2 && x.front() == '"' && x.back() == '"') {
+        std::string u;
+        for (std::size_t k = 1; k + 1 < x.size(); ++k)
+          if (!(x[k] == '"' && x[k + 1] == '"')) u += x[k];
+        x = u;
+      }
+    std::vector<std::string> row(f.begin(), f.begin() + static_cast<long>(first_stat));
+    const std::size_t c = first_stat;
+    row.push_back(f[c]);
+    row.push_back(f[c + 1]);
+    for (std::size_t k = c + 4; k <= c + 8; ++k) row.push_back(g4(f[k]));
+    char pct[32];
+    std::snprintf(pct, sizeof pct, "%.1f%%", 100 * std::strtod(f[c + 9].c_str(), nullptr));
+    row.push_back(pct);
+    table.push_back(row);
+  }
+  std::vector<std::size_t> width(head.size(), 0);
+  for (const auto& r : table)
+    for (std::size_t k = 0; k < r.size(); ++k) width[k] = std::max(width[k], r[k].size());
+  for (const auto& r : table) {
+    std::string l;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      const std::string pad(width[k] - r[k].size(), ' ');
+      l += (k ? "  " : "") + (k < first_stat + 1 ? r[k] + pad : pad + r[k]);
+    }
+    out << l << "\n";
+  }
+}
+
+void printBatchHelp(std::ostream& out) {
+  out << "usage: formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
+         "\n"
+         "Runs every run of the batch (grid points x Monte Carlo draws) with every listed controller\n"
+         "and writes runs.csv and aggregate.csv into DIR (default results/<batch name>/;\n"
+         "a shard: runs.csv and shard.yaml, default results/<batch name>/shard-I-of-N/).\n"
+         "A batch run again into the same folder skips the runs it has finished (DIR/.partial/).\n"
+         "\n"
+         "options:\n"
+         "  --out DIR      output folder\n"
+         "  --jobs N       runs in parallel on N threads (default: the CPUs this process may use)\n"
+         "  --shard I/N    run only the run ids with run_id % N == I - 1 (1 <= I <= N); without it,\n"
+         "                 a Slurm array task takes I/N from SLURM_ARRAY_TASK_{ID,MIN,STEP,COUNT}\n"
+         "  --traces       also write each run's traces into DIR/runs/<run_id>/\n"
+         "  --quiet        no progress on stderr, no table on stdout\n"
+         "\n"
+         "exit status: 0 done (diverged runs are results: see divergence_rate), 2 bad input,\n"
+         "1 anything else. SIGINT/SIGTERM: the running runs finish and are kept, then it stops.\n";
+}
+
+void printMergeHelp(std::ostream& out) {
+  out << "usage: formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
+         "\n"
+         "Combines the shard folders of one batch (every shard 1..N exactly once) into runs.csv and\n"
+         "aggregate.csv in DIR (default: the folder that holds the first shard folder), the same\n"
+         "bytes as a single-machine run.\n";
+}
+
+}  // namespace
+
+// ---- batch --------------------------------------------------------------------------------
+
+int runBatchCommand(const std::vector<std::string>& args) {
+  std::string batch_path, out_arg;
+  bool quiet = false, traces = false;
+  unsigned jobs = 0;
+  std::optional<std::string> shard_text;
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&](const char* opt) -> std::string {
+        if (i + 1 >= args.size()) throw UsageError{std::string(opt) + " needs a value"};
+        return args[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        printBatchHelp(std::cout);
+        return exit_ok;
+      } else if (a == "--out") {
+        out_arg = value("--out");
+        if (out_arg.empty()) throw UsageError{"--out: expected a folder"};
+      } else if (a == "--jobs" || a == "-j") {
+        const std::string v = value("--jobs");
+        long n = 0;
+        if (!parseLong(v, n) || n < 1 || n > 1024) throw UsageError{"--jobs: expected an integer from 1 to 1024, got '" + v + "'"};
+        jobs = static_cast<unsigned>(n);
+      } else if (a == "--shard") {
+        shard_text = value("--shard");
+      } else if (a == "--traces") {
+        traces = true;
+      } else if (a == "--quiet" || a == "-q") {
+        quiet = true;
+      } else if (!a.empty() && a[0] == '-') {
+        throw UsageError{"batch: unknown option '" + a + "' (see formation_sim batch --help)"};
+      } else if (batch_path.empty()) {
+        batch_path = a;
+      } else {
+        throw UsageError{"batch: more than one batch file given ('" + batch_path + "', '" + a + "')"};
+      }
+    }
+    if (batch_path.empty()) throw UsageError{"batch: no batch file given (see formation_sim batch --help)"};
+  } catch (const UsageError& e) {
+    std::cerr << "formation_sim: error: " << e.message << "\n";
+    return exit_input;
+  }
+
+  BatchSpec spec;
+  Shard shard;
+  std::vector<long> shard_ids;
+  try {
+    if (shard_text) {
+      shard = parseShard(*shard_text);
+    } else if (auto s = shardFromSlurm()) {
+      shard = *s;
+    }
+    std::vector<Warning> warnings;
+    spec = loadBatch(batch_path, warnings);
+    for (const auto& w : warnings) std::cerr << w.format() << "\n";
+    for (long id = shard.index - 1; id < spec.totalRuns(); id += shard.count) shard_ids.push_back(id);
+    // Every run with key draws is built and checked before anything runs or is written.
+    if (!spec.draws.empty()) {
+      RunBuilder builder(spec);
+      for (long id : shard_ids) builder.build(id);
+    }
+  } catch (const InputError& e) {
+    std::cerr << e.format() << "\n";
+    return exit_input;
+  }
+
+  const fs::path out = !out_arg.empty() ? fs::path(out_arg)
+                       : shard.sharded ? fs::path("results") / spec.name /
+                                             ("shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count))
+                                       : fs::path("results") / spec.name;
+  const fs::path partial = out / ".partial";
+  const std::string header = runsHeader(spec);
+  const std::size_t columns = splitCsvLine(header.substr(0, header.size() - 1)).size();
+  const std::size_t rows_per_run = spec.controllers.size() * spec.uavCount();
+
+  try {
+    // A folder that holds another batch's records is not touched.
+    const fs::path hash_file = partial / "batch.hash";
+    std::error_code ec;
+    if (fs::exists(hash_file, ec)) {
+      std::string old = readText(hash_file);
+      while (!old.empty() && (old.back() == '\n' || old.back() == '\r')) old.pop_back();
+      if (old != spec.hash) {
+        std::cerr << InputError(hash_file.string(), 1, 1,
+                                "the folder " + out.string() + " holds finished runs of another batch (hash " + old +
+                                    ", this batch " + spec.hash + "): remove " + partial.string() +
+                                    " or choose another --out")
+                         .format()
+                  << "\n";
+        return exit_input;
+      }
+    }
+    fs::create_directories(partial, ec);
+    if (ec) throw std::runtime_error("cannot create the output folder " + partial.string() + ": " + ec.message());
+    if (!fs::exists(hash_file)) writeFileAtomically(hash_file, spec.hash + "\n");
+
+    // Finished runs are skipped.
+    std::vector<long> todo;
+    for (long id : shard_ids) {
+      const bool recorded = !readRecord(partial / (std::to_string(id) + ".csv"), id, columns, rows_per_run).empty();
+      const bool traced = !traces || fs::exists(out / "runs" / std::to_string(id) / "summary.csv", ec);
+      if (!(recorded && traced)) todo.push_back(id);
+    }
+    const long skipped = static_cast<long>(shard_ids.size() - todo.size());
+    const unsigned threads =
+        static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(jobs ? jobs : availableCpus(), todo.size())));
+    if (!quiet) {
+      std::cerr << "formation_sim: batch " << spec.name << ": " << spec.totalRuns() << " runs (" << spec.gridPoints()
+                << " grid point(s) x " << spec.runs_per_point << "), " << spec.controllers.size() << " controller(s) x "
+                << spec.uavCount() << " UAV(s)";
+      if (shard.sharded) std::cerr << "; shard " << shard.index << "/" << shard.count << " (" << shard.origin << "): " << shard_ids.size() << " runs";
+      if (todo.empty()) std::cerr << "; all finished already\n";
+      else std::cerr << "; " << todo.size() << " to run on " << threads << " thread(s)\n";
+      if (skipped > 0) std::cerr << "formation_sim: skipped " << skipped << " finished runs (records in " << partial.string() << ")\n";
+    }
+
+    // The runs.
+    if (!todo.empty()) {
+      StopSignals stop_signals;
+      std::atomic<std::size_t> next{0};
+      std::atomic<long> done{0};
+      std::atomic<bool> failed{false};
+      std::mutex mutex;
+      std::condition_variable cv;
+      unsigned finished = 0;
+      std::string error;
+      int error_status = exit_other;
+      auto worker = [&] {
+        try {
+          RunBuilder builder(spec);
+          for (;;) {
+            if (g_signal || failed) break;
+            const std::size_t j = next.fetch_add(1);
+            if (j >= todo.size()) break;
+            const long id = todo[j];
+            const RunInstance run = builder.build(id);
+            RunOptions options;
+            options.keep_traces = traces;
+            options.threads = 1;
+            const std::vector<UavRun> results = runScenario(run.scenario, options);
+            if (traces) writeOutputs(out / "runs" / std::to_string(id), run.scenario, results);
+            writeFileAtomically(partial / (std::to_string(id) + ".csv"), runRows(spec, run, results));
+            ++done;
+            cv.notify_one();
+          }
+        } catch (const InputError& e) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (error.empty()) {
+            error = e.format();
+            error_status = exit_input;
+          }
+          failed = true;
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (error.empty()) error = std::string("formation_sim: error: ") + e.what();
+          failed = true;
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        ++finished;
+        cv.notify_one();
+      };
+      Progress progress(static_cast<long>(todo.size()), quiet);
+      std::vector<std::thread> pool;
+      for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        while (finished < threads) {
+          cv.wait_for(lock, std::chrono::milliseconds(200));
+          progress.update(done, false);
+        }
+      }
+      for (auto& th : pool) th.join();
+      progress.update(done, true);
+      if (!error.empty()) {
+        std::cerr << error << "\n";
+        return error_status;
+      }
+      if (g_signal) {
+        const int sig = g_signal;
+        std::cerr << "formation_sim: interrupted (signal " << sig << ") after " << done << " of " << todo.size()
+                  << " runs; their records are kept in " << partial.string()
+                  << ": run the same command again to resume\n";
+        std::signal(sig, SIG_DFL);
+        std::raise(sig);
+        return exit_other;
+      }
+    }
+
+    // The final files, assembled from the records in run-id order.
+    std::vector<RunRow> rows;
+    for (long id : shard_ids) {
+      std::vector<RunRow> r = readRecord(partial / (std::to_string(id) + ".csv"), id, columns, rows_per_run);
+      if (r.empty()) throw std::runtime_error("the record of run " + std::to_string(id) + " is missing or damaged");
+      for (auto& x : r) rows.push_back(std::move(x));
+    }
+    BatchLayout layout;
+    layout.grid_columns = spec.grid.size();
+    layout.controllers = spec.controllers;
+    layout.runs_per_point = spec.runs_per_point;
+    layout.total_runs = spec.totalRuns();
+    const bool whole = shard.count == 1;
+    std::string aggregate;
+    writeFileAtomically(out / "runs.csv", runsCsv(header, rows));
+    if (whole) {
+      aggregate = aggregateCsv(header, rows, layout);
+      writeFileAtomically(out / "aggregate.csv", aggregate);
+    }
+    if (shard.sharded) {
+      ShardInfo info;
+      info.batch = batch_path;
+      info.name = spec.name;
+      info.hash = spec.hash;
+      info.shard = shard.index;
+      info.shards = shard.count;
+      info.total_runs = spec.totalRuns();
+      info.runs_per_point = spec.runs_per_point;
+      info.uavs = static_cast<long>(spec.uavCount());
+      for (const auto& a : spec.grid) info.grid_keys.push_back(a.key);
+      info.controllers = spec.controllers;
+      info.run_ids = shard_ids;
+      writeFileAtomically(out / "shard.yaml", shardYaml(info));
+    }
+    long diverged = 0;
+    const std::size_t c_div = columns - 1;
+    for (const auto& r : rows)
+      if (!r.fields[c_div].empty()) ++diverged;
+    if (!quiet) {
+      if (whole) printAggregate(std::cout, aggregate);
+      if (diverged)
+        std::cout << diverged << " of " << rows.size() << " (run, UAV) pairs diverged (counted in divergence_rate)\n";
+      std::cout << "wrote " << (out / "runs.csv").string();
+      if (whole) std::cout << ", " << (out / "aggregate.csv").string();
+      if (shard.sharded) std::cout << ", " << (out / "shard.yaml").string();
+      if (traces) std::cout << ", " << (out / "runs").string() << "/<run_id>/";
+      std::cout << "\n";
+    }
+    return exit_ok;
+  } catch (const std::exception& e) {
+    std::cerr << "formation_sim: error: " << e.what() << "\n";
+    return exit_other;
+  }
+}
+
+// ---- merge --------------------------------------------------------------------------------
+
+int runMergeCommand(const std::vector<std::string>& args) {
+  std::vector<std::string> dirs;
+  std::string out_arg;
+  bool quiet = false;
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--help" || a == "-h") {
+        printMergeHelp(std::cout);
+        return exit_ok;
+      } else if (a == "--out") {
+        if (i + 1 >= args.size() || args[i + 1].empty()) throw UsageError{"--out needs a folder"};
+        out_arg = args[++i];
+      } else if (a == "--quiet" || a == "-q") {
+        quiet = true;
+      } else if (!a.empty() && a[0] == '-') {
+        throw UsageError{"merge: unknown option '" + a + "' (see formation_sim merge --help)"};
+      } else {
+        dirs.push_back(a);
+      }
+    }
+    if (dirs.empty()) throw UsageError{"merge: no shard folders given (see formation_sim merge --help)"};
+  } catch (const UsageError& e) {
+    std::cerr << "formation_sim: error: " << e.message << "\n";
+    return exit_input;
+  }
+
+  std::vector<RunRow> rows;
+  std::string header;
+  ShardInfo first;
+  try {
+    std::map<long, std::string> seen;  // shard index -> folder
+    for (std::size_t d = 0; d < dirs.size(); ++d) {
+      const fs::path dir(dirs[d]);
+      const fs::path yaml = dir / "shard.yaml", csv = dir / "runs.csv";
+      const ShardInfo s = readShardYaml(yaml);
+      auto mismatch = [&](const std::string& what) {
+        throw InputError(yaml.string(), 1, 1,
+                         what + " differs from " + (fs::path(dirs[0]) / "shard.yaml").string() +
+                             ": the shards are not of one batch");
+      };
+      if (d == 0) {
+        first = s;
+      } else {
+        if (s.hash != first.hash) mismatch("batch_hash '" + s.hash + "'");
+        if (s.shards != first.shards) mismatch("shards (" + std::to_string(s.shards) + ")");
+        if (s.total_runs != first.total_runs || s.runs_per_point != first.runs_per_point || s.uavs != first.uavs ||
+            s.grid_keys != first.grid_keys || s.controllers != first.controllers)
+          mismatch("the batch layout");
+      }
+      if (!seen.emplace(s.shard, dirs[d]).second)
+        throw InputError(yaml.string(), 1, 1,
+                         "shard " + std::to_string(s.shard) + "/" + std::to_string(s.shards) + " is given twice (" +
+                             seen[s.shard] + " and " + dirs[d] + ")");
+      std::error_code ec;
+      if (!fs::is_regular_file(csv, ec)) throw InputError(csv.string(), 1, 1, "missing: the shard has no runs.csv");
+      const std::string text = readText(csv);
+      const std::size_t nl = text.find('\n');
+      if (nl == std::string::npos) throw InputError(csv.string(), 1, 1, "no header line");
+      const std::string h = text.substr(0, nl + 1);
+      if (d == 0) header = h;
+      else if (h != header) throw InputError(csv.string(), 1, 1, "the header differs from the first shard's");
+      std::vector<RunRow> r;
+      try {
+        r = parseRunRows(text.substr(nl + 1), splitCsvLine(h.substr(0, nl)).size(), csv.string());
+      } catch (const std::runtime_error& e) {
+        throw InputError(csv.string(), 1, 1, e.what());
+      }
+      // The rows must be exactly the runs shard.yaml lists, each whole.
+      const std::size_t per_run = s.controllers.size() * static_cast<std::size_t>(s.uavs);
+      std::vector<long> ids;
+      for (std::size_t k = 0; k < r.size(); ++k)
+        if (k % per_run == 0) ids.push_back(r[k].run_id);
+        else if (r[k].run_id != r[k - 1].run_id)
+          throw InputError(csv.string(), static_cast<int>(k + 2), 1, "run " + std::to_string(r[k - 1].run_id) + " has too few rows");
+      if (r.size() % per_run != 0 || ids != s.run_ids)
+        throw InputError(csv.string(), 1, 1, "the rows do not match the run ids of shard.yaml (an unfinished or edited shard?)");
+      for (auto& x : r) rows.push_back(std::move(x));
+    }
+    for (long k = 1; k <= first.shards; ++k)
+      if (!seen.count(k))
+        throw InputError((fs::path(dirs[0]) / "shard.yaml").string(), 1, 1,
+                         "shard " + std::to_string(k) + "/" + std::to_string(first.shards) + " is missing: give every shard folder");
+    std::stable_sort(rows.begin(), rows.end(), [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
+    long expect = 0;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      if (k == 0 || rows[k].run_id != rows[k - 1].run_id) {
+        if (rows[k].run_id != expect)
+          throw InputError((fs::path(dirs[0]) / "shard.yaml").string(), 1, 1, "run " + std::to_string(expect) + " is in no shard");
+        ++expect;
+      }
+    if (expect != first.total_runs)
+      throw InputError((fs::path(dirs[0]) / "shard.yaml").string(), 1, 1,
+                       "the shards hold " + std::to_string(expect) + " of " + std::to_string(first.total_runs) + " runs");
+  } catch (const InputError& e) {
+    std::cerr << e.format() << "\n";
+    return exit_input;
+  } catch (const std::exception& e) {
+    std::cerr << "formation_sim: error: " << e.what() << "\n";
+    return exit_other;
+  }
+
+  try {
+    fs::path out;
+    if (!out_arg.empty()) {
+      out = out_arg;
+    } else {
+      fs::path d = fs::absolute(dirs[0]).lexically_normal();
+      if (d.filename().empty()) d = d.parent_path();
+      out = d.parent_path();
+    }
+    std::error_code ec;
+    for (const auto& d : dirs)
+      if (fs::exists(out, ec) && fs::equivalent(out, d, ec)) {
+        std::cerr << "formation_sim: error: merge: --out " << out.string() << " is one of the shard folders; choose another\n";
+        return exit_input;
+      }
+    BatchLayout layout;
+    layout.grid_columns = first.grid_keys.size();
+    layout.controllers = first.controllers;
+    layout.runs_per_point = first.runs_per_point;
+    layout.total_runs = first.total_runs;
+    const std::string aggregate = aggregateCsv(header, rows, layout);
+    fs::create_directories(out, ec);
+    if (ec) throw std::runtime_error("cannot create the output folder " + out.string() + ": " + ec.message());
+    writeFileAtomically(out / "runs.csv", runsCsv(header, rows));
+    writeFileAtomically(out / "aggregate.csv", aggregate);
+    if (!quiet) {
+      printAggregate(std::cout, aggregate);
+      std::cout << "merged " << dirs.size() << " shard(s), " << first.total_runs << " runs: wrote "
+                << (out / "runs.csv").string() << ", " << (out / "aggregate.csv").string() << "\n";
+    }
+    return exit_ok;
+  } catch (const std::exception& e) {
+    std::cerr << "formation_sim: error: " << e.what() << "\n";
+    return exit_other;
+  }
+}
+
+}  // namespace formation::sim

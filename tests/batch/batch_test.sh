@@ -1,0 +1,255 @@
+#!/usr/bin/env bash
+# ctest driver for `formation_sim batch` and `formation_sim merge`.
+#
+#   tests/batch/batch_test.sh CASE FORMATION_SIM WORK_DIR [ARG]
+#
+# CASE:
+#   jobs        --jobs 1 and --jobs 2 give byte-identical runs.csv and aggregate.csv
+#   shards      --shard 1/3, 2/3, 3/3 merged == the single-machine run, byte for byte
+#   slurm       scripts/slurm_batch.sh as three array tasks (SLURM_ARRAY_* set by hand, ids 4..6)
+#               plus its --merge step == the single-machine run
+#   parallel    scripts/parallel_batch.sh (3 local shards + merge) == the single-machine run;
+#               exit 77 (skipped) where GNU parallel is not installed
+#   resume      a finished batch with 3 run records deleted: run again, it says "skipped 21
+#               finished runs" and writes the same files
+#   interrupt   a batch stopped by SIGTERM part way, then run again: skips the finished runs and
+#               writes the same files as an uninterrupted run
+#   traces      --traces: runs/<id>/ holds the normal outputs; the run's scenario.yaml, run as a
+#               scenario, gives the same summary; runs.csv is the same as without --traces
+#   merge_errors  a missing shard, a shard given twice, shards of another batch: exit 2, one
+#               FILE:LINE:COLUMN: error: line, nothing written
+#   bad NAME    tests/batch/bad/NAME.yaml (its first line: "# expect: LINE:COLUMN: TEXT"):
+#               exit 2, exactly one line on stderr, FILE:LINE:COLUMN: error: with TEXT in it,
+#               and no output folder
+#   bad_shard SPEC   --shard SPEC (e.g. 0/3): exit 2, one --shard:1:1: error: line, nothing written
+set -euo pipefail
+
+prog=batch_test.sh
+[ $# -ge 3 ] || { echo "usage: $prog CASE FORMATION_SIM WORK_DIR [ARG]" >&2; exit 2; }
+case_name="$1"
+bin="$2"
+work="$3"
+arg="${4:-}"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+small="$here/small.yaml"
+
+fail() { echo "$prog $case_name: FAIL: $*" >&2; exit 1; }
+same() {  # same FILE_A FILE_B
+  cmp -s "$1" "$2" || { diff "$1" "$2" | head -5 >&2; fail "$1 and $2 differ"; }
+}
+same_results() {  # same_results DIR_A DIR_B
+  same "$1/runs.csv" "$2/runs.csv"
+  same "$1/aggregate.csv" "$2/aggregate.csv"
+}
+reference() {  # the single-machine run of small.yaml into $work/single
+  "$bin" batch "$small" --out "$work/single" --quiet || fail "the single-machine run failed"
+}
+other_batch() {  # $work/other/small.yaml: small.yaml with another seed (another hash)
+  mkdir -p "$work/other"
+  cp "$here/tiny_scenario.yaml" "$work/other/"
+  sed 's/^seed: 7$/seed: 8/' "$small" > "$work/other/small.yaml"
+}
+records() {  # records DIR: the number of run records in DIR/.partial
+  find "$1/.partial" -maxdepth 1 -name '[0-9]*.csv' 2> /dev/null | wc -l
+}
+one_error_line() {  # one_error_line STDERR_FILE PATTERN
+  local lines
+  lines=$(wc -l < "$1")
+  [ "$lines" -eq 1 ] || { cat "$1" >&2; fail "expected one line on stderr, got $lines"; }
+  grep -Eq "$2" "$1" || { cat "$1" >&2; fail "stderr does not match /$2/"; }
+}
+
+rm -rf "$work"
+mkdir -p "$work"
+
+case "$case_name" in
+  jobs)
+    "$bin" batch "$small" --out "$work/j1" --jobs 1 --quiet
+    "$bin" batch "$small" --out "$work/j2" --jobs 2 --quiet
+    same_results "$work/j1" "$work/j2"
+    [ "$(wc -l < "$work/j1/runs.csv")" -eq 97 ] || fail "runs.csv: expected 1 + 24 runs x 2 controllers x 2 UAVs lines"
+    [ "$(wc -l < "$work/j1/aggregate.csv")" -eq 17 ] || fail "aggregate.csv: expected 1 + 8 grid points x 2 controllers lines"
+    ;;
+
+  shards)
+    reference
+    for i in 1 2 3; do
+      "$bin" batch "$small" --shard "$i/3" --out "$work/shard-$i" --jobs 2 --quiet
+      [ -f "$work/shard-$i/shard.yaml" ] || fail "shard $i wrote no shard.yaml"
+      [ ! -e "$work/shard-$i/aggregate.csv" ] || fail "a shard of 3 wrote aggregate.csv"
+    done
+    grep -q '^run_ids: \[1, 4, 7, 10, 13, 16, 19, 22\]$' "$work/shard-2/shard.yaml" || fail "shard 2/3's run ids"
+    # Given in any order; the default output folder is the one holding the first shard folder.
+    "$bin" merge "$work/shard-3" "$work/shard-1" "$work/shard-2" --quiet
+    same_results "$work" "$work/single"
+    "$bin" merge "$work"/shard-* --out "$work/merged" --quiet
+    same_results "$work/merged" "$work/single"
+    ;;
+
+  slurm)
+    reference
+    script="$root/scripts/slurm_batch.sh"
+    bash -n "$script" || fail "scripts/slurm_batch.sh is not valid bash"
+    # An array submitted as --array=4-6: task ids 4, 5, 6 are shards 1/3, 2/3, 3/3.
+    for id in 4 5 6; do
+      env SLURM_ARRAY_JOB_ID=99 SLURM_ARRAY_TASK_ID=$id SLURM_ARRAY_TASK_MIN=4 SLURM_ARRAY_TASK_MAX=6 \
+        SLURM_ARRAY_TASK_STEP=1 SLURM_ARRAY_TASK_COUNT=3 FORMATION_SIM="$bin" \
+        bash "$script" "$small" "$work/shared" > "$work/task-$id.log" 2>&1 || { cat "$work/task-$id.log" >&2; fail "task $id"; }
+    done
+    grep -q '^shard: 2$' "$work/shared/shard-5/shard.yaml" || fail "task id 5 of --array=4-6 is not shard 2"
+    env -u SLURM_ARRAY_TASK_ID FORMATION_SIM="$bin" bash "$script" --merge "$work/shared" > "$work/merge.log" 2>&1 ||
+      { cat "$work/merge.log" >&2; fail "the merge step"; }
+    same_results "$work/shared" "$work/single"
+    ;;
+
+  parallel)
+    script="$root/scripts/parallel_batch.sh"
+    bash -n "$script" || fail "scripts/parallel_batch.sh is not valid bash"
+    if ! command -v parallel > /dev/null || ! parallel --version 2> /dev/null | grep -q GNU; then
+      echo "$prog: GNU parallel is not installed: skipped (the script's syntax was checked)"
+      exit 77
+    fi
+    reference
+    FORMATION_SIM="$bin" bash "$script" "$small" "$work/par" 3 > "$work/par.log" 2>&1 || { cat "$work/par.log" >&2; fail "parallel_batch.sh"; }
+    same_results "$work/par" "$work/single"
+    ;;
+
+  resume)
+    reference
+    cp "$work/single/runs.csv" "$work/single/aggregate.csv" "$work/"
+    [ "$(records "$work/single")" -eq 24 ] || fail "expected 24 run records"
+    rm "$work/single/.partial/3.csv" "$work/single/.partial/10.csv" "$work/single/.partial/17.csv"
+    rm "$work/single/runs.csv" "$work/single/aggregate.csv"
+    "$bin" batch "$small" --out "$work/single" --jobs 2 > /dev/null 2> "$work/err.txt"
+    grep -q "skipped 21 finished runs" "$work/err.txt" || { cat "$work/err.txt" >&2; fail "no 'skipped 21 finished runs'"; }
+    grep -q "3 to run" "$work/err.txt" || { cat "$work/err.txt" >&2; fail "expected 3 runs to run"; }
+    same_results "$work" "$work/single"
+    # Run again once more: nothing to run, same files.
+    "$bin" batch "$small" --out "$work/single" > /dev/null 2> "$work/err2.txt"
+    grep -q "skipped 24 finished runs" "$work/err2.txt" || fail "no 'skipped 24 finished runs'"
+    same_results "$work" "$work/single"
+    # Another batch's records in the folder are not used: exit 2, nothing changed.
+    other_batch
+    set +e
+    "$bin" batch "$work/other/small.yaml" --out "$work/single" --quiet 2> "$work/err3.txt"
+    status=$?
+    set -e
+    [ $status -eq 2 ] || fail "another batch into the same folder: exit $status, expected 2"
+    one_error_line "$work/err3.txt" 'batch\.hash:1:1: error: .*holds finished runs of another batch'
+    same_results "$work" "$work/single"
+    ;;
+
+  interrupt)
+    # slow.yaml: 200 runs of 20 s: long enough to be stopped part way on one thread.
+    slow="$here/slow.yaml"
+    "$bin" batch "$slow" --out "$work/full" --jobs 2 --quiet
+    "$bin" batch "$slow" --out "$work/cut" --jobs 1 --quiet &
+    pid=$!
+    for _ in $(seq 1 400); do  # up to 20 s for 5 records
+      n=$(records "$work/cut")
+      [ "$n" -ge 5 ] && break
+      kill -0 "$pid" 2> /dev/null || break
+      sleep 0.05
+    done
+    # SIGTERM (what Slurm sends at the time limit); a background job of a script ignores SIGINT.
+    kill -TERM "$pid" 2> /dev/null || true
+    set +e
+    wait "$pid"
+    status=$?
+    set -e
+    done_before=$(records "$work/cut")
+    if [ $status -eq 0 ]; then
+      echo "$prog: note: the batch finished before the signal; checking the rerun only"
+    else
+      [ $status -eq 143 ] || fail "interrupted batch: exit $status, expected 143 (ended by SIGTERM)"
+      [ ! -e "$work/cut/runs.csv" ] || fail "an interrupted batch wrote runs.csv"
+      [ "$(find "$work/cut/.partial" -name '*.tmp.*' | wc -l)" -eq 0 ] || fail "temporary files left in .partial"
+    fi
+    "$bin" batch "$slow" --out "$work/cut" --jobs 2 > /dev/null 2> "$work/err.txt"
+    grep -q "skipped $done_before finished runs" "$work/err.txt" || { cat "$work/err.txt" >&2; fail "no 'skipped $done_before finished runs'"; }
+    same_results "$work/full" "$work/cut"
+    ;;
+
+  traces)
+    reference
+    "$bin" batch "$small" --out "$work/tr" --traces --jobs 2 --quiet
+    same_results "$work/tr" "$work/single"
+    for f in errors.csv disturbance.csv states.csv summary.csv scenario.yaml; do
+      [ -s "$work/tr/runs/7/$f" ] || fail "runs/7/$f missing"
+    done
+    [ "$(find "$work/tr/runs" -mindepth 1 -maxdepth 1 -type d | wc -l)" -eq 24 ] || fail "expected 24 run folders"
+    # The run's echoed scenario (drawn values, scaled wind, jittered start, seed) reproduces it.
+    "$bin" "$work/tr/runs/7/scenario.yaml" --out "$work/rerun7" --quiet
+    same "$work/rerun7/summary.csv" "$work/tr/runs/7/summary.csv"
+    # Run 7's rows from the controller column on (the grid's vector value holds quoted commas).
+    grep '^7,' "$work/tr/runs.csv" | sed -E 's/^.*,(rbf_bsmc|bsmc),/\1,/' > "$work/rows7.txt"
+    tail -n +2 "$work/tr/runs/7/summary.csv" > "$work/summary7.txt"
+    same "$work/rows7.txt" "$work/summary7.txt"
+    ;;
+
+  merge_errors)
+    for i in 1 2 3; do "$bin" batch "$small" --shard "$i/3" --out "$work/s$i" --quiet; done
+    other_batch
+    "$bin" batch "$work/other/small.yaml" --shard 3/3 --out "$work/other3" --quiet
+    check_merge() {  # check_merge PATTERN DIR...
+      local pattern="$1"
+      shift
+      set +e
+      "$bin" merge "$@" --out "$work/out" --quiet 2> "$work/err.txt"
+      local status=$?
+      set -e
+      [ $status -eq 2 ] || fail "merge $*: exit $status, expected 2"
+      one_error_line "$work/err.txt" "$pattern"
+      [ ! -e "$work/out" ] || fail "merge $*: wrote $work/out"
+    }
+    check_merge 'shard\.yaml:1:1: error: shard 3/3 is missing' "$work/s1" "$work/s2"
+    check_merge 'shard\.yaml:1:1: error: shard 2/3 is given twice' "$work/s1" "$work/s2" "$work/s2" "$work/s3"
+    check_merge 'other3/shard\.yaml:1:1: error: batch_hash .* differs' "$work/s1" "$work/s2" "$work/other3"
+    check_merge 'shard\.yaml:1:1: error: not a batch shard folder' "$work/s1" "$work/s2" "$work/nowhere"
+    ;;
+
+  bad)
+    file="$here/bad/$arg.yaml"
+    [ -f "$file" ] || fail "no $file"
+    expect=$(sed -n '1s/^# expect: //p' "$file")
+    [ -n "$expect" ] || fail "$file has no '# expect: LINE:COLUMN: TEXT' first line"
+    place="${expect%%: *}"
+    text="${expect#*: }"
+    set +e
+    "$bin" batch "$file" --out "$work/out" 2> "$work/err.txt" > "$work/out.txt"
+    status=$?
+    set -e
+    [ $status -eq 2 ] || { cat "$work/err.txt" >&2; fail "exit $status, expected 2"; }
+    one_error_line "$work/err.txt" "^[^:]+:[0-9]+:[0-9]+: error: "
+    line=$(cat "$work/err.txt")
+    [ "${line%%: error: *}" = "$file:$place" ] || fail "reported at '${line%%: error: *}', expected '$file:$place'"
+    grep -qF -- "$text" "$work/err.txt" || fail "the message '$line' does not contain '$text'"
+    [ ! -e "$work/out" ] || fail "an output folder was written"
+    [ ! -s "$work/out.txt" ] || fail "something was printed on stdout"
+    ;;
+
+  bad_shard)
+    set +e
+    "$bin" batch "$small" --shard "$arg" --out "$work/out" 2> "$work/err.txt" > /dev/null
+    status=$?
+    set -e
+    [ $status -eq 2 ] || fail "--shard $arg: exit $status, expected 2"
+    one_error_line "$work/err.txt" "^--shard:1:[0-9]+: error: --shard: expected I/N"
+    [ ! -e "$work/out" ] || fail "an output folder was written"
+    # The same from a Slurm array whose ids do not map onto shards (a list with gaps).
+    set +e
+    env SLURM_ARRAY_TASK_ID=9 SLURM_ARRAY_TASK_MIN=1 SLURM_ARRAY_TASK_COUNT=3 \
+      "$bin" batch "$small" --out "$work/out" 2> "$work/err.txt" > /dev/null
+    status=$?
+    set -e
+    [ $status -eq 2 ] || fail "SLURM_ARRAY_TASK_ID=9 of 3: exit $status, expected 2"
+    one_error_line "$work/err.txt" "^SLURM_ARRAY_TASK_ID:1:1: error: "
+    [ ! -e "$work/out" ] || fail "an output folder was written"
+    ;;
+
+  *)
+    fail "unknown case"
+    ;;
+esac
+echo "$prog $case_name: ok"

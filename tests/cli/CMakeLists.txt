@@ -1,0 +1,90 @@
+# Command-line tests of formation_sim (ctest label "cli"): one ctest test per case of
+# cli_tests.sh; the test files in bad/, scenarios/, warn/ and diverge/ are picked up by name
+# (a new file there is a new test; its leading comments say what to expect, see cli_tests.sh).
+# Run them with: ctest --test-dir BUILD -L cli
+find_program(FORMATION_BASH bash)
+if(NOT FORMATION_BASH)
+  message(STATUS "formation: bash not found, the command-line tests are not registered")
+  return()
+endif()
+
+# Compares a summary.csv with its golden within a tolerance (the golden tests).
+add_executable(compare_summary compare_summary.cpp)
+target_compile_features(compare_summary PRIVATE cxx_std_17)
+target_link_libraries(compare_summary PRIVATE formation_warnings)
+
+set(CLI_DRIVER ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh)
+set(CLI_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+# cli_test(NAME CASE [ARG...]): registers the ctest test cli_NAME running one case.
+function(cli_test name)
+  add_test(NAME cli_${name}
+    COMMAND ${FORMATION_BASH} ${CLI_DRIVER}
+      --sim $<TARGET_FILE:formation_sim> --compare $<TARGET_FILE:compare_summary>
+      --work ${CMAKE_CURRENT_BINARY_DIR}/work/${name}
+      ${ARGN})
+  set_tests_properties(cli_${name} PROPERTIES LABELS cli TIMEOUT 60 SKIP_RETURN_CODE 77)
+endfunction()
+
+# stem(VAR FILE): the file name without folder and extension.
+macro(stem var file)
+  get_filename_component(${var} ${file} NAME_WE)
+endmacro()
+
+# ---- options and usage ---------------------------------------------------------------------
+set(CLI_SCENARIO ${CLI_DIR}/scenarios/spiral_step.yaml)
+cli_test(help help)
+cli_test(version version)
+cli_test(quiet quiet ${CLI_SCENARIO})
+cli_test(default_out default_out ${CLI_DIR}/scenarios/waypoints_rectangle.yaml)
+cli_test(controllers_option controllers ${CLI_SCENARIO})
+cli_test(threads_determinism threads ${CLI_SCENARIO})
+cli_test(atomic_writing atomic ${CLI_DIR}/scenarios/harmonic_sine.yaml)
+
+# ---- end to end and the echo round trip, per small scenario ---------------------------------
+file(GLOB CLI_SCENARIOS CONFIGURE_DEPENDS ${CLI_DIR}/scenarios/*.yaml)
+foreach(f ${CLI_SCENARIOS})
+  stem(n ${f})
+  cli_test(e2e_${n} e2e ${f})
+  cli_test(echo_${n} echo ${f})
+endforeach()
+
+# ---- input errors: one file each, and the file-level ones -----------------------------------
+file(GLOB CLI_BAD CONFIGURE_DEPENDS ${CLI_DIR}/bad/*.yaml)
+foreach(f ${CLI_BAD})
+  stem(n ${f})
+  cli_test(bad_${n} bad ${f})
+endforeach()
+foreach(kind missing directory empty blank comments_only unreadable no_argument unknown_option
+             option_without_value bad_threads two_scenarios)
+  cli_test(file_${kind} file ${kind} ${CLI_SCENARIO})
+endforeach()
+
+# ---- warnings and divergence ------------------------------------------------------------------
+file(GLOB CLI_WARN CONFIGURE_DEPENDS ${CLI_DIR}/warn/*.yaml)
+foreach(f ${CLI_WARN})
+  stem(n ${f})
+  cli_test(warn_${n} warn ${f})
+endforeach()
+file(GLOB CLI_DIVERGE CONFIGURE_DEPENDS ${CLI_DIR}/diverge/*.yaml)
+foreach(f ${CLI_DIVERGE})
+  stem(n ${f})
+  cli_test(diverge_${n} diverge ${f})
+endforeach()
+
+cli_test(compare_summary compare)
+
+# ---- golden regression: every scenario of config/ (not config/batch/) -----------------------
+# config/NAME.yaml -> tests/golden/config_NAME.{csv,status}; config/SUB/NAME.yaml ->
+# tests/golden/SUB_NAME.{csv,status}. scripts/update_goldens.sh uses the same names.
+file(GLOB CLI_CONFIG_TOP CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.yaml)
+file(GLOB CLI_CONFIG_SUB CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*/*.yaml)
+foreach(f ${CLI_CONFIG_TOP} ${CLI_CONFIG_SUB})
+  stem(n ${f})
+  get_filename_component(dir ${f} DIRECTORY)
+  get_filename_component(sub ${dir} NAME)
+  if(sub STREQUAL "batch")
+    continue()
+  endif()
+  cli_test(golden_${sub}_${n} golden ${f} ${PROJECT_SOURCE_DIR}/tests/golden/${sub}_${n})
+endforeach()

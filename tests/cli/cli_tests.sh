@@ -1,0 +1,488 @@
+#!/usr/bin/env bash
+# The command-line tests of formation_sim (INTERFACES.md "Command line", "Output files"),
+# one CASE per ctest test (tests/cli/CMakeLists.txt registers them):
+#
+#   cli_tests.sh --sim FORMATION_SIM --compare COMPARE_SUMMARY --work DIR CASE [ARG...]
+#
+# Every case runs in its own scratch folder DIR (emptied first, removed when the case passes,
+# kept for a look when it fails). Exit 0 pass, 1 fail, 77 skipped.
+#
+# Test files describe themselves in leading comments:
+#   # expect: LINE:COLUMN TEXT   the one stderr line is FILE:LINE:COLUMN: error: ... TEXT ...
+#                                (warn/: a FILE:LINE:COLUMN: warning: line containing TEXT)
+#   # args: ...                  extra command-line arguments
+#   # file: NAME                 the FILE part of the message, when not the scenario's path
+#   # status: N                  the expected exit status (warn/)
+#   # expect-rows: controllers=C uavs=U samples=S   (scenarios/)
+#   # diverges: CONTROLLER/UAV ...                   (diverge/)
+set -u -o pipefail
+export LC_ALL=C
+
+SIM="" COMPARE="" WORK=""
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --sim) SIM=$2; shift 2 ;;
+    --compare) COMPARE=$2; shift 2 ;;
+    --work) WORK=$2; shift 2 ;;
+    *) break ;;
+  esac
+done
+[[ -n $SIM && -n $WORK && $# -ge 1 ]] || { echo "usage: $0 --sim BIN [--compare BIN] --work DIR CASE [ARG...]" >&2; exit 2; }
+CASE=$1
+shift
+
+rm -rf "$WORK" && mkdir -p "$WORK/cwd" || exit 1
+WORK=$(cd "$WORK" && pwd)
+# The program runs in $WORK/cwd: make the paths given relative to here absolute.
+absolute() { if [[ $1 != /* && ($1 == */* || -e $1) ]]; then echo "$PWD/$1"; else echo "$1"; fi; }
+SIM=$(absolute "$SIM")
+[[ -z $COMPARE ]] || COMPARE=$(absolute "$COMPARE")
+ARGS=()
+for a in "$@"; do ARGS+=("$(absolute "$a")"); done
+set -- "${ARGS[@]}"
+
+# The headers of INTERFACES.md, exactly.
+declare -A HEADER=(
+  [errors.csv]="controller,uav,t,ex,ey,ez,norm"
+  [disturbance.csv]="controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z"
+  [states.csv]="controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi"
+  [summary.csv]="controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at"
+)
+OUTPUTS="errors.csv disturbance.csv states.csv summary.csv scenario.yaml"
+TRACES="errors.csv disturbance.csv states.csv"
+
+# ---- helpers -------------------------------------------------------------------------------
+
+FAILURES=0
+fail() {
+  echo "FAIL [$CASE]: $*" >&2
+  FAILURES=$((FAILURES + 1))
+}
+finish() {
+  if [[ $FAILURES -gt 0 ]]; then
+    echo "$FAILURES check(s) failed; the scratch folder is kept: $WORK" >&2
+    exit 1
+  fi
+  rm -rf "$WORK"
+  echo "PASS [$CASE]"
+  exit 0
+}
+skip() {
+  echo "SKIPPED [$CASE]: $*"
+  rm -rf "$WORK"
+  exit 77
+}
+
+# run ARG...: runs formation_sim in $WORK/cwd; sets RC, OUT (stdout file), ERR (stderr file).
+RUNS=0
+run() {
+  RUNS=$((RUNS + 1))
+  OUT=$WORK/stdout.$RUNS ERR=$WORK/stderr.$RUNS
+  (cd "$WORK/cwd" && "$SIM" "$@") >"$OUT" 2>"$ERR"
+  RC=$?
+}
+show_run() { echo "  stdout: $(head -c 2000 "$OUT")" >&2; echo "  stderr: $(head -c 2000 "$ERR")" >&2; }
+
+expect_status() {
+  if [[ $RC -ne $1 ]]; then
+    fail "exit status $RC, expected $1"
+    show_run
+  fi
+}
+expect_empty_stdout() { [[ ! -s $OUT ]] || fail "stdout is not empty: $(head -c 300 "$OUT")"; }
+expect_empty_stderr() { [[ ! -s $ERR ]] || fail "stderr is not empty: $(head -c 300 "$ERR")"; }
+# expect_one_stderr_line PREFIX TEXT: stderr is exactly one line, starting with PREFIX
+# (taken literally) and containing TEXT (literally).
+expect_one_stderr_line() {
+  local n line
+  n=$(wc -l <"$ERR")
+  line=$(head -n 1 "$ERR")
+  if [[ $n -ne 1 || $(wc -c <"$ERR") -ne $((${#line} + 1)) ]]; then
+    fail "stderr has $n line(s), expected exactly one:"
+    sed 's/^/    /' "$ERR" >&2
+  fi
+  [[ $line == "$1"* ]] || fail "stderr line does not start with '$1': $line"
+  [[ $line == *"$2"* ]] || fail "stderr line does not contain '$2': $line"
+}
+# The working directory is untouched: no results/ folder, no output files, nothing.
+expect_nothing_written() {
+  local left
+  left=$(cd "$WORK/cwd" && find . -mindepth 1 | head -n 5)
+  [[ -z $left ]] || fail "files were written: $left"
+}
+# expect_outputs DIR: the five output files and nothing else, no temporaries, exact headers.
+expect_outputs() {
+  local dir=$1 f listing
+  [[ -d $dir ]] || { fail "no output folder $dir"; return; }
+  for f in $OUTPUTS; do [[ -f $dir/$f ]] || fail "missing $dir/$f"; done
+  listing=$(cd "$dir" && ls -A | sort | tr '\n' ' ')
+  [[ $listing == "disturbance.csv errors.csv scenario.yaml states.csv summary.csv " ]] ||
+    fail "the output folder holds [$listing], expected exactly the five output files"
+  for f in "${!HEADER[@]}"; do
+    [[ -f $dir/$f ]] || continue
+    [[ $(head -n 1 "$dir/$f") == "${HEADER[$f]}" ]] ||
+      fail "$f header is '$(head -n 1 "$dir/$f")', expected '${HEADER[$f]}'"
+  done
+}
+# yaml_value FILE KEY: the value of a top-level `KEY: value` line.
+yaml_value() { sed -n "s/^$2: *//p" "$1" | head -n 1; }
+# header_value FILE KEY: the text after `# KEY: ` in the file's comments.
+header_value() { sed -n "s/^# $2: //p" "$1" | head -n 1; }
+data_rows() { echo $(($(wc -l <"$1") - 1)); }
+
+# check_trace FILE OUTPUT_DT DURATION SAMPLES PAIRS [DIVERGED]: every row has the header's number
+# of cells, all numeric; the rows are grouped by controller and UAV in the order of PAIRS
+# ("CTRL,UAV ..."); per pair the samples are t = 0, output_dt, ... (< duration), SAMPLES of them
+# (or, for a pair listed in DIVERGED as CTRL,UAV=T, ending within one output_dt before T).
+check_trace() {
+  local problems
+  [[ -n $2 && -n $3 ]] || { fail "$(basename "$1"): no output_dt or duration in the echoed scenario.yaml to check the times"; return; }
+  problems=$(awk -F, -v odt="$2" -v T="$3" -v S="$4" -v pairs="$5" -v div="${6:-}" '
+    BEGIN { num = "^-?[0-9]+(\\.[0-9]+)?([eE][-+]?[0-9]+)?$"
+            n = split(div, d, " "); for (i = 1; i <= n; i++) { split(d[i], kv, "="); dat[kv[1]] = kv[2] } }
+    NR == 1 { nf = NF; next }
+    {
+      if (NF != nf) { print "line " NR ": " NF " cells, the header has " nf; exit }
+      for (i = 3; i <= NF; i++) if ($i !~ num) { print "line " NR ": cell " i " is not a finite number: " $i; exit }
+      key = $1 "," $2
+      if (!(key in count)) { order[++keys] = key; count[key] = 0 }
+      expect_t = count[key] * odt
+      if ($3 - expect_t > 1e-9 * (1 + expect_t) || expect_t - $3 > 1e-9 * (1 + expect_t)) {
+        print "line " NR ": " key " sample " count[key] " at t = " $3 ", expected " expect_t; exit }
+      count[key]++; last[key] = $3
+    }
+    END {
+      got = ""; for (k = 1; k <= keys; k++) got = got (k > 1 ? " " : "") order[k]
+      want = ""; n = split(pairs, p, " ")
+      for (k = 1; k <= n; k++) if (!(p[k] in dat) || dat[p[k]] > 0) want = want (want != "" ? " " : "") p[k]
+      if (got != want) print "the rows are for [" got "], expected [" want "] in that order"
+      for (k = 1; k <= keys; k++) {
+        key = order[k]
+        if (key in dat) {
+          if (!(last[key] < dat[key] && last[key] >= dat[key] - odt - 1e-9))
+            print key ": diverged at " dat[key] " but the trace ends at t = " last[key]
+        } else {
+          if (count[key] != S) print key ": " count[key] " samples, expected " S
+          if (last[key] >= T) print key ": a sample at t = " last[key] " >= duration " T
+        }
+      }
+    }' "$1")
+  [[ -z $problems ]] || fail "$(basename "$1"): $problems"
+}
+
+# ---- the cases -----------------------------------------------------------------------------
+
+# An input error in a test file of tests/cli/bad/: exit 2, one FILE:LINE:COLUMN: error: line,
+# nothing on stdout, nothing written (the default output folder results/<name>/ included).
+case_bad() {
+  local file=$1 expect place text where args
+  expect=$(header_value "$file" expect)
+  [[ -n $expect ]] || { fail "$file has no '# expect: LINE:COLUMN TEXT' line"; return; }
+  place=${expect%% *} text=${expect#* }
+  where=$(header_value "$file" file)
+  where=${where:-$file}
+  args=$(header_value "$file" args)
+  # shellcheck disable=SC2086 # args are words
+  run "$file" $args
+  expect_status 2
+  expect_empty_stdout
+  expect_one_stderr_line "$where:$place: error: " "$text"
+  expect_nothing_written
+}
+
+# An input error that is not in the file's content: exit 2, one line, nothing written.
+case_file() {
+  local kind=$1 path
+  case "$kind" in
+    missing)
+      path=$WORK/no_such_scenario.yaml
+      run "$path"; expect_one_stderr_line "$path:1:1: error: " "no such file" ;;
+    directory)
+      path=$WORK/a_folder.yaml; mkdir "$path"
+      run "$path"; expect_one_stderr_line "$path:1:1: error: " "is a directory" ;;
+    empty)
+      path=$WORK/empty.yaml; : >"$path"
+      run "$path"; expect_one_stderr_line "$path:1:1: error: " "the file is empty" ;;
+    blank)
+      path=$WORK/blank.yaml; printf '  \n\n\t\n' >"$path"
+      run "$path"; expect_one_stderr_line "$path:1:1: error: " "the file is empty" ;;
+    comments_only)
+      path=$WORK/comments.yaml; printf '# a scenario\n# to be written\n' >"$path"
+      run "$path"; expect_one_stderr_line "$path:1:1: error: " "the file is empty" ;;
+    unreadable)
+      [[ $(id -u) -ne 0 ]] || skip "running as root, where chmod 000 does not stop reading"
+      path=$WORK/unreadable.yaml; cp "$2" "$path"; chmod 000 "$path"
+      run "$path"; chmod 644 "$path"
+      expect_one_stderr_line "$path:1:1: error: " "cannot open the scenario file" ;;
+    no_argument)
+      run; expect_one_stderr_line "formation_sim: error: " "no scenario file given" ;;
+    unknown_option)
+      run "$2" --frobnicate; expect_one_stderr_line "formation_sim: error: " "unknown option '--frobnicate'" ;;
+    option_without_value)
+      run "$2" --out; expect_one_stderr_line "formation_sim: error: " "--out needs a value" ;;
+    bad_threads)
+      run "$2" --threads 0; expect_one_stderr_line "formation_sim: error: " "--threads" ;;
+    two_scenarios)
+      run "$2" "$2"; expect_one_stderr_line "formation_sim: error: " "more than one scenario file" ;;
+    *) fail "unknown file case '$kind'"; return ;;
+  esac
+  expect_status 2
+  expect_empty_stdout
+  expect_nothing_written
+}
+
+case_help() {
+  run --help
+  expect_status 0
+  expect_empty_stderr
+  grep -q "formation_sim SCENARIO.yaml" "$OUT" || fail "--help shows no usage line"
+  for opt in --out --controllers --quiet --help --version; do
+    grep -q -- "$opt" "$OUT" || fail "--help does not mention $opt"
+  done
+  expect_nothing_written
+}
+
+case_version() {
+  run --version
+  expect_status 0
+  expect_empty_stderr
+  grep -Eqx "formation_sim [0-9]+\.[0-9]+\.[0-9]+" "$OUT" || fail "--version printed '$(cat "$OUT")'"
+  expect_nothing_written
+}
+
+# A small valid scenario of tests/cli/scenarios/: exit 0, nothing on stderr, the five files
+# with the contract's headers, controllers x UAVs x samples rows, the summary table on stdout.
+case_e2e() {
+  local file=$1 rows c u s out odt dur
+  rows=$(header_value "$file" expect-rows)
+  [[ $rows =~ controllers=([0-9]+)\ uavs=([0-9]+)\ samples=([0-9]+) ]] ||
+    { fail "$file has no '# expect-rows: controllers=C uavs=U samples=S' line"; return; }
+  c=${BASH_REMATCH[1]} u=${BASH_REMATCH[2]} s=${BASH_REMATCH[3]}
+  out=$WORK/out
+  run "$file" --out "$out"
+  expect_status 0
+  expect_empty_stderr
+  expect_outputs "$out"
+  [[ -f $out/summary.csv && -f $out/errors.csv ]] || return
+  odt=$(yaml_value "$out/scenario.yaml" output_dt 2>/dev/null) dur=$(yaml_value "$out/scenario.yaml" duration 2>/dev/null)
+  for f in $TRACES; do
+    [[ $(data_rows "$out/$f") -eq $((c * u * s)) ]] ||
+      fail "$f has $(data_rows "$out/$f") rows, expected $c controllers x $u UAVs x $s samples = $((c * u * s))"
+    check_trace "$out/$f" "$odt" "$dur" "$s" "$(tail -n +2 "$out/summary.csv" | cut -d, -f1,2 | tr '\n' ' ')"
+  done
+  # summary.csv: one row per controller and UAV, all finished, dhat only where an estimator is.
+  local problems
+  problems=$(awk -F, -v n=$((c * u)) '
+    NR == 1 { next }
+    NF != 7 { print "line " NR ": " NF " cells"; next }
+    $7 != "" { print "line " NR ": diverged_at is filled: " $7 }
+    $3 == "" || $4 == "" || $5 == "" { print "line " NR ": an rmse cell is empty" }
+    ($1 == "rbf_bsmc") != ($6 != "") { print "line " NR ": dhat_rmse_settled is \"" $6 "\" for " $1 }
+    END { if (NR - 1 != n) print NR - 1 " rows, expected " n }' "$out/summary.csv")
+  [[ -z $problems ]] || fail "summary.csv: $problems"
+  # The table on stdout: the summary's columns, one row per controller and UAV, in its order.
+  for col in rmse rmse_settled max_settled dhat_rmse_settled diverged_at; do
+    grep -Eq "(^| )$col(\[|\s|$)" "$OUT" || fail "the summary table has no column $col"
+  done
+  local table expected
+  table=$(grep -E '^(rbf_bsmc|bsmc|smc|mpc) +[0-9]+ ' "$OUT" | awk '{print $1 "," $2}')
+  expected=$(tail -n +2 "$out/summary.csv" | cut -d, -f1,2)
+  [[ $table == "$expected" ]] || fail "the summary table's rows [$(echo $table)] are not summary.csv's [$(echo $expected)]"
+}
+
+# --controllers restricts the run (and overrides the file's list).
+case_controllers() {
+  local file=$1 out=$WORK/out u s
+  run "$file" --out "$out" --controllers smc,bsmc --quiet
+  expect_status 0
+  expect_outputs "$out"
+  [[ -f $out/summary.csv ]] || return
+  for f in $TRACES summary.csv; do
+    local names
+    names=$(tail -n +2 "$out/$f" | cut -d, -f1 | sort -u | tr '\n' ' ')
+    [[ $names == "bsmc smc " ]] || fail "$f has controllers [$names], expected only bsmc and smc"
+  done
+  [[ $(yaml_value "$out/scenario.yaml" controllers) == "[smc, bsmc]" ]] ||
+    fail "scenario.yaml echoes controllers: $(yaml_value "$out/scenario.yaml" controllers)"
+  u=$(awk -F, 'NR > 1 && $1 == "bsmc"' "$out/summary.csv" | wc -l)
+  s=$(awk -F, 'NR > 1 && $1 == "bsmc" && $2 == 1' "$out/errors.csv" | wc -l)
+  [[ $(data_rows "$out/errors.csv") -eq $((2 * u * s)) && $s -gt 0 ]] ||
+    fail "errors.csv has $(data_rows "$out/errors.csv") rows, expected 2 x $u x $s"
+  run "$file" --out "$WORK/out_one" --controllers bsmc --quiet
+  expect_status 0
+  [[ $(tail -n +2 "$WORK/out_one/states.csv" | cut -d, -f1 | sort -u) == bsmc ]] ||
+    fail "--controllers bsmc: states.csv has other controllers"
+}
+
+# --quiet: nothing on stdout (and nothing on stderr for a clean scenario), files still written.
+case_quiet() {
+  run "$1" --out "$WORK/out" --quiet
+  expect_status 0
+  expect_empty_stdout
+  expect_empty_stderr
+  expect_outputs "$WORK/out"
+}
+
+# Without --out the files go to results/<name>/ under the working directory, nowhere else.
+case_default_out() {
+  local name
+  name=$(yaml_value "$1" name)
+  run "$1" --quiet
+  expect_status 0
+  expect_outputs "$WORK/cwd/results/$name"
+  local other
+  other=$(cd "$WORK/cwd" && find . -mindepth 1 -not -path ./results -not -path "./results/$name" \
+    -not -path "./results/$name/*")
+  [[ -z $other ]] || fail "files outside results/$name/: $other"
+}
+
+# A valid but questionable scenario of tests/cli/warn/: the status of its '# status:' line, a
+# FILE:LINE:COLUMN: warning: line on stderr, no error line.
+case_warn() {
+  local file=$1 expect place text status
+  expect=$(header_value "$file" expect) status=$(header_value "$file" status)
+  place=${expect%% *} text=${expect#* }
+  text=${text#warning: }
+  run "$file" --out "$WORK/out" --quiet
+  expect_status "${status:-0}"
+  expect_one_stderr_line "$file:$place: warning: " "$text"
+  expect_outputs "$WORK/out"
+}
+
+# A scenario of tests/cli/diverge/ that diverges: exit 3; the traces are written up to the
+# divergence; summary.csv's diverged_at is filled exactly for the listed controller/UAV
+# pairs; stderr names each of them with the same time.
+case_diverge() {
+  local file=$1 out=$WORK/out expected got odt dur s
+  expected=$(header_value "$file" diverges | tr ' ' '\n' | sed '/^$/d' | sort | tr '\n' ' ')
+  run "$file" --out "$out" --quiet
+  expect_status 3
+  expect_outputs "$out"
+  [[ -f $out/summary.csv ]] || return
+  got=$(awk -F, 'NR > 1 && $7 != "" {print $1 "/" $2}' "$out/summary.csv" | sort | tr '\n' ' ')
+  [[ $got == "$expected" ]] || fail "summary.csv says [$got] diverged, expected [$expected]"
+  local pair ctrl uav at said div=""
+  for pair in $got; do
+    ctrl=${pair%/*} uav=${pair#*/}
+    at=$(awk -F, -v c="$ctrl" -v u="$uav" '$1 == c && $2 == u {print $7}' "$out/summary.csv")
+    said=$(sed -n "s/^formation_sim: $ctrl UAV $uav diverged at t = \([^ ]*\) s.*/\1/p" "$ERR")
+    if [[ -z $said ]]; then
+      fail "stderr does not say that $ctrl UAV $uav diverged"
+    elif ! awk -v a="$at" -v b="$said" 'BEGIN { exit !((a - b) ^ 2 <= (1e-5 * a) ^ 2 + 1e-12) }'; then
+      fail "stderr says $ctrl UAV $uav diverged at $said s, summary.csv at $at s"
+    fi
+    div="$div $ctrl,$uav=$at"
+  done
+  [[ $(grep -c ' diverged at t = ' "$ERR") -eq $(echo $got | wc -w) ]] ||
+    fail "stderr reports $(grep -c ' diverged at t = ' "$ERR") divergences, summary.csv $(echo $got | wc -w)"
+  odt=$(yaml_value "$out/scenario.yaml" output_dt) dur=$(yaml_value "$out/scenario.yaml" duration)
+  s=$(awk -v T="$dur" -v o="$odt" 'BEGIN { n = 0; while (n * o < T - 1e-9 * o) n++; print n }')
+  local pairs
+  pairs=$(tail -n +2 "$out/summary.csv" | cut -d, -f1,2 | tr '\n' ' ')
+  for f in $TRACES; do check_trace "$out/$f" "$odt" "$dur" "$s" "$pairs" "$div"; done
+}
+
+# The echoed scenario.yaml repeats the run: same results, same echo.
+case_echo() {
+  run "$1" --out "$WORK/first" --quiet
+  expect_status 0
+  [[ -f $WORK/first/scenario.yaml ]] || { fail "no scenario.yaml written"; return; }
+  run "$WORK/first/scenario.yaml" --out "$WORK/second" --quiet
+  expect_status 0
+  expect_empty_stderr
+  for f in $OUTPUTS; do
+    cmp -s "$WORK/first/$f" "$WORK/second/$f" || fail "$f differs when the echoed scenario.yaml is run"
+  done
+}
+
+# The result does not depend on the thread count.
+case_threads() {
+  local n
+  for n in 1 2 3; do
+    run "$1" --out "$WORK/threads_$n" --quiet --threads $n
+    expect_status 0
+  done
+  for n in 2 3; do
+    for f in $OUTPUTS; do
+      cmp -s "$WORK/threads_1/$f" "$WORK/threads_$n/$f" || fail "$f differs between --threads 1 and --threads $n"
+    done
+  done
+}
+
+# Files are written aside and renamed: no temporaries (names starting with '.') remain, after
+# a run, after a rerun into the same folder, and after a run whose renaming fails.
+case_atomic() {
+  local out=$WORK/out left
+  run "$1" --out "$out" --quiet
+  expect_status 0
+  run "$1" --out "$out" --quiet
+  expect_status 0
+  expect_outputs "$out"
+  # summary.csv cannot be replaced (a folder is in the way): "anything else", exit 1.
+  rm -rf "$WORK/blocked" && mkdir -p "$WORK/blocked/summary.csv"
+  run "$1" --out "$WORK/blocked" --quiet
+  expect_status 1
+  expect_one_stderr_line "formation_sim: error: " "summary.csv"
+  left=$(find "$WORK/blocked" -name '.*')
+  [[ -z $left ]] || fail "temporaries left behind after a failed write: $left"
+  # The output folder is a regular file: exit 1, the file untouched.
+  echo "not a folder" >"$WORK/a_file"
+  run "$1" --out "$WORK/a_file" --quiet
+  expect_status 1
+  expect_one_stderr_line "formation_sim: error: " "cannot create the output folder"
+  [[ $(cat "$WORK/a_file") == "not a folder" ]] || fail "--out FILE changed the file"
+  left=$(find "$WORK" -maxdepth 1 -name '.*')
+  [[ -z $left ]] || fail "temporaries left behind: $left"
+}
+
+# A scenario of config/ against its golden summary (tests/golden/NAME.csv, NAME.status).
+case_golden() {
+  local file=$1 golden=$2 status
+  [[ -f $golden.csv && -f $golden.status ]] ||
+    { fail "no golden $golden.csv/.status: run scripts/update_goldens.sh --yes BUILD_DIR and review"; return; }
+  status=$(tr -d '[:space:]' <"$golden.status")
+  run "$file" --out "$WORK/out" --quiet
+  expect_status "$status"
+  [[ -f $WORK/out/summary.csv ]] || { fail "no summary.csv written"; return; }
+  [[ -n $COMPARE ]] || { fail "no --compare program"; return; }
+  "$COMPARE" "$golden.csv" "$WORK/out/summary.csv" --rel 1e-6 --abs 1e-9 ||
+    fail "summary.csv differs from the golden $golden.csv (if intended: scripts/update_goldens.sh, and justify the diff)"
+}
+
+# compare_summary itself: what it must accept and what it must reject.
+case_compare() {
+  local g=$WORK/golden.csv
+  printf '%s\n' "${HEADER[summary.csv]}" "rbf_bsmc,1,0.5,1e-12,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5" >"$g"
+  # expect_compare STATUS WHAT ROW1 ROW2: compare_summary on the golden and these two rows.
+  expect_compare() {
+    printf '%s\n' "${HEADER[summary.csv]}" "$3" "$4" >"$WORK/actual.csv"
+    "$COMPARE" "$g" "$WORK/actual.csv" >/dev/null 2>"$WORK/compare.err"
+    local rc=$?
+    [[ $rc -eq $1 ]] || fail "compare_summary: $2: exit status $rc, expected $1 ($(head -n 1 "$WORK/compare.err"))"
+  }
+  expect_compare 0 "identical" "rbf_bsmc,1,0.5,1e-12,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 0 "relative 5e-7, other spellings" "rbf_bsmc,1,0.50000025,1.0e-12,2,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 0 "absolute 5e-10 near zero" "rbf_bsmc,1,0.5,5e-10,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "relative 2e-6" "rbf_bsmc,1,0.500001,1e-12,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "absolute 2e-9 near zero" "rbf_bsmc,1,0.5,2e-9,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "a filled cell empty" "rbf_bsmc,1,0.5,1e-12,2.0,," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "an empty cell filled" "rbf_bsmc,1,0.5,1e-12,2.0,1.25,0" "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "another uav" "rbf_bsmc,2,0.5,1e-12,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "another controller" "rbf_bsmc,1,0.5,1e-12,2.0,1.25," "smc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "uav spelled differently" "rbf_bsmc,1.0,0.5,1e-12,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "a cell missing" "rbf_bsmc,1,0.5,1e-12,2.0,1.25" "bsmc,1,0.75,0.25,3.0,,1.5"
+  expect_compare 1 "nan for a number" "rbf_bsmc,1,nan,1e-12,2.0,1.25," "bsmc,1,0.75,0.25,3.0,,1.5"
+  printf '%s\n' "${HEADER[summary.csv]}" "rbf_bsmc,1,0.5,1e-12,2.0,1.25," >"$WORK/short.csv"
+  "$COMPARE" "$g" "$WORK/short.csv" >/dev/null 2>&1 && fail "compare_summary: a missing row is accepted"
+  sed '1s/rmse,/rmse_all,/' "$g" >"$WORK/header.csv"
+  "$COMPARE" "$g" "$WORK/header.csv" >/dev/null 2>&1 && fail "compare_summary: another header is accepted"
+  "$COMPARE" "$g" "$WORK/no_such.csv" >/dev/null 2>&1
+  [[ $? -eq 2 ]] || fail "compare_summary: an unreadable file does not give exit status 2"
+}
+
+case "$CASE" in
+  bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | golden | compare)
+    "case_$CASE" "$@" ;;
+  *) fail "unknown case '$CASE'" ;;
+esac
+finish
