@@ -1,6 +1,7 @@
 // Batch files: strict loader, run construction, runs.csv rows, statistics and aggregate.csv.
 // The runner, the progress display, sharding and merging are in batch_run.cpp.
 #include "batch.hpp"
+#include "text.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -24,37 +25,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr long kMaxRuns = 100000000;  // 1e8: far beyond any real campaign; guards against typos
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
-  for (const auto& c : candidates) {
-    const std::size_t d = editDistance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  return best.empty() ? "" : " (did you mean '" + best + "'?)";
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string out;
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
-  return out;
-}
 
 Place placeOf(const YAML::Mark& m) { return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1}; }
 Place placeOf(const YAML::Node& n) { return n.IsDefined() ? placeOf(n.Mark()) : Place{}; }

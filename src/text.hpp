@@ -1,0 +1,17 @@
+#pragma once
+// Small text helpers shared by the scenario and batch loaders' error messages.
+#include <string>
+#include <vector>
+
+namespace formation::sim {
+
+/// Levenshtein distance.
+std::size_t editDistance(const std::string& a, const std::string& b);
+
+/// " (did you mean 'X'?)" for the closest candidate within a few edits, or "".
+std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates);
+
+/// The items joined with `sep`.
+std::string join(const std::vector<std::string>& items, const char* sep = ", ");
+
+}  // namespace formation::sim
