@@ -30,45 +30,60 @@ void appendV3(std::string& out, const V3& v) {
   }
 }
 
-void rowPrefix(std::string& out, const UavRun& r, double t) {
-  out += r.controller;
-  out += ',';
-  out += std::to_string(r.uav);
-  out += ',';
+// "controller,uav," of a run, built once per run.
+std::string runPrefix(const UavRun& r) { return r.controller + "," + std::to_string(r.uav) + ","; }
+
+void rowPrefix(std::string& out, const std::string& prefix, double t) {
+  out += prefix;
   appendNumber(out, t);
+}
+
+// A capacity guess for a CSV of `columns` numbers per sample (about 20 characters each).
+std::size_t csvCapacity(const std::vector<UavRun>& runs, std::size_t columns) {
+  std::size_t rows = 0;
+  for (const auto& r : runs) rows += r.samples.size();
+  return rows * (columns * 20 + 16) + 256;
 }
 
 std::string errorsCsv(const std::vector<UavRun>& runs) {
   std::string o = "controller,uav,t,ex,ey,ez,norm\n";
-  for (const auto& r : runs)
+  o.reserve(csvCapacity(runs, 5));
+  for (const auto& r : runs) {
+    const std::string prefix = runPrefix(r);
     for (const auto& s : r.samples) {
-      rowPrefix(o, r, s.t);
+      rowPrefix(o, prefix, s.t);
       appendV3(o, s.error);
       o += ',';
       appendNumber(o, s.error.norm());
       o += '\n';
     }
+  }
   return o;
 }
 
 std::string disturbanceCsv(const std::vector<UavRun>& runs) {
   std::string o = "controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z\n";
-  for (const auto& r : runs)
+  o.reserve(csvCapacity(runs, 7));
+  for (const auto& r : runs) {
+    const std::string prefix = runPrefix(r);
     for (const auto& s : r.samples) {
-      rowPrefix(o, r, s.t);
+      rowPrefix(o, prefix, s.t);
       appendV3(o, s.disturbance);
       appendV3(o, s.estimate);
       o += '\n';
     }
+  }
   return o;
 }
 
 std::string statesCsv(const std::vector<UavRun>& runs) {
   std::string o =
       "controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi\n";
-  for (const auto& r : runs)
+  o.reserve(csvCapacity(runs, 18));
+  for (const auto& r : runs) {
+    const std::string prefix = runPrefix(r);
     for (const auto& s : r.samples) {
-      rowPrefix(o, r, s.t);
+      rowPrefix(o, prefix, s.t);
       appendV3(o, s.state.position);
       appendV3(o, s.state.velocity);
       appendV3(o, s.state.euler);
@@ -80,6 +95,7 @@ std::string statesCsv(const std::vector<UavRun>& runs) {
       appendV3(o, s.torque);
       o += '\n';
     }
+  }
   return o;
 }
 
