@@ -119,6 +119,15 @@ int runMain(int argc, char** argv) {
     const std::vector<UavRun> runs = runScenario(s, options);
     writeOutputs(out, s, runs);
     if (!quiet) printSummary(std::cout, s, runs);
+    for (const auto& r : runs) {  // what the step reports counted, so that nothing passes silently
+      if (quiet) break;
+      const Metrics& m = r.metrics;
+      if (m.converter_singular_steps || m.thrust_limited_steps || m.solver_warning_steps)
+        std::cerr << "formation_sim: note: " << r.controller << " UAV " << r.uav << ": "
+                  << m.thrust_limited_steps << " steps with the thrust clamped to its limits, "
+                  << m.converter_singular_steps << " with uz + g = 0 (no thrust direction), "
+                  << m.solver_warning_steps << " with the QP stopped at its iteration cap\n";
+    }
     bool diverged = false;
     for (const auto& r : runs)
       if (r.diverged()) {

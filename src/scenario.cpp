@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -56,6 +57,13 @@ LeaderTrajectory<double> LeaderSpec::build() const {
 }
 
 namespace {
+
+/// A number for a message: 6 significant digits.
+std::string approx(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
 
 /// Reads one YAML file with positions for every message.
 class Reader {
@@ -470,7 +478,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
       const double weight = s.vehicle.mass * s.vehicle.gravity;
       if (s.plant.thrust_max < weight)
         r.warn(tl, "plant.thrust_limits: the maximum thrust " + formatDouble(s.plant.thrust_max) +
-                       " N is below the vehicle's weight " + formatDouble(weight) + " N: it cannot hover",
+                       " N is below the vehicle's weight " + approx(weight) + " N: it cannot hover",
                warnings);
     }
   }
@@ -517,9 +525,9 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
       }
     }
     if (worst > weight)
-      r.warn(wind, "wind: the vertical wind reaches " + formatDouble(std::round(worst * 1000) / 1000) + " N at t = " +
-                       formatDouble(std::round(when * 1000) / 1000) + " s, above the vehicle's weight " +
-                       formatDouble(weight) + " N: holding position then needs negative thrust",
+      r.warn(wind, "wind: the vertical wind reaches " + approx(worst) + " N at t = " +
+                       approx(when) + " s, above the vehicle's weight " +
+                       approx(weight) + " N: holding position then needs negative thrust",
              warnings);
   }
 

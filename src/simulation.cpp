@@ -57,7 +57,11 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
     }
     const QuadrotorState<double> before = data.state;
     const StepReport rep = step(model, data, ref, wind, t);
-    if (rep.converter != ConverterStatus::ok) ++m.converter_singular_steps;
+    if (!rep.finite) {  // a non-finite control signal or state: diverged in this step
+      m.diverged_at = t;
+      break;
+    }
+    if (rep.converter == ConverterStatus::vertical_singular) ++m.converter_singular_steps;
     if (rep.thrust_limited) ++m.thrust_limited_steps;
     if (rep.control != ControlStatus::ok) ++m.solver_warning_steps;
     if (k % stride != 0) continue;

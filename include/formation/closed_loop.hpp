@@ -13,6 +13,7 @@
 /// converter's commanded angles and thrust (the authors' wiring): xi_dd = U + d/m exactly
 /// when thrust is unlimited; the attitude loop then runs beside it without touching position.
 
+#include <cmath>
 #include <cstdint>
 
 #include "formation/attitude_control.hpp"
@@ -48,7 +49,7 @@ template <class Controller> struct UavData {
 
 /// Result of one closed-loop step.
 struct StepReport {
-  bool finite = true;                                    ///< the state is finite after the step
+  bool finite = true;  ///< the state and every signal of the step (U, D_hat, thrust, torques) are finite
   ConverterStatus converter = ConverterStatus::ok;
   ControlStatus control = ControlStatus::ok;
   bool thrust_limited = false;                           ///< thrust was clamped at some substep
@@ -113,7 +114,9 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
         bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
     integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
   }
-  report.finite = data.state.allFinite();
+  report.finite = data.state.allFinite() && data.position_output.U.allFinite() &&
+                  data.position_output.D_hat.allFinite() && std::isfinite(data.input.thrust) &&
+                  data.input.torque.allFinite();
   return report;
 }
 

@@ -10,6 +10,7 @@
 /// divide: it reports ConverterStatus::vertical_singular (see convertToAttitude).
 
 #include <cmath>
+#include <limits>
 
 #include "formation/types.hpp"
 
@@ -18,6 +19,7 @@ namespace formation {
 enum class ConverterStatus {
   ok = 0,
   vertical_singular,  ///< |uz + g| below the threshold: no thrust direction realises U
+  non_finite_input,   ///< U or psi_d is not finite: the outputs are NaN
 };
 
 template <class Scalar> struct AttitudeCommand {
@@ -41,6 +43,11 @@ AttitudeCommand<Scalar> convertToAttitude(Scalar mass, NonDeducedT<Scalar> gravi
   const Scalar a = U.x() * cpsi + U.y() * spsi;  // demand along the heading
   const Scalar b = U.x() * spsi - U.y() * cpsi;  // demand across it
   const Scalar w = U.z() + gravity;
+  if (!U.allFinite() || !std::isfinite(psi_d)) {
+    cmd.phi = cmd.theta = cmd.thrust = std::numeric_limits<Scalar>::quiet_NaN();
+    cmd.status = ConverterStatus::non_finite_input;
+    return cmd;
+  }
   if (!(std::abs(w) > singular_threshold)) {
     const Scalar half_pi = Scalar(M_PI / 2);
     cmd.theta = a > 0 ? half_pi : (a < 0 ? -half_pi : Scalar(0));

@@ -1,4 +1,4 @@
-# expect: 12:3 warning: wind: the vertical wind reaches 8.0 N
+# expect: 12:3 warning: wind: the vertical wind reaches 8 N
 # status: 0
 # Valid but questionable: an upward wind of 8 N on a 0.68 kg vehicle (weight 6.67 N).
 name: warn_wind
