@@ -206,3 +206,12 @@ TEST_CASE("every wind shape at known times", "[wind]") {
   sum.scale(2.0);
   CHECK((sum(t) - 2 * expected).norm() < 1e-12);
 }
+
+TEST_CASE("converter propagates a non-finite U as NaN and says so", "[converter]") {
+  const auto c = convertToAttitude(1.0, 9.81, V3(std::nan(""), 0, 0), 0.0);
+  CHECK(c.status == ConverterStatus::non_finite_input);
+  CHECK(std::isnan(c.thrust));
+  CHECK(std::isnan(c.theta));
+  const auto d = convertToAttitude(1.0, 9.81, V3(0, 0, 1), std::numeric_limits<double>::infinity());
+  CHECK(d.status == ConverterStatus::non_finite_input);
+}
