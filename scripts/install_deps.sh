@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
-# Installs, idempotently, the Debian packages that building, testing and plotting need.
-# Run as root on a fresh Debian machine (CI does), or with sudo.
-#   bash scripts/install_deps.sh            # build + test + benchmarks
-#   bash scripts/install_deps.sh --plot     # also python3-matplotlib for the figures
+# Installs, idempotently, the Debian packages that building, testing, benchmarking and
+# plotting need. Run as root on a fresh Debian machine (CI does), or as a user with sudo.
+#   bash scripts/install_deps.sh              # everything (the figures need python3-matplotlib)
+#   bash scripts/install_deps.sh --no-plot    # only what the C++ build and its tests need
 set -euo pipefail
 
 packages=(cmake g++ make libeigen3-dev libyaml-cpp-dev catch2 libbenchmark-dev)
+plot=(python3 python3-matplotlib python3-numpy)
 for arg in "$@"; do
   case "$arg" in
-    --plot) packages+=(python3-matplotlib python3-numpy) ;;
-    *) echo "install_deps.sh: unknown option '$arg' (known: --plot)" >&2; exit 2 ;;
+    --no-plot) plot=() ;;
+    --plot) ;;  # the default; accepted for older instructions
+    *) echo "install_deps.sh: unknown option '$arg' (known: --no-plot)" >&2; exit 2 ;;
   esac
 done
+packages+=("${plot[@]}")
 
 missing=()
 for p in "${packages[@]}"; do

@@ -99,7 +99,7 @@ def ensure_matplotlib():
         except OSError:
             pass
     fail(f"matplotlib is not available to {sys.executable or 'this python'}; "
-         f"install it with: sudo bash scripts/install_deps.sh --plot")
+         f"install it with: sudo bash scripts/install_deps.sh")
 
 
 # ----------------------------------------------------------------------------------------
