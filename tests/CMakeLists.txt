@@ -53,3 +53,14 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch/CMakeLists.txt AND TARGET formation_sim)
   add_subdirectory(batch)
 endif()
+if(TARGET formation_sim)
+  # ... and on a scenario it has never seen: five UAVs, two controllers, another wind.
+  add_test(NAME plot_results_unseen_input
+    COMMAND $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_SOURCE_DIR}/scripts/five_uavs.yaml
+            --out ${CMAKE_CURRENT_BINARY_DIR}/plot_unseen_input --quiet)
+  set_tests_properties(plot_results_unseen_input PROPERTIES FIXTURES_SETUP plot_unseen_input)
+  add_test(NAME plot_results_unseen
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_results.sh
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_unseen_input ${CMAKE_CURRENT_BINARY_DIR}/plot_unseen_scratch)
+  set_tests_properties(plot_results_unseen PROPERTIES FIXTURES_REQUIRED plot_unseen_input SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
