@@ -2,6 +2,7 @@
 // The runner, the progress display, sharding and merging are in batch_run.cpp.
 #include "batch.hpp"
 #include "text.hpp"
+#include "yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -29,44 +30,12 @@ constexpr long kMaxRuns = 100000000;  // 1e8: far beyond any real campaign; guar
 Place placeOf(const YAML::Mark& m) { return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1}; }
 Place placeOf(const YAML::Node& n) { return n.IsDefined() ? placeOf(n.Mark()) : Place{}; }
 
-/// Reads the batch file, with its positions for every message.
-class BatchReader {
+/// Reads the batch file: the scenario loader's strict reader plus batch-only shapes.
+class BatchReader : public YamlReader {
  public:
-  explicit BatchReader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const Place& p, const std::string& what) const { throw InputError(file_, p.line, p.column, what); }
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
-    if (at.IsDefined() && at.IsNull())  // an empty value is marked at the next token: use its key
-      for (const auto& [value, key] : empty_values_)
-        if (value.is(at)) fail(placeOf(key), what);
-    fail(placeOf(at), what);
-  }
-
-  /// Remembers the key of every empty value (`key:` with nothing after it) under `node`.
-  void indexEmptyValues(const YAML::Node& node, int depth = 0) {
-    if (depth > 64) return;
-    if (node.IsMap()) {
-      for (auto it = node.begin(); it != node.end(); ++it) {
-        if (it->second.IsNull()) empty_values_.emplace_back(it->second, it->first.Mark());
-        indexEmptyValues(it->second, depth + 1);
-      }
-    } else if (node.IsSequence()) {
-      for (const auto& item : node) indexEmptyValues(item, depth + 1);
-    }
-  }
-
-  void checkMap(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
-    if (!node.IsMap()) fail(node, (path.empty() ? std::string("the batch file") : path) + ": expected a mapping");
-    std::set<std::string> seen;
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      if (!it->first.IsScalar()) fail(it->first, (path.empty() ? std::string("the batch file") : path) + ": keys must be plain words");
-      const std::string key = it->first.Scalar();
-      const std::string full = path.empty() ? key : path + "." + key;
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        fail(it->first, "unknown key '" + full + "'" + didYouMean(key, allowed) + "; expected one of: " + join(allowed));
-      if (!seen.insert(key).second) fail(it->first, "duplicate key '" + full + "'");
-    }
-  }
+  explicit BatchReader(std::string file) : YamlReader(std::move(file), "the batch file") {}
+  using YamlReader::fail;
+  [[noreturn]] void fail(const Place& p, const std::string& what) const { throw InputError(file(), p.line, p.column, what); }
 
   /// A mapping whose keys are dotted scenario keys: returns (key node, value node) pairs in order.
   std::vector<std::pair<YAML::Node, YAML::Node>> dottedMap(const YAML::Node& node, const std::string& path) const {
@@ -87,18 +56,6 @@ class BatchReader {
     return out;
   }
 
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key + ": expected a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key + ": expected a number, got '" + n.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) fail(n, key + ": expected a finite number, got '" + n.Scalar() + "'");
-    return v;
-  }
-
   std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& key, std::uint64_t min_value,
                                 std::uint64_t max_value) const {
     if (!n.IsScalar()) fail(n, key + ": expected an integer");
@@ -113,17 +70,6 @@ class BatchReader {
                   ", got " + text);
     return v;
   }
-
-  std::string string(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key + ": expected a string");
-    return n.Scalar();
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  std::vector<std::pair<YAML::Node, YAML::Mark>> empty_values_;
 };
 
 /// Numbers in shortest round-trip form, other scalars as written; sequences/maps in flow style.
