@@ -61,9 +61,12 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import formation_py  # noqa: E402
+from formation_py import InputError, ensure_modules, write_atomically  # noqa: E402
+
 PROG = "analyze_reproduction.py"
 REEXEC_GUARD = "FORMATION_ANALYZE_REPRODUCTION_REEXEC"
-SYSTEM_PYTHON = "/usr/bin/python3"
 NONE = "—"
 DISPLAY = {"rbf_bsmc": "RBF-BSMC", "bsmc": "BSMC", "smc": "SMC", "mpc": "MPC"}
 
@@ -79,34 +82,19 @@ MPC_KNOWN_KEYS = {"horizon", "prediction_dt", "q_position", "q_velocity", "r_inp
                   "u_min", "u_max", "max_iterations", "tolerance", "warm_start"}
 
 
-class InputError(Exception):
-    """Bad input: reported as one line, exit status 2."""
-
-
 def fail(msg, status=2):
-    print(f"{PROG}: error: {' '.join(str(msg).split())}", file=sys.stderr)
-    sys.exit(status)
+    formation_py.fail(PROG, msg, status)
 
 
 def ensure_numpy():
-    try:
-        import numpy  # noqa: F401
-        return
-    except ImportError:
-        pass
-    here = os.path.realpath(sys.executable) if sys.executable else ""
-    if (os.environ.get(REEXEC_GUARD) != "1" and os.path.isfile(SYSTEM_PYTHON)
-            and os.access(SYSTEM_PYTHON, os.X_OK) and os.path.realpath(SYSTEM_PYTHON) != here):
-        env = dict(os.environ)
-        env[REEXEC_GUARD] = "1"
-        sys.stdout.flush()
-        sys.stderr.flush()
+    def try_import():
         try:
-            os.execve(SYSTEM_PYTHON, [SYSTEM_PYTHON, os.path.abspath(__file__)] + sys.argv[1:], env)
-        except OSError:
-            pass
-    fail(f"numpy is not available to {sys.executable or 'this python'}; "
-         f"install it with: sudo apt-get install python3-numpy (or sudo bash scripts/install_deps.sh --plot)")
+            import numpy  # noqa: F401
+            return True
+        except ImportError:
+            return False
+
+    ensure_modules(PROG, __file__, try_import, "numpy", REEXEC_GUARD)
 
 
 # ----------------------------------------------------------------------------------------
@@ -1051,12 +1039,8 @@ def main():
     if not args.out:
         sys.stdout.write(text)
         return
-    tmp = args.out + ".tmp"
     try:
-        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-        with open(tmp, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, args.out)
+        write_atomically(args.out, text)
     except OSError as e:
         fail(f"{args.out}: cannot write: {e.strerror}", 1)
     print(f"{PROG}: wrote {args.out} ({len(results)} folder(s))")

@@ -21,19 +21,18 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import formation_py  # noqa: E402
+from formation_py import InputError, write_atomically  # noqa: E402
+
 PROG = "metrics_table.py"
 COLUMNS = ["controller", "uav", "rmse", "rmse_settled", "max_settled", "dhat_rmse_settled", "diverged_at"]
 NONE = "—"  # an empty field: no estimator, or no sample at t >= settle_time (diverged before)
 NUMERIC = ["rmse", "rmse_settled", "max_settled", "dhat_rmse_settled", "diverged_at"]
 
 
-class InputError(Exception):
-    pass
-
-
 def fail(msg, status=2):
-    print(f"{PROG}: error: {' '.join(str(msg).split())}", file=sys.stderr)
-    sys.exit(status)
+    formation_py.fail(PROG, msg, status)
 
 
 def fmt(text, empty, zeros=True):
@@ -176,13 +175,8 @@ def main():
     if not args.out:
         sys.stdout.write(text)
         return
-    tmp = args.out + ".tmp"
     try:
-        parent = os.path.dirname(os.path.abspath(args.out))
-        os.makedirs(parent, exist_ok=True)
-        with open(tmp, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, args.out)
+        write_atomically(args.out, text)
     except OSError as e:
         fail(f"{args.out}: cannot write: {e.strerror}", 1)
     print(f"{PROG}: wrote {args.out} ({nrows} rows)")

@@ -36,9 +36,12 @@ import os
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import formation_py  # noqa: E402
+from formation_py import InputError, ensure_modules, write_atomically  # noqa: E402
+
 PROG = "plot_results.py"
 REEXEC_GUARD = "FORMATION_PLOT_RESULTS_REEXEC"
-SYSTEM_PYTHON = "/usr/bin/python3"
 FIGURES = ("trajectories_3d.png", "errors.png", "disturbance.png", "wind.png", "errors_norm.png")
 
 COLUMNS = {
@@ -63,14 +66,8 @@ UAV_LINESTYLES = ["-", "--", ":", "-.", (0, (6, 1.5, 1, 1.5, 1, 1.5)), (0, (9, 3
                   (0, (4, 1, 1, 1, 1, 1, 1, 1)), (0, (6, 3, 1, 3)), (0, (2, 4))]
 
 
-class InputError(Exception):
-    """Bad input: reported as one line, exit status 2."""
-
-
 def fail(msg, status=2):
-    msg = " ".join(str(msg).split())  # one line
-    print(f"{PROG}: error: {msg}", file=sys.stderr)
-    sys.exit(status)
+    formation_py.fail(PROG, msg, status)
 
 
 # ----------------------------------------------------------------------------------------
@@ -79,27 +76,18 @@ def fail(msg, status=2):
 def ensure_matplotlib():
     if "MPLCONFIGDIR" not in os.environ and not os.access(os.path.expanduser("~"), os.W_OK):
         os.environ["MPLCONFIGDIR"] = tempfile.mkdtemp(prefix="mpl-")  # quiet, no cache warning
-    try:
-        import numpy  # noqa: F401
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot  # noqa: F401
-        return
-    except ImportError:
-        pass
-    here = os.path.realpath(sys.executable) if sys.executable else ""
-    if (os.environ.get(REEXEC_GUARD) != "1" and os.path.isfile(SYSTEM_PYTHON)
-            and os.access(SYSTEM_PYTHON, os.X_OK) and os.path.realpath(SYSTEM_PYTHON) != here):
-        env = dict(os.environ)
-        env[REEXEC_GUARD] = "1"
-        sys.stdout.flush()
-        sys.stderr.flush()
+
+    def try_import():
         try:
-            os.execve(SYSTEM_PYTHON, [SYSTEM_PYTHON, os.path.abspath(__file__)] + sys.argv[1:], env)
-        except OSError:
-            pass
-    fail(f"matplotlib is not available to {sys.executable or 'this python'}; "
-         f"install it with: sudo bash scripts/install_deps.sh")
+            import numpy  # noqa: F401
+            import matplotlib
+            matplotlib.use("Agg")
+            import matplotlib.pyplot  # noqa: F401
+            return True
+        except ImportError:
+            return False
+
+    ensure_modules(PROG, __file__, try_import, "matplotlib", REEXEC_GUARD)
 
 
 # ----------------------------------------------------------------------------------------
@@ -352,10 +340,7 @@ def finish(fig, path, dpi, top_in, bottom_in=0.0, right_in=0.0, tight=True):
                 break
     except Exception:  # no Pillow, or an old one: keep matplotlib's PNG
         pass
-    tmp = path + ".tmp"
-    with open(tmp, "wb") as f:
-        f.write(data)
-    os.replace(tmp, path)
+    write_atomically(path, data)
 
 
 def head_in(run, lines=1):

@@ -1,0 +1,52 @@
+"""Shared pieces of the project's Python scripts (plot_results.py, metrics_table.py,
+analyze_reproduction.py): one-line errors, finding an interpreter that has the needed Debian
+modules, atomic writes. Standard library only."""
+
+import os
+import sys
+
+# Debian's interpreter: the one python3-matplotlib and python3-numpy install into. The python3
+# on PATH may be another one (pyenv, a venv) without them.
+SYSTEM_PYTHON = "/usr/bin/python3"
+
+
+class InputError(Exception):
+    """Bad input: reported as one line, exit status 2."""
+
+
+def fail(prog, msg, status=2):
+    """Prints `PROG: error: MSG` as one line on stderr and exits with `status`."""
+    print(f"{prog}: error: {' '.join(str(msg).split())}", file=sys.stderr)
+    sys.exit(status)
+
+
+def ensure_modules(prog, script, try_import, what, guard):
+    """Returns when try_import() succeeds. Otherwise re-runs `script` with the same arguments
+    under Debian's python3 (once: the environment variable `guard` stops a loop), and when
+    that is not possible fails with one line naming `what` and how to install it."""
+    if try_import():
+        return
+    here = os.path.realpath(sys.executable) if sys.executable else ""
+    if (os.environ.get(guard) != "1" and os.path.isfile(SYSTEM_PYTHON)
+            and os.access(SYSTEM_PYTHON, os.X_OK) and os.path.realpath(SYSTEM_PYTHON) != here):
+        env = dict(os.environ)
+        env[guard] = "1"
+        sys.stdout.flush()
+        sys.stderr.flush()
+        try:
+            os.execve(SYSTEM_PYTHON, [SYSTEM_PYTHON, os.path.abspath(script)] + sys.argv[1:], env)
+        except OSError:
+            pass
+    fail(prog, f"{what} is not available to {sys.executable or 'this python'}; "
+               f"install it with: sudo bash scripts/install_deps.sh")
+
+
+def write_atomically(path, data):
+    """Writes `data` (str or bytes) to `path` through a temporary file and a rename, creating
+    the parent folder. Raises OSError."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    tmp = path + ".tmp"
+    mode, kwargs = ("wb", {}) if isinstance(data, bytes) else ("w", {"encoding": "utf-8"})
+    with open(tmp, mode, **kwargs) as f:
+        f.write(data)
+    os.replace(tmp, path)
