@@ -64,4 +64,7 @@ template <class Scalar_> struct BsmcPositionController {
   }
 };
 
+using Bsmcd = BsmcPositionController<double>;
+using Bsmcf = BsmcPositionController<float>;
+
 }  // namespace formation

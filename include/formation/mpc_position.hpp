@@ -303,4 +303,7 @@ template <class Scalar_> struct MpcPositionController {
   }
 };
 
+using Mpcd = MpcPositionController<double>;
+using Mpcf = MpcPositionController<float>;
+
 }  // namespace formation

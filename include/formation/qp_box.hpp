@@ -513,4 +513,7 @@ template <class Scalar_> class BoxQp {
   Info info_;
 };
 
+using BoxQpd = BoxQp<double>;
+using BoxQpf = BoxQp<float>;
+
 }  // namespace formation

@@ -146,4 +146,7 @@ void integratePlant(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>
 using QuadrotorParamsd = QuadrotorParams<double>;
 using QuadrotorStated = QuadrotorState<double>;
 
+using QuadrotorParamsf = QuadrotorParams<float>;
+using QuadrotorStatef = QuadrotorState<float>;
+
 }  // namespace formation

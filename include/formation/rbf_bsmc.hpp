@@ -34,4 +34,7 @@ template <class Scalar_, int Neurons = Eigen::Dynamic> struct RbfBsmcController 
   }
 };
 
+using RbfBsmcd = RbfBsmcController<double>;
+using RbfBsmcf = RbfBsmcController<float>;
+
 }  // namespace formation

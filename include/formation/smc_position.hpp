@@ -80,4 +80,7 @@ template <class Scalar_> struct SmcPositionController {
   }
 };
 
+using Smcd = SmcPositionController<double>;
+using Smcf = SmcPositionController<float>;
+
 }  // namespace formation

@@ -76,4 +76,6 @@ template <class Scalar> struct NoWind {
 
 using Windd = Wind<double>;
 
+using Windf = Wind<float>;
+
 }  // namespace formation
