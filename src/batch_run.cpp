@@ -33,16 +33,13 @@
 #include "batch.hpp"
 #include "cli.hpp"
 #include "output.hpp"
+#include "text.hpp"
 
 namespace formation::sim {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct UsageError {
-  std::string message;
-};
 
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void onStopSignal(int sig) { g_signal = sig; }
@@ -83,11 +80,6 @@ unsigned availableCpus() {
   }
 #endif
   return std::max(1u, std::thread::hardware_concurrency());
-}
-
-bool parseLong(const std::string& s, long& v) {
-  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
 struct Shard {
@@ -436,10 +428,7 @@ int runBatchCommand(const std::vector<std::string>& args) {
         out_arg = value("--out");
         if (out_arg.empty()) throw UsageError{"--out: expected a folder"};
       } else if (a == "--jobs" || a == "-j") {
-        const std::string v = value("--jobs");
-        long n = 0;
-        if (!parseLong(v, n) || n < 1 || n > 1024) throw UsageError{"--jobs: expected an integer from 1 to 1024, got '" + v + "'"};
-        jobs = static_cast<unsigned>(n);
+        jobs = parseThreadCount("--jobs", value("--jobs"));
       } else if (a == "--shard") {
         shard_text = value("--shard");
       } else if (a == "--traces") {

@@ -9,6 +9,7 @@
 #include "output.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
+#include "text.hpp"
 
 namespace formation::sim {
 
@@ -42,11 +43,14 @@ void printHelp(std::ostream& out) {
          "exit status: 0 done, 2 bad input, 3 a simulation diverged, 1 anything else.\n";
 }
 
-struct UsageError {
-  std::string message;
-};
-
 }  // namespace
+
+unsigned parseThreadCount(const std::string& option, const std::string& value) {
+  long n = 0;
+  if (!parseLong(value, n) || n < 1 || n > 1024)
+    throw UsageError{option + ": expected an integer from 1 to 1024, got '" + value + "'"};
+  return static_cast<unsigned>(n);
+}
 
 int runMain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -78,15 +82,7 @@ int runMain(int argc, char** argv) {
       } else if (a == "--quiet" || a == "-q") {
         quiet = true;
       } else if (a == "--threads") {
-        const std::string v = value("--threads");
-        try {
-          std::size_t used = 0;
-          const long n = std::stol(v, &used);
-          if (used != v.size() || n < 1 || n > 1024) throw std::invalid_argument(v);
-          threads = static_cast<unsigned>(n);
-        } catch (const std::exception&) {
-          throw UsageError{"--threads: expected an integer from 1 to 1024, got '" + v + "'"};
-        }
+        threads = parseThreadCount("--threads", value("--threads"));
       } else if (!a.empty() && a[0] == '-') {
         throw UsageError{"unknown option '" + a + "' (see --help)"};
       } else if (scenario_path.empty()) {

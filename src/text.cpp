@@ -1,6 +1,7 @@
 #include "text.hpp"
 
 #include <algorithm>
+#include <charconv>
 
 namespace formation::sim {
 
@@ -27,6 +28,11 @@ std::string didYouMean(const std::string& word, const std::vector<std::string>& 
     }
   }
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+bool parseLong(const std::string& s, long& v) {
+  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
 std::string join(const std::vector<std::string>& items, const char* sep) {

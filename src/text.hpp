@@ -11,6 +11,9 @@ std::size_t editDistance(const std::string& a, const std::string& b);
 /// " (did you mean 'X'?)" for the closest candidate within a few edits, or "".
 std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates);
 
+/// Parses the whole of `s` as a decimal integer; false if it is not one.
+bool parseLong(const std::string& s, long& v);
+
 /// The items joined with `sep`.
 std::string join(const std::vector<std::string>& items, const char* sep = ", ");
 
