@@ -5,6 +5,8 @@
 
 #include <formation/formation.hpp>
 
+#include "../tests/support/scenario1_wind.hpp"
+
 #ifdef FORMATION_SOURCE_DIR_BENCH
 #include "output.hpp"
 #include "scenario.hpp"
@@ -15,25 +17,7 @@ using namespace formation;
 using V3 = Vec3<double>;
 
 namespace {
-Wind<double> scenario1Wind() {
-  Wind<double> w;
-  for (auto [a, t0] : {std::pair{V3(10, 15, 5), 5.0}, {V3(5, -5, 6), 10.0}, {V3(-4, -9, -5), 15.0}}) {
-    WindComponent<double> c;
-    c.type = WindType::step;
-    c.amplitude = a;
-    c.start = t0;
-    w.components.push_back(c);
-  }
-  WindComponent<double> s;
-  s.type = WindType::sine;
-  s.amplitude = V3(4, -3, 3);
-  s.angular_frequency = M_PI / 3;
-  w.components.push_back(s);
-  s.amplitude = V3(-3, 2, 1);
-  s.angular_frequency = 2 * M_PI / 3;
-  w.components.push_back(s);
-  return w;
-}
+using formation::testing::scenario1Wind;
 
 // One closed-loop step (reference + controller + converter + attitude + RK4 plant), the
 // Scenario 1 spiral and wind, commanded coupling; the clock wraps every 20 s of sim time.

@@ -63,21 +63,14 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import formation_py  # noqa: E402
-from formation_py import InputError, ensure_modules, write_atomically  # noqa: E402
+from formation_py import InputError, ensure_modules  # noqa: E402
 
 PROG = "analyze_reproduction.py"
 REEXEC_GUARD = "FORMATION_ANALYZE_REPRODUCTION_REEXEC"
 NONE = "—"
 DISPLAY = {"rbf_bsmc": "RBF-BSMC", "bsmc": "BSMC", "smc": "SMC", "mpc": "MPC"}
 
-COLUMNS = {
-    "errors.csv": ["controller", "uav", "t", "ex", "ey", "ez", "norm"],
-    "disturbance.csv": ["controller", "uav", "t", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z"],
-    "states.csv": ["controller", "uav", "t", "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi",
-                   "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi", "tau_theta", "tau_psi"],
-    "summary.csv": ["controller", "uav", "rmse", "rmse_settled", "max_settled", "dhat_rmse_settled",
-                    "diverged_at"],
-}
+COLUMNS = formation_py.OUTPUT_COLUMNS
 MPC_KNOWN_KEYS = {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight",
                   "u_min", "u_max", "max_iterations", "tolerance", "warm_start"}
 
@@ -1036,14 +1029,7 @@ def main():
     if len(results) > 1:
         lines += comparison(results)
     text = "\n".join(lines) + "\n"
-    if not args.out:
-        sys.stdout.write(text)
-        return
-    try:
-        write_atomically(args.out, text)
-    except OSError as e:
-        fail(f"{args.out}: cannot write: {e.strerror}", 1)
-    print(f"{PROG}: wrote {args.out} ({len(results)} folder(s))")
+    formation_py.emit_text(PROG, text, args.out, f"{len(results)} folder(s)")
 
 
 if __name__ == "__main__":

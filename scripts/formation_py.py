@@ -10,6 +10,17 @@ import sys
 SYSTEM_PYTHON = "/usr/bin/python3"
 
 
+# The columns of formation_sim's output files (INTERFACES.md "Output files").
+OUTPUT_COLUMNS = {
+    "errors.csv": ["controller", "uav", "t", "ex", "ey", "ez", "norm"],
+    "disturbance.csv": ["controller", "uav", "t", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z"],
+    "states.csv": ["controller", "uav", "t", "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi",
+                   "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi", "tau_theta", "tau_psi"],
+    "summary.csv": ["controller", "uav", "rmse", "rmse_settled", "max_settled", "dhat_rmse_settled",
+                    "diverged_at"],
+}
+
+
 class InputError(Exception):
     """Bad input: reported as one line, exit status 2."""
 
@@ -50,3 +61,16 @@ def write_atomically(path, data):
     with open(tmp, mode, **kwargs) as f:
         f.write(data)
     os.replace(tmp, path)
+
+
+def emit_text(prog, text, out, what):
+    """Writes `text` to stdout, or atomically to the file `out` and says so (`what` describes
+    the content, e.g. "12 rows"); a write error is one line, exit 1."""
+    if not out:
+        sys.stdout.write(text)
+        return
+    try:
+        write_atomically(out, text)
+    except OSError as e:
+        fail(prog, f"{out}: cannot write: {e.strerror}", 1)
+    print(f"{prog}: wrote {out} ({what})")

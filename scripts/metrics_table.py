@@ -23,10 +23,10 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import formation_py  # noqa: E402
-from formation_py import InputError, write_atomically  # noqa: E402
+from formation_py import InputError  # noqa: E402
 
 PROG = "metrics_table.py"
-COLUMNS = ["controller", "uav", "rmse", "rmse_settled", "max_settled", "dhat_rmse_settled", "diverged_at"]
+COLUMNS = formation_py.OUTPUT_COLUMNS["summary.csv"]
 NONE = "—"  # an empty field: no estimator, or no sample at t >= settle_time (diverged before)
 NUMERIC = ["rmse", "rmse_settled", "max_settled", "dhat_rmse_settled", "diverged_at"]
 
@@ -172,14 +172,7 @@ def main():
         text, nrows = table(args.folders, args.label)
     except InputError as e:
         fail(e)
-    if not args.out:
-        sys.stdout.write(text)
-        return
-    try:
-        write_atomically(args.out, text)
-    except OSError as e:
-        fail(f"{args.out}: cannot write: {e.strerror}", 1)
-    print(f"{PROG}: wrote {args.out} ({nrows} rows)")
+    formation_py.emit_text(PROG, text, args.out, f"{nrows} rows")
 
 
 if __name__ == "__main__":

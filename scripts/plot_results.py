@@ -44,14 +44,7 @@ PROG = "plot_results.py"
 REEXEC_GUARD = "FORMATION_PLOT_RESULTS_REEXEC"
 FIGURES = ("trajectories_3d.png", "errors.png", "disturbance.png", "wind.png", "errors_norm.png")
 
-COLUMNS = {
-    "errors.csv": ["controller", "uav", "t", "ex", "ey", "ez", "norm"],
-    "disturbance.csv": ["controller", "uav", "t", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z"],
-    "states.csv": ["controller", "uav", "t", "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi",
-                   "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi", "tau_theta", "tau_psi"],
-    "summary.csv": ["controller", "uav", "rmse", "rmse_settled", "max_settled", "dhat_rmse_settled",
-                    "diverged_at"],
-}
+COLUMNS = formation_py.OUTPUT_COLUMNS
 # The columns the figures use (the others are checked for presence only).
 USED = {
     "errors.csv": ["t", "ex", "ey", "ez", "norm"],

@@ -4,6 +4,8 @@
 
 #include <formation/formation.hpp>
 
+#include "support/scenario1_wind.hpp"
+
 using namespace formation;
 using V3 = Vec3<double>;
 
@@ -67,29 +69,7 @@ Wind<double> constantWind(const V3& force) {
   return Wind<double>{{c}};
 }
 
-// Scenario 1 wind as the authors' model builds it (REFERENCE_NOTES.md).
-Wind<double> scenario1Wind() {
-  Wind<double> w;
-  auto step_at = [&](V3 a, double t0) {
-    WindComponent<double> c;
-    c.type = WindType::step;
-    c.amplitude = a;
-    c.start = t0;
-    w.components.push_back(c);
-  };
-  step_at(V3(10, 15, 5), 5);
-  step_at(V3(5, -5, 6), 10);
-  step_at(V3(-4, -9, -5), 15);
-  WindComponent<double> s;
-  s.type = WindType::sine;
-  s.amplitude = V3(4, -3, 3);
-  s.angular_frequency = M_PI / 3;
-  w.components.push_back(s);
-  s.amplitude = V3(-3, 2, 1);
-  s.angular_frequency = 2 * M_PI / 3;
-  w.components.push_back(s);
-  return w;
-}
+using formation::testing::scenario1Wind;
 
 const AttitudeCoupling kBoth[] = {AttitudeCoupling::commanded, AttitudeCoupling::actual};
 
