@@ -50,14 +50,24 @@ template <class Scalar> Vec3<Scalar> thrustDirection(const Vec3<Scalar>& euler) 
   return Vec3<Scalar>(cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth);
 }
 
+/// Translational acceleration of eq. 2 from the thrust term R e3 ft/m already computed
+/// (`thrust_acceleration`) [m/s^2].
+template <class Scalar>
+Vec3<Scalar> translationalAccelerationFromThrust(const QuadrotorParams<Scalar>& p,
+                                                 const NonDeducedT<Vec3<Scalar>>& thrust_acceleration,
+                                                 const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
+  Vec3<Scalar> a = thrust_acceleration + disturbance_force / p.mass;
+  a.z() -= p.gravity;
+  return a;
+}
+
 /// Translational acceleration of eq. 2 for thrust direction given by `euler` [m/s^2].
 template <class Scalar>
 Vec3<Scalar> translationalAcceleration(const QuadrotorParams<Scalar>& p, const NonDeducedT<Vec3<Scalar>>& euler,
                                        NonDeducedT<Scalar> thrust,
                                        const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
-  Vec3<Scalar> a = thrustDirection(euler) * (thrust / p.mass) + disturbance_force / p.mass;
-  a.z() -= p.gravity;
-  return a;
+  return translationalAccelerationFromThrust(p, Vec3<Scalar>(thrustDirection(euler) * (thrust / p.mass)),
+                                             disturbance_force);
 }
 
 /// Rotational acceleration of eq. 2 [rad/s^2].
@@ -119,23 +129,37 @@ QuadrotorState<Scalar> addScaled(const QuadrotorState<Scalar>& x, Scalar h, cons
 /// Advances the plant by h with the input held (zero-order hold) and the disturbance force
 /// evaluated at each integrator stage: `wind(t)` returns a force [N] in the world frame.
 /// `commanded_euler` is used for the translational dynamics when the coupling is `commanded`.
+///
+/// What does not change between the stages is computed once (the same numbers, bit for bit,
+/// as evaluating stateDerivative at every stage): with commanded coupling the thrust term
+/// R(commanded) e3 ft/m (six trigonometric functions), and RK4's two midpoint stages share
+/// one wind evaluation at t + h/2 (`wind` is a function of time).
 template <class Scalar, class WindFn>
 void integratePlant(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>& options, QuadrotorState<Scalar>& x,
                     const QuadrotorInput<Scalar>& u, const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
                     NonDeducedT<Scalar> t, NonDeducedT<Scalar> h) {
   const bool commanded = options.attitude_coupling == AttitudeCoupling::commanded;
-  auto f = [&](const QuadrotorState<Scalar>& s, Scalar ts) {
-    return stateDerivative(p, s, u, commanded ? commanded_euler : s.euler, Vec3<Scalar>(wind(ts)));
+  const Vec3<Scalar> commanded_thrust = commanded ? Vec3<Scalar>(thrustDirection(commanded_euler) * (u.thrust / p.mass))
+                                                  : Vec3<Scalar>::Zero();
+  auto f = [&](const QuadrotorState<Scalar>& s, const Vec3<Scalar>& force) {
+    QuadrotorState<Scalar> dx;
+    dx.position = s.velocity;
+    dx.velocity = commanded ? translationalAccelerationFromThrust(p, commanded_thrust, force)
+                            : translationalAcceleration(p, s.euler, u.thrust, force);
+    dx.euler = s.euler_rate;
+    dx.euler_rate = rotationalAcceleration(p, s.euler_rate, u.torque);
+    return dx;
   };
   if (options.integrator == Integrator::euler) {
-    x = addScaled(x, h, f(x, t));
+    x = addScaled(x, h, f(x, Vec3<Scalar>(wind(t))));
     return;
   }
   const Scalar half = h / 2;
-  const QuadrotorState<Scalar> k1 = f(x, t);
-  const QuadrotorState<Scalar> k2 = f(addScaled(x, half, k1), t + half);
-  const QuadrotorState<Scalar> k3 = f(addScaled(x, half, k2), t + half);
-  const QuadrotorState<Scalar> k4 = f(addScaled(x, h, k3), t + h);
+  const Vec3<Scalar> wind_half(wind(t + half));
+  const QuadrotorState<Scalar> k1 = f(x, Vec3<Scalar>(wind(t)));
+  const QuadrotorState<Scalar> k2 = f(addScaled(x, half, k1), wind_half);
+  const QuadrotorState<Scalar> k3 = f(addScaled(x, half, k2), wind_half);
+  const QuadrotorState<Scalar> k4 = f(addScaled(x, h, k3), Vec3<Scalar>(wind(t + h)));
   const Scalar w = h / 6;
   x.position += w * (k1.position + 2 * k2.position + 2 * k3.position + k4.position);
   x.velocity += w * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);
