@@ -541,7 +541,7 @@ std::string runsHeader(const BatchSpec& spec) {
   for (const auto& a : spec.grid) h += "," + a.key;
   for (const auto& d : spec.draws) h += "," + d.key;
   if (spec.wind_scale) h += ",wind_scale";
-  h += ",controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at\n";
+  h += ",controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation\n";
   return h;
 }
 

@@ -629,7 +629,7 @@ int runBatchCommand(const std::vector<std::string>& args) {
       writeFileAtomically(out / "shard.yaml", shardYaml(info));
     }
     long diverged = 0;
-    const std::size_t c_div = columns - 1;
+    const std::size_t c_div = columns - 2;  // diverged_at, before min_separation (runsHeader)
     for (const auto& r : rows)
       if (!r.fields[c_div].empty()) ++diverged;
     if (!quiet) {

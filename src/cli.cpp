@@ -8,6 +8,7 @@
 #include "batch.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
+#include "separation.hpp"
 #include "simulation.hpp"
 #include "text.hpp"
 
@@ -21,18 +22,19 @@ void printHelp(std::ostream& out) {
   out << "formation_sim " << kVersion << ": multi-quadrotor formation flight under wind, RBF-BSMC and baselines\n"
          "\n"
          "usage:\n"
-         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--quiet]\n"
+         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--separation] [--quiet]\n"
          "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
          "\n"
          "Runs every listed controller on every UAV of the scenario and writes errors.csv,\n"
-         "disturbance.csv, states.csv, summary.csv and scenario.yaml into DIR\n"
+         "disturbance.csv, states.csv, summary.csv, phases.csv and scenario.yaml into DIR\n"
          "(default results/<name>/).\n"
          "\n"
          "options:\n"
          "  --out DIR            output folder\n"
          "  --controllers LIST   comma-separated subset of: rbf_bsmc,bsmc,smc,mpc\n"
+         "  --separation         also write separation.csv (every pair's distance over time)\n"
          "  --quiet              no summary table on stdout\n"
          "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
          "\n"
@@ -59,7 +61,7 @@ int runMain(int argc, char** argv) {
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
   }
   std::string scenario_path, out_dir, controllers;
-  bool quiet = false, have_controllers = false;
+  bool quiet = false, have_controllers = false, separation = false;
   unsigned threads = 0;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -79,6 +81,8 @@ int runMain(int argc, char** argv) {
       } else if (a == "--controllers") {
         controllers = value("--controllers");
         have_controllers = true;
+      } else if (a == "--separation") {
+        separation = true;
       } else if (a == "--quiet" || a == "-q") {
         quiet = true;
       } else if (a == "--threads") {
@@ -113,7 +117,11 @@ int runMain(int argc, char** argv) {
     RunOptions options;
     options.threads = threads;
     const std::vector<UavRun> runs = runScenario(s, options);
-    writeOutputs(out, s, runs);
+    writeOutputs(out, s, runs, separation);
+    for (const auto& v : separationViolations(s, runs))  // safety.min_separation
+      std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
+                << " came within " << formatDouble(v.distance) << " m of each other at t = " << v.t
+                << " s (safety.min_separation: " << formatDouble(s.safety_min_separation) << " m)\n";
     if (!quiet) printSummary(std::cout, s, runs);
     for (const auto& r : runs) {  // what the step reports counted, so that nothing passes silently
       if (quiet) break;
@@ -129,9 +137,12 @@ int runMain(int argc, char** argv) {
       if (r.diverged()) {
         diverged = true;
         std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav << " diverged at t = " << r.metrics.diverged_at
-                  << " s (traces kept up to then)\n";
+                  << " s" << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
+                  << " (traces kept up to then)\n";
       }
-    if (!quiet) std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary}.csv, scenario.yaml\n";
+    if (!quiet)
+      std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
+                << "}.csv, scenario.yaml\n";
     return diverged ? exit_diverged : exit_ok;
   } catch (const std::exception& e) {
     std::cerr << "formation_sim: error: " << e.what() << "\n";

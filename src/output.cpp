@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "scenario.hpp"
+#include "separation.hpp"
 
 namespace formation::sim {
 
@@ -102,7 +103,7 @@ std::string statesCsv(const std::vector<UavRun>& runs) {
 }  // namespace
 
 std::string summaryCsv(const std::vector<UavRun>& runs) {
-  std::string o = "controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at\n";
+  std::string o = "controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation\n";
   for (const auto& r : runs) {
     o += r.controller + "," + std::to_string(r.uav) + ",";
     appendNumber(o, r.metrics.rmse, true);
@@ -114,7 +115,32 @@ std::string summaryCsv(const std::vector<UavRun>& runs) {
     appendNumber(o, r.metrics.dhat_rmse_settled, true);
     o += ',';
     appendNumber(o, r.metrics.diverged_at, true);
+    o += ',';
+    appendNumber(o, r.metrics.min_separation, true);
     o += '\n';
+  }
+  return o;
+}
+
+std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs) {
+  const std::vector<PhaseSpec> phases = s.phases();
+  std::string o = "controller,uav,phase,kind,start,end,samples,rmse,mean,max\n";
+  for (const auto& r : runs) {
+    const std::string prefix = runPrefix(r);
+    for (std::size_t k = 0; k < phases.size(); ++k) {
+      const PhaseMetrics pm = k < r.metrics.phases.size() ? r.metrics.phases[k] : PhaseMetrics{};
+      o += prefix + phases[k].name + "," + phases[k].kind + ",";
+      appendNumber(o, phases[k].start);
+      o += ',';
+      appendNumber(o, phases[k].end);
+      o += "," + std::to_string(pm.samples) + ",";
+      appendNumber(o, pm.rmse(), true);
+      o += ',';
+      appendNumber(o, pm.mean(), true);
+      o += ',';
+      appendNumber(o, pm.max(), true);
+      o += '\n';
+    }
   }
   return o;
 }
@@ -145,15 +171,17 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
   }
 }
 
-void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs) {
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
+                  bool separation) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
-  const std::pair<const char*, std::string> files[] = {
+  std::vector<std::pair<const char*, std::string>> files = {
       {"errors.csv", errorsCsv(runs)},       {"disturbance.csv", disturbanceCsv(runs)},
       {"states.csv", statesCsv(runs)},       {"summary.csv", summaryCsv(runs)},
-      {"scenario.yaml", scenarioToYaml(s)},
+      {"phases.csv", phasesCsv(s, runs)},    {"scenario.yaml", scenarioToYaml(s)},
   };
+  if (separation) files.emplace_back("separation.csv", separationCsv(s, runs));
   std::vector<std::filesystem::path> written;
   try {
     for (const auto& [name, content] : files) {
@@ -169,8 +197,8 @@ void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std
 
 void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun>& runs) {
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %4s %12s %14s %13s %19s %12s\n", "controller", "uav", "rmse[m]",
-                "rmse_settled[m]", "max_settled[m]", "dhat_rmse_settled[N]", "diverged_at[s]");
+  std::snprintf(line, sizeof line, "%-10s %4s %12s %14s %13s %19s %12s %17s\n", "controller", "uav", "rmse[m]",
+                "rmse_settled[m]", "max_settled[m]", "dhat_rmse_settled[N]", "diverged_at[s]", "min_separation[m]");
   out << "scenario " << s.name << ": " << s.controllers.size() << " controller(s) x " << s.uavCount()
       << " UAV(s), " << s.duration << " s, settled from t = " << s.settle_time << " s\n"
       << line;
@@ -181,9 +209,10 @@ void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun
     return std::string(b);
   };
   for (const auto& r : runs) {
-    std::snprintf(line, sizeof line, "%-10s %4d %12s %14s %13s %19s %12s\n", r.controller.c_str(), r.uav,
+    std::snprintf(line, sizeof line, "%-10s %4d %12s %14s %13s %19s %12s %17s\n", r.controller.c_str(), r.uav,
                   fmt(r.metrics.rmse).c_str(), fmt(r.metrics.rmse_settled).c_str(), fmt(r.metrics.max_settled).c_str(),
-                  fmt(r.metrics.dhat_rmse_settled).c_str(), fmt(r.metrics.diverged_at).c_str());
+                  fmt(r.metrics.dhat_rmse_settled).c_str(), fmt(r.metrics.diverged_at).c_str(),
+                  fmt(r.metrics.min_separation).c_str());
     out << line;
   }
 }

@@ -14,7 +14,13 @@ namespace formation::sim {
 /// Writes every output file into `dir` (created if needed). All files are first written to
 /// temporary names in `dir`, then renamed; on failure the temporaries are removed and a
 /// std::runtime_error says what failed.
-void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs);
+/// phases.csv is always written; separation.csv when `separation` (the --separation option).
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
+                  bool separation = false);
+
+/// The phases.csv text: per controller, UAV and phase (Scenario::phases()), its times and the
+/// RMS, mean and maximum tracking error over its output samples.
+std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs);
 
 /// The summary.csv text (also used by the batch runner and the golden tests).
 std::string summaryCsv(const std::vector<UavRun>& runs);

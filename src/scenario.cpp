@@ -45,6 +45,38 @@ const std::vector<std::string>& knownControllers() {
 }
 
 long Scenario::steps() const { return std::lround(duration / dt); }
+
+FormationSchedule<double> Scenario::formationSchedule() const {
+  FormationSchedule<double> f;
+  f.initial = offsets;
+  for (const auto& e : schedule) f.changes.push_back(e.change);
+  return f;
+}
+
+std::vector<PhaseSpec> Scenario::phases() const {
+  std::vector<PhaseSpec> all;
+  all.push_back({ground.enabled ? "takeoff" : "approach", ground.enabled ? "takeoff" : "approach", 0.0, settle_time});
+  double t = settle_time;
+  std::string current = formation_name;
+  for (const auto& e : schedule) {
+    all.push_back({current, "formation", t, e.change.start});
+    all.push_back({"to_" + e.name, "transition", std::max(t, e.change.start), e.change.start + e.change.transition});
+    t = std::max(t, e.change.start + e.change.transition);
+    current = e.name;
+  }
+  all.push_back({current, "formation", t, duration});
+  std::vector<PhaseSpec> out;
+  double covered = 0;  // each phase starts where the previous one ended (take-off may overlap a transition)
+  for (auto p : all) {
+    p.start = std::max(p.start, covered);
+    p.end = std::min(p.end, duration);
+    if (p.end > p.start) {
+      out.push_back(p);
+      covered = p.end;
+    }
+  }
+  return out;
+}
 long Scenario::outputStride() const { return std::lround(output_dt / dt); }
 
 LeaderTrajectory<double> LeaderSpec::build() const {
@@ -252,6 +284,65 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
   return w;
 }
 
+void readGround(const Reader& r, const YAML::Node& plant, GroundParams<double>& g) {
+  g.enabled = r.boolean(plant, "plant", "ground", false);
+  if (plant["ground_crash_speed"]) {
+    if (!g.enabled)
+      r.fail(plant["ground_crash_speed"], "plant.ground_crash_speed: has no effect without plant.ground: true");
+    g.crash_speed = r.number(plant, "plant", "ground_crash_speed", g.crash_speed, "> 0", positive);
+  }
+}
+
+std::string readPhaseName(const Reader& r, const YAML::Node& n, const std::string& key) {
+  const std::string name = r.string(n, key);
+  if (!std::regex_match(name, std::regex("[A-Za-z0-9_-]+")))
+    r.fail(n, key + ": expected letters, digits, '_' or '-' only, got '" + name + "'");
+  return name;
+}
+
+// formation.schedule: a list of {start, offsets, transition[, name]}, starts increasing, each
+// transition > 0 and over before the next start, one offset per UAV in every set.
+std::vector<ScheduleEntry> readSchedule(const Reader& r, const YAML::Node& n, const Scenario& s,
+                                        std::vector<Warning>& warnings) {
+  if (!n.IsSequence() || n.size() == 0)
+    r.fail(n, "formation.schedule: expected a non-empty list of {start, offsets, transition}");
+  std::vector<ScheduleEntry> out;
+  std::set<std::string> names = {s.formation_name};
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string key = "formation.schedule[" + std::to_string(i) + "]";
+    const YAML::Node e = n[i];
+    r.checkMap(e, key, {"start", "offsets", "transition", "name"});
+    ScheduleEntry entry;
+    FormationChange<double>& c = entry.change;
+    c.start = r.requiredNumber(e, key, "start", ">= 0", nonnegative);
+    c.transition = r.requiredNumber(e, key, "transition", "> 0", positive);
+    const YAML::Node offsets = r.required(e, key, "offsets");
+    c.offsets = r.vec3List(offsets, key + ".offsets");
+    if (c.offsets.size() != s.offsets.size())
+      r.fail(offsets, key + ".offsets: " + std::to_string(c.offsets.size()) + " offsets for " +
+                          std::to_string(s.offsets.size()) + " UAVs (formation.offsets); expected one per UAV");
+    entry.name = e["name"] ? readPhaseName(r, e["name"], key + ".name") : "formation_" + std::to_string(i + 1);
+    if (!names.insert(entry.name).second)
+      r.fail(e["name"] ? e["name"] : e, key + ".name: '" + entry.name + "' names an earlier formation too");
+    if (!out.empty()) {
+      const FormationChange<double>& p = out.back().change;
+      if (!(c.start > p.start))
+        r.fail(e["start"], key + ".start: " + formatDouble(c.start) + " s is not after the previous start (" +
+                               formatDouble(p.start) + " s); starts must increase");
+      if (!(p.start + p.transition <= c.start))
+        r.fail(e["start"], key + ".start: " + formatDouble(c.start) +
+                               " s is before the previous transition ends (" + formatDouble(p.start) + " + " +
+                               formatDouble(p.transition) + " = " + formatDouble(p.start + p.transition) + " s)");
+    }
+    if (c.start >= s.duration)
+      r.warn(e["start"], key + ".start: " + formatDouble(c.start) + " s is not before the end of the run (" +
+                             formatDouble(s.duration) + " s): this change has no effect",
+             warnings);
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
 bool isWholeMultiple(double a, double b) {
   const double k = a / b;
   return k >= 1 - 1e-9 && std::abs(k - std::round(k)) < 1e-9 * std::max(1.0, k);
@@ -264,7 +355,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains"});
+              "gains", "safety"});
   Scenario s;
   s.file = file;
   const YAML::Node name = r.required(root, "", "name");
@@ -309,7 +400,8 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 
   const YAML::Node plant = root["plant"];
   if (plant) {
-    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits"});
+    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits", "ground", "ground_crash_speed"});
+    readGround(r, plant, s.ground);
     if (plant["attitude_coupling"])
       s.plant.attitude_coupling =
           r.choice(plant["attitude_coupling"], "plant.attitude_coupling", {"actual", "commanded"}) == "commanded"
@@ -336,7 +428,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   s.leader = readLeader(r, r.required(root, "", "leader"));
 
   const YAML::Node f = r.required(root, "", "formation");
-  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws"});
+  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name"});
   const YAML::Node offsets = r.required(f, "formation", "offsets");
   s.offsets = r.vec3List(offsets, "formation.offsets");
   if (s.offsets.empty()) r.fail(offsets, "formation.offsets: expected at least one UAV");
@@ -354,6 +446,18 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
                        std::to_string(s.offsets.size()) + " offsets; expected one per UAV");
     for (std::size_t i = 0; i < yaws.size(); ++i)
       s.initial_yaws[i] = r.number(yaws[i], "formation.initial_yaws[" + std::to_string(i) + "]");
+  }
+
+  if (f["name"]) s.formation_name = readPhaseName(r, f["name"], "formation.name");
+  for (const auto& p : s.initial_positions)
+    if (s.ground.enabled && p.z() < 0)
+      r.fail(starts, "formation.initial_positions: a start below the ground (z = " + formatDouble(p.z()) +
+                         " m) with plant.ground: true; expected z >= 0");
+  if (const YAML::Node sched = f["schedule"]) s.schedule = readSchedule(r, sched, s, warnings);
+
+  if (const YAML::Node safety = root["safety"]) {
+    r.checkMap(safety, "safety", {"min_separation"});
+    s.safety_min_separation = r.number(safety, "safety", "min_separation", 0.0, "> 0", positive);
   }
 
   if (const YAML::Node wind = root["wind"]) {
@@ -509,6 +613,7 @@ std::string scenarioToYaml(const Scenario& s) {
     << (s.plant.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual") << "\n";
   if (s.plant.limit_thrust)
     o << "  thrust_limits: [" << num(s.plant.thrust_min) << ", " << num(s.plant.thrust_max) << "]\n";
+  if (s.ground.enabled) o << "  ground: true\n  ground_crash_speed: " << num(s.ground.crash_speed) << "\n";
   o << "leader:\n";
   const LeaderSpec& l = s.leader;
   switch (l.type) {
@@ -548,6 +653,15 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "  initial_yaws: [";
   for (std::size_t i = 0; i < s.initial_yaws.size(); ++i) o << (i ? ", " : "") << num(s.initial_yaws[i]);
   o << "]\n";
+  if (!s.schedule.empty()) {
+    o << "  name: " << s.formation_name << "\n  schedule:\n";
+    for (const auto& e : s.schedule) {
+      o << "    - name: " << e.name << "\n      start: " << num(e.change.start)
+        << "\n      transition: " << num(e.change.transition) << "\n      offsets:\n";
+      for (const auto& d : e.change.offsets) o << "        - " << v3(d) << "\n";
+    }
+  }
+  if (s.safety_min_separation > 0) o << "safety:\n  min_separation: " << num(s.safety_min_separation) << "\n";
   o << "wind:";
   if (s.wind.empty()) o << " []";
   o << "\n";

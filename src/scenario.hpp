@@ -50,6 +50,19 @@ struct LeaderSpec {
   LeaderTrajectory<double> build() const;
 };
 
+/// A named formation change (formation.schedule entry); the library's FormationChange plus a name.
+struct ScheduleEntry {
+  FormationChange<double> change;
+  std::string name;  ///< default "formation_K" (K from 1)
+};
+
+/// A phase of the run for phases.csv: [start, end) [s].
+struct PhaseSpec {
+  std::string name;
+  std::string kind;  ///< takeoff | approach | formation | transition
+  double start = 0, end = 0;
+};
+
 struct Scenario {
   std::string file;  ///< where it was loaded from (for messages)
   std::string name;
@@ -66,6 +79,10 @@ struct Scenario {
   PlantOptions<double> plant;
   LeaderSpec leader;
   std::vector<V3> offsets;
+  std::string formation_name = "formation_0";  ///< formation.name: the name of `offsets` in phases.csv
+  std::vector<ScheduleEntry> schedule;         ///< formation.schedule (empty: fixed offsets)
+  GroundParams<double> ground;                 ///< plant.ground, plant.ground_crash_speed
+  double safety_min_separation = 0;            ///< safety.min_separation [m]; 0: no check
   std::vector<V3> initial_positions;
   std::vector<double> initial_yaws;
   std::vector<WindComponent<double>> wind;
@@ -79,6 +96,10 @@ struct Scenario {
   std::size_t uavCount() const { return offsets.size(); }
   long steps() const;          ///< number of position-loop steps
   long outputStride() const;   ///< output_dt / dt
+  FormationSchedule<double> formationSchedule() const;  ///< offsets + schedule, for the library
+  /// The phases of phases.csv: the initial one ([0, settle_time): takeoff with plant.ground,
+  /// approach without), then each formation and each transition, clipped to the run.
+  std::vector<PhaseSpec> phases() const;
 };
 
 /// The controllers this build knows, in the default order.

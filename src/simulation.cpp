@@ -1,6 +1,9 @@
 #include "simulation.hpp"
 
+#include "separation.hpp"
+
 #include <atomic>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -8,6 +11,12 @@
 namespace formation::sim {
 
 namespace {
+
+std::string approx(double x) {  // a number for a message: 6 significant digits
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
 
 template <class C> typename C::Params controllerParams(const Scenario& s);
 template <> RbfBsmcController<double>::Params controllerParams<RbfBsmcController<double>>(const Scenario& s) {
@@ -30,6 +39,7 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   model.attitude = s.attitude_gains;
   model.position = controllerParams<C>(s);
   model.dt = s.dt;
+  model.ground = s.ground;
 
   const LeaderTrajectory<double> leader = s.leader.build();
   const Wind<double> wind{s.wind};
@@ -37,28 +47,42 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   x0.position = s.initial_positions[i];
   x0.euler.z() = s.initial_yaws[i];
   UavData<C> data = makeUavData(model, x0, deriveSeed(s.seed, i));
+  const FormationSchedule<double> schedule = s.formationSchedule();
+  const std::vector<PhaseSpec> phases = s.phases();
 
   UavRun run;
   run.controller = C::name;
   run.uav = static_cast<int>(i) + 1;
   const long steps = s.steps(), stride = s.outputStride();
   if (keep_traces) run.samples.reserve(static_cast<std::size_t>(steps / stride + 1));
+  run.positions.reserve(static_cast<std::size_t>(steps / stride + 1));
   Metrics& m = run.metrics;
+  m.phases.assign(phases.size(), PhaseMetrics{});
+  std::size_t phase = 0;
   double sum_e2 = 0, sum_e2_settled = 0, sum_dhat2_settled = 0;
-  const V3& delta = s.offsets[i];
 
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * s.dt;
-    const FollowerReference<double> ref = followerReference(evaluate(leader, t), delta);
+    const FollowerReference<double> ref = followerReference(evaluate(leader, t), schedule.offset(i, t));
     const V3 e = data.state.position - ref.translation.position;
     if (!data.state.allFinite() || !(e.norm() <= s.divergence_limit)) {
       m.diverged_at = t;
+      m.divergence_reason = data.state.allFinite() && e.allFinite()
+                                ? "the tracking error exceeded divergence_limit (" + approx(s.divergence_limit) + " m)"
+                                : "the state is not finite";
       break;
     }
     const QuadrotorState<double> before = data.state;
     const StepReport rep = step(model, data, ref, wind, t);
     if (!rep.finite) {  // a non-finite control signal or state: diverged in this step
       m.diverged_at = t;
+      m.divergence_reason = "a non-finite state or control signal";
+      break;
+    }
+    if (rep.ground_crash) {  // plant.ground: reached the ground too fast
+      m.diverged_at = t;
+      m.divergence_reason = "crashed into the ground at " + approx(rep.impact_speed) +
+                            " m/s (plant.ground_crash_speed: " + approx(s.ground.crash_speed) + " m/s)";
       break;
     }
     if (rep.converter == ConverterStatus::vertical_singular) ++m.converter_singular_steps;
@@ -77,6 +101,16 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
       sum_e2_settled += e2;
       m.max_settled = std::max(m.max_settled, std::sqrt(e2));
       sum_dhat2_settled += (dhat - d).squaredNorm();
+    }
+    run.positions.push_back(before.position);
+    while (phase + 1 < phases.size() && t >= phases[phase].end - 1e-9 * s.dt) ++phase;
+    if (!phases.empty() && t >= phases[phase].start - 1e-9 * s.dt) {
+      PhaseMetrics& pm = m.phases[phase];
+      const double en = std::sqrt(e2);
+      ++pm.samples;
+      pm.sum_e2 += e2;
+      pm.sum_e += en;
+      pm.max_e = std::max(pm.max_e, en);
     }
     if (keep_traces) {
       Sample smp;
@@ -128,6 +162,7 @@ std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options) {
     for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
     for (auto& th : pool) th.join();
   }
+  fillMinSeparation(s, results);
   return results;
 }
 

@@ -3,6 +3,7 @@
 // the same wind. Runs are independent and may go on several threads; the result does not
 // depend on the thread count.
 
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -24,6 +25,15 @@ struct Sample {
   V3 torque = V3::Zero();       ///< applied tau [N m]
 };
 
+/// Tracking error over one phase of the run (phases.csv); the sums are over output samples.
+struct PhaseMetrics {
+  long samples = 0;
+  double sum_e2 = 0, sum_e = 0, max_e = 0;  ///< of |e| [m^2, m, m]
+  double rmse() const { return samples ? std::sqrt(sum_e2 / static_cast<double>(samples)) : std::nan(""); }
+  double mean() const { return samples ? sum_e / static_cast<double>(samples) : std::nan(""); }
+  double max() const { return samples ? max_e : std::nan(""); }
+};
+
 struct Metrics {
   double rmse = 0;              ///< sqrt(mean |e|^2) over all samples [m]
   double rmse_settled = 0;      ///< over t >= settle_time [m]
@@ -34,12 +44,17 @@ struct Metrics {
   long converter_singular_steps = 0;  ///< steps where uz + g = 0
   long thrust_limited_steps = 0;      ///< steps where the thrust was clamped
   long solver_warning_steps = 0;      ///< steps where an iterative solver did not report "solved"
+  std::string divergence_reason;      ///< why the run stopped early (empty: it did not)
+  double min_separation = std::numeric_limits<double>::quiet_NaN();  ///< [m] to the nearest other UAV of the
+                                      ///< same controller over the common samples; NaN: alone
+  std::vector<PhaseMetrics> phases;   ///< one per Scenario::phases()
 };
 
 struct UavRun {
   std::string controller;
   int uav = 0;                  ///< from 1
   std::vector<Sample> samples;  ///< empty when traces are not kept
+  std::vector<V3> positions;    ///< the true position at every output sample (for the separation)
   Metrics metrics;
   bool diverged() const { return metrics.diverged_at == metrics.diverged_at; }
 };

@@ -18,6 +18,7 @@
 
 #include "formation/attitude_control.hpp"
 #include "formation/converter.hpp"
+#include "formation/ground.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/quadrotor.hpp"
 #include "formation/virtual_leader.hpp"
@@ -30,6 +31,7 @@ template <class Controller> struct UavModel {
   PlantOptions<Scalar> plant;                 ///< coupling, thrust limits, substeps, integrator
   AttitudeGains<Scalar> attitude;             ///< defaults: paper Table 2
   typename Controller::Params position;       ///< the position controller's parameters
+  GroundParams<Scalar> ground;                ///< ground contact (off by default), ground.hpp
   Scalar dt = Scalar(0.01);                   ///< position-loop step [s]
 };
 
@@ -53,6 +55,8 @@ struct StepReport {
   ConverterStatus converter = ConverterStatus::ok;
   ControlStatus control = ControlStatus::ok;
   bool thrust_limited = false;                           ///< thrust was clamped at some substep
+  bool ground_crash = false;   ///< reached the ground faster than model.ground.crash_speed
+  double impact_speed = 0;     ///< [m/s] the crash's touch-down speed (when ground_crash)
 };
 
 /// Sets up the data for `initial` state; `seed` feeds the controller's random choices.
@@ -113,6 +117,11 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
     data.input.torque =
         bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
     integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
+    const GroundContact<Scalar> contact = applyGround(model.ground, data.state.position, data.state.velocity);
+    if (contact.crash && !report.ground_crash) {
+      report.ground_crash = true;
+      report.impact_speed = static_cast<double>(contact.impact_speed);
+    }
   }
   report.finite = data.state.allFinite() && data.position_output.U.allFinite() &&
                   data.position_output.D_hat.allFinite() && std::isfinite(data.input.thrust) &&

@@ -12,6 +12,8 @@
 #include "formation/wind.hpp"
 #include "formation/trajectory.hpp"
 #include "formation/virtual_leader.hpp"
+#include "formation/schedule.hpp"
+#include "formation/ground.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/bsmc_position.hpp"
 #include "formation/rbf_estimator.hpp"

@@ -40,6 +40,7 @@ cli_test(default_out default_out ${CLI_DIR}/scenarios/waypoints_rectangle.yaml)
 cli_test(controllers_option controllers ${CLI_SCENARIO})
 cli_test(threads_determinism threads ${CLI_SCENARIO})
 cli_test(atomic_writing atomic ${CLI_DIR}/scenarios/harmonic_sine.yaml)
+cli_test(separation_option separation ${CLI_DIR}/scenarios/schedule_takeoff.yaml)
 
 # ---- end to end and the echo round trip, per small scenario ---------------------------------
 file(GLOB CLI_SCENARIOS CONFIGURE_DEPENDS ${CLI_DIR}/scenarios/*.yaml)

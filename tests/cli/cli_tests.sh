@@ -19,6 +19,7 @@ set -u -o pipefail
 export LC_ALL=C
 
 SIM="" COMPARE="" WORK=""
+CLI_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --sim) SIM=$2; shift 2 ;;
@@ -46,9 +47,11 @@ declare -A HEADER=(
   [errors.csv]="controller,uav,t,ex,ey,ez,norm"
   [disturbance.csv]="controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z"
   [states.csv]="controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi"
-  [summary.csv]="controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at"
+  [summary.csv]="controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation"
+  [phases.csv]="controller,uav,phase,kind,start,end,samples,rmse,mean,max"
+  [separation.csv]="controller,uav_a,uav_b,t,distance"
 )
-OUTPUTS="errors.csv disturbance.csv states.csv summary.csv scenario.yaml"
+OUTPUTS="errors.csv disturbance.csv states.csv summary.csv phases.csv scenario.yaml"
 TRACES="errors.csv disturbance.csv states.csv"
 
 # ---- helpers -------------------------------------------------------------------------------
@@ -110,14 +113,16 @@ expect_nothing_written() {
   left=$(cd "$WORK/cwd" && find . -mindepth 1 | head -n 5)
   [[ -z $left ]] || fail "files were written: $left"
 }
-# expect_outputs DIR: the five output files and nothing else, no temporaries, exact headers.
+# expect_outputs DIR [EXTRA]: the six output files (and EXTRA, e.g. separation.csv) and
+# nothing else, no temporaries, exact headers.
 expect_outputs() {
-  local dir=$1 f listing
+  local dir=$1 f listing expected
   [[ -d $dir ]] || { fail "no output folder $dir"; return; }
-  for f in $OUTPUTS; do [[ -f $dir/$f ]] || fail "missing $dir/$f"; done
+  for f in $OUTPUTS ${2:-}; do [[ -f $dir/$f ]] || fail "missing $dir/$f"; done
   listing=$(cd "$dir" && ls -A | sort | tr '\n' ' ')
-  [[ $listing == "disturbance.csv errors.csv scenario.yaml states.csv summary.csv " ]] ||
-    fail "the output folder holds [$listing], expected exactly the five output files"
+  expected=$(printf '%s\n' $OUTPUTS ${2:-} | sort | tr '\n' ' ')
+  [[ $listing == "$expected" ]] ||
+    fail "the output folder holds [$listing], expected exactly [$expected]"
   for f in "${!HEADER[@]}"; do
     [[ -f $dir/$f ]] || continue
     [[ $(head -n 1 "$dir/$f") == "${HEADER[$f]}" ]] ||
@@ -274,20 +279,69 @@ case_e2e() {
   local problems
   problems=$(awk -F, -v n=$((c * u)) '
     NR == 1 { next }
-    NF != 7 { print "line " NR ": " NF " cells"; next }
+    NF != 8 { print "line " NR ": " NF " cells"; next }
     $7 != "" { print "line " NR ": diverged_at is filled: " $7 }
     $3 == "" || $4 == "" || $5 == "" { print "line " NR ": an rmse cell is empty" }
     ($1 == "rbf_bsmc") != ($6 != "") { print "line " NR ": dhat_rmse_settled is \"" $6 "\" for " $1 }
-    END { if (NR - 1 != n) print NR - 1 " rows, expected " n }' "$out/summary.csv")
+    (u > 1) != ($8 != "") { print "line " NR ": min_separation is \"" $8 "\" with " u " UAV(s)" }
+    $8 != "" && !($8 > 0) { print "line " NR ": min_separation " $8 " is not positive" }
+    END { if (NR - 1 != n) print NR - 1 " rows, expected " n }' u="$u" "$out/summary.csv")
   [[ -z $problems ]] || fail "summary.csv: $problems"
+  # min_separation: per controller, the smallest value belongs to a pair, so it appears twice.
+  if [[ $u -gt 1 ]]; then
+    problems=$(awk -F, 'NR > 1 { if (!($1 in m) || $8 + 0 < m[$1]) { m[$1] = $8 + 0 } v[NR] = $8 + 0; c[NR] = $1 }
+      END { for (i in v) if (v[i] == m[c[i]]) k[c[i]]++; for (x in m) if (k[x] < 2) print x }' "$out/summary.csv")
+    [[ -z $problems ]] || fail "summary.csv: the smallest min_separation of [$problems] is not shared by a pair"
+  fi
+  # phases.csv: every controller and UAV has the same phases, which tile [0, duration) and
+  # hold every sample once.
+  problems=$(awk -F, -v n=$((c * u)) -v s="$s" -v T="$dur" '
+    NR == 1 { next }
+    { key = $1 "," $2; if (!(key in last)) { keys++; last[key] = 0; if ($5 != 0) print key ": starts at " $5 } }
+    $5 != last[key] { print key " " $3 ": starts at " $5 ", the previous phase ended at " last[key] }
+    { last[key] = $6; total[key] += $7 }
+    END { if (keys != n) print keys " controller/UAV pairs, expected " n
+          for (k in last) { if (last[k] != T) print k ": ends at " last[k] ", not " T
+                            if (total[k] != s) print k ": " total[k] " samples, expected " s } }' "$out/phases.csv")
+  [[ -z $problems ]] || fail "phases.csv: $problems"
   # The table on stdout: the summary's columns, one row per controller and UAV, in its order.
-  for col in rmse rmse_settled max_settled dhat_rmse_settled diverged_at; do
+  for col in rmse rmse_settled max_settled dhat_rmse_settled diverged_at min_separation; do
     grep -Eq "(^| )$col(\[|\s|$)" "$OUT" || fail "the summary table has no column $col"
   done
   local table expected
   table=$(grep -E '^(rbf_bsmc|bsmc|smc|mpc) +[0-9]+ ' "$OUT" | awk '{print $1 "," $2}')
   expected=$(tail -n +2 "$out/summary.csv" | cut -d, -f1,2)
   [[ $table == "$expected" ]] || fail "the summary table's rows [$(echo $table)] are not summary.csv's [$(echo $expected)]"
+}
+
+# --separation adds separation.csv: every pair of UAVs of a controller at every sample, whose
+# smallest distance per UAV is summary.csv's min_separation.
+case_separation() {
+  local file=$1 out=$WORK/out problems
+  run "$file" --out "$out" --quiet --separation
+  expect_status 0
+  expect_outputs "$out" separation.csv
+  [[ -f $out/separation.csv ]] || return
+  problems=$(awk -F, '
+    FNR == 1 { next }
+    FILENAME ~ /separation/ { pairs[$1 "," $2 "," $3]++; for (k = 2; k <= 3; k++) { key = $1 "," $k
+                              if (!(key in m) || $5 + 0 < m[key]) m[key] = $5 + 0 } ; next }
+    { u[$1]++; want[$1 "," $2] = $8 }
+    END { for (k in want) if (!(k in m) || (m[k] - want[k]) ^ 2 > (1e-9 * want[k]) ^ 2)
+            print k ": separation.csv gives " m[k] ", summary.csv " want[k]
+          for (c in u) { n = 0; for (p in pairs) if (index(p, c ",") == 1) n++
+                         if (n != u[c] * (u[c] - 1) / 2) print c ": " n " pairs, expected " u[c] * (u[c] - 1) / 2 } }
+    ' "$out/separation.csv" "$out/summary.csv")
+  [[ -z $problems ]] || fail "$problems"
+  # safety.min_separation: one warning per controller, at the first sample closer than it.
+  run "$CLI_DIR/separation_close.yaml" --out "$WORK/close" --quiet
+  expect_status 0
+  [[ $(grep -c '^formation_sim: warning: ' "$ERR") -eq 2 && $(wc -l <"$ERR") -eq 2 ]] ||
+    fail "expected two warnings on stderr, got: $(cat "$ERR")"
+  for c in bsmc smc; do
+    grep -qx "formation_sim: warning: $c: UAVs 1 and 2 came within 0.4 m of each other at t = 0 s (safety.min_separation: 0.5 m)" "$ERR" ||
+      fail "no separation warning for $c: $(cat "$ERR")"
+  done
 }
 
 # --controllers restricts the run (and overrides the file's list).
@@ -373,6 +427,12 @@ case_diverge() {
     fi
     div="$div $ctrl,$uav=$at"
   done
+  local reason
+  reason=$(header_value "$file" reason)
+  if [[ -n $reason ]]; then
+    [[ $(grep -c " diverged at t = [^ ]* s: $reason" "$ERR") -eq $(echo $got | wc -w) ]] ||
+      fail "stderr does not give the reason '$reason' for every divergence: $(cat "$ERR")"
+  fi
   [[ $(grep -c ' diverged at t = ' "$ERR") -eq $(echo $got | wc -w) ]] ||
     fail "stderr reports $(grep -c ' diverged at t = ' "$ERR") divergences, summary.csv $(echo $got | wc -w)"
   odt=$(yaml_value "$out/scenario.yaml" output_dt) dur=$(yaml_value "$out/scenario.yaml" duration)
@@ -481,7 +541,7 @@ case_compare() {
 }
 
 case "$CASE" in
-  bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | golden | compare)
+  bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | golden | compare | separation)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
