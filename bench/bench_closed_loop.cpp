@@ -46,6 +46,32 @@ template <class C> void BM_ClosedLoopStep(benchmark::State& state) {
 }
 }  // namespace
 
+// One Algorithm 1 update alone (hidden layer, weight update, estimate), 50 neurons, on a slowly
+// moving state: the vectorised estimator (rbf_estimator.hpp) in double and float, with the
+// neuron count fixed at run time or at compile time.
+template <class Scalar, int N> void BM_RbfUpdate(benchmark::State& state) {
+  RbfParams<Scalar> p;
+  auto st = rbfInit<Scalar, N>(p, 1);
+  const Vec3<Scalar> xi0(Scalar(3), Scalar(2), Scalar(4)), xi_dot(Scalar(0.1), Scalar(-0.2), Scalar(0.3));
+  const Vec3<Scalar> s(Scalar(0.05), Scalar(-0.02), Scalar(0.01));
+  Vec3<Scalar> xi = xi0;
+  long k = 0;
+  for (auto _ : state) {
+    if (++k == 2000) {  // 20 s of flight at 100 Hz, then again from the start
+      xi = xi0;
+      k = 0;
+    }
+    xi += Scalar(0.01) * xi_dot;
+    benchmark::DoNotOptimize(rbfUpdate(p, st, xi, xi_dot, s));
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_TEMPLATE(BM_RbfUpdate, double, Eigen::Dynamic);
+BENCHMARK_TEMPLATE(BM_RbfUpdate, double, 50);
+BENCHMARK_TEMPLATE(BM_RbfUpdate, float, Eigen::Dynamic);
+BENCHMARK_TEMPLATE(BM_RbfUpdate, float, 50);
+
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcController<double>);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcController<double, 50>);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, BsmcPositionController<double>);

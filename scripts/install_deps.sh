@@ -5,7 +5,7 @@
 #   bash scripts/install_deps.sh --no-plot    # only what the C++ build and its tests need
 set -euo pipefail
 
-packages=(cmake g++ make libeigen3-dev libyaml-cpp-dev catch2 libbenchmark-dev)
+packages=(cmake g++ make libeigen3-dev libyaml-cpp-dev catch2 libbenchmark-dev hyperfine)
 plot=(python3 python3-matplotlib python3-numpy)
 for arg in "$@"; do
   case "$arg" in

@@ -546,7 +546,7 @@ int runBatchCommand(const std::vector<std::string>& args) {
             options.keep_traces = traces;
             options.threads = 1;
             const std::vector<UavRun> results = runScenario(run.scenario, options);
-            if (traces) writeOutputs(out / "runs" / std::to_string(id), run.scenario, results);
+            if (traces) writeOutputs(out / "runs" / std::to_string(id), run.scenario, results, false, 1);
             writeFileAtomically(partial / (std::to_string(id) + ".csv"), runRows(spec, run, results));
             ++done;
             cv.notify_one();

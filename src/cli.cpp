@@ -117,7 +117,7 @@ int runMain(int argc, char** argv) {
     RunOptions options;
     options.threads = threads;
     const std::vector<UavRun> runs = runScenario(s, options);
-    writeOutputs(out, s, runs, separation);
+    writeOutputs(out, s, runs, separation, threads);
     for (const auto& v : separationViolations(s, runs))  // safety.min_separation
       std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
                 << " came within " << formatDouble(v.distance) << " m of each other at t = " << v.t

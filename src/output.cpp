@@ -1,10 +1,13 @@
 #include "output.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
 #include <unistd.h>
 
 #include "scenario.hpp"
@@ -39,65 +42,99 @@ void rowPrefix(std::string& out, const std::string& prefix, double t) {
   appendNumber(out, t);
 }
 
-// A capacity guess for a CSV of `columns` numbers per sample (about 20 characters each).
-std::size_t csvCapacity(const std::vector<UavRun>& runs, std::size_t columns) {
-  std::size_t rows = 0;
-  for (const auto& r : runs) rows += r.samples.size();
-  return rows * (columns * 20 + 16) + 256;
+// The rows of one run in each trace file (errors.csv, disturbance.csv, states.csv).
+void errorsRows(std::string& o, const UavRun& r) {
+  const std::string prefix = runPrefix(r);
+  for (const auto& s : r.samples) {
+    rowPrefix(o, prefix, s.t);
+    appendV3(o, s.error);
+    o += ',';
+    appendNumber(o, s.error.norm());
+    o += '\n';
+  }
 }
 
-std::string errorsCsv(const std::vector<UavRun>& runs) {
-  std::string o = "controller,uav,t,ex,ey,ez,norm\n";
-  o.reserve(csvCapacity(runs, 5));
-  for (const auto& r : runs) {
-    const std::string prefix = runPrefix(r);
-    for (const auto& s : r.samples) {
-      rowPrefix(o, prefix, s.t);
-      appendV3(o, s.error);
-      o += ',';
-      appendNumber(o, s.error.norm());
-      o += '\n';
-    }
+void disturbanceRows(std::string& o, const UavRun& r) {
+  const std::string prefix = runPrefix(r);
+  for (const auto& s : r.samples) {
+    rowPrefix(o, prefix, s.t);
+    appendV3(o, s.disturbance);
+    appendV3(o, s.estimate);
+    o += '\n';
   }
-  return o;
 }
 
-std::string disturbanceCsv(const std::vector<UavRun>& runs) {
-  std::string o = "controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z\n";
-  o.reserve(csvCapacity(runs, 7));
-  for (const auto& r : runs) {
-    const std::string prefix = runPrefix(r);
-    for (const auto& s : r.samples) {
-      rowPrefix(o, prefix, s.t);
-      appendV3(o, s.disturbance);
-      appendV3(o, s.estimate);
-      o += '\n';
-    }
+void statesRows(std::string& o, const UavRun& r) {
+  const std::string prefix = runPrefix(r);
+  for (const auto& s : r.samples) {
+    rowPrefix(o, prefix, s.t);
+    appendV3(o, s.state.position);
+    appendV3(o, s.state.velocity);
+    appendV3(o, s.state.euler);
+    appendV3(o, s.reference);
+    o += ',';
+    appendNumber(o, s.yaw_reference);
+    o += ',';
+    appendNumber(o, s.thrust);
+    appendV3(o, s.torque);
+    o += '\n';
   }
-  return o;
 }
 
-std::string statesCsv(const std::vector<UavRun>& runs) {
-  std::string o =
-      "controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi\n";
-  o.reserve(csvCapacity(runs, 18));
-  for (const auto& r : runs) {
-    const std::string prefix = runPrefix(r);
-    for (const auto& s : r.samples) {
-      rowPrefix(o, prefix, s.t);
-      appendV3(o, s.state.position);
-      appendV3(o, s.state.velocity);
-      appendV3(o, s.state.euler);
-      appendV3(o, s.reference);
-      o += ',';
-      appendNumber(o, s.yaw_reference);
-      o += ',';
-      appendNumber(o, s.thrust);
-      appendV3(o, s.torque);
-      o += '\n';
+struct TraceFile {
+  const char* name;
+  const char* header;
+  std::size_t columns;  // numbers per row, for the capacity guess (about 20 characters each)
+  void (*rows)(std::string&, const UavRun&);
+};
+
+const TraceFile kTraceFiles[] = {
+    {"errors.csv", "controller,uav,t,ex,ey,ez,norm\n", 5, errorsRows},
+    {"disturbance.csv", "controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z\n", 7, disturbanceRows},
+    {"states.csv",
+     "controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi\n", 18,
+     statesRows},
+};
+constexpr std::size_t kTraceFileCount = sizeof kTraceFiles / sizeof kTraceFiles[0];
+
+// The three trace files. Formatting the numbers (shortest round trip, std::to_chars) is most
+// of the cost of writing a run's outputs, so each (file, run) block is formatted as its own
+// task on up to `threads` threads, then the blocks are joined in order: the same bytes as
+// formatting everything on one thread.
+std::vector<std::string> traceCsvs(const std::vector<UavRun>& runs, unsigned threads) {
+  const std::size_t n_runs = runs.size(), n_tasks = kTraceFileCount * n_runs;
+  std::vector<std::string> blocks(n_tasks);
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < n_tasks;) {
+      const TraceFile& f = kTraceFiles[k / n_runs];
+      const UavRun& r = runs[k % n_runs];
+      blocks[k].reserve(r.samples.size() * (f.columns * 20 + 16));
+      f.rows(blocks[k], r);
+    }
+  };
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, n_tasks));
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned k = 0; k + 1 < threads; ++k) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+  }
+  std::vector<std::string> files(kTraceFileCount);
+  for (std::size_t f = 0; f < kTraceFileCount; ++f) {
+    std::size_t size = std::char_traits<char>::length(kTraceFiles[f].header);
+    for (std::size_t r = 0; r < n_runs; ++r) size += blocks[f * n_runs + r].size();
+    files[f].reserve(size);
+    files[f] = kTraceFiles[f].header;
+    for (std::size_t r = 0; r < n_runs; ++r) {
+      files[f] += blocks[f * n_runs + r];
+      std::string().swap(blocks[f * n_runs + r]);
     }
   }
-  return o;
+  return files;
 }
 
 }  // namespace
@@ -172,15 +209,16 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
 }
 
 void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
-                  bool separation) {
+                  bool separation, unsigned threads) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
-  std::vector<std::pair<const char*, std::string>> files = {
-      {"errors.csv", errorsCsv(runs)},       {"disturbance.csv", disturbanceCsv(runs)},
-      {"states.csv", statesCsv(runs)},       {"summary.csv", summaryCsv(runs)},
-      {"phases.csv", phasesCsv(s, runs)},    {"scenario.yaml", scenarioToYaml(s)},
-  };
+  std::vector<std::string> traces = traceCsvs(runs, threads);
+  std::vector<std::pair<const char*, std::string>> files;
+  for (std::size_t f = 0; f < kTraceFileCount; ++f) files.emplace_back(kTraceFiles[f].name, std::move(traces[f]));
+  files.emplace_back("summary.csv", summaryCsv(runs));
+  files.emplace_back("phases.csv", phasesCsv(s, runs));
+  files.emplace_back("scenario.yaml", scenarioToYaml(s));
   if (separation) files.emplace_back("separation.csv", separationCsv(s, runs));
   std::vector<std::filesystem::path> written;
   try {

@@ -15,8 +15,10 @@ namespace formation::sim {
 /// temporary names in `dir`, then renamed; on failure the temporaries are removed and a
 /// std::runtime_error says what failed.
 /// phases.csv is always written; separation.csv when `separation` (the --separation option).
+/// The trace files' numbers are formatted on up to `threads` threads (0: all cores); the bytes
+/// do not depend on it.
 void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
-                  bool separation = false);
+                  bool separation = false, unsigned threads = 0);
 
 /// The phases.csv text: per controller, UAV and phase (Scenario::phases()), its times and the
 /// RMS, mean and maximum tracking error over its output samples.
