@@ -42,7 +42,7 @@ description: circle of radius 5 m at {rate} Hz for {duration} s, {vehicles} UAV(
 duration: {duration}
 dt: {dt!r}
 seed: 1
-settle_time: 2.0
+settle_time: {min(2.0, duration / 2)!r}
 vehicle: {{mass: 1.0, gravity: 9.81, inertia: [0.01, 0.01, 0.02], arm_length: 0.17}}
 plant: {{attitude_coupling: commanded}}
 leader: {{type: spiral, center: [0, 0, 1], radius: 5.0, period: 20.0, climb_rate: 0.0, phase: 0.0, yaw_offset: 1.5707963267948966}}

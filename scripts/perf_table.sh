@@ -2,7 +2,7 @@
 # Measures the figures of the README's performance table and prints them as Markdown, each a
 # median of repeated runs with the command that gives it:
 #   - closed-loop steps and the RBF update alone (bench/bench_closed_loop, Google Benchmark
-#     --benchmark_repetitions, the median's wall time);
+#     --benchmark_repetitions: the medians of wall and CPU time);
 #   - config/scenario1.yaml, all four controllers, CSV written, whole formation_sim process on
 #     2 threads (hyperfine);
 #   - the Scenario 1 Monte Carlo campaign (config/batch/scenario1_monte_carlo.yaml, summaries
@@ -16,7 +16,9 @@
 #   --reps N       repetitions of every figure (default 5; the batches of 1000 runs: 3)
 #   --quick        skip the 1000-run batches
 # Needs hyperfine (Debian package, scripts/install_deps.sh installs it). Not a ctest test:
-# the figures depend on the machine and on what else runs on it; the load average is printed.
+# the figures depend on the machine and on what else runs on it; the load average is printed,
+# and the CPU time is given beside each wall time (on a loaded machine the wall time mostly
+# measures the wait for a core; hyperfine's CPU figure is the mean of user + system).
 set -euo pipefail
 
 prog=perf_table.sh
@@ -47,29 +49,35 @@ trap 'rm -rf "$tmp"' EXIT
 
 echo "Measured $(date -u '+%Y-%m-%d %H:%M UTC') on $(nproc) CPU(s) ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')), load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
-echo "| what | median | command |"
+echo "| what | median wall (CPU: user + system) | command |"
 echo "|---|---:|---|"
 
-# Google Benchmark: median wall time per iteration of each benchmark.
+# Google Benchmark: the medians of wall and CPU time per iteration of each benchmark.
 "$bench" --benchmark_filter='BM_ClosedLoopStep|BM_RbfUpdate' --benchmark_repetitions="$reps" \
-  --benchmark_report_aggregates_only=true --benchmark_format=csv 2> /dev/null > "$tmp/bench.csv"
-awk -F, -v reps="$reps" '/_median"/ {
-    name = $1; gsub(/"/, "", name); sub(/_median$/, "", name)
-    unit = $5; gsub(/"/, "", unit)
-    printf "| `%s` | %.0f %s | `build/bench/bench_closed_loop --benchmark_filter=%s --benchmark_repetitions=%s` |\n", name, $3, unit, name, reps
-  }' "$tmp/bench.csv" | sed 's/--benchmark_filter=\([^ ]*\)</--benchmark_filter="\1</; s/> --bench/>" --bench/'
+  --benchmark_report_aggregates_only=true --benchmark_format=json 2> /dev/null > "$tmp/bench.json"
+/usr/bin/python3 - "$tmp/bench.json" "$reps" << 'PY'
+import json, sys
+reps = sys.argv[2]
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
+    if b.get("aggregate_name") != "median":
+        continue
+    name = b["run_name"]
+    print('| `%s` | %.0f %s (CPU %.0f %s) | `build/bench/bench_closed_loop --benchmark_filter="%s" --benchmark_repetitions=%s` |'
+          % (name, b["real_time"], b["time_unit"], b["cpu_time"], b["time_unit"], name, reps))
+PY
 
 # hyperfine: median of whole-process wall times. $1 label, $2 runs, $3 prepare, $4 command.
 hf() {
   hyperfine --style none --runs "$2" --prepare "$3" --export-json "$tmp/hf.json" "$4" > /dev/null 2>&1 ||
     { echo "$prog: error: '$4' failed" >&2; exit 1; }
-  local med
-  med=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['results'][0]['median'])" "$tmp/hf.json")
   local shown="${4//$root\//}"
   shown="${shown//$tmp/\$TMP}"
-  awk -v l="$1" -v m="$med" -v c="$shown" -v r="$2" 'BEGIN {
-    if (m < 1) printf "| %s | %.1f ms | `hyperfine --runs %d \"%s\"` |\n", l, m * 1000, r, c
-    else printf "| %s | %.2f s | `hyperfine --runs %d \"%s\"` |\n", l, m, r, c }'
+  /usr/bin/python3 - "$tmp/hf.json" "$1" "$2" "$shown" << 'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))["results"][0]
+fmt = lambda x: "%.1f ms" % (x * 1000) if x < 1 else "%.2f s" % x
+print('| %s | %s (CPU %s) | `hyperfine --runs %s "%s"` |' % (sys.argv[2], fmt(r["median"]), fmt(r["user"] + r["system"]), sys.argv[3], sys.argv[4]))
+PY
 }
 
 hf "config/scenario1.yaml, 4 controllers x 3 UAVs, CSV written, 2 threads (whole process)" "$reps" \
