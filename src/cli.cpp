@@ -123,6 +123,10 @@ int runMain(int argc, char** argv) {
                   << m.thrust_limited_steps << " steps with the thrust clamped to its limits, "
                   << m.converter_singular_steps << " with uz + g = 0 (no thrust direction), "
                   << m.solver_warning_steps << " with the QP stopped at its iteration cap\n";
+      if (m.tilt_limited_steps || m.rotor_saturated_steps)
+        std::cerr << "formation_sim: note: " << r.controller << " UAV " << r.uav << ": " << m.tilt_limited_steps
+                  << " steps with the commanded tilt limited (vehicle.max_tilt), " << m.rotor_saturated_steps
+                  << " with a saturated rotor (plant.rotors)\n";
     }
     bool diverged = false;
     for (const auto& r : runs)

@@ -216,24 +216,60 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n) {
   return spec;
 }
 
+/// `type: dryden` (dryden.hpp): intensity + altitude, or sigma + length_scale; airspeed.
+WindComponent<double> readDryden(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"type", "kind", "intensity", "altitude", "sigma", "length_scale", "airspeed"});
+  WindComponent<double> w;
+  w.type = WindType::dryden;
+  w.kind = WindKind::velocity;
+  if (n["kind"] && r.choice(n["kind"], path + ".kind", {"force", "velocity"}) != "velocity")
+    r.fail(n["kind"], path + ".kind: a dryden component is always an air velocity (kind: velocity)");
+  auto& d = w.dryden;
+  d.airspeed = r.requiredNumber(n, path, "airspeed", "> 0", positive);
+  if (n["intensity"]) {
+    if (n["sigma"]) r.fail(n["sigma"], path + ": give either intensity (with altitude) or sigma and length_scale");
+    if (n["length_scale"])
+      r.fail(n["length_scale"], path + ": give either intensity (with altitude) or sigma and length_scale");
+    const std::string level = r.choice(n["intensity"], path + ".intensity", {"light", "moderate", "severe"});
+    const double altitude = r.requiredNumber(n, path, "altitude", "in (0, 304.8] m (the low-altitude model, h <= 1000 ft)",
+                                             [](double v) { return v > 0 && v <= 304.8; });
+    drydenLowAltitude(level == "light" ? TurbulenceIntensity::light
+                                       : level == "moderate" ? TurbulenceIntensity::moderate : TurbulenceIntensity::severe,
+                      altitude, d.sigma, d.length_scale);
+  } else {
+    if (!n["sigma"]) r.fail(n, "missing required key '" + path + ".intensity' (or '" + path + ".sigma' and '" + path + ".length_scale')");
+    if (n["altitude"]) r.fail(n["altitude"], path + ".altitude: only used with intensity");
+    d.sigma = r.vec3(n["sigma"], path + ".sigma");
+    if (!(d.sigma.minCoeff() >= 0)) r.fail(n["sigma"], path + ".sigma: expected 3 numbers >= 0 (m/s)");
+    d.length_scale = r.vec3(r.required(n, path, "length_scale"), path + ".length_scale");
+    if (!(d.length_scale.minCoeff() > 0))
+      r.fail(n["length_scale"], path + ".length_scale: expected 3 numbers > 0 (m)");
+  }
+  return w;
+}
+
 WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::string& path) {
   if (!n.IsMap()) r.fail(n, path + ": expected a mapping with a 'type'");
   const std::string type = r.choice(r.required(n, path, "type"), path + ".type",
-                                    {"constant", "step", "rectangle", "one_minus_cosine", "sine"});
+                                    {"constant", "step", "rectangle", "one_minus_cosine", "sine", "dryden"});
+  if (type == "dryden") return readDryden(r, n, path);
   WindComponent<double> w;
+  if (n["kind"])
+    w.kind = r.choice(n["kind"], path + ".kind", {"force", "velocity"}) == "velocity" ? WindKind::velocity
+                                                                                     : WindKind::force;
   if (type == "constant") {
-    r.checkMap(n, path, {"type", "amplitude"});
+    r.checkMap(n, path, {"type", "kind", "amplitude"});
     w.type = WindType::constant;
   } else if (type == "step") {
-    r.checkMap(n, path, {"type", "start", "amplitude"});
+    r.checkMap(n, path, {"type", "kind", "start", "amplitude"});
     w.type = WindType::step;
     w.start = r.requiredNumber(n, path, "start");
   } else if (type == "rectangle" || type == "one_minus_cosine") {
     if (type == "rectangle") {
-      r.checkMap(n, path, {"type", "start", "duration", "amplitude"});
+      r.checkMap(n, path, {"type", "kind", "start", "duration", "amplitude"});
       w.type = WindType::rectangle;
     } else {
-      r.checkMap(n, path, {"type", "start", "duration", "amplitude", "wavelength"});
+      r.checkMap(n, path, {"type", "kind", "start", "duration", "amplitude", "wavelength"});
       w.type = WindType::one_minus_cosine;
       if (n["wavelength"])
         w.wavelength = r.choice(n["wavelength"], path + ".wavelength", {"full", "half"}) == "half"
@@ -243,7 +279,7 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
     w.start = r.requiredNumber(n, path, "start");
     w.duration = r.requiredNumber(n, path, "duration", "> 0", positive);
   } else {
-    r.checkMap(n, path, {"type", "amplitude", "angular_frequency", "phase"});
+    r.checkMap(n, path, {"type", "kind", "amplitude", "angular_frequency", "phase"});
     w.type = WindType::sine;
     w.angular_frequency = r.requiredNumber(n, path, "angular_frequency");
     w.phase = r.number(n, path, "phase", 0.0);
@@ -252,9 +288,83 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
   return w;
 }
 
+RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::string& path, double arm_length) {
+  r.checkMap(n, path, {"configuration", "thrust_coefficient", "torque_coefficient", "max_speed", "max_thrust",
+                       "time_constant"});
+  RotorParams<double> p;
+  p.arm_length = arm_length;
+  p.configuration = r.choice(r.required(n, path, "configuration"), path + ".configuration", {"x", "plus"}) == "x"
+                        ? RotorConfiguration::x
+                        : RotorConfiguration::plus;
+  p.thrust_coefficient = r.requiredNumber(n, path, "thrust_coefficient", "> 0", positive);
+  p.torque_coefficient = r.requiredNumber(n, path, "torque_coefficient", "> 0", positive);
+  if (n["max_speed"] && n["max_thrust"])
+    r.fail(n["max_thrust"], path + ": give max_speed or max_thrust, not both");
+  if (n["max_speed"]) {
+    const double w = r.number(n, path, "max_speed", 0.0, "> 0", positive);
+    p.max_thrust = p.thrust_coefficient * w * w;
+  } else if (n["max_thrust"]) {
+    p.max_thrust = r.number(n, path, "max_thrust", 0.0, "> 0", positive);
+  } else {
+    r.fail(n, "missing required key '" + path + ".max_speed' (or '" + path + ".max_thrust')");
+  }
+  p.time_constant = r.number(n, path, "time_constant", 0.0, ">= 0", nonnegative);
+  return p;
+}
+
+/// A standard deviation: one number for all three axes, or [x, y, z]; every value >= 0.
+V3 readSigma(const Reader& r, const YAML::Node& map, const std::string& path, const std::string& key) {
+  const YAML::Node n = map[key];
+  if (!n) return V3::Zero();
+  const std::string full = path + "." + key;
+  V3 v = n.IsSequence() ? r.vec3(n, full) : V3::Constant(r.number(n, full));
+  if (!(v.minCoeff() >= 0)) r.fail(n, full + ": expected standard deviations >= 0");
+  return v;
+}
+
+SensorParams<double> readSensors(const Reader& r, const YAML::Node& n, double substep) {
+  const std::string path = "sensors";
+  r.checkMap(n, path, {"position_noise", "velocity_noise", "euler_noise", "rate_noise", "delay"});
+  SensorParams<double> p;
+  p.position_noise = readSigma(r, n, path, "position_noise");
+  p.velocity_noise = readSigma(r, n, path, "velocity_noise");
+  p.euler_noise = readSigma(r, n, path, "euler_noise");
+  p.rate_noise = readSigma(r, n, path, "rate_noise");
+  p.delay = r.number(n, path, "delay", 0.0, ">= 0", nonnegative);
+  if (p.delay > 0) {
+    const double k = p.delay / substep;
+    if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k))
+      r.fail(n["delay"], "sensors.delay: expected a whole multiple of the substep dt / attitude_substeps (" +
+                             formatDouble(substep) + " s)");
+    if (k > 100000) r.fail(n["delay"], "sensors.delay: at most 100000 substeps");
+  }
+  return p;
+}
+
 bool isWholeMultiple(double a, double b) {
   const double k = a / b;
   return k >= 1 - 1e-9 && std::abs(k - std::round(k)) < 1e-9 * std::max(1.0, k);
+}
+
+/// plant.rotational, plant.rotors, plant.drag, plant.mass, plant.inertia (physical_plant.hpp).
+void readPhysicalPlant(const Reader& r, const YAML::Node& plant, Scenario& s) {
+  if (plant["rotational"])
+    s.plant.rotational = r.choice(plant["rotational"], "plant.rotational", {"euler", "rigid_body"}) == "rigid_body"
+                             ? RotationalModel::rigid_body
+                             : RotationalModel::euler;
+  if (plant["rotors"]) {
+    s.plant.has_rotors = true;
+    s.plant.rotors = readRotors(r, plant["rotors"], "plant.rotors", s.vehicle.arm_length);
+  }
+  if (plant["drag"]) {
+    s.plant.drag = r.vec3(plant["drag"], "plant.drag");
+    if (!(s.plant.drag.minCoeff() >= 0)) r.fail(plant["drag"], "plant.drag: expected 3 numbers >= 0 (N s/m)");
+  }
+  if (plant["mass"]) s.plant.mass = r.number(plant, "plant", "mass", 0.0, "> 0", positive);
+  if (plant["inertia"]) {
+    s.plant.inertia = r.vec3(plant["inertia"], "plant.inertia");
+    if (!(s.plant.inertia.minCoeff() > 0)) r.fail(plant["inertia"], "plant.inertia: expected 3 numbers > 0");
+  }
 }
 
 Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
@@ -264,7 +374,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains"});
+              "gains", "sensors"});
   Scenario s;
   s.file = file;
   const YAML::Node name = r.required(root, "", "name");
@@ -297,7 +407,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
                                                                                         : Integrator::rk4;
 
   if (const YAML::Node v = root["vehicle"]) {
-    r.checkMap(v, "vehicle", {"mass", "gravity", "inertia", "arm_length"});
+    r.checkMap(v, "vehicle", {"mass", "gravity", "inertia", "arm_length", "max_tilt"});
     s.vehicle.mass = r.number(v, "vehicle", "mass", s.vehicle.mass, "> 0", positive);
     s.vehicle.gravity = r.number(v, "vehicle", "gravity", s.vehicle.gravity, "> 0", positive);
     if (v["inertia"]) {
@@ -305,11 +415,16 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
       if (!(s.vehicle.inertia.minCoeff() > 0)) r.fail(v["inertia"], "vehicle.inertia: expected 3 numbers > 0");
     }
     s.vehicle.arm_length = r.number(v, "vehicle", "arm_length", s.vehicle.arm_length, "> 0", positive);
+    if (v["max_tilt"])
+      s.vehicle.max_tilt = r.number(v, "vehicle", "max_tilt", 0.0, "in (0, pi/2) rad",
+                                    [](double x) { return x > 0 && x < M_PI / 2; });
   }
 
   const YAML::Node plant = root["plant"];
   if (plant) {
-    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits"});
+    r.checkMap(plant, "plant",
+               {"attitude_coupling", "thrust_limits", "rotational", "rotors", "drag", "mass", "inertia"});
+    readPhysicalPlant(r, plant, s);
     if (plant["attitude_coupling"])
       s.plant.attitude_coupling =
           r.choice(plant["attitude_coupling"], "plant.attitude_coupling", {"actual", "commanded"}) == "commanded"
@@ -378,6 +493,14 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
                        approx(weight) + " N: holding position then needs negative thrust",
              warnings);
   }
+
+  if (const YAML::Node wind = root["wind"])
+    for (std::size_t i = 0; i < s.wind.size(); ++i)
+      if (s.wind[i].kind == WindKind::velocity && !s.plant.drag.any())
+        r.fail(wind[i], "wind[" + std::to_string(i) + "]: an air-velocity component (" +
+                            (s.wind[i].type == WindType::dryden ? "type: dryden" : "kind: velocity") +
+                            ") acts only through drag; set plant.drag");
+  if (const YAML::Node sn = root["sensors"]) s.sensors = readSensors(r, sn, s.dt / s.attitude_substeps);
 
   s.controllers = knownControllers();
   if (const YAML::Node c = root["controllers"]) {
@@ -487,6 +610,22 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 std::string yawText(const YawMode<double>& y) { return y.heading ? "heading" : formatDouble(y.fixed); }
+std::string kindText(const WindComponent<double>& w) { return w.kind == WindKind::velocity ? ", kind: velocity" : ""; }
+// The physical-plant keys, each only when set, so that the echo of a scenario without them is unchanged.
+void echoPhysicalPlant(std::ostream& o, const PlantOptions<double>& p) {
+  if (p.rotational == RotationalModel::rigid_body) o << "  rotational: rigid_body\n";
+  if (p.has_rotors) {
+    const auto& r = p.rotors;
+    o << "  rotors:\n    configuration: " << (r.configuration == RotorConfiguration::x ? "x" : "plus")
+      << "\n    thrust_coefficient: " << formatDouble(r.thrust_coefficient)
+      << "\n    torque_coefficient: " << formatDouble(r.torque_coefficient)
+      << "\n    max_thrust: " << formatDouble(r.max_thrust) << "\n    time_constant: " << formatDouble(r.time_constant)
+      << "\n";
+  }
+  if (p.drag.any()) o << "  drag: " << v3(p.drag) << "\n";
+  if (p.mass > 0) o << "  mass: " << formatDouble(p.mass) << "\n";
+  if (p.inertia.any()) o << "  inertia: " << v3(p.inertia) << "\n";
+}
 }  // namespace
 
 std::string scenarioToYaml(const Scenario& s) {
@@ -505,10 +644,12 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "integrator: " << (s.integrator == Integrator::rk4 ? "rk4" : "euler") << "\n";
   o << "vehicle:\n  mass: " << num(s.vehicle.mass) << "\n  gravity: " << num(s.vehicle.gravity)
     << "\n  inertia: " << v3(s.vehicle.inertia) << "\n  arm_length: " << num(s.vehicle.arm_length) << "\n";
+  if (s.vehicle.hasTiltLimit()) o << "  max_tilt: " << num(s.vehicle.max_tilt) << "\n";
   o << "plant:\n  attitude_coupling: "
     << (s.plant.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual") << "\n";
   if (s.plant.limit_thrust)
     o << "  thrust_limits: [" << num(s.plant.thrust_min) << ", " << num(s.plant.thrust_max) << "]\n";
+  echoPhysicalPlant(o, s.plant);
   o << "leader:\n";
   const LeaderSpec& l = s.leader;
   switch (l.type) {
@@ -553,24 +694,34 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "\n";
   for (const auto& w : s.wind) {
     switch (w.type) {
-      case WindType::constant: o << "  - {type: constant, amplitude: " << v3(w.amplitude) << "}\n"; break;
+      case WindType::constant: o << "  - {type: constant, amplitude: " << v3(w.amplitude) << kindText(w) << "}\n"; break;
       case WindType::step:
-        o << "  - {type: step, start: " << num(w.start) << ", amplitude: " << v3(w.amplitude) << "}\n";
+        o << "  - {type: step, start: " << num(w.start) << ", amplitude: " << v3(w.amplitude) << kindText(w) << "}\n";
         break;
       case WindType::rectangle:
         o << "  - {type: rectangle, start: " << num(w.start) << ", duration: " << num(w.duration)
-          << ", amplitude: " << v3(w.amplitude) << "}\n";
+          << ", amplitude: " << v3(w.amplitude) << kindText(w) << "}\n";
         break;
       case WindType::one_minus_cosine:
         o << "  - {type: one_minus_cosine, start: " << num(w.start) << ", duration: " << num(w.duration)
           << ", amplitude: " << v3(w.amplitude)
-          << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half") << "}\n";
+          << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half") << kindText(w) << "}\n";
+        break;
+      case WindType::dryden:
+        o << "  - {type: dryden, sigma: " << v3(w.dryden.sigma) << ", length_scale: " << v3(w.dryden.length_scale)
+          << ", airspeed: " << num(w.dryden.airspeed) << "}\n";
         break;
       case WindType::sine:
         o << "  - {type: sine, amplitude: " << v3(w.amplitude) << ", angular_frequency: " << num(w.angular_frequency)
-          << ", phase: " << num(w.phase) << "}\n";
+          << ", phase: " << num(w.phase) << kindText(w) << "}\n";
         break;
     }
+  }
+  if (s.sensors.enabled()) {
+    const auto& n = s.sensors;
+    o << "sensors:\n  position_noise: " << v3(n.position_noise) << "\n  velocity_noise: " << v3(n.velocity_noise)
+      << "\n  euler_noise: " << v3(n.euler_noise) << "\n  rate_noise: " << v3(n.rate_noise)
+      << "\n  delay: " << num(n.delay) << "\n";
   }
   o << "controllers: [" << join(s.controllers) << "]\n";
   const auto& p = s.position_gains;

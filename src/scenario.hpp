@@ -69,6 +69,7 @@ struct Scenario {
   std::vector<V3> initial_positions;
   std::vector<double> initial_yaws;
   std::vector<WindComponent<double>> wind;
+  SensorParams<double> sensors;  ///< `sensors:` (default: exact, no delay)
   std::vector<std::string> controllers;
   BsmcPositionGains<double> position_gains;
   AttitudeGains<double> attitude_gains;

@@ -30,9 +30,11 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   model.attitude = s.attitude_gains;
   model.position = controllerParams<C>(s);
   model.dt = s.dt;
+  model.sensors = s.sensors;
 
   const LeaderTrajectory<double> leader = s.leader.build();
-  const Wind<double> wind{s.wind};
+  const Wind<double> wind{s.wind};  // its force components (operator() leaves air velocity out)
+  model.air = wind.airPart();
   QuadrotorState<double> x0;
   x0.position = s.initial_positions[i];
   x0.euler.z() = s.initial_yaws[i];
@@ -64,10 +66,12 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
     if (rep.converter == ConverterStatus::vertical_singular) ++m.converter_singular_steps;
     if (rep.thrust_limited) ++m.thrust_limited_steps;
     if (rep.control != ControlStatus::ok) ++m.solver_warning_steps;
+    if (rep.tilt_limited) ++m.tilt_limited_steps;
+    if (rep.rotor_saturated) ++m.rotor_saturated_steps;
     if (k % stride != 0) continue;
 
     // The sample at t: the state before the step, the signals applied over [t, t + dt).
-    const V3 d = wind(t);
+    const V3 d = model.physical() ? data.plant.disturbance : wind(t);  // with drag: the force felt at t
     const V3 dhat = C::has_estimator ? V3(s.vehicle.mass * data.position_output.D_hat) : V3::Zero();
     const double e2 = e.squaredNorm();
     ++m.samples;

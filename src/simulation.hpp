@@ -34,6 +34,8 @@ struct Metrics {
   long converter_singular_steps = 0;  ///< steps where uz + g = 0
   long thrust_limited_steps = 0;      ///< steps where the thrust was clamped
   long solver_warning_steps = 0;      ///< steps where an iterative solver did not report "solved"
+  long tilt_limited_steps = 0;        ///< steps where the converter's tilt limit changed the demand
+  long rotor_saturated_steps = 0;     ///< steps where a rotor saturated (plant.rotors)
 };
 
 struct UavRun {

@@ -25,10 +25,34 @@ using namespace formation;
 using V3 = Vec3<double>;
 
 namespace {
-template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling) {
+/// Every feature of the physical plant and the sensors on (issue 9).
+template <class C> void setAllFeatures(UavModel<C>& model) {
+  model.plant.rotational = RotationalModel::rigid_body;
+  model.plant.has_rotors = true;
+  model.plant.rotors.time_constant = 0.0125;
+  model.plant.drag = V3(0.1, 0.1, 0.2);
+  model.plant.mass = 0.75;
+  model.plant.inertia = V3(0.008, 0.008, 0.013);
+  model.vehicle.max_tilt = 0.6;
+  model.sensors.position_noise = V3::Constant(0.01);
+  model.sensors.velocity_noise = V3::Constant(0.02);
+  model.sensors.euler_noise = V3::Constant(0.002);
+  model.sensors.rate_noise = V3::Constant(0.01);
+  model.sensors.delay = 0.01;
+  WindComponent<double> v;
+  v.kind = WindKind::velocity;
+  v.amplitude = V3(4, 0, 0);
+  WindComponent<double> d;
+  d.type = WindType::dryden;
+  d.kind = WindKind::velocity;
+  model.air.components = {v, d};
+}
+
+template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling, bool all_features = false) {
   UavModel<C> model;
   model.plant.attitude_coupling = coupling;
   model.plant.attitude_substeps = 2;
+  if (all_features) setAllFeatures(model);
   QuadrotorState<double> x0;
   x0.position = V3(1, 2, 3);
   auto data = makeUavData(model, x0, 7);
@@ -59,6 +83,14 @@ TEST_CASE("closed-loop step allocates nothing", "[allocation]") {
   for (auto coupling : {AttitudeCoupling::commanded, AttitudeCoupling::actual}) {
     CHECK(allocationsIn1000Steps<RbfBsmcController<double>>(coupling) == 0);
     CHECK(allocationsIn1000Steps<BsmcPositionController<double>>(coupling) == 0);
+  }
+}
+
+TEST_CASE("closed-loop step with every physical-plant feature allocates nothing", "[allocation][physical]") {
+  for (auto coupling : {AttitudeCoupling::commanded, AttitudeCoupling::actual}) {
+    CHECK(allocationsIn1000Steps<RbfBsmcController<double>>(coupling, true) == 0);
+    CHECK(allocationsIn1000Steps<BsmcPositionController<double>>(coupling, true) == 0);
+    CHECK(allocationsIn1000Steps<MpcPositionController<double>>(coupling, true) == 0);
   }
 }
 

@@ -12,12 +12,17 @@
 /// stage. With `AttitudeCoupling::commanded` the translational dynamics are driven by the
 /// converter's commanded angles and thrust (the authors' wiring): xi_dd = U + d/m exactly
 /// when thrust is unlimited; the attitude loop then runs beside it without touching position.
+///
+/// The physical plant (physical_plant.hpp: rigid body, rotors, drag, air-velocity wind and
+/// turbulence, model mismatch), the sensors (sensors.hpp: noise, delay) and the tilt limit
+/// (converter.hpp) join in only when set; with none set the step is the one above, bit for bit.
 
 #include <cmath>
 #include <cstdint>
 
 #include "formation/attitude_control.hpp"
 #include "formation/converter.hpp"
+#include "formation/physical_plant.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/quadrotor.hpp"
 #include "formation/virtual_leader.hpp"
@@ -31,6 +36,11 @@ template <class Controller> struct UavModel {
   AttitudeGains<Scalar> attitude;             ///< defaults: paper Table 2
   typename Controller::Params position;       ///< the position controller's parameters
   Scalar dt = Scalar(0.01);                   ///< position-loop step [s]
+  SensorParams<Scalar> sensors;               ///< default: the exact state, no delay
+  Wind<Scalar> air;                           ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
+
+  /// Whether the physical plant (rather than eq. 2 as is) is simulated.
+  bool physical() const { return plant.physical() || !air.components.empty(); }
 };
 
 template <class Controller> struct UavData {
@@ -44,7 +54,8 @@ template <class Controller> struct UavData {
   PositionLoopOutput<Scalar> position_output;
   AttitudeCommand<Scalar> command;            ///< converter output
   AttitudeReference<Scalar> attitude_reference;  ///< at the last substep
-  QuadrotorInput<Scalar> input;               ///< thrust (after limits) and torques, last substep
+  QuadrotorInput<Scalar> input;               ///< thrust (after limits) and torques, last substep (realised, with rotors)
+  PlantData<Scalar> plant;                    ///< physical plant and sensors (unused when not set)
 };
 
 /// Result of one closed-loop step.
@@ -53,18 +64,31 @@ struct StepReport {
   ConverterStatus converter = ConverterStatus::ok;
   ControlStatus control = ControlStatus::ok;
   bool thrust_limited = false;                           ///< thrust was clamped at some substep
+  bool tilt_limited = false;                             ///< the converter's tilt limit changed the demand
+  bool rotor_saturated = false;                          ///< a rotor saturated at some substep
 };
 
-/// Sets up the data for `initial` state; `seed` feeds the controller's random choices.
+/// Sets up the data for `initial` state; `seed` feeds the controller's random choices and,
+/// unless `plant_seed` is given, the turbulence and the sensor noise (the simulation passes
+/// the UAV's seed for both, so every controller meets the same gusts and noise).
 template <class Controller>
 UavData<Controller> makeUavData(const UavModel<Controller>& model,
                                 const QuadrotorState<typename Controller::Scalar>& initial, std::uint64_t seed) {
+  return makeUavData(model, initial, seed, seed);
+}
+
+template <class Controller>
+UavData<Controller> makeUavData(const UavModel<Controller>& model,
+                                const QuadrotorState<typename Controller::Scalar>& initial, std::uint64_t seed,
+                                std::uint64_t plant_seed) {
   using Scalar = typename Controller::Scalar;
   UavData<Controller> data;
   data.state = initial;
   data.controller = Controller::init(model.position, seed);
   const Scalar h = model.dt / Scalar(model.plant.attitude_substeps);
   data.filter_model = CommandFilterModel<Scalar>::make(model.attitude.filter_frequency, h);
+  if (model.physical() || model.sensors.enabled())
+    resetPlantData(data.plant, model.vehicle, model.plant, model.air, model.sensors, h, initial, plant_seed);
   return data;
 }
 
@@ -79,16 +103,27 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
 
   // Position loop (eqs. 5-15) with its estimator.
   PositionLoopInput<Scalar>& in = data.position_input;
+  const bool sensing = model.sensors.enabled();
+  if (sensing) {
+    data.plant.sensors.push(data.state);
+    data.plant.sensors.measureTranslation(model.sensors);
+  }
+  const QuadrotorState<Scalar>& seen = sensing ? data.plant.sensors.measured : data.state;
   in.t = t;
   in.dt = model.dt;
-  in.position = data.state.position;
-  in.velocity = data.state.velocity;
+  in.position = seen.position;
+  in.velocity = seen.velocity;
   in.reference = reference.translation;
   Controller::update(model.position, data.controller, in, data.position_output);
   report.control = data.position_output.status;
 
   // Converter (eq. 19).
-  data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U, reference.yaw);
+  if (model.vehicle.hasTiltLimit())
+    data.command = convertToAttitudeTiltLimited(model.vehicle.mass, model.vehicle.gravity, data.position_output.U,
+                                                reference.yaw, model.vehicle.max_tilt, model.plant.thrustCeiling(),
+                                                report.tilt_limited);
+  else
+    data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U, reference.yaw);
   report.converter = data.command.status;
   const Scalar thrust = model.plant.clampThrust(data.command.thrust);
   report.thrust_limited = thrust != data.command.thrust;
@@ -97,6 +132,7 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   // Attitude loop (eqs. 20-29) and plant (eq. 2) at the substep.
   const int n = model.plant.attitude_substeps;
   const Scalar h = model.dt / Scalar(n);
+  const bool physical = model.physical();
   AttitudeReference<Scalar>& ref = data.attitude_reference;
   for (int k = 0; k < n; ++k) {
     const Scalar tau = h * Scalar(k);
@@ -109,10 +145,17 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
     ref.rate.z() = reference.yaw_rate + reference.yaw_acceleration * tau;
     ref.acceleration.z() = reference.yaw_acceleration;
 
+    if (sensing) {
+      if (k > 0) data.plant.sensors.push(data.state);
+      data.plant.sensors.measureAttitude(model.sensors);
+    }
     data.input.thrust = thrust;
-    data.input.torque =
-        bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
-    integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
+    data.input.torque = bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, seen.euler, seen.euler_rate, ref);
+    if (physical)
+      report.rotor_saturated |= physicalPlantSubstep(model.vehicle, model.plant, model.air, data.plant, data.state,
+                                                     data.input, commanded_euler, wind, t + tau, h, k == 0);
+    else
+      integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
   }
   report.finite = data.state.allFinite() && data.position_output.U.allFinite() &&
                   data.position_output.D_hat.allFinite() && std::isfinite(data.input.thrust) &&

@@ -62,4 +62,43 @@ AttitudeCommand<Scalar> convertToAttitude(Scalar mass, NonDeducedT<Scalar> gravi
   return cmd;
 }
 
+/// eq. 19 with a tilt limit (INTERFACES.md `vehicle.max_tilt`), after PX4's position
+/// controller (PositionControl.cpp: limitTilt, then "prioritize vertical control" with
+/// thrust_max_xy = sqrt(thr_max^2 - thr_z^2)): the desired force F = m (U + g e3) keeps its
+/// vertical component first, capped at `thrust_max` (and floored at 0: a tilt-limited vehicle
+/// never points its thrust down), and its horizontal part is scaled down to at most
+/// Fz tan(max_tilt) and at most sqrt(thrust_max^2 - Fz^2), then eq. 19 runs on the result.
+/// `limited` says whether the demand was changed. thrust_max = infinity: no thrust cap.
+template <class Scalar>
+AttitudeCommand<Scalar> convertToAttitudeTiltLimited(Scalar mass, NonDeducedT<Scalar> gravity,
+                                                     const NonDeducedT<Vec3<Scalar>>& U, NonDeducedT<Scalar> psi_d,
+                                                     NonDeducedT<Scalar> max_tilt, NonDeducedT<Scalar> thrust_max,
+                                                     bool& limited) {
+  limited = false;
+  if (!U.allFinite() || !std::isfinite(psi_d)) return convertToAttitude(mass, gravity, U, psi_d);
+  Scalar fz = mass * (U.z() + gravity);
+  Scalar fx = mass * U.x(), fy = mass * U.y();
+  if (fz > thrust_max) {
+    fz = thrust_max;
+    limited = true;
+  }
+  if (fz < 0) {
+    fz = 0;
+    limited = true;
+  }
+  Scalar max_xy = fz * std::tan(max_tilt);
+  if (thrust_max < std::numeric_limits<Scalar>::infinity())
+    max_xy = std::min(max_xy, std::sqrt(std::max(Scalar(0), thrust_max * thrust_max - fz * fz)));
+  const Scalar xy = std::sqrt(fx * fx + fy * fy);
+  if (xy > max_xy) {
+    const Scalar k = xy > 0 ? max_xy / xy : Scalar(0);
+    fx *= k;
+    fy *= k;
+    limited = true;
+  }
+  if (!limited) return convertToAttitude(mass, gravity, U, psi_d);
+  const Vec3<Scalar> U_limited(fx / mass, fy / mass, fz / mass - gravity);
+  return convertToAttitude(mass, gravity, U_limited, psi_d);
+}
+
 }  // namespace formation

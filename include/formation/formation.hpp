@@ -8,8 +8,13 @@
 
 #include "formation/types.hpp"
 #include "formation/random.hpp"
+#include "formation/rotors.hpp"
 #include "formation/quadrotor.hpp"
+#include "formation/rigid_body.hpp"
+#include "formation/dryden.hpp"
 #include "formation/wind.hpp"
+#include "formation/sensors.hpp"
+#include "formation/physical_plant.hpp"
 #include "formation/trajectory.hpp"
 #include "formation/virtual_leader.hpp"
 #include "formation/position_loop.hpp"

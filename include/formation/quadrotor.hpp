@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 
+#include "formation/rotors.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
@@ -21,7 +22,12 @@ template <class Scalar> struct QuadrotorParams {
   Scalar mass = Scalar(0.68);     ///< m [kg]
   Scalar gravity = Scalar(9.81);  ///< g [m/s^2]
   Vec3<Scalar> inertia = Vec3<Scalar>(Scalar(0.007), Scalar(0.007), Scalar(0.012));  ///< Ix, Iy, Iz [kg m^2]
-  Scalar arm_length = Scalar(0.17);  ///< l [m] (not used by eq. 2, kept for allocation / reporting)
+  Scalar arm_length = Scalar(0.17);  ///< l [m] (not used by eq. 2; the rotors' arm, plant.rotors)
+  /// Tilt limit [rad] every converter keeps the commanded attitude within (converter.hpp,
+  /// convertToAttitudeTiltLimited); infinity: none.
+  Scalar max_tilt = std::numeric_limits<Scalar>::infinity();
+
+  bool hasTiltLimit() const { return max_tilt < std::numeric_limits<Scalar>::infinity(); }
 };
 
 /// State of one vehicle: position, velocity, Euler angles (roll, pitch, yaw) and their rates.
@@ -79,6 +85,12 @@ enum class AttitudeCoupling {
 
 enum class Integrator { rk4, euler };
 
+/// Rotational dynamics of the simulated vehicle (INTERFACES.md `plant.rotational`).
+enum class RotationalModel {
+  euler,       ///< eq. 2 as printed: Euler-angle accelerations driven by the torques
+  rigid_body,  ///< quaternion attitude, body rates, I w_dot = tau - w x I w (rigid_body.hpp)
+};
+
 /// Plant options. Thrust limits are off unless `limit_thrust`.
 template <class Scalar> struct PlantOptions {
   AttitudeCoupling attitude_coupling = AttitudeCoupling::actual;
@@ -87,6 +99,32 @@ template <class Scalar> struct PlantOptions {
   Scalar thrust_max = Scalar(20);          ///< [N], used when limit_thrust
   int attitude_substeps = 1;               ///< attitude loop + plant run at dt / attitude_substeps
   Integrator integrator = Integrator::rk4;
+  // The physical plant (physical_plant.hpp); every member's default keeps eq. 2 as today.
+  RotationalModel rotational = RotationalModel::euler;
+  bool has_rotors = false;                 ///< rotors with limits and lag (plant.rotors)
+  RotorParams<Scalar> rotors;              ///< used when has_rotors
+  Vec3<Scalar> drag = Vec3<Scalar>::Zero();  ///< linear drag [N s/m], world frame: F = drag * (v_air - v)
+  Scalar mass = 0;                          ///< true mass [kg] when it differs from the vehicle's; 0: the same
+  Vec3<Scalar> inertia = Vec3<Scalar>::Zero();  ///< true Ix, Iy, Iz [kg m^2]; 0: the vehicle's
+
+  /// Whether any physical-plant feature is set (otherwise the plant is eq. 2 exactly as before).
+  bool physical() const {
+    return rotational != RotationalModel::euler || has_rotors || drag.any() || mass > 0 || inertia.any();
+  }
+  /// The simulated vehicle: `vehicle` with the true mass and inertia where they are set.
+  QuadrotorParams<Scalar> trueVehicle(const QuadrotorParams<Scalar>& vehicle) const {
+    QuadrotorParams<Scalar> v = vehicle;
+    if (mass > 0) v.mass = mass;
+    if (inertia.any()) v.inertia = inertia;
+    return v;
+  }
+  /// The largest total thrust the plant can give [N] (thrust limits, rotors), infinity if none.
+  Scalar thrustCeiling() const {
+    Scalar c = std::numeric_limits<Scalar>::infinity();
+    if (limit_thrust) c = std::min(c, thrust_max);
+    if (has_rotors) c = std::min(c, rotors.maxCollective());
+    return c;
+  }
 
   Scalar clampThrust(Scalar ft) const { return limit_thrust ? std::clamp(ft, thrust_min, thrust_max) : ft; }
 };

@@ -3,15 +3,22 @@
 /// Wind disturbance models: a force [N] in the world frame as a function of time, the sum of
 /// components (INTERFACES.md `wind`). Shapes after the standard gust models the paper cites
 /// (rectangle, full/half-wavelength "1-cosine") plus steps and sinusoids.
+///
+/// A component is a force [N] (`kind: force`, the default) or an air velocity [m/s]
+/// (`kind: velocity`): then the force on the vehicle is the drag of the relative air speed,
+/// drag * (v_air - v) (plant.drag, quadrotor.hpp). `dryden` components are always air
+/// velocity; their stateful gusts live with each UAV (dryden.hpp), so here they evaluate to 0.
 
 #include <cmath>
 #include <vector>
 
+#include "formation/dryden.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
 
-enum class WindType { constant, step, rectangle, one_minus_cosine, sine };
+enum class WindType { constant, step, rectangle, one_minus_cosine, sine, dryden };
+enum class WindKind { force, velocity };
 enum class GustWavelength { full, half };
 
 /// One wind component. Which fields matter depends on `type`:
@@ -21,6 +28,7 @@ enum class GustWavelength { full, half };
 /// - one_minus_cosine:  tau = t - start; full: A/2 (1 - cos(2 pi tau / duration)) on [0, duration], 0 elsewhere;
 ///                                        half: A/2 (1 - cos(pi tau / duration)) on [0, duration], A after
 /// - sine:              A sin(angular_frequency t + phase)
+/// - dryden:            turbulence (`dryden`), zero here (see the file comment)
 template <class Scalar> struct WindComponent {
   WindType type = WindType::constant;
   Vec3<Scalar> amplitude = Vec3<Scalar>::Zero();  ///< A [N]
@@ -29,6 +37,8 @@ template <class Scalar> struct WindComponent {
   GustWavelength wavelength = GustWavelength::full;
   Scalar angular_frequency = 0;                   ///< [rad/s], sine
   Scalar phase = 0;                               ///< [rad], sine
+  WindKind kind = WindKind::force;                ///< force [N] or air velocity [m/s] (A's unit)
+  DrydenParams<Scalar> dryden;                    ///< dryden
 
   /// The component's force at time t [N].
   Vec3<Scalar> operator()(Scalar t) const {
@@ -48,6 +58,8 @@ template <class Scalar> struct WindComponent {
       }
       case WindType::sine:
         return amplitude * std::sin(angular_frequency * t + phase);
+      case WindType::dryden:
+        return Vec3<Scalar>::Zero();
     }
     return Vec3<Scalar>::Zero();
   }
@@ -57,15 +69,42 @@ template <class Scalar> struct WindComponent {
 template <class Scalar> struct Wind {
   std::vector<WindComponent<Scalar>> components;
 
+  /// The force components' sum at t [N] (air-velocity components are left out).
   Vec3<Scalar> operator()(Scalar t) const {
     Vec3<Scalar> f = Vec3<Scalar>::Zero();
-    for (const auto& c : components) f += c(t);
+    for (const auto& c : components)
+      if (c.kind == WindKind::force) f += c(t);
     return f;
   }
 
-  /// Multiplies every component's amplitude by k (a whole-wind scale factor).
+  /// The air-velocity components' sum at t [m/s], Dryden turbulence excluded (it is per UAV).
+  Vec3<Scalar> airVelocity(Scalar t) const {
+    Vec3<Scalar> v = Vec3<Scalar>::Zero();
+    for (const auto& c : components)
+      if (c.kind == WindKind::velocity) v += c(t);
+    return v;
+  }
+
+  /// The air-velocity components (Dryden included) alone.
+  Wind airPart() const {
+    Wind w;
+    for (const auto& c : components)
+      if (c.kind == WindKind::velocity) w.components.push_back(c);
+    return w;
+  }
+
+  int drydenCount() const {
+    int n = 0;
+    for (const auto& c : components) n += c.type == WindType::dryden;
+    return n;
+  }
+
+  /// Multiplies every component's amplitude (and a Dryden component's sigma) by k.
   void scale(Scalar k) {
-    for (auto& c : components) c.amplitude *= k;
+    for (auto& c : components) {
+      c.amplitude *= k;
+      c.dryden.sigma *= k;
+    }
   }
 };
 

@@ -49,6 +49,14 @@ foreach(f ${CLI_SCENARIOS})
   cli_test(echo_${n} echo ${f})
 endforeach()
 
+# ---- the physical plant (issue 9): every new key at once, echoed and thread-count independent
+file(GLOB CLI_PHYSICAL CONFIGURE_DEPENDS ${CLI_DIR}/physical/*.yaml)
+foreach(f ${CLI_PHYSICAL})
+  stem(n ${f})
+  cli_test(echo_${n} echo ${f})
+  cli_test(threads_${n} threads ${f})
+endforeach()
+
 # ---- input errors: one file each, and the file-level ones -----------------------------------
 file(GLOB CLI_BAD CONFIGURE_DEPENDS ${CLI_DIR}/bad/*.yaml)
 foreach(f ${CLI_BAD})
