@@ -48,6 +48,8 @@ struct Metrics {
   double min_separation = std::numeric_limits<double>::quiet_NaN();  ///< [m] to the nearest other UAV of the
                                       ///< same controller over the common samples; NaN: alone
   std::vector<PhaseMetrics> phases;   ///< one per Scenario::phases()
+  long tilt_limited_steps = 0;        ///< steps where the converter's tilt limit changed the demand
+  long rotor_saturated_steps = 0;     ///< steps where a rotor saturated (plant.rotors)
 };
 
 struct UavRun {
