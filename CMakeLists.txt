@@ -13,6 +13,10 @@ option(FORMATION_BUILD_TESTS "Build the Catch2 tests" ${FORMATION_IS_TOP_LEVEL})
 option(FORMATION_BUILD_APPS "Build formation_sim (needs yaml-cpp)" ${FORMATION_IS_TOP_LEVEL})
 option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark programs (not run by ctest)" ${FORMATION_IS_TOP_LEVEL})
 option(FORMATION_INSTALL "Generate install rules" ${FORMATION_IS_TOP_LEVEL})
+# Sanitizers for a whole build folder (CI: -DFORMATION_SANITIZE=address,undefined in build-asan/).
+set(FORMATION_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (e.g. address,undefined)")
+# libFuzzer targets in fuzz/ (clang only; a build folder of their own, see fuzz/README.md).
+option(FORMATION_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang)" OFF)
 
 if(FORMATION_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -35,9 +39,22 @@ add_library(formation_warnings INTERFACE)
 target_compile_options(formation_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
 
+if(FORMATION_SANITIZE)
+  add_compile_options(-fsanitize=${FORMATION_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FORMATION_SANITIZE})
+endif()
+if(FORMATION_BUILD_FUZZERS)
+  # Coverage for libFuzzer in the loaders' code; the targets link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 if(FORMATION_BUILD_APPS)
   add_subdirectory(src)
   add_subdirectory(apps)
+endif()
+if(FORMATION_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(FORMATION_BUILD_TESTS)

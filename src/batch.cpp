@@ -9,11 +9,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -26,6 +26,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr long kMaxRuns = 100000000;  // 1e8: far beyond any real campaign; guards against typos
+// Every grid point's scenario is built and validated when the batch is loaded (about 0.3 ms
+// each): 10,000 points keep that within seconds and a few tens of MB.
+constexpr long kMaxGridPoints = 10000;
 
 Place placeOf(const YAML::Mark& m) { return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1}; }
 Place placeOf(const YAML::Node& n) { return n.IsDefined() ? placeOf(n.Mark()) : Place{}; }
@@ -44,12 +47,11 @@ class BatchReader : public YamlReader {
                      (path == "grid" ? "lists of values" : "distributions"));
     std::vector<std::pair<YAML::Node, YAML::Node>> out;
     std::set<std::string> seen;
-    static const std::regex dotted("[A-Za-z0-9_]+(\\.[A-Za-z0-9_]+)*");
     for (auto it = node.begin(); it != node.end(); ++it) {
       if (!it->first.IsScalar()) fail(it->first, path + ": keys must be dotted scenario keys");
       const std::string key = it->first.Scalar();
-      if (!std::regex_match(key, dotted))
-        fail(it->first, path + ": '" + key + "' is not a dotted scenario key (words joined by '.', e.g. gains.rbf.a)");
+      if (!isDottedKey(key))
+        fail(it->first, path + ": '" + shortText(key) + "' is not a dotted scenario key (words joined by '.', e.g. gains.rbf.a)");
       if (!seen.insert(key).second) fail(it->first, "duplicate key '" + path + "." + key + "'");
       out.emplace_back(it->first, it->second);
     }
@@ -64,7 +66,7 @@ class BatchReader : public YamlReader {
     auto r = std::from_chars(text.data(), text.data() + text.size(), v);
     if (r.ec != std::errc() || r.ptr != text.data() + text.size())
       fail(n, key + ": expected an integer from " + std::to_string(min_value) + " to " + std::to_string(max_value) +
-                  ", got '" + text + "'");
+                  ", got '" + shortText(text) + "'");
     if (v < min_value || v > max_value)
       fail(n, key + ": expected an integer from " + std::to_string(min_value) + " to " + std::to_string(max_value) +
                   ", got " + text);
@@ -207,17 +209,7 @@ Jitter readJitter(const BatchReader& r, const YAML::Node& n, const std::string& 
 }
 
 std::string readFile(const std::string& path, const std::string& what, const std::function<void(const std::string&)>& fail) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) fail("cannot open the " + what + " '" + path + "': no such file");
-  if (fs::is_directory(status)) fail("the " + what + " '" + path + "' is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("cannot open the " + what + " '" + path + "': permission denied or unreadable");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) fail("cannot read the " + what + " '" + path + "'");
-  return ss.str();
+  return readInputFile(path, what + " '" + path + "'", fail);
 }
 
 /// Applies a grid point's values (and nothing else) to a clone of `base`.
@@ -272,21 +264,18 @@ std::string fnv1a64Hex(const std::string& data) {
 // ---- the loader ---------------------------------------------------------------------------
 
 BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
+  BatchReader r(path);
+  const std::string text = readFile(path, "batch file", [&](const std::string& m) { r.fail(Place{}, m); });
+  return loadBatchFromText(text, path, warnings);
+}
+
+BatchSpec loadBatchFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings) {
   namespace fs = std::filesystem;
   BatchReader r(path);
   BatchSpec spec;
   spec.file = path;
-  const std::string text = readFile(path, "batch file", [&](const std::string& m) { r.fail(Place{}, m); });
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) r.fail(Place{}, "the file is empty; expected a batch mapping");
-  YAML::Node loaded;
-  try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);  // so that nothing after '---' goes unread
-    for (std::size_t i = 1; i < documents.size(); ++i)
-      if (!documents[i].IsNull()) r.fail(documents[i], "a second YAML document; a batch file holds exactly one");
-    if (!documents.empty()) loaded = documents[0];
-  } catch (const YAML::ParserException& e) {
-    r.fail(placeOf(e.mark), "YAML syntax: " + e.msg);
-  }
+  const YAML::Node loaded = parseYamlDocument(text, path, "a batch file");  // so that nothing after '---' goes unread
   const YAML::Node& root = loaded;  // const: look-ups must not insert keys
   try {
     if (!root || root.IsNull()) r.fail(Place{}, "the file is empty; expected a batch mapping");
@@ -297,10 +286,10 @@ BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
     spec.name = fs::path(path).stem().string();
     if (const YAML::Node n = root["name"]) {
       spec.name = r.string(n, "name");
-      if (!std::regex_match(spec.name, std::regex("[A-Za-z0-9_-]+")))
-        r.fail(n, "name: expected letters, digits, '_' or '-' only, got '" + spec.name + "'");
-    } else if (!std::regex_match(spec.name, std::regex("[A-Za-z0-9_-]+"))) {
-      r.fail(Place{}, "the file name '" + spec.name + "' is not a valid batch name (letters, digits, '_', '-'); add a 'name:'");
+      if (!isPlainName(spec.name))
+        r.fail(n, "name: expected letters, digits, '_' or '-' only, got '" + YamlReader::shortText(spec.name) + "'");
+    } else if (!isPlainName(spec.name)) {
+      r.fail(Place{}, "the file name '" + YamlReader::shortText(spec.name) + "' is not a valid batch name (letters, digits, '_', '-'); add a 'name:'");
     }
     if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
     if (const YAML::Node n = root["seed"]) spec.seed = r.unsignedInteger(n, "seed", 0, std::numeric_limits<std::uint64_t>::max());
@@ -374,6 +363,17 @@ BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
     // grid
     std::vector<std::vector<YAML::Node>> grid_nodes;
     if (const YAML::Node g = root["grid"]) {
+      // The size first, before any value is checked (each check loads a scenario).
+      long grid_points = 1;
+      for (const auto& [key_node, list] : r.dottedMap(g, "grid")) {
+        if (!list.IsSequence() || list.size() == 0) continue;  // reported below
+        grid_points *= static_cast<long>(std::min<std::size_t>(list.size(), kMaxGridPoints + 1));
+        if (grid_points > kMaxGridPoints)
+          r.fail(key_node, "grid: more than " + std::to_string(kMaxGridPoints) + " grid points (at 'grid." +
+                               YamlReader::shortText(key_node.Scalar()) + "'), above the limit of " +
+                               std::to_string(kMaxGridPoints) + "; split the batch or use monte_carlo");
+        grid_points = std::max(1L, grid_points);
+      }
       for (const auto& [key_node, list] : r.dottedMap(g, "grid")) {
         const std::string key = key_node.Scalar(), batch_key = "grid." + key;
         checkKey(key_node, batch_key);
@@ -410,6 +410,7 @@ BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
       const YAML::Node runs = mc["runs"];
       if (!runs) r.fail(mc, "missing required key 'monte_carlo.runs' (runs per grid point)");
       spec.runs_per_point = static_cast<long>(r.unsignedInteger(runs, "monte_carlo.runs", 1, kMaxRuns));
+      spec.runs_place = placeOf(runs);
       if (const YAML::Node d = mc["draws"]) {
         for (const auto& [key_node, dist] : r.dottedMap(d, "monte_carlo.draws")) {
           const std::string key = key_node.Scalar(), batch_key = "monte_carlo.draws." + key;
@@ -439,10 +440,8 @@ BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
 
     // every grid point's scenario
     long points = 1;
-    for (const auto& axis : spec.grid) {
-      points *= static_cast<long>(axis.values.size());
-      if (points > kMaxRuns) r.fail(root["grid"], "grid: more than 1e8 grid points");
-    }
+    for (const auto& axis : spec.grid) points *= static_cast<long>(axis.values.size());  // <= kMaxGridPoints
+    if (!spec.monte_carlo) spec.runs_place = placeOf(root["grid"]);
     if (points * spec.runs_per_point > kMaxRuns)
       r.fail(root["monte_carlo"]["runs"], "monte_carlo.runs: more than 1e8 runs in all (" + std::to_string(points) +
                                               " grid points x " + std::to_string(spec.runs_per_point) + ")");
@@ -470,6 +469,22 @@ BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
     r.fail(placeOf(e.mark), e.msg);
   }
   return spec;
+}
+
+void checkBatchBudget(const BatchSpec& spec, long long max_steps) {
+  // In long double: 1e4 grid points x 1e8 runs x 1e8 steps x 4000 runs overflows 64 bits.
+  long double steps = 0;
+  for (const auto& sc : spec.grid_scenarios)
+    steps += static_cast<long double>(sc.steps()) * static_cast<long double>(spec.controllers.size() * sc.uavCount());
+  steps *= static_cast<long double>(spec.runs_per_point);
+  if (steps <= static_cast<long double>(max_steps)) return;
+  char what[400];
+  std::snprintf(what, sizeof what,
+                "%s: the batch takes %.3Lg steps (%ld runs of %zu controller(s) x %zu UAV(s)), above the budget of "
+                "%lld steps (--max-steps); raise it with --max-steps N",
+                spec.monte_carlo ? "monte_carlo.runs" : "grid", steps, spec.totalRuns(), spec.controllers.size(),
+                spec.uavCount(), max_steps);
+  throw InputError(spec.file, spec.runs_place.line, spec.runs_place.column, what);
 }
 
 // ---- runs ---------------------------------------------------------------------------------

@@ -71,6 +71,7 @@ struct BatchSpec {
   std::vector<GridAxis> grid;
   bool monte_carlo = false;
   long runs_per_point = 1;  ///< monte_carlo.runs, or 1
+  Place runs_place;         ///< of monte_carlo.runs (or of grid), for the budget's message
   std::vector<KeyDraw> draws;
   std::optional<Distribution> wind_scale;
   std::optional<Jitter> jitter;
@@ -87,6 +88,13 @@ struct BatchSpec {
 /// Loads and validates a batch file: every key, the base scenario, every grid point's scenario,
 /// each draw's range. Throws InputError (`FILE:LINE:COLUMN: error: WHAT`); appends warnings.
 BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings);
+
+/// loadBatch on the batch file's text (`path` names it and locates its base scenario).
+BatchSpec loadBatchFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings);
+
+/// Checks the position-loop steps of the whole batch (every run, controller and UAV) against
+/// `max_steps` (InputError at monte_carlo.runs, or grid).
+void checkBatchBudget(const BatchSpec& spec, long long max_steps);
 
 /// One run, ready to fly.
 struct RunInstance {

@@ -378,7 +378,7 @@ void printAggregate(std::ostream& out, const std::string& aggregate) {
 }
 
 void printBatchHelp(std::ostream& out) {
-  out << "usage: formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
+  out << "usage: formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet] [--max-steps N]\n"
          "\n"
          "Runs every run of the batch (grid points x Monte Carlo draws) with every listed controller\n"
          "and writes runs.csv and aggregate.csv into DIR (default results/<batch name>/;\n"
@@ -392,6 +392,7 @@ void printBatchHelp(std::ostream& out) {
          "                 a Slurm array task takes I/N from SLURM_ARRAY_TASK_{ID,MIN,STEP,COUNT}\n"
          "  --traces       also write each run's traces into DIR/runs/<run_id>/\n"
          "  --quiet        no progress on stderr, no table on stdout\n"
+         "  --max-steps N  refuse batches of more than N position-loop steps in all (default 1e10)\n"
          "\n"
          "exit status: 0 done (diverged runs are results: see divergence_rate), 2 bad input,\n"
          "1 anything else. SIGINT/SIGTERM: the running runs finish and are kept, then it stops.\n";
@@ -413,6 +414,7 @@ int runBatchCommand(const std::vector<std::string>& args) {
   std::string batch_path, out_arg;
   bool quiet = false, traces = false;
   unsigned jobs = 0;
+  long long max_steps = ResourceBudget{}.max_steps;
   std::optional<std::string> shard_text;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -431,6 +433,11 @@ int runBatchCommand(const std::vector<std::string>& args) {
         jobs = parseThreadCount("--jobs", value("--jobs"));
       } else if (a == "--shard") {
         shard_text = value("--shard");
+      } else if (a == "--max-steps") {
+        const std::string v = value("--max-steps");
+        long n = 0;
+        if (!parseLong(v, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + v + "'"};
+        max_steps = n;
       } else if (a == "--traces") {
         traces = true;
       } else if (a == "--quiet" || a == "-q") {
@@ -461,6 +468,7 @@ int runBatchCommand(const std::vector<std::string>& args) {
     std::vector<Warning> warnings;
     spec = loadBatch(batch_path, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
+    checkBatchBudget(spec, max_steps);  // before the run list is built or any run is checked
     for (long id = shard.index - 1; id < spec.totalRuns(); id += shard.count) shard_ids.push_back(id);
     // Every run with key draws is built and checked before anything runs or is written.
     if (!spec.draws.empty()) {
@@ -543,10 +551,16 @@ int runBatchCommand(const std::vector<std::string>& args) {
             const long id = todo[j];
             const RunInstance run = builder.build(id);
             RunOptions options;
-            options.keep_traces = traces;
+            options.keep_traces = false;
             options.threads = 1;
-            const std::vector<UavRun> results = runScenario(run.scenario, options);
-            if (traces) writeOutputs(out / "runs" / std::to_string(id), run.scenario, results);
+            std::vector<UavRun> results;
+            if (traces) {  // the traces streamed into runs/<id>/, swapped in as a set
+              OutputSet set(out / "runs" / std::to_string(id));
+              results = runIntoOutputs(set, run.scenario, options);
+              set.commit();
+            } else {
+              results = runScenario(run.scenario, options);
+            }
             writeFileAtomically(partial / (std::to_string(id) + ".csv"), runRows(spec, run, results));
             ++done;
             cv.notify_one();

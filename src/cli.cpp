@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,7 @@ void printHelp(std::ostream& out) {
   out << "formation_sim " << kVersion << ": multi-quadrotor formation flight under wind, RBF-BSMC and baselines\n"
          "\n"
          "usage:\n"
-         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--quiet]\n"
+         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--quiet] [--max-output SIZE] [--max-steps N]\n"
          "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
@@ -35,6 +36,8 @@ void printHelp(std::ostream& out) {
          "  --controllers LIST   comma-separated subset of: rbf_bsmc,bsmc,smc,mpc\n"
          "  --quiet              no summary table on stdout\n"
          "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
+         "  --max-output SIZE    refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)\n"
+         "  --max-steps N        refuse runs of more than N position-loop steps in all (default 1e10)\n"
          "\n"
          "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all cores\n"
          "(runs.csv, aggregate.csv; resumable, shardable); merge combines shard folders.\n"
@@ -61,6 +64,7 @@ int runMain(int argc, char** argv) {
   std::string scenario_path, out_dir, controllers;
   bool quiet = false, have_controllers = false;
   unsigned threads = 0;
+  ResourceBudget budget;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
@@ -76,6 +80,16 @@ int runMain(int argc, char** argv) {
         return exit_ok;
       } else if (a == "--out") {
         out_dir = value("--out");
+        if (out_dir.empty()) throw UsageError{"--out: expected a folder, got an empty path"};
+      } else if (a == "--max-output") {
+        const std::string v = value("--max-output");
+        if (!parseByteSize(v, budget.max_output_bytes))
+          throw UsageError{"--max-output: expected a size such as 500M or 8G, got '" + v + "'"};
+      } else if (a == "--max-steps") {
+        const std::string v = value("--max-steps");
+        long n = 0;
+        if (!parseLong(v, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + v + "'"};
+        budget.max_steps = n;
       } else if (a == "--controllers") {
         controllers = value("--controllers");
         have_controllers = true;
@@ -103,6 +117,7 @@ int runMain(int argc, char** argv) {
     s = loadScenario(scenario_path, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
     if (have_controllers) s.controllers = parseControllerList(controllers, "--controllers");
+    checkBudget(s, estimateResources(s), budget);
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;
@@ -110,10 +125,11 @@ int runMain(int argc, char** argv) {
 
   const std::filesystem::path out = out_dir.empty() ? std::filesystem::path("results") / s.name : std::filesystem::path(out_dir);
   try {
+    OutputSet set(out);  // an unwritable --out is reported here, before the simulation
     RunOptions options;
     options.threads = threads;
-    const std::vector<UavRun> runs = runScenario(s, options);
-    writeOutputs(out, s, runs);
+    const std::vector<UavRun> runs = runIntoOutputs(set, s, options);  // traces streamed to files
+    set.commit();
     if (!quiet) printSummary(std::cout, s, runs);
     for (const auto& r : runs) {  // what the step reports counted, so that nothing passes silently
       if (quiet) break;
@@ -133,6 +149,9 @@ int runMain(int argc, char** argv) {
       }
     if (!quiet) std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary}.csv, scenario.yaml\n";
     return diverged ? exit_diverged : exit_ok;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "formation_sim: error: out of memory\n";
+    return exit_other;
   } catch (const std::exception& e) {
     std::cerr << "formation_sim: error: " << e.what() << "\n";
     return exit_other;

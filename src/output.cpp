@@ -1,13 +1,22 @@
 #include "output.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "scenario.hpp"
+#include "text.hpp"
 
 namespace formation::sim {
 
@@ -45,59 +54,59 @@ std::size_t csvCapacity(const std::vector<UavRun>& runs, std::size_t columns) {
   return rows * (columns * 20 + 16) + 256;
 }
 
-std::string errorsCsv(const std::vector<UavRun>& runs) {
-  std::string o = "controller,uav,t,ex,ey,ez,norm\n";
-  o.reserve(csvCapacity(runs, 5));
+const char* const kErrorsHeader = "controller,uav,t,ex,ey,ez,norm\n";
+const char* const kDisturbanceHeader = "controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z\n";
+const char* const kStatesHeader =
+    "controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi\n";
+
+// One row of each trace file: the in-memory writer and the streaming one share these, so that
+// both give the same bytes.
+void errorsRow(std::string& o, const std::string& prefix, const Sample& s) {
+  rowPrefix(o, prefix, s.t);
+  appendV3(o, s.error);
+  o += ',';
+  appendNumber(o, s.error.norm());
+  o += '\n';
+}
+
+void disturbanceRow(std::string& o, const std::string& prefix, const Sample& s) {
+  rowPrefix(o, prefix, s.t);
+  appendV3(o, s.disturbance);
+  appendV3(o, s.estimate);
+  o += '\n';
+}
+
+void statesRow(std::string& o, const std::string& prefix, const Sample& s) {
+  rowPrefix(o, prefix, s.t);
+  appendV3(o, s.state.position);
+  appendV3(o, s.state.velocity);
+  appendV3(o, s.state.euler);
+  appendV3(o, s.reference);
+  o += ',';
+  appendNumber(o, s.yaw_reference);
+  o += ',';
+  appendNumber(o, s.thrust);
+  appendV3(o, s.torque);
+  o += '\n';
+}
+
+using RowFn = void (*)(std::string&, const std::string&, const Sample&);
+
+std::string traceCsv(const std::vector<UavRun>& runs, const char* header, std::size_t columns, RowFn row) {
+  std::string o = header;
+  o.reserve(csvCapacity(runs, columns));
   for (const auto& r : runs) {
     const std::string prefix = runPrefix(r);
-    for (const auto& s : r.samples) {
-      rowPrefix(o, prefix, s.t);
-      appendV3(o, s.error);
-      o += ',';
-      appendNumber(o, s.error.norm());
-      o += '\n';
-    }
+    for (const auto& s : r.samples) row(o, prefix, s);
   }
   return o;
 }
 
+std::string errorsCsv(const std::vector<UavRun>& runs) { return traceCsv(runs, kErrorsHeader, 5, errorsRow); }
 std::string disturbanceCsv(const std::vector<UavRun>& runs) {
-  std::string o = "controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z\n";
-  o.reserve(csvCapacity(runs, 7));
-  for (const auto& r : runs) {
-    const std::string prefix = runPrefix(r);
-    for (const auto& s : r.samples) {
-      rowPrefix(o, prefix, s.t);
-      appendV3(o, s.disturbance);
-      appendV3(o, s.estimate);
-      o += '\n';
-    }
-  }
-  return o;
+  return traceCsv(runs, kDisturbanceHeader, 7, disturbanceRow);
 }
-
-std::string statesCsv(const std::vector<UavRun>& runs) {
-  std::string o =
-      "controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi\n";
-  o.reserve(csvCapacity(runs, 18));
-  for (const auto& r : runs) {
-    const std::string prefix = runPrefix(r);
-    for (const auto& s : r.samples) {
-      rowPrefix(o, prefix, s.t);
-      appendV3(o, s.state.position);
-      appendV3(o, s.state.velocity);
-      appendV3(o, s.state.euler);
-      appendV3(o, s.reference);
-      o += ',';
-      appendNumber(o, s.yaw_reference);
-      o += ',';
-      appendNumber(o, s.thrust);
-      appendV3(o, s.torque);
-      o += '\n';
-    }
-  }
-  return o;
-}
+std::string statesCsv(const std::vector<UavRun>& runs) { return traceCsv(runs, kStatesHeader, 18, statesRow); }
 
 }  // namespace
 
@@ -120,6 +129,8 @@ std::string summaryCsv(const std::vector<UavRun>& runs) {
 }
 
 namespace {
+namespace fs = std::filesystem;
+
 std::filesystem::path temporaryName(const std::filesystem::path& path) {
   return path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
 }
@@ -131,7 +142,46 @@ void writeFile(const std::filesystem::path& path, const std::string& content) {
   out.close();
   if (!out) throw std::runtime_error("error while writing " + path.string());
 }
+
+std::string errnoText() { return std::strerror(errno); }
+
+/// Renames `from` to `to` (throws with both names on failure).
+void renameOrThrow(const fs::path& from, const fs::path& to) {
+  if (::rename(from.c_str(), to.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + from.string() + " to " + to.string() + ": " + errnoText());
+}
+
+bool isOutputName(const std::string& name) {
+  const auto& names = outputFileNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+/// Moves the entries of `from` that are not output files (a figures/ folder, the user's notes)
+/// into `to`, unless `to` has an entry of that name already.
+void carryOver(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  for (fs::directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (isOutputName(name) || name.rfind(".", 0) == 0) continue;  // ours, or a temporary of ours
+    if (fs::exists(fs::symlink_status(to / name))) continue;
+    renameOrThrow(it->path(), to / name);
+  }
+}
+
+/// The process `pid` is gone (a writer that was killed).
+bool processGone(const std::string& pid_text) {
+  long pid = 0;
+  if (!parseLong(pid_text, pid) || pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
 }  // namespace
+
+const std::vector<std::string>& outputFileNames() {
+  static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",
+                                                 "summary.csv", "scenario.yaml",   "phases.csv"};
+  return names;
+}
 
 void writeFileAtomically(const std::filesystem::path& path, const std::string& content) {
   const auto tmp = temporaryName(path);
@@ -145,26 +195,206 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
   }
 }
 
-void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs) {
+// ---- the output folder as a set ---------------------------------------------------------
+
+OutputSet::OutputSet(const std::filesystem::path& dir) : dir_(dir) {
+  if (dir.empty()) throw std::runtime_error("the output folder is an empty path");
+  fs::path d = dir.lexically_normal();
+  if (d.filename().empty()) d = d.parent_path();  // "out/" -> "out"
+  if (d.empty() || d.filename() == "." || d.filename() == "..")
+    throw std::runtime_error("cannot use " + dir.string() + " as the output folder: name a folder (e.g. results/run1)");
+  dir_ = d;
+  const fs::path parent = d.has_parent_path() ? d.parent_path() : fs::path(".");
+  const std::string name = d.filename().string();
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
+  fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
-  const std::pair<const char*, std::string> files[] = {
-      {"errors.csv", errorsCsv(runs)},       {"disturbance.csv", disturbanceCsv(runs)},
-      {"states.csv", statesCsv(runs)},       {"summary.csv", summaryCsv(runs)},
-      {"scenario.yaml", scenarioToYaml(s)},
-  };
-  std::vector<std::filesystem::path> written;
-  try {
-    for (const auto& [name, content] : files) {
-      written.push_back(temporaryName(dir / name));
-      writeFile(written.back(), content);
-    }
-    for (const auto& [name, content] : files) std::filesystem::rename(temporaryName(dir / name), dir / name);
-  } catch (...) {
-    for (const auto& p : written) std::filesystem::remove(p, ec);
-    throw;
+  const auto st = fs::symlink_status(d, ec);
+  if (fs::exists(st) && !fs::is_directory(fs::status(d, ec)))
+    throw std::runtime_error("cannot create the output folder " + dir.string() + ": it exists and is not a folder");
+  recover(parent, name);
+  staging_ = parent / ("." + name + ".staging-" + std::to_string(::getpid()));
+  fs::remove_all(staging_, ec);
+  if (::mkdir(staging_.c_str(), 0777) != 0)
+    throw std::runtime_error("cannot create the output folder " + dir.string() + ": cannot create " +
+                             staging_.string() + ": " + errnoText());
+}
+
+OutputSet::~OutputSet() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+}
+
+void OutputSet::recover(const fs::path& parent, const std::string& name) {
+  // Siblings left by a writer that was killed: `.NAME.staging-PID` (the new set before the
+  // swap, or the old set after it) and `.NAME.old-PID` (the old set, where the folder could
+  // not be exchanged in one step). Entries that are not output files go back into the folder;
+  // an old set whose folder is missing is put back; the rest is removed.
+  std::error_code ec;
+  const std::string staging_prefix = "." + name + ".staging-", old_prefix = "." + name + ".old-";
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    for (const auto& prefix : {staging_prefix, old_prefix})
+      if (f.rfind(prefix, 0) == 0 && processGone(f.substr(prefix.size()))) stale.push_back(it->path());
   }
+  for (const auto& p : stale) {
+    const bool old = p.filename().string().rfind(old_prefix, 0) == 0;
+    if (old && !fs::exists(fs::symlink_status(dir_, ec))) {
+      renameOrThrow(p, dir_);  // killed between its two renames: the old set comes back
+      continue;
+    }
+    if (fs::is_directory(dir_, ec)) carryOver(p, dir_);
+    fs::remove_all(p, ec);
+  }
+}
+
+void OutputSet::write(const std::string& name, const std::string& content) {
+  if (committed_) throw std::logic_error("OutputSet::write after commit");
+  writeFile(staging_ / name, content);
+}
+
+void OutputSet::commit() {
+  if (committed_) return;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(dir_, ec))) {
+    renameOrThrow(staging_, dir_);
+    committed_ = true;
+    return;
+  }
+  // One atomic step where the file system allows it: the folder and the staging folder trade
+  // places, so that DIR is the complete old set, then the complete new set.
+  const fs::path parent = staging_.parent_path();
+  if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) == 0) {
+    committed_ = true;  // staging_ now holds the old set
+    carryOver(staging_, dir_);
+    fs::remove_all(staging_, ec);
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+    throw std::runtime_error("cannot replace the output folder " + dir_.string() + ": " + errnoText());
+  // Two renames: for an instant there is no DIR (never a mix); a later run restores the old
+  // set if the writer is killed in between (see recover()).
+  const fs::path old = parent / ("." + dir_.filename().string() + ".old-" + std::to_string(::getpid()));
+  renameOrThrow(dir_, old);
+  renameOrThrow(staging_, dir_);
+  committed_ = true;
+  carryOver(old, dir_);
+  fs::remove_all(old, ec);
+}
+
+// ---- streaming the traces ---------------------------------------------------------------
+
+namespace {
+
+const char* const kTraceFiles[3] = {"errors.csv", "disturbance.csv", "states.csv"};
+const RowFn kTraceRows[3] = {errorsRow, disturbanceRow, statesRow};
+const char* const kTraceHeaders[3] = {kErrorsHeader, kDisturbanceHeader, kStatesHeader};
+constexpr std::size_t kFlushBytes = 1 << 20;
+
+fs::path chunkPath(const fs::path& staging, std::size_t job, int file) {
+  return staging / ("." + std::to_string(job) + "." + kTraceFiles[file] + ".part");
+}
+
+/// Appends `content` to the open file `out` (throws naming `path`).
+void put(std::FILE* out, const std::string& content, const fs::path& path) {
+  if (!content.empty() && std::fwrite(content.data(), 1, content.size(), out) != content.size())
+    throw std::runtime_error("error while writing " + path.string() + ": " + errnoText());
+}
+
+struct File {
+  std::FILE* f = nullptr;
+  fs::path path;
+  explicit File(fs::path p, const char* mode) : path(std::move(p)) {
+    f = std::fopen(path.c_str(), mode);
+    if (!f) throw std::runtime_error("cannot write " + path.string() + ": " + errnoText());
+  }
+  void close() {
+    std::FILE* g = f;
+    f = nullptr;
+    if (g && std::fclose(g) != 0) throw std::runtime_error("error while writing " + path.string() + ": " + errnoText());
+  }
+  ~File() {
+    if (f) std::fclose(f);
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+};
+
+/// A job's rows of the three trace files, buffered and written to its chunk files.
+class ChunkSink : public SampleSink {
+ public:
+  ChunkSink(const fs::path& staging, std::size_t job, const std::string& prefix)
+      : prefix_(prefix),
+        files_{File(chunkPath(staging, job, 0), "wb"), File(chunkPath(staging, job, 1), "wb"),
+               File(chunkPath(staging, job, 2), "wb")} {
+    for (auto& b : buffers_) b.reserve(kFlushBytes + 4096);
+  }
+  void sample(const Sample& s) override {
+    for (int k = 0; k < 3; ++k) {
+      kTraceRows[k](buffers_[k], prefix_, s);
+      if (buffers_[k].size() >= kFlushBytes) flush(k);
+    }
+  }
+  void end(const UavRun&) override {
+    for (int k = 0; k < 3; ++k) {
+      flush(k);
+      files_[k].close();
+    }
+  }
+
+ private:
+  void flush(int k) {
+    put(files_[k].f, buffers_[k], files_[k].path);
+    buffers_[k].clear();
+  }
+  std::string prefix_;
+  std::string buffers_[3];
+  File files_[3];
+};
+
+}  // namespace
+
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options) {
+  const fs::path staging = set.staging();
+  const std::size_t n_uav = s.uavCount(), n_jobs = s.controllers.size() * n_uav;
+  options.sink_for = [&](std::size_t j) -> std::unique_ptr<SampleSink> {
+    return std::make_unique<ChunkSink>(staging, j, s.controllers[j / n_uav] + "," + std::to_string(j % n_uav + 1) + ",");
+  };
+  const std::vector<UavRun> runs = runScenario(s, options);
+  // The chunks, in job order (controller, then UAV), after each file's header.
+  std::vector<char> buf(kFlushBytes);
+  for (int k = 0; k < 3; ++k) {
+    File out(staging / kTraceFiles[k], "wb");
+    put(out.f, kTraceHeaders[k], out.path);
+    for (std::size_t j = 0; j < n_jobs; ++j) {
+      const fs::path chunk = chunkPath(staging, j, k);
+      {
+        File in(chunk, "rb");
+        for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), in.f)) > 0;)
+          if (std::fwrite(buf.data(), 1, n, out.f) != n)
+            throw std::runtime_error("error while writing " + out.path.string() + ": " + errnoText());
+        if (std::ferror(in.f)) throw std::runtime_error("error while reading " + chunk.string());
+      }
+      std::error_code ec;
+      fs::remove(chunk, ec);
+    }
+    out.close();
+  }
+  set.write("summary.csv", summaryCsv(runs));
+  set.write("scenario.yaml", scenarioToYaml(s));
+  return runs;
+}
+
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs) {
+  OutputSet set(dir);
+  set.write("errors.csv", errorsCsv(runs));
+  set.write("disturbance.csv", disturbanceCsv(runs));
+  set.write("states.csv", statesCsv(runs));
+  set.write("summary.csv", summaryCsv(runs));
+  set.write("scenario.yaml", scenarioToYaml(s));
+  set.commit();
 }
 
 void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun>& runs) {

@@ -11,10 +11,46 @@
 
 namespace formation::sim {
 
-/// Writes every output file into `dir` (created if needed). All files are first written to
-/// temporary names in `dir`, then renamed; on failure the temporaries are removed and a
-/// std::runtime_error says what failed.
+/// An output folder written as a set: a run into an existing folder leaves it holding either
+/// the complete old set or the complete new set, never a mix. The files go into a sibling
+/// staging folder `.NAME.staging-PID`, which commit() swaps in for the folder in one step
+/// (renameat2 RENAME_EXCHANGE; two renames where the file system cannot, with no folder for an
+/// instant, never a mix). Entries of the old folder that are not output files (outputFileNames(),
+/// e.g. a figures/ folder) are carried over. A writer killed part way leaves the staging folder,
+/// which the next OutputSet on the same folder cleans up (and puts carried entries back).
+/// The constructor checks and prepares everything that can fail before a long run: an
+/// unwritable or invalid folder is reported before the simulation.
+class OutputSet {
+ public:
+  explicit OutputSet(const std::filesystem::path& dir);  ///< throws std::runtime_error
+  ~OutputSet();                                          ///< without commit(): the staging folder is removed
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
+  const std::filesystem::path& folder() const { return dir_; }
+  const std::filesystem::path& staging() const { return staging_; }
+  /// Writes the file `name` of the set (a new output file: write it here and add its name to
+  /// outputFileNames()).
+  void write(const std::string& name, const std::string& content);
+  void commit();
+
+ private:
+  void recover(const std::filesystem::path& parent, const std::string& name);
+  std::filesystem::path dir_, staging_;
+  bool committed_ = false;
+};
+
+/// The names of every file the program writes into a run's folder (INTERFACES.md "Output
+/// files"): only these are replaced when a run's set is swapped in.
+const std::vector<std::string>& outputFileNames();
+
+/// Writes every output file into `dir` (created if needed) as one set (see OutputSet); on
+/// failure nothing changes in `dir` and a std::runtime_error says what failed.
 void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs);
+
+/// Runs the scenario and writes its outputs into `set` (then call set.commit()), streaming the
+/// traces to files as they are produced: memory does not grow with the length of the run.
+/// The files are byte for byte those of runScenario() followed by writeOutputs().
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options = {});
 
 /// The summary.csv text (also used by the batch runner and the golden tests).
 std::string summaryCsv(const std::vector<UavRun>& runs);

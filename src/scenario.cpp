@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -97,8 +96,7 @@ AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, co
 RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.checkMap(n, path, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights"});
   RbfParams<double> p;
-  p.neurons = static_cast<int>(r.integer(n, path, "neurons", p.neurons, 1));
-  if (p.neurons > 100000) r.fail(n["neurons"], path + ".neurons: expected at most 100000 neurons");
+  p.neurons = r.integerAs<int>(n, path, "neurons", p.neurons, 1, 100000);
   p.a = r.number(n, path, "a", p.a, "> 0", positive);
   p.b = r.number(n, path, "b", p.b, "> 0", positive);
   p.eta = r.number(n, path, "eta", p.eta, ">= 0", nonnegative);
@@ -125,8 +123,7 @@ MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node&
   r.checkMap(n, path, {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight", "u_min",
                        "u_max", "max_iterations", "tolerance", "warm_start"});
   MpcPositionController<double>::Params p;
-  p.horizon = static_cast<int>(r.integer(n, path, "horizon", p.horizon, 1));
-  if (p.horizon > 1000) r.fail(n["horizon"], path + ".horizon: expected at most 1000 steps");
+  p.horizon = r.integerAs<int>(n, path, "horizon", p.horizon, 1, 1000);
   p.prediction_dt = r.number(n, path, "prediction_dt", p.prediction_dt, "> 0", positive);
   p.q_position = r.number(n, path, "q_position", p.q_position, ">= 0", nonnegative);
   p.q_velocity = r.number(n, path, "q_velocity", p.q_velocity, ">= 0", nonnegative);
@@ -137,7 +134,7 @@ MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node&
   for (int k = 0; k < 3; ++k)
     if (!(p.u_min[k] < p.u_max[k]))
       r.fail(n["u_max"] ? n["u_max"] : n["u_min"], path + ": u_min must be below u_max on every axis");
-  p.max_iterations = static_cast<int>(r.integer(n, path, "max_iterations", p.max_iterations, 1));
+  p.max_iterations = r.integerAs<int>(n, path, "max_iterations", p.max_iterations, 1, 1000000);
   p.tolerance = r.number(n, path, "tolerance", p.tolerance, "> 0", positive);
   p.warm_start = r.boolean(n, path, "warm_start", p.warm_start);
   return p;
@@ -269,17 +266,21 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   s.file = file;
   const YAML::Node name = r.required(root, "", "name");
   s.name = r.string(name, "name");
-  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_-]+")))
-    r.fail(name, "name: expected letters, digits, '_' or '-' only, got '" + s.name + "'");
+  if (!isPlainName(s.name))
+    r.fail(name, "name: expected letters, digits, '_' or '-' only, got '" + Reader::shortText(s.name) + "'");
   if (root["description"]) s.description = r.string(root["description"], "description");
   s.duration = r.requiredNumber(root, "", "duration", "> 0", positive);
+  {
+    const YAML::Mark m = r.placeOf(root["duration"]);
+    s.duration_line = m.line >= 0 ? m.line + 1 : 1;
+    s.duration_column = m.column >= 0 ? m.column + 1 : 1;
+  }
   s.dt = r.requiredNumber(root, "", "dt", "> 0", positive);
   if (s.dt > s.duration) r.fail(root["dt"], "dt: must not exceed duration (" + formatDouble(s.duration) + " s)");
   if (!isWholeMultiple(s.duration, s.dt))
     r.fail(root["duration"], "duration: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
   if (s.duration / s.dt > 1e8) r.fail(root["duration"], "duration: more than 1e8 steps of dt");
-  s.attitude_substeps = static_cast<int>(r.integer(root, "", "attitude_substeps", 1, 1));
-  if (s.attitude_substeps > 10000) r.fail(root["attitude_substeps"], "attitude_substeps: expected at most 10000");
+  s.attitude_substeps = r.integerAs<int>(root, "", "attitude_substeps", 1, 1, 10000);
   s.output_dt = r.number(root, "", "output_dt", s.dt, "> 0", positive);
   if (!isWholeMultiple(s.output_dt, s.dt))
     r.fail(root["output_dt"], "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
@@ -406,19 +407,8 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 }  // namespace
 
 Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);  // every document, so that nothing after a '---' goes unread
-  } catch (const YAML::ParserException& e) {
-    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
-  }
-  for (std::size_t i = 1; i < documents.size(); ++i)
-    if (!documents[i].IsNull()) {
-      const YAML::Mark m = documents[i].Mark();
-      throw InputError(file, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1,
-                       "a second YAML document; a scenario file holds exactly one");
-    }
-  return loadScenarioFromNode(documents.empty() ? YAML::Node() : documents[0], file, warnings);
+  // Every document is checked, so that nothing after a '---' goes unread; the limits first.
+  return loadScenarioFromNode(parseYamlDocument(text, file, "a scenario file"), file, warnings);
 }
 
 Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
@@ -430,17 +420,8 @@ Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, s
 }
 
 Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path, 1, 1, "cannot open the scenario file: no such file");
-  if (fs::is_directory(status)) throw InputError(path, 1, 1, "is a directory, not a scenario file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 1, 1, "cannot open the scenario file: permission denied or unreadable");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, 1, 1, "cannot read the scenario file");
-  const std::string text = ss.str();
+  const std::string text =
+      readInputFile(path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, 1, 1, "the file is empty; expected a scenario mapping");
   return loadScenarioFromString(text, path, warnings);

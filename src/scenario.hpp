@@ -76,6 +76,8 @@ struct Scenario {
   SmcPositionController<double>::Params smc;
   MpcPositionController<double>::Params mpc;
 
+  int duration_line = 1, duration_column = 1;  ///< where `duration` is in the file (for budget messages)
+
   std::size_t uavCount() const { return offsets.size(); }
   long steps() const;          ///< number of position-loop steps
   long outputStride() const;   ///< output_dt / dt

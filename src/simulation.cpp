@@ -1,7 +1,11 @@
 #include "simulation.hpp"
 
 #include <atomic>
+#include <charconv>
+#include <cstdio>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -23,7 +27,7 @@ template <> MpcPositionController<double>::Params controllerParams<MpcPositionCo
   return s.mpc;
 }
 
-template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces) {
+template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces, SampleSink* sink) {
   UavModel<C> model;
   model.vehicle = s.vehicle;
   model.plant = s.plant;
@@ -42,7 +46,7 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   run.controller = C::name;
   run.uav = static_cast<int>(i) + 1;
   const long steps = s.steps(), stride = s.outputStride();
-  if (keep_traces) run.samples.reserve(static_cast<std::size_t>(steps / stride + 1));
+  if (keep_traces && !sink) run.samples.reserve(static_cast<std::size_t>(steps / stride + 1));
   Metrics& m = run.metrics;
   double sum_e2 = 0, sum_e2_settled = 0, sum_dhat2_settled = 0;
   const V3& delta = s.offsets[i];
@@ -78,7 +82,7 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
       m.max_settled = std::max(m.max_settled, std::sqrt(e2));
       sum_dhat2_settled += (dhat - d).squaredNorm();
     }
-    if (keep_traces) {
+    if (keep_traces || sink) {
       Sample smp;
       smp.t = t;
       smp.error = e;
@@ -89,7 +93,10 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
       smp.yaw_reference = ref.yaw;
       smp.thrust = data.input.thrust;
       smp.torque = data.input.torque;
-      run.samples.push_back(smp);
+      if (sink)
+        sink->sample(smp);
+      else
+        run.samples.push_back(smp);
     }
   }
   m.rmse = m.samples ? std::sqrt(sum_e2 / static_cast<double>(m.samples)) : std::nan("");
@@ -103,12 +110,38 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
 
 }  // namespace
 
-UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces) {
-  if (controller == "rbf_bsmc") return fly<RbfBsmcController<double>>(s, uav, keep_traces);
-  if (controller == "bsmc") return fly<BsmcPositionController<double>>(s, uav, keep_traces);
-  if (controller == "smc") return fly<SmcPositionController<double>>(s, uav, keep_traces);
-  if (controller == "mpc") return fly<MpcPositionController<double>>(s, uav, keep_traces);
+namespace {
+UavRun dispatch(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces, SampleSink* sink) {
+  if (controller == "rbf_bsmc") return fly<RbfBsmcController<double>>(s, uav, keep_traces, sink);
+  if (controller == "bsmc") return fly<BsmcPositionController<double>>(s, uav, keep_traces, sink);
+  if (controller == "smc") return fly<SmcPositionController<double>>(s, uav, keep_traces, sink);
+  if (controller == "mpc") return fly<MpcPositionController<double>>(s, uav, keep_traces, sink);
   throw std::invalid_argument("unknown controller '" + controller + "'");
+}
+}  // namespace
+
+UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces) {
+  return dispatch(s, controller, uav, keep_traces, nullptr);
+}
+
+UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, SampleSink& sink) {
+  UavRun run = dispatch(s, controller, uav, false, &sink);
+  sink.end(run);
+  return run;
+}
+
+ResourceEstimate estimateResources(const Scenario& s) {
+  ResourceEstimate e;
+  e.runs = static_cast<long long>(s.controllers.size() * s.uavCount());
+  const long long steps = s.steps(), stride = std::max(1L, s.outputStride());
+  e.steps = e.runs * steps;
+  e.samples = e.runs * ((steps + stride - 1) / stride);
+  e.trace_memory = e.samples * static_cast<long long>(sizeof(Sample));
+  // errors.csv 5, disturbance.csv 6, states.csv 17 numbers after "controller,uav,t": about
+  // 19 characters each in shortest round-trip form, plus the row prefixes (measured on
+  // config/scenario1.yaml: 518 bytes per sample in all; 640 keeps the estimate on the safe side).
+  e.output_bytes = e.samples * 640;
+  return e;
 }
 
 std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options) {
@@ -117,18 +150,95 @@ std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options) {
   unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, n_jobs));
   std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t j; (j = next.fetch_add(1)) < n_jobs;)
-      results[j] = runUav(s, s.controllers[j / n_uav], j % n_uav, options.keep_traces);
+  // An exception in a worker (bad_alloc, a failed write in a trace sink) must not reach the
+  // thread's edge (std::terminate): the first one is kept, the other workers stop taking jobs,
+  // and it is rethrown here, on the caller's thread, as with one thread.
+  std::mutex mutex;
+  std::exception_ptr error;
+  std::atomic<bool> failed{false};
+  auto worker = [&]() noexcept {
+    try {
+      for (std::size_t j; !failed && (j = next.fetch_add(1)) < n_jobs;) {
+        if (options.sink_for) {
+          const std::unique_ptr<SampleSink> sink = options.sink_for(j);
+          results[j] = runUav(s, s.controllers[j / n_uav], j % n_uav, *sink);
+        } else {
+          results[j] = runUav(s, s.controllers[j / n_uav], j % n_uav, options.keep_traces);
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
   };
   if (threads <= 1) {
     worker();
   } else {
     std::vector<std::thread> pool;
-    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+    try {
+      for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+    } catch (...) {  // no thread could be started: the started ones finish the jobs
+      if (pool.empty()) throw;
+    }
     for (auto& th : pool) th.join();
   }
+  if (error) std::rethrow_exception(error);
   return results;
+}
+
+std::string byteText(long long bytes) {
+  const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
+  double v = static_cast<double>(bytes);
+  int u = 0;
+  while (v >= 1024 && u < 5) {
+    v /= 1024;
+    ++u;
+  }
+  char b[48];
+  if (u == 0)
+    std::snprintf(b, sizeof b, "%lld bytes", bytes);
+  else
+    std::snprintf(b, sizeof b, "%.3g %s", v, units[u]);
+  return b;
+}
+
+bool parseByteSize(const std::string& text, long long& bytes) {
+  if (text.empty() || text.size() > 24) return false;
+  std::size_t digits = 0;
+  while (digits < text.size() && text[digits] >= '0' && text[digits] <= '9') ++digits;
+  if (digits == 0) return false;
+  long long shift = 0;
+  const std::string unit = text.substr(digits);
+  if (unit == "K" || unit == "k") shift = 10;
+  else if (unit == "M") shift = 20;
+  else if (unit == "G") shift = 30;
+  else if (unit == "T") shift = 40;
+  else if (!unit.empty()) return false;
+  long long v = 0;
+  auto r = std::from_chars(text.data(), text.data() + digits, v);
+  if (r.ec != std::errc() || v < 1 || v > (std::numeric_limits<long long>::max() >> shift)) return false;
+  bytes = v << shift;
+  return true;
+}
+
+void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBudget& b) {
+  char what[400];
+  if (e.output_bytes > b.max_output_bytes) {
+    std::snprintf(what, sizeof what,
+                  "duration: the run would write about %s of traces (%lld runs x %lld samples), above the budget of "
+                  "%s (--max-output); give a larger output_dt, or raise the budget with --max-output SIZE",
+                  byteText(e.output_bytes).c_str(), e.runs, e.runs ? e.samples / e.runs : 0,
+                  byteText(b.max_output_bytes).c_str());
+    throw InputError(s.file, s.duration_line, s.duration_column, what);
+  }
+  if (e.steps > b.max_steps) {
+    std::snprintf(what, sizeof what,
+                  "duration: the run takes %lld steps (%lld runs x %lld), above the budget of %lld steps "
+                  "(--max-steps); raise it with --max-steps N",
+                  e.steps, e.runs, e.runs ? e.steps / e.runs : 0, b.max_steps);
+    throw InputError(s.file, s.duration_line, s.duration_column, what);
+  }
 }
 
 }  // namespace formation::sim

@@ -3,7 +3,9 @@
 // the same wind. Runs are independent and may go on several threads; the result does not
 // depend on the thread count.
 
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,15 +46,58 @@ struct UavRun {
   bool diverged() const { return metrics.diverged_at == metrics.diverged_at; }
 };
 
+/// Receives the samples of one (controller, UAV) run as they are produced, so that long runs
+/// need not hold their traces in memory (the output writer streams them to files).
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void sample(const Sample& s) = 0;
+  /// Called once the run is over, with its metrics (a sink may flush and close files here;
+  /// it may throw, and the exception reaches the caller of runScenario).
+  virtual void end(const UavRun& /*run*/) {}
+};
+
 struct RunOptions {
   bool keep_traces = true;
   unsigned threads = 0;  ///< 0: all cores
+  /// Streaming: when set, job j (controller j / UAVs, UAV j % UAVs) sends its samples to
+  /// `sink_for(j)` (called on the job's thread) instead of keeping them (keep_traces is ignored).
+  std::function<std::unique_ptr<SampleSink>(std::size_t job)> sink_for;
 };
+
+/// What a run costs, estimated before it runs (INTERFACES.md "Limits").
+struct ResourceEstimate {
+  long long runs = 0;           ///< controllers x UAVs
+  long long steps = 0;          ///< position-loop steps of all runs
+  long long samples = 0;        ///< output samples of all runs (rows of each trace file)
+  long long trace_memory = 0;   ///< bytes the samples take when kept in memory (keep_traces)
+  long long output_bytes = 0;   ///< bytes of the trace files, about (errors, disturbance, states)
+};
+ResourceEstimate estimateResources(const Scenario& s);
+
+/// The budget a run must fit unless the user raises it (formation_sim --max-output, --max-steps).
+struct ResourceBudget {
+  long long max_output_bytes = 2LL << 30;          ///< trace files: 2 GiB
+  long long max_steps = 10000000000LL;             ///< position-loop steps of all runs: 1e10
+};
+
+/// Throws InputError at the scenario's `duration` when the estimate is past the budget; the
+/// message gives the estimate, the limit and the option that raises it.
+void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBudget& b);
+
+/// "1.5 GiB", "640 KiB", "12 bytes".
+std::string byteText(long long bytes);
+
+/// Parses a size: digits with an optional K, M, G or T (powers of 1024; "2G", "512M", "100000").
+bool parseByteSize(const std::string& text, long long& bytes);
 
 /// Runs every controller of `s.controllers` on every UAV; results ordered by controller, then UAV.
 std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options = {});
 
 /// Runs one controller on one UAV (0-based index).
 UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces);
+
+/// Runs one controller on one UAV, each sample to `sink` as it is produced (none kept).
+UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, SampleSink& sink);
 
 }  // namespace formation::sim

@@ -18,6 +18,7 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }
 
 std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  if (word.size() > 64) return "";  // no key is that long; and editDistance is quadratic
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
   for (const auto& c : candidates) {
@@ -33,6 +34,27 @@ std::string didYouMean(const std::string& word, const std::vector<std::string>& 
 bool parseLong(const std::string& s, long& v) {
   auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+bool isPlainName(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-')) return false;
+  return true;
+}
+
+bool isDottedKey(const std::string& s) {
+  bool word_started = false;
+  for (char c : s) {
+    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_') {
+      word_started = true;
+    } else if (c == '.' && word_started) {
+      word_started = false;
+    } else {
+      return false;
+    }
+  }
+  return word_started;
 }
 
 std::string join(const std::vector<std::string>& items, const char* sep) {

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -14,6 +16,30 @@
 #include "text.hpp"
 
 namespace formation::sim {
+
+/// Limits on what the loaders read (INTERFACES.md "Limits"). Each is an error naming the file,
+/// the place and the limit, never a crash: every file that is read goes through
+/// readInputFile() and parseYamlDocument().
+struct InputLimits {
+  static constexpr std::uintmax_t max_file_bytes = 4u << 20;  ///< 4 MiB per input file
+  static constexpr std::size_t max_nodes = 1000000;           ///< nodes with every alias expanded
+  static constexpr int max_depth = 64;                        ///< nesting of lists and mappings
+  static constexpr std::size_t max_documents = 1000;          ///< '---' documents (all but one empty)
+};
+
+/// Reads a whole input file: regular files only (no FIFO, device or socket, so never a block
+/// or an endless read), at most InputLimits::max_file_bytes. `what` names it in messages
+/// ("scenario file", "batch file 'b.yaml'"). Errors go to `fail` (which must throw).
+std::string readInputFile(const std::string& path, const std::string& what,
+                          const std::function<void(const std::string&)>& fail);
+
+/// Parses YAML text that must hold one document (empty documents after it are allowed) and
+/// returns it (a null node for an empty text). Before anything is built, one pass over the
+/// parser's events checks the limits: nesting depth, nodes with aliases expanded (refuses
+/// "billion laughs" and cyclic aliases), the number of documents, and parser stalls (a lone
+/// ',' makes yaml-cpp 0.7's LoadAll loop for ever). Throws InputError naming `file`;
+/// `document` names the file's kind in the second-document message ("a scenario file").
+YAML::Node parseYamlDocument(const std::string& text, const std::string& file, const std::string& document);
 
 /// Reads one YAML document with strict checks and positions for every message: each check
 /// throws InputError at the offending node (`FILE:LINE:COLUMN: error: KEY: WHAT`).
@@ -66,8 +92,8 @@ class YamlReader {
       const std::string key = it->first.Scalar();
       const std::string full = path.empty() ? key : path + "." + key;
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        fail(it->first, "unknown key '" + full + "'" + didYouMean(key, allowed) + "; expected one of: " + join(allowed));
-      if (!seen.insert(key).second) fail(it->first, "duplicate key '" + full + "'");
+        fail(it->first, "unknown key '" + shortText(full) + "'" + didYouMean(key, allowed) + "; expected one of: " + join(allowed));
+      if (!seen.insert(key).second) fail(it->first, "duplicate key '" + shortText(full) + "'");
     }
   }
 
@@ -87,9 +113,9 @@ class YamlReader {
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
-      fail(n, key + ": expected a number, got '" + n.Scalar() + "'");
+      fail(n, key + ": expected a number, got '" + shortText(n.Scalar()) + "'");
     }
-    if (!std::isfinite(v)) fail(n, key + ": expected a finite number, got '" + n.Scalar() + "'");
+    if (!std::isfinite(v)) fail(n, key + ": expected a finite number, got '" + shortText(n.Scalar()) + "'");
     return v;
   }
 
@@ -108,23 +134,44 @@ class YamlReader {
 
   double checked(const YAML::Node& n, const std::string& key, double v, const char* range,
                  const std::function<bool(double)>& ok) const {
-    if (ok && !ok(v)) fail(n, key + ": expected a number " + range + ", got " + n.Scalar());
+    if (ok && !ok(v)) fail(n, key + ": expected a number " + range + ", got " + shortText(n.Scalar()));
     return v;
   }
 
+  /// An integer in [min_value, max_value], checked before any narrowing (an out-of-range or
+  /// too long number is an error naming the range, never a wrapped value).
   long long integer(const YAML::Node& map, const std::string& path, const std::string& key, long long fallback,
-                    long long min_value) const {
+                    long long min_value, long long max_value = std::numeric_limits<long long>::max()) const {
     const YAML::Node n = map[key];
     if (!n) return fallback;
     const std::string full = keyPath(path, key);
-    if (!n.IsScalar()) fail(n, full + ": expected an integer");
+    const std::string range = max_value == std::numeric_limits<long long>::max()
+                                  ? ">= " + std::to_string(min_value)
+                                  : "from " + std::to_string(min_value) + " to " + std::to_string(max_value);
+    if (!n.IsScalar()) fail(n, full + ": expected an integer " + range);
     long long v = 0;
     const std::string& text = n.Scalar();
     auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (r.ec == std::errc::result_out_of_range)
+      fail(n, full + ": expected an integer " + range + ", got " + shortText(text));
     if (r.ec != std::errc() || r.ptr != text.data() + text.size())
-      fail(n, full + ": expected an integer, got '" + text + "'");
-    if (v < min_value) fail(n, full + ": expected an integer >= " + std::to_string(min_value) + ", got " + text);
+      fail(n, full + ": expected an integer, got '" + shortText(text) + "'");
+    if (v < min_value || v > max_value) fail(n, full + ": expected an integer " + range + ", got " + text);
     return v;
+  }
+
+  /// integer() narrowed to `Int`: the range is checked against [min_value, max_value] first,
+  /// and max_value must fit `Int`.
+  template <class Int>
+  Int integerAs(const YAML::Node& map, const std::string& path, const std::string& key, Int fallback, Int min_value,
+                Int max_value) const {
+    static_assert(std::numeric_limits<Int>::max() <= std::numeric_limits<long long>::max(), "wider than long long");
+    return static_cast<Int>(integer(map, path, key, fallback, min_value, max_value));
+  }
+
+  /// At most 60 characters of `text` for a message (a 30,000-character value stays one short line).
+  static std::string shortText(const std::string& text) {
+    return text.size() <= 60 ? text : text.substr(0, 57) + "...";
   }
 
   bool boolean(const YAML::Node& map, const std::string& path, const std::string& key, bool fallback) const {
@@ -134,7 +181,7 @@ class YamlReader {
     try {
       return n.as<bool>();
     } catch (const YAML::Exception&) {
-      fail(n, keyPath(path, key) + ": expected true or false, got '" + n.Scalar() + "'");
+      fail(n, keyPath(path, key) + ": expected true or false, got '" + shortText(n.Scalar()) + "'");
     }
   }
 
@@ -146,7 +193,7 @@ class YamlReader {
   std::string choice(const YAML::Node& n, const std::string& key, const std::vector<std::string>& options) const {
     const std::string v = string(n, key);
     if (std::find(options.begin(), options.end(), v) == options.end())
-      fail(n, key + ": unknown value '" + v + "'" + didYouMean(v, options) + "; expected one of: " + join(options));
+      fail(n, key + ": unknown value '" + shortText(v) + "'" + didYouMean(v, options) + "; expected one of: " + join(options));
     return v;
   }
 

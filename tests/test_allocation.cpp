@@ -13,13 +13,45 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-void* operator new(std::size_t n) {
+// Every replaceable form of operator new and delete goes through malloc/free, so that each
+// pair matches whatever the sanitizers intercept (under ASan a nothrow new, which the standard
+// library uses for temporary buffers, freed by a replaced delete was an alloc-dealloc mismatch).
+namespace {
+void* counted(std::size_t n) noexcept {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+  return std::malloc(n ? n : 1);
 }
+void* countedAligned(std::size_t n, std::align_val_t al) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const auto a = static_cast<std::size_t>(al);
+  return std::aligned_alloc(a, ((n ? n : 1) + a - 1) / a * a);
+}
+void* orThrow(void* p) {
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return orThrow(counted(n)); }
+void* operator new[](std::size_t n) { return orThrow(counted(n)); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new(std::size_t n, std::align_val_t a) { return orThrow(countedAligned(n, a)); }
+void* operator new[](std::size_t n, std::align_val_t a) { return orThrow(countedAligned(n, a)); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return countedAligned(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return countedAligned(n, a); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace formation;
 using V3 = Vec3<double>;
@@ -66,7 +98,9 @@ TEST_CASE("the allocation counter does count", "[allocation]") {
   g_allocations = 0;
   g_counting = true;
   auto* p = new std::vector<int>(10);
+  auto* q = new (std::nothrow) int[4];
   g_counting = false;
   delete p;
-  CHECK(g_allocations.load() >= 2);
+  delete[] q;
+  CHECK(g_allocations.load() >= 3);
 }

@@ -12,6 +12,7 @@
 #               exit 77 (skipped) where GNU parallel is not installed
 #   resume      a finished batch with 3 run records deleted: run again, it says "skipped 21
 #               finished runs" and writes the same files
+#   records_missing  the helper records() on a folder not created yet: 0, not a silent exit 1
 #   interrupt   a batch stopped by SIGTERM part way, then run again: skips the finished runs and
 #               writes the same files as an uninterrupted run
 #   traces      --traces: runs/<id>/ holds the normal outputs; the run's scenario.yaml, run as a
@@ -50,8 +51,11 @@ other_batch() {  # $work/other/small.yaml: small.yaml with another seed (another
   cp "$here/tiny_scenario.yaml" "$work/other/"
   sed 's/^seed: 7$/seed: 8/' "$small" > "$work/other/small.yaml"
 }
-records() {  # records DIR: the number of run records in DIR/.partial
-  find "$1/.partial" -maxdepth 1 -name '[0-9]*.csv' 2> /dev/null | wc -l
+records() {  # records DIR: the number of run records in DIR/.partial (0 before it exists)
+  # Under `set -euo pipefail`, `find` on a folder the batch has not created yet fails the
+  # pipeline, and `n=$(records ...)` then ended the script with exit 1 and no message.
+  [ -d "$1/.partial" ] || { echo 0; return 0; }
+  find "$1/.partial" -maxdepth 1 -name '[0-9]*.csv' 2> /dev/null | wc -l || true
 }
 one_error_line() {  # one_error_line STDERR_FILE PATTERN
   local lines
@@ -138,6 +142,16 @@ case "$case_name" in
     [ $status -eq 2 ] || fail "another batch into the same folder: exit $status, expected 2"
     one_error_line "$work/err3.txt" 'batch\.hash:1:1: error: .*holds finished runs of another batch'
     same_results "$work" "$work/single"
+    ;;
+
+  records_missing)
+    # records() on a batch folder that does not exist yet (the race the interrupt case meets
+    # under load or with a slower binary): 0, not the end of the script.
+    n=$(records "$work/not_yet")
+    [ "$n" -eq 0 ] || fail "records of a missing folder: $n"
+    mkdir -p "$work/later/.partial" && touch "$work/later/.partial/3.csv" "$work/later/.partial/batch.hash"
+    n=$(records "$work/later")
+    [ "$n" -eq 1 ] || fail "records: $n, expected 1"
     ;;
 
   interrupt)

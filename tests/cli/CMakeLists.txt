@@ -40,6 +40,10 @@ cli_test(default_out default_out ${CLI_DIR}/scenarios/waypoints_rectangle.yaml)
 cli_test(controllers_option controllers ${CLI_SCENARIO})
 cli_test(threads_determinism threads ${CLI_SCENARIO})
 cli_test(atomic_writing atomic ${CLI_DIR}/scenarios/harmonic_sine.yaml)
+cli_test(atomic_kill_at_rename kill_at_rename ${CLI_DIR}/scenarios/harmonic_sine.yaml)
+cli_test(bad_out bad_out ${CLI_SCENARIO})
+cli_test(budget budget ${CLI_SCENARIO})
+cli_test(streaming streaming ${PROJECT_SOURCE_DIR}/tests/batch/tiny_scenario.yaml)
 
 # ---- end to end and the echo round trip, per small scenario ---------------------------------
 file(GLOB CLI_SCENARIOS CONFIGURE_DEPENDS ${CLI_DIR}/scenarios/*.yaml)
@@ -87,4 +91,23 @@ foreach(f ${CLI_CONFIG_TOP} ${CLI_CONFIG_SUB})
     continue()
   endif()
   cli_test(golden_${sub}_${n} golden ${f} ${PROJECT_SOURCE_DIR}/tests/golden/${sub}_${n})
+endforeach()
+
+# ---- hostile and huge inputs (tests/cli/hostile/): within a time and memory cap each --------
+# hostile_test.sh runs every case under `timeout` and `prlimit --as` (see its header).
+set(HOSTILE_DRIVER ${CLI_DIR}/hostile/hostile_test.sh)
+function(hostile_test name)
+  add_test(NAME hostile_${name}
+    COMMAND ${FORMATION_BASH} ${HOSTILE_DRIVER} $<TARGET_FILE:formation_sim>
+      ${CMAKE_CURRENT_BINARY_DIR}/work/hostile_${name} ${ARGN})
+  set_tests_properties(hostile_${name} PROPERTIES LABELS "cli;hostile" TIMEOUT 60)
+endfunction()
+file(GLOB CLI_HOSTILE CONFIGURE_DEPENDS ${CLI_DIR}/hostile/*.yaml)
+foreach(f ${CLI_HOSTILE})
+  stem(n ${f})
+  hostile_test(${n} file ${f})
+endforeach()
+foreach(kind long_name long_batch_name long_grid_key dev_zero fifo huge_file base_dev_zero base_fifo base_huge
+             batch_file_fifo grid_1e6)
+  hostile_test(${kind} ${kind})
 endforeach()

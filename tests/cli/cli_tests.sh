@@ -409,23 +409,32 @@ case_threads() {
   done
 }
 
-# Files are written aside and renamed: no temporaries (names starting with '.') remain, after
-# a run, after a rerun into the same folder, and after a run whose renaming fails.
+# The output folder is replaced as a set (issue 12): no temporaries remain after a run, after a
+# rerun into the same folder, or after a run whose writing fails; a failed run leaves the old
+# set untouched; entries that are not output files (a figures/ folder) are kept.
 case_atomic() {
   local out=$WORK/out left
   run "$1" --out "$out" --quiet
   expect_status 0
-  run "$1" --out "$out" --quiet
+  mkdir -p "$out/figures" && echo png >"$out/figures/a.png"
+  run "$1" --out "$out" --quiet --controllers smc
   expect_status 0
+  [[ -f $out/figures/a.png ]] || fail "a rerun removed figures/ from the output folder"
+  rm -rf "$out/figures"
   expect_outputs "$out"
-  # summary.csv cannot be replaced (a folder is in the way): "anything else", exit 1.
-  rm -rf "$WORK/blocked" && mkdir -p "$WORK/blocked/summary.csv"
-  run "$1" --out "$WORK/blocked" --quiet
+  [[ $(tail -n +2 "$out/summary.csv" | cut -d, -f1 | sort -u) == smc ]] || fail "the rerun's set was not swapped in"
+  left=$(find "$WORK" -maxdepth 1 -name '.*')
+  [[ -z $left ]] || fail "temporaries left behind: $left"
+  # A write that fails part way (file size limit: EFBIG): exit 1, the old set as it was.
+  cp -a "$out" "$WORK/before"
+  (trap '' XFSZ; cd "$WORK/cwd" && prlimit --fsize=20000 -- "$SIM" "$1" --out "$out" --quiet) >"$WORK/fsize.out" 2>"$WORK/fsize.err"
+  RC=$? OUT=$WORK/fsize.out ERR=$WORK/fsize.err
   expect_status 1
-  expect_one_stderr_line "formation_sim: error: " "summary.csv"
-  left=$(find "$WORK/blocked" -name '.*')
+  expect_one_stderr_line "formation_sim: error: " "error while writing"
+  diff -r "$WORK/before" "$out" >/dev/null || fail "a failed run changed the old output set"
+  left=$(find "$WORK" -maxdepth 1 -name '.*')
   [[ -z $left ]] || fail "temporaries left behind after a failed write: $left"
-  # The output folder is a regular file: exit 1, the file untouched.
+  # The output folder is a regular file: exit 1, the file untouched, before any simulation.
   echo "not a folder" >"$WORK/a_file"
   run "$1" --out "$WORK/a_file" --quiet
   expect_status 1
@@ -433,6 +442,101 @@ case_atomic() {
   [[ $(cat "$WORK/a_file") == "not a folder" ]] || fail "--out FILE changed the file"
   left=$(find "$WORK" -maxdepth 1 -name '.*')
   [[ -z $left ]] || fail "temporaries left behind: $left"
+}
+
+# SIGKILL at each rename of a second run into the same --out (strace injects the signal at the
+# N-th rename system call): the folder holds the complete old set or the complete new set,
+# never a mix; the next run into it leaves the new set, the figures/ folder and no temporaries.
+case_kill_at_rename() {
+  command -v strace >/dev/null || skip "strace is not installed (scripts/install_deps.sh installs it)"
+  strace -o /dev/null -e inject=rename:signal=KILL:when=9999 true 2>/dev/null || skip "strace cannot inject signals here (no ptrace)"
+  local out=$WORK/out n f got rc
+  run "$1" --out "$WORK/old" --quiet
+  expect_status 0
+  run "$1" --out "$WORK/new" --quiet --controllers smc,bsmc
+  expect_status 0
+  # strace counts each system call on its own: kill at the n-th rename, the n-th renameat2, ...
+  local sc kills=0 killed
+  for n in 1 2 3 4; do
+    killed=0
+    for sc in rename renameat renameat2; do
+      rm -rf "$out" && cp -a "$WORK/old" "$out" && mkdir "$out/figures" && echo png >"$out/figures/a.png"
+      (cd "$WORK/cwd" && strace -f -o /dev/null -e trace=$sc -e inject=$sc:signal=KILL:when=$n \
+        "$SIM" "$1" --out "$out" --quiet --controllers smc,bsmc) >/dev/null 2>"$WORK/kill.err"
+      rc=$?
+      [[ $rc -eq 137 ]] && killed=1 kills=$((kills + 1))
+      got=none
+      for ref in old new; do
+        local same=1
+        for f in $OUTPUTS; do cmp -s "$WORK/$ref/$f" "$out/$f" || same=0; done
+        [[ $same -eq 1 ]] && got=$ref
+      done
+      [[ $got != none ]] || fail "killed at $sc $n: the folder holds neither the old nor the new set"
+      # The next run cleans up what the killed one left.
+      run "$1" --out "$out" --quiet --controllers smc,bsmc
+      expect_status 0
+      [[ -f $out/figures/a.png ]] || fail "killed at $sc $n: figures/ is lost after the next run"
+      rm -rf "$out/figures"
+      expect_outputs "$out"
+      for f in $OUTPUTS; do cmp -s "$WORK/new/$f" "$out/$f" || fail "killed at $sc $n: $f is not the new run's after the next run"; done
+      left=$(find "$WORK" -maxdepth 1 -name '.*')
+      [[ -z $left ]] || fail "killed at $sc $n: temporaries survive the next run: $left"
+    done
+    [[ $killed -eq 1 ]] || break  # no call had an n-th invocation: every rename was tried
+  done
+  [[ $kills -ge 2 ]] || fail "the writer was killed at $kills renames, expected at least 2 (the swap, the carried figures/)"
+}
+
+# --out "" is refused like other bad paths; an unwritable --out is reported before the
+# simulation (a 2000-second scenario would take minutes to fly).
+case_bad_out() {
+  run "$1" --out ""
+  expect_status 2
+  expect_one_stderr_line "formation_sim: error: " "--out: expected a folder"
+  expect_nothing_written
+  echo "not a folder" >"$WORK/a_file"
+  sed 's/^duration: .*/duration: 2000.0/' "$1" >"$WORK/long.yaml"
+  (cd "$WORK/cwd" && timeout -s KILL 20 "$SIM" "$WORK/long.yaml" --out "$WORK/a_file/sub" --quiet) >"$WORK/o" 2>"$WORK/e"
+  RC=$? OUT=$WORK/o ERR=$WORK/e
+  [[ $RC -ne 137 ]] || fail "an unwritable --out was not reported before the simulation (killed after 20 s)"
+  expect_status 1
+  expect_one_stderr_line "formation_sim: error: " "cannot create the output folder"
+}
+
+# The resource budget: a run past --max-output is refused before it starts (exit 2, one line
+# naming the file, duration's place and the limit, nothing written); raising it lets it run.
+case_budget() {
+  local place
+  place=$(grep -n '^duration:' "$1" | cut -d: -f1)
+  run "$1" --out "$WORK/out" --max-output 64K
+  expect_status 2
+  expect_one_stderr_line "$1:$place:11: error: " "duration: the run would write about"
+  grep -q "above the budget of 64 KiB (--max-output)" "$ERR" || fail "the message does not name the budget: $(cat "$ERR")"
+  [[ ! -e $WORK/out ]] || fail "a refused run wrote $WORK/out"
+  run "$1" --out "$WORK/out" --max-steps 10
+  expect_status 2
+  expect_one_stderr_line "$1:$place:11: error: " "above the budget of 10 steps (--max-steps)"
+  run "$1" --out "$WORK/out" --max-output 64M --max-steps 100000000 --quiet
+  expect_status 0
+  expect_outputs "$WORK/out"
+  run "$1" --max-output 12Q
+  expect_status 2
+  expect_one_stderr_line "formation_sim: error: " "--max-output: expected a size"
+}
+
+# Long runs stream their traces: a run whose traces held in memory (plus the CSV text) would
+# need several hundred MB runs within a 160 MB address-space cap, and gives the same files as
+# with no cap.
+case_streaming() {
+  sed -e 's/^duration: .*/duration: 400.0/' -e 's/^controllers: .*/controllers: [bsmc]/' "$1" >"$WORK/long.yaml"
+  (cd "$WORK/cwd" && prlimit --as=$((160 << 20)) -- "$SIM" "$WORK/long.yaml" --out "$WORK/capped" --quiet --threads 1) \
+    >"$WORK/o" 2>"$WORK/e"
+  RC=$? OUT=$WORK/o ERR=$WORK/e
+  expect_status 0
+  expect_outputs "$WORK/capped"
+  run "$WORK/long.yaml" --out "$WORK/free" --quiet --threads 2
+  expect_status 0
+  for f in $OUTPUTS; do cmp -s "$WORK/capped/$f" "$WORK/free/$f" || fail "$f differs with and without the memory cap"; done
 }
 
 # A scenario of config/ against its golden summary (tests/golden/NAME.csv, NAME.status).
@@ -481,7 +585,8 @@ case_compare() {
 }
 
 case "$CASE" in
-  bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | golden | compare)
+  bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
+    kill_at_rename | bad_out | budget | streaming | golden | compare)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac

@@ -1,4 +1,4 @@
-# expect: 10:14 gains.rbf.neurons: expected an integer >= 1
+# expect: 10:14 gains.rbf.neurons: expected an integer from 1 to 100000, got 0
 # Out of range: no neurons.
 name: bad
 duration: 3.0
