@@ -3,9 +3,13 @@
 # plotting need. Run as root on a fresh Debian machine (CI does), or as a user with sudo.
 #   bash scripts/install_deps.sh              # everything (the figures need python3-matplotlib)
 #   bash scripts/install_deps.sh --no-plot    # only what the C++ build and its tests need
+# clang-14 and libclang-rt-14-dev: the libFuzzer targets of fuzz/ (and their sanitizer runtime);
+# strace: the test that kills the writer at each rename; util-linux (prlimit): the hostile-input
+# suite's memory cap.
 set -euo pipefail
 
-packages=(cmake g++ make libeigen3-dev libyaml-cpp-dev catch2 libbenchmark-dev)
+packages=(cmake g++ make libeigen3-dev libyaml-cpp-dev catch2 libbenchmark-dev clang-14 libclang-rt-14-dev strace
+          util-linux ccache)
 plot=(python3 python3-matplotlib python3-numpy)
 for arg in "$@"; do
   case "$arg" in

@@ -572,9 +572,17 @@ int runBatchCommand(const std::vector<std::string>& args) {
             error_status = exit_input;
           }
           failed = true;
+        } catch (const std::bad_alloc&) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (error.empty()) error = "formation_sim: error: out of memory";
+          failed = true;
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(mutex);
           if (error.empty()) error = std::string("formation_sim: error: ") + e.what();
+          failed = true;
+        } catch (...) {  // nothing may reach the thread's edge (std::terminate)
+          std::lock_guard<std::mutex> lock(mutex);
+          if (error.empty()) error = "formation_sim: error: an unknown exception in a worker thread";
           failed = true;
         }
         std::lock_guard<std::mutex> lock(mutex);

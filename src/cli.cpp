@@ -155,6 +155,9 @@ int runMain(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "formation_sim: error: " << e.what() << "\n";
     return exit_other;
+  } catch (...) {
+    std::cerr << "formation_sim: error: an unknown exception\n";
+    return exit_other;
   }
 }
 

@@ -365,7 +365,10 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     const Wind<double> total{s.wind};
     const double weight = s.vehicle.mass * s.vehicle.gravity;
     double worst = -1e300, when = 0;
-    for (long k = 0; k <= s.steps(); ++k) {
+    // At every step up to 1e5 steps; beyond, at 1e5 evenly spaced steps, so that loading stays
+    // fast whatever the duration (a 1e8-step scenario took seconds here before it was refused).
+    const long steps = s.steps(), stride = std::max(1L, (steps + 99999) / 100000);
+    for (long k = 0; k <= steps; k += stride) {
       const double t = static_cast<double>(k) * s.dt;
       const double fz = total(t).z();
       if (fz > worst) {

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan) and runs each for a given time on the
+# committed seed corpus (fuzz/corpus/TARGET/) with the dictionary fuzz/formation.dict.
+#
+#   fuzz/run_fuzz.sh [--seconds N] [--build DIR] [--jobs J] [TARGET...]
+#
+#   --seconds N   per target (default 60)
+#   --build DIR   the fuzzing build folder (default build-fuzz/ at the repository root)
+#   TARGET        scenario and/or batch (default: both)
+#
+# Exit 0 when no target found anything; 1 on a crash, a sanitizer report, a timeout (an input
+# taking more than 10 s) or an input using more than 2048 MB (libFuzzer's -rss_limit_mb). The
+# offending input is kept in DIR/artifacts/; add it under tests/ as a regression input.
+# New inputs found go to DIR/corpus/TARGET/ (the committed corpus is not changed). The last
+# line per target gives the inputs run and the inputs per second.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+seconds=60 build="$root/build-fuzz" jobs=2 targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seconds) seconds="$2"; shift 2 ;;
+    --build) build="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
+    scenario | batch) targets+=("$1"); shift ;;
+    *) echo "run_fuzz.sh: unknown argument '$1' (see the header of fuzz/run_fuzz.sh)" >&2; exit 2 ;;
+  esac
+done
+[ ${#targets[@]} -gt 0 ] || targets=(scenario batch)
+case "$seconds" in '' | *[!0-9]*) echo "run_fuzz.sh: --seconds: expected a whole number, got '$seconds'" >&2; exit 2 ;; esac
+clang=$(command -v clang++-14 || command -v clang++ || true)
+[ -n "$clang" ] || { echo "run_fuzz.sh: clang++ not found (scripts/install_deps.sh installs clang-14)" >&2; exit 2; }
+launcher=()
+command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$clang" "${launcher[@]}" \
+  -DFORMATION_BUILD_FUZZERS=ON -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_BENCHMARKS=OFF -DFORMATION_INSTALL=OFF > "$build.configure.log" 2>&1 ||
+  { cat "$build.configure.log" >&2; exit 1; }
+cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}" > "$build/fuzz.build.log" 2>&1 || { tail -30 "$build/fuzz.build.log" >&2; exit 1; }
+
+mkdir -p "$build/artifacts" "$build/batch_dir"
+cp "$root/tests/batch/tiny_scenario.yaml" "$build/batch_dir/"
+status=0
+for t in "${targets[@]}"; do
+  work="$build/corpus/$t"
+  mkdir -p "$work"
+  log="$build/fuzz_$t.log"
+  set +e
+  FUZZ_BATCH_DIR="$build/batch_dir" UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    "$build/fuzz/fuzz_$t" "$work" "$root/fuzz/corpus/$t" -dict="$root/fuzz/formation.dict" \
+    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+    -artifact_prefix="$build/artifacts/${t}-" > "$log" 2>&1
+  rc=$?
+  set -e
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
+  if [ $rc -ne 0 ]; then
+    echo "run_fuzz.sh: fuzz_$t FAILED (exit $rc): see $log and $build/artifacts/" >&2
+    grep -E "^==[0-9]+==ERROR|runtime error|ALARM|out-of-memory|Test unit written" "$log" | head -5 >&2 || true
+    status=1
+  fi
+  echo "run_fuzz.sh: fuzz_$t: ${runs:-?} inputs in ${seconds} s, ${rate:-?} inputs/s, exit $rc"
+done
+exit $status
