@@ -31,9 +31,10 @@ clang=$(command -v clang++-14 || command -v clang++ || true)
 [ -n "$clang" ] || { echo "run_fuzz.sh: clang++ not found (scripts/install_deps.sh installs clang-14)" >&2; exit 2; }
 launcher=()
 command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+mkdir -p "$build"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$clang" "${launcher[@]}" \
-  -DFORMATION_BUILD_FUZZERS=ON -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_BENCHMARKS=OFF -DFORMATION_INSTALL=OFF > "$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; exit 1; }
+  -DFORMATION_BUILD_FUZZERS=ON -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_BENCHMARKS=OFF -DFORMATION_INSTALL=OFF > "$build/fuzz.configure.log" 2>&1 ||
+  { cat "$build/fuzz.configure.log" >&2; exit 1; }
 cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}" > "$build/fuzz.build.log" 2>&1 || { tail -30 "$build/fuzz.build.log" >&2; exit 1; }
 
 mkdir -p "$build/artifacts" "$build/batch_dir"

@@ -9,6 +9,7 @@
 #include "batch.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
+#include "separation.hpp"
 #include "simulation.hpp"
 #include "text.hpp"
 
@@ -22,18 +23,20 @@ void printHelp(std::ostream& out) {
   out << "formation_sim " << kVersion << ": multi-quadrotor formation flight under wind, RBF-BSMC and baselines\n"
          "\n"
          "usage:\n"
-         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--quiet] [--max-output SIZE] [--max-steps N]\n"
+         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--separation] [--quiet]\n"
+         "                [--max-output SIZE] [--max-steps N]\n"
          "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
          "\n"
          "Runs every listed controller on every UAV of the scenario and writes errors.csv,\n"
-         "disturbance.csv, states.csv, summary.csv and scenario.yaml into DIR\n"
+         "disturbance.csv, states.csv, summary.csv, phases.csv and scenario.yaml into DIR\n"
          "(default results/<name>/).\n"
          "\n"
          "options:\n"
          "  --out DIR            output folder\n"
          "  --controllers LIST   comma-separated subset of: rbf_bsmc,bsmc,smc,mpc\n"
+         "  --separation         also write separation.csv (every pair's distance over time)\n"
          "  --quiet              no summary table on stdout\n"
          "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
          "  --max-output SIZE    refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)\n"
@@ -62,7 +65,7 @@ int runMain(int argc, char** argv) {
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
   }
   std::string scenario_path, out_dir, controllers;
-  bool quiet = false, have_controllers = false;
+  bool quiet = false, have_controllers = false, separation = false;
   unsigned threads = 0;
   ResourceBudget budget;
   try {
@@ -93,6 +96,8 @@ int runMain(int argc, char** argv) {
       } else if (a == "--controllers") {
         controllers = value("--controllers");
         have_controllers = true;
+      } else if (a == "--separation") {
+        separation = true;
       } else if (a == "--quiet" || a == "-q") {
         quiet = true;
       } else if (a == "--threads") {
@@ -128,8 +133,12 @@ int runMain(int argc, char** argv) {
     OutputSet set(out);  // an unwritable --out is reported here, before the simulation
     RunOptions options;
     options.threads = threads;
-    const std::vector<UavRun> runs = runIntoOutputs(set, s, options);  // traces streamed to files
+    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, separation);  // traces streamed to files
     set.commit();
+    for (const auto& v : separationViolations(s, runs))  // safety.min_separation
+      std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
+                << " came within " << formatDouble(v.distance) << " m of each other at t = " << v.t
+                << " s (safety.min_separation: " << formatDouble(s.safety_min_separation) << " m)\n";
     if (!quiet) printSummary(std::cout, s, runs);
     for (const auto& r : runs) {  // what the step reports counted, so that nothing passes silently
       if (quiet) break;
@@ -145,9 +154,12 @@ int runMain(int argc, char** argv) {
       if (r.diverged()) {
         diverged = true;
         std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav << " diverged at t = " << r.metrics.diverged_at
-                  << " s (traces kept up to then)\n";
+                  << " s" << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
+                  << " (traces kept up to then)\n";
       }
-    if (!quiet) std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary}.csv, scenario.yaml\n";
+    if (!quiet)
+      std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
+                << "}.csv, scenario.yaml\n";
     return diverged ? exit_diverged : exit_ok;
   } catch (const std::bad_alloc&) {
     std::cerr << "formation_sim: error: out of memory\n";

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "scenario.hpp"
+#include "separation.hpp"
 #include "text.hpp"
 
 namespace formation::sim {
@@ -111,7 +112,7 @@ std::string statesCsv(const std::vector<UavRun>& runs) { return traceCsv(runs, k
 }  // namespace
 
 std::string summaryCsv(const std::vector<UavRun>& runs) {
-  std::string o = "controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at\n";
+  std::string o = "controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation\n";
   for (const auto& r : runs) {
     o += r.controller + "," + std::to_string(r.uav) + ",";
     appendNumber(o, r.metrics.rmse, true);
@@ -123,7 +124,32 @@ std::string summaryCsv(const std::vector<UavRun>& runs) {
     appendNumber(o, r.metrics.dhat_rmse_settled, true);
     o += ',';
     appendNumber(o, r.metrics.diverged_at, true);
+    o += ',';
+    appendNumber(o, r.metrics.min_separation, true);
     o += '\n';
+  }
+  return o;
+}
+
+std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs) {
+  const std::vector<PhaseSpec> phases = s.phases();
+  std::string o = "controller,uav,phase,kind,start,end,samples,rmse,mean,max\n";
+  for (const auto& r : runs) {
+    const std::string prefix = runPrefix(r);
+    for (std::size_t k = 0; k < phases.size(); ++k) {
+      const PhaseMetrics pm = k < r.metrics.phases.size() ? r.metrics.phases[k] : PhaseMetrics{};
+      o += prefix + phases[k].name + "," + phases[k].kind + ",";
+      appendNumber(o, phases[k].start);
+      o += ',';
+      appendNumber(o, phases[k].end);
+      o += "," + std::to_string(pm.samples) + ",";
+      appendNumber(o, pm.rmse(), true);
+      o += ',';
+      appendNumber(o, pm.mean(), true);
+      o += ',';
+      appendNumber(o, pm.max(), true);
+      o += '\n';
+    }
   }
   return o;
 }
@@ -178,8 +204,8 @@ bool processGone(const std::string& pid_text) {
 }  // namespace
 
 const std::vector<std::string>& outputFileNames() {
-  static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",
-                                                 "summary.csv", "scenario.yaml",   "phases.csv"};
+  static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",    "summary.csv",
+                                                 "phases.csv",  "scenario.yaml",   "separation.csv"};
   return names;
 }
 
@@ -356,7 +382,7 @@ class ChunkSink : public SampleSink {
 
 }  // namespace
 
-std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options) {
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options, bool separation) {
   const fs::path staging = set.staging();
   const std::size_t n_uav = s.uavCount(), n_jobs = s.controllers.size() * n_uav;
   options.sink_for = [&](std::size_t j) -> std::unique_ptr<SampleSink> {
@@ -382,25 +408,31 @@ std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions
     }
     out.close();
   }
-  set.write("summary.csv", summaryCsv(runs));
-  set.write("scenario.yaml", scenarioToYaml(s));
+  writeSummaries(set, s, runs, separation);
   return runs;
 }
 
-void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs) {
+void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs, bool separation) {
+  set.write("summary.csv", summaryCsv(runs));
+  set.write("phases.csv", phasesCsv(s, runs));
+  set.write("scenario.yaml", scenarioToYaml(s));
+  if (separation) set.write("separation.csv", separationCsv(s, runs));
+}
+
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
+                  bool separation) {
   OutputSet set(dir);
   set.write("errors.csv", errorsCsv(runs));
   set.write("disturbance.csv", disturbanceCsv(runs));
   set.write("states.csv", statesCsv(runs));
-  set.write("summary.csv", summaryCsv(runs));
-  set.write("scenario.yaml", scenarioToYaml(s));
+  writeSummaries(set, s, runs, separation);
   set.commit();
 }
 
 void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun>& runs) {
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %4s %12s %14s %13s %19s %12s\n", "controller", "uav", "rmse[m]",
-                "rmse_settled[m]", "max_settled[m]", "dhat_rmse_settled[N]", "diverged_at[s]");
+  std::snprintf(line, sizeof line, "%-10s %4s %12s %14s %13s %19s %12s %17s\n", "controller", "uav", "rmse[m]",
+                "rmse_settled[m]", "max_settled[m]", "dhat_rmse_settled[N]", "diverged_at[s]", "min_separation[m]");
   out << "scenario " << s.name << ": " << s.controllers.size() << " controller(s) x " << s.uavCount()
       << " UAV(s), " << s.duration << " s, settled from t = " << s.settle_time << " s\n"
       << line;
@@ -411,9 +443,10 @@ void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun
     return std::string(b);
   };
   for (const auto& r : runs) {
-    std::snprintf(line, sizeof line, "%-10s %4d %12s %14s %13s %19s %12s\n", r.controller.c_str(), r.uav,
+    std::snprintf(line, sizeof line, "%-10s %4d %12s %14s %13s %19s %12s %17s\n", r.controller.c_str(), r.uav,
                   fmt(r.metrics.rmse).c_str(), fmt(r.metrics.rmse_settled).c_str(), fmt(r.metrics.max_settled).c_str(),
-                  fmt(r.metrics.dhat_rmse_settled).c_str(), fmt(r.metrics.diverged_at).c_str());
+                  fmt(r.metrics.dhat_rmse_settled).c_str(), fmt(r.metrics.diverged_at).c_str(),
+                  fmt(r.metrics.min_separation).c_str());
     out << line;
   }
 }

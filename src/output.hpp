@@ -45,12 +45,22 @@ const std::vector<std::string>& outputFileNames();
 
 /// Writes every output file into `dir` (created if needed) as one set (see OutputSet); on
 /// failure nothing changes in `dir` and a std::runtime_error says what failed.
-void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs);
+/// phases.csv is always written; separation.csv when `separation` (the --separation option).
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
+                  bool separation = false);
+
+/// The files of the set that follow from the runs' metrics: summary.csv, phases.csv,
+/// scenario.yaml, and separation.csv when `separation` (a new one: add it here).
+void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs, bool separation = false);
+
+/// The phases.csv text: per controller, UAV and phase (Scenario::phases()), its times and the
+/// RMS, mean and maximum tracking error over its output samples.
+std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs);
 
 /// Runs the scenario and writes its outputs into `set` (then call set.commit()), streaming the
 /// traces to files as they are produced: memory does not grow with the length of the run.
 /// The files are byte for byte those of runScenario() followed by writeOutputs().
-std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options = {});
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options = {}, bool separation = false);
 
 /// The summary.csv text (also used by the batch runner and the golden tests).
 std::string summaryCsv(const std::vector<UavRun>& runs);

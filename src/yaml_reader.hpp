@@ -190,6 +190,14 @@ class YamlReader {
     return n.Scalar();
   }
 
+  /// A name of letters, digits, '_' and '-' (a folder or phase name). Checked in linear time:
+  /// never std::regex on user text (it recurses per character: a long value overflows the stack).
+  std::string plainName(const YAML::Node& n, const std::string& key) const {
+    const std::string v = string(n, key);
+    if (!isPlainName(v)) fail(n, key + ": expected letters, digits, '_' or '-' only, got '" + shortText(v) + "'");
+    return v;
+  }
+
   std::string choice(const YAML::Node& n, const std::string& key, const std::vector<std::string>& options) const {
     const std::string v = string(n, key);
     if (std::find(options.begin(), options.end(), v) == options.end())

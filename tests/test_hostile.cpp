@@ -75,10 +75,12 @@ TEST_CASE("streamed outputs are byte-identical to the in-memory writer's on ever
       runIntoOutputs(set, s, options);
       set.commit();
     }
-    for (const auto& name : {"errors.csv", "disturbance.csv", "states.csv", "summary.csv", "scenario.yaml"}) {
+    for (const auto& name : outputFileNames()) {
+      if (name == "separation.csv") continue;  // only with --separation
       INFO(name);
       const std::string x = slurp(a / name), y = slurp(b / name);
       CHECK(x.size() > 40);
+      CHECK(fs::exists(b / name));
       CHECK(x == y);
     }
     fs::remove_all(a);

@@ -44,6 +44,7 @@ cli_test(atomic_kill_at_rename kill_at_rename ${CLI_DIR}/scenarios/harmonic_sine
 cli_test(bad_out bad_out ${CLI_SCENARIO})
 cli_test(budget budget ${CLI_SCENARIO})
 cli_test(streaming streaming ${PROJECT_SOURCE_DIR}/tests/batch/tiny_scenario.yaml)
+cli_test(separation_option separation ${CLI_DIR}/scenarios/schedule_takeoff.yaml)
 
 # ---- end to end and the echo round trip, per small scenario ---------------------------------
 file(GLOB CLI_SCENARIOS CONFIGURE_DEPENDS ${CLI_DIR}/scenarios/*.yaml)
