@@ -19,6 +19,17 @@ scenario's name), for any number of UAVs and controllers, and writes into FIG_DI
   wind.png             the wind profile: the true disturbance on UAV 1 per axis
   errors_norm.png      |e| of every UAV and controller on one log-scale axis
 
+and, when the folder has phases.csv with more than one phase (a mission: take-off,
+formation changes; INTERFACES.md "Missions"):
+
+  mission_3d.png       3D view per controller: the scene's boxes (scenario.yaml
+                       scene.boxes, e.g. a bridge's columns and deck), each UAV's flown
+                       path, and formation snapshots (the UAVs joined at one instant) in
+                       every phase, coloured by phase
+  phases_errors.png    |e| over time per controller (one row each, every UAV), the
+                       phases shaded and named, with each phase's mean |e| over its
+                       UAVs written in its band
+
 A run that diverged (summary.csv diverged_at non-empty) is marked in the titles and
 legends; its traces end early, and the axis limits are set by the runs that did not
 diverge so that the others stay readable.
@@ -213,6 +224,73 @@ def read_summary(results_dir):
     return res, order
 
 
+PHASE_COLUMNS = ["controller", "uav", "phase", "kind", "start", "end", "samples", "rmse", "mean", "max"]
+
+
+def read_phases(results_dir):
+    """phases.csv as [(name, kind, start, end)] in order, and {(controller, uav, name): mean};
+    None when the file is absent (an output folder from before missions)."""
+    path = os.path.join(results_dir, "phases.csv")
+    if not os.path.isfile(path):
+        return None
+    phases, means = [], {}
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        idx = read_header_columns(path, reader, PHASE_COLUMNS)
+        for line, row in enumerate(reader, start=2):
+            if not row:
+                continue
+            if len(row) < len(idx):
+                raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(idx)}")
+            try:
+                start, end = float(row[idx["start"]]), float(row[idx["end"]])
+                mean = float(row[idx["mean"]]) if row[idx["mean"]].strip() else float("nan")
+            except ValueError:
+                raise InputError(f"{path}:{line}: start, end or mean is not a number")
+            key = (row[idx["phase"]].strip(), row[idx["kind"]].strip(), start, end)
+            if key not in phases:
+                phases.append(key)
+            means[(row[idx["controller"]].strip(), parse_uav(path, line, row[idx["uav"]]), key[0])] = mean
+    return phases, means
+
+
+def read_header_columns(path, reader, want):
+    try:
+        header = [h.strip().lstrip("\ufeff") for h in next(reader)]
+    except StopIteration:
+        raise InputError(f"{path}: empty file (expected a header row)")
+    absent = [c for c in want if c not in header]
+    if absent:
+        raise InputError(f"{path}: missing column(s) {', '.join(absent)}; expected header {','.join(want)}")
+    return {c: header.index(c) for c in header}
+
+
+def read_scene(results_dir):
+    """scene.boxes of scenario.yaml as [(name, (x0, y0, z0), (x1, y1, z1))] (the echo's
+    one-line form `- {name: N, min: [..], max: [..]}`); [] if absent."""
+    import re
+    path = os.path.join(results_dir, "scenario.yaml")
+    boxes, inside = [], False
+    num = r"([-+0-9.eE]+|\.?nan|-?\.inf)"
+    vec = rf"\[\s*{num}\s*,\s*{num}\s*,\s*{num}\s*\]"
+    pat = re.compile(rf"-\s*\{{name:\s*([A-Za-z0-9_-]+),\s*min:\s*{vec},\s*max:\s*{vec}\s*\}}")
+    try:
+        with open(path) as f:
+            for line in f:
+                if line.startswith("scene:"):
+                    inside = True
+                    continue
+                if inside and line[:1] not in (" ", "\t"):
+                    break
+                m = pat.search(line) if inside else None
+                if m:
+                    g = m.groups()
+                    boxes.append((g[0], tuple(float(x) for x in g[1:4]), tuple(float(x) for x in g[4:7])))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return []
+    return boxes
+
+
 def read_scenario(results_dir):
     """A few top-level scalars of scenario.yaml (no YAML library needed); {} if absent."""
     path = os.path.join(results_dir, "scenario.yaml")
@@ -270,6 +348,9 @@ class Run:
                 c, u = absent[0]
                 print(f"{PROG}: warning: {label} has no rows for controller {c} UAV {u}"
                       + (f" (and {len(absent) - 1} more)" if len(absent) > 1 else ""), file=sys.stderr)
+        phases = read_phases(results_dir)
+        self.phases, self.phase_means = phases if phases else ([], {})
+        self.scene = read_scene(results_dir)
         spare = iter(SPARE_COLORS * 4)
         self.color = {}
         for c in self.controllers:
@@ -739,6 +820,202 @@ def plot_errors_norm(run, path, dpi):
     finish(fig, path, dpi, top_in=head_in(run), right_in=2.3)
 
 
+PHASE_KIND_COLORS = {"takeoff": "0.85", "approach": "0.85", "transition": "#f6c89f"}
+SNAPSHOT_COLORS = ["indigo", "darkgoldenrod", "teal", "sienna", "olivedrab", "slateblue"]  # not tab10 (UAVs)
+PHASE_FORMATION_COLORS = ["#cfe3f5", "#d5ecd0", "#e6dcf0", "#f3e3c3", "#d6eeee", "#f0d6de"]
+
+
+def phase_colors(run):
+    """A background colour per phase: grey for take-off, orange for transitions, and one pale
+    colour per formation name."""
+    names, colors = [], {}
+    for name, kind, _, _ in run.phases:
+        if kind in PHASE_KIND_COLORS:
+            colors[name] = PHASE_KIND_COLORS[kind]
+        else:
+            if name not in names:
+                names.append(name)
+            colors[name] = PHASE_FORMATION_COLORS[names.index(name) % len(PHASE_FORMATION_COLORS)]
+    return colors
+
+
+def box_faces(lo, hi):
+    x0, y0, z0 = lo
+    x1, y1, z1 = hi
+    v = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0),
+         (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
+    idx = [(0, 1, 2, 3), (4, 5, 6, 7), (0, 1, 5, 4), (2, 3, 7, 6), (1, 2, 6, 5), (0, 3, 7, 4)]
+    return [[v[i] for i in f] for f in idx]
+
+
+def plot_mission_3d(run, path, dpi):
+    import numpy as np
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    ctrls = [c for c in run.controllers if any((c, u) in run.states for u in run.uavs)]
+    if not ctrls:
+        raise InputError(f"{run.dir}/states.csv: no trajectories")
+    n = len(ctrls)
+    ncols = min(n, 2) if n <= 4 else 3
+    nrows = int(math.ceil(n / ncols))
+    head = head_in(run)
+    fig = plt.figure(figsize=(6.4 * ncols, 4.9 * nrows + head + 0.9))
+    uav_color = {u: plt.cm.tab10(k % 10) for k, u in enumerate(run.uavs)}
+    colors = phase_colors(run)
+    # the snapshots' colours: black for take-off, red for transitions, one per formation
+    dark, k_form = {}, 0
+    for name, kind, _, _ in run.phases:
+        if name in dark:
+            continue
+        if kind in ("takeoff", "approach"):
+            dark[name] = "k"
+        elif kind == "transition":
+            dark[name] = "magenta"
+        else:
+            dark[name] = SNAPSHOT_COLORS[k_form % len(SNAPSHOT_COLORS)]
+            k_form += 1
+
+    pts = []
+    for c in ctrls:
+        for u in run.uavs:
+            s = run.states.get((c, u))
+            if s is not None and run.diverged.get((c, u)) is None:
+                pts.append(np.column_stack([s["x_ref"], s["y_ref"], s["z_ref"]]))
+                pts.append(np.column_stack([s["x"], s["y"], s["z"]]))
+    for _, lo_b, hi_b in run.scene:
+        pts.append(np.array([lo_b, hi_b]))
+    if not pts:  # everything diverged: the references still give the box
+        for c in ctrls:
+            for u in run.uavs:
+                s = run.states.get((c, u))
+                if s is not None:
+                    pts.append(np.column_stack([s["x_ref"], s["y_ref"], s["z_ref"]]))
+    allp = np.vstack(pts)
+    allp = allp[np.all(np.isfinite(allp), axis=1)]
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    pad = np.maximum(0.05 * (hi - lo).max(), 0.5)
+    lo, hi = lo - pad, hi + pad
+    lo[2] = min(lo[2], 0.0)
+    span = hi - lo
+
+    # snapshot times: the middle of every phase, and more along long ones (about 14 in all)
+    t_end = max(e for _, _, _, e in run.phases) if run.phases else 0.0
+    every = max(t_end / 14.0, 1e-9)
+    snaps = []
+    for name, kind, a, b in run.phases:
+        k = max(1, int(round((b - a) / every)))
+        snaps += [(a + (j + 0.5) * (b - a) / k, name) for j in range(k)]
+
+    for k, c in enumerate(ctrls):
+        ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d")
+        for name, lo_b, hi_b in run.scene:
+            ax.add_collection3d(Poly3DCollection(box_faces(lo_b, hi_b), facecolor="0.6", edgecolor="0.35",
+                                                 linewidths=0.4, alpha=0.35))
+        traces = {u: run.states[(c, u)] for u in run.uavs if (c, u) in run.states}
+        for u, s in traces.items():
+            st = decimate(len(s["t"]), 3000)
+            p = np.column_stack([s["x"], s["y"], s["z"]])
+            p[np.any((p < lo) | (p > hi), axis=1)] = np.nan
+            ax.plot(p[::st, 0], p[::st, 1], p[::st, 2], lw=0.8, color=uav_color[u], alpha=0.9)
+            if run.diverged.get((c, u)) is not None:
+                ok = np.nonzero(np.isfinite(p).all(axis=1))[0]
+                if ok.size:
+                    q = p[ok[-1]]
+                    ax.scatter([q[0]], [q[1]], [q[2]], marker="x", s=40, color=uav_color[u], depthshade=False)
+        for tj, name in snaps:
+            shape = []
+            for u, s in traces.items():
+                if len(s["t"]) == 0 or s["t"][-1] < tj - 1e-9:
+                    shape = []
+                    break
+                i = int(np.clip(np.searchsorted(s["t"], tj), 0, len(s["t"]) - 1))
+                shape.append([s["x"][i], s["y"][i], s["z"][i]])
+            shape = np.array(shape)
+            if len(shape) == 0 or not np.isfinite(shape).all() or np.any((shape < lo) | (shape > hi)):
+                continue
+            ring = np.vstack([shape, shape[:1]]) if len(shape) >= 3 else shape
+            ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color=dark[name], lw=1.2)
+            ax.scatter(shape[:, 0], shape[:, 1], shape[:, 2], color=dark[name], s=9, depthshade=False)
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_zlim(lo[2], hi[2])
+        try:
+            ax.set_box_aspect(tuple(np.maximum(span, 0.3 * span.max())))
+        except AttributeError:
+            pass
+        ax.view_init(elev=24, azim=-62)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_zlabel("z [m]")
+        ax.tick_params(labelsize=7, pad=0)
+        ax.set_title(run.label(c, long=True), fontsize=10, color="firebrick" if run.is_diverged(c) else "black")
+    handles = [Line2D([], [], color=uav_color[u], lw=2, label=f"UAV {u}") for u in run.uavs]
+    seen = []
+    for name, kind, _, _ in run.phases:
+        if name not in seen:
+            seen.append(name)
+            handles.append(Line2D([], [], color=dark[name], lw=1.2, marker=".", label=f"snapshot: {name}"))
+    if run.scene:
+        handles.append(Patch(facecolor="0.6", edgecolor="0.35", alpha=0.5, label="scene (scene.boxes)"))
+    h = fig.get_figheight()
+    rows = int(math.ceil(len(handles) / 6))
+    fig.legend(handles=handles, loc="lower center", ncol=min(6, len(handles)), fontsize=8, frameon=False)
+    suptitle(fig, run.title("Mission: paths and formation snapshots per phase"))
+    fig.subplots_adjust(left=0.02, right=0.98, bottom=(0.2 + LEGEND_ROW_IN * rows) / h,
+                        top=1 - (head + 0.35) / h, wspace=0.05, hspace=0.12)
+    finish(fig, path, dpi, top_in=0, tight=False)
+
+
+def plot_phases_errors(run, path, dpi):
+    import numpy as np
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    ctrls = [c for c in run.controllers if any((c, u) in run.errors for u in run.uavs)]
+    n = max(1, len(ctrls))
+    head = head_in(run)
+    fig, axes = plt.subplots(n, 1, figsize=(11, 2.1 * n + head + 0.8), sharex=True, squeeze=False)
+    colors = phase_colors(run)
+    ls = {u: UAV_LINESTYLES[k % len(UAV_LINESTYLES)] for k, u in enumerate(run.uavs)}
+    uav_color = {u: plt.cm.tab10(k % 10) for k, u in enumerate(run.uavs)}
+    for k, c in enumerate(ctrls):
+        ax = axes[k][0]
+        for name, kind, a, b in run.phases:
+            ax.axvspan(a, b, color=colors[name], lw=0, zorder=0)
+        drawn = False
+        for u in run.uavs:
+            e = run.errors.get((c, u))
+            if e is None:
+                continue
+            v = np.where(e["norm"] > 0, e["norm"], np.nan)
+            drawn = drawn or bool(np.isfinite(v).any())
+            ax.plot(e["t"], v, color=uav_color[u], ls=ls[u], lw=0.8, zorder=2)
+            if run.diverged.get((c, u)) is not None:
+                mark_end(ax, e["t"], v, uav_color[u])
+        if drawn:
+            ax.set_yscale("log")
+        t_all = max((b for _, _, _, b in run.phases), default=1.0) or 1.0
+        for j, (name, kind, a, b) in enumerate(run.phases):
+            means = [run.phase_means.get((c, u, name), float("nan")) for u in run.uavs]
+            means = [m for m in means if m == m]
+            label = name if k == 0 else ""
+            mean = sum(means) / len(means) if means else None
+            value = "-" if mean is None else (f"{1000 * mean:.3g} mm" if mean < 1 else f"{mean:.3g} m")
+            txt = (label + "\n" if label else "") + value
+            y = 0.97 if (b - a) > 0.08 * t_all or j % 2 == 0 else 0.62  # narrow neighbours: staggered
+            ax.text((a + b) / 2, y, txt, transform=ax.get_xaxis_transform(), ha="center", va="top",
+                    fontsize=6.5, color="0.25", zorder=3, clip_on=True)
+        ax.grid(True, which="major", axis="y", lw=0.4, alpha=0.6)
+        ax.set_ylabel(r"$\|e\|$ [m]")
+        ax.set_title(run.label(c), fontsize=9, loc="left", color="firebrick" if run.is_diverged(c) else "black")
+    axes[-1][0].set_xlabel("t [s]")
+    handles = [Line2D([], [], color=uav_color[u], ls=ls[u], lw=1.2, label=f"UAV {u}") for u in run.uavs]
+    fig.legend(handles=handles, loc="lower center", ncol=min(10, len(handles)), fontsize=8, frameon=False)
+    suptitle(fig, run.title("Tracking error |e| per phase (band text: mean |e| over the UAVs)"))
+    finish(fig, path, dpi, top_in=head, bottom_in=0.35)
+
+
 # ----------------------------------------------------------------------------------------
 class Parser(argparse.ArgumentParser):
     def error(self, message):
@@ -773,6 +1050,8 @@ def main():
     plots = [(plot_trajectories, "trajectories_3d.png"), (plot_errors, "errors.png"),
              (plot_disturbance, "disturbance.png"), (plot_wind, "wind.png"),
              (plot_errors_norm, "errors_norm.png")]
+    if len(run.phases) > 1:  # a mission
+        plots += [(plot_mission_3d, "mission_3d.png"), (plot_phases_errors, "phases_errors.png")]
     for fn, name in plots:
         try:
             fn(run, os.path.join(out, name), args.dpi)

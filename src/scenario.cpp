@@ -355,7 +355,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains", "safety"});
+              "gains", "safety", "scene"});
   Scenario s;
   s.file = file;
   const YAML::Node name = r.required(root, "", "name");
@@ -458,6 +458,23 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   if (const YAML::Node safety = root["safety"]) {
     r.checkMap(safety, "safety", {"min_separation"});
     s.safety_min_separation = r.number(safety, "safety", "min_separation", 0.0, "> 0", positive);
+  }
+
+  if (const YAML::Node scene = root["scene"]) {
+    r.checkMap(scene, "scene", {"boxes"});
+    const YAML::Node boxes = r.required(scene, "scene", "boxes");
+    if (!boxes.IsSequence()) r.fail(boxes, "scene.boxes: expected a list of {name, min, max}");
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const std::string key = "scene.boxes[" + std::to_string(i) + "]";
+      r.checkMap(boxes[i], key, {"name", "min", "max"});
+      SceneBox b;
+      b.name = boxes[i]["name"] ? readPhaseName(r, boxes[i]["name"], key + ".name") : "box_" + std::to_string(i + 1);
+      b.min = r.vec3(r.required(boxes[i], key, "min"), key + ".min");
+      b.max = r.vec3(r.required(boxes[i], key, "max"), key + ".max");
+      for (int k = 0; k < 3; ++k)
+        if (!(b.min[k] < b.max[k])) r.fail(boxes[i]["max"], key + ": expected min < max on every axis");
+      s.scene.push_back(b);
+    }
   }
 
   if (const YAML::Node wind = root["wind"]) {
@@ -662,6 +679,10 @@ std::string scenarioToYaml(const Scenario& s) {
     }
   }
   if (s.safety_min_separation > 0) o << "safety:\n  min_separation: " << num(s.safety_min_separation) << "\n";
+  if (!s.scene.empty()) {
+    o << "scene:\n  boxes:\n";
+    for (const auto& b : s.scene) o << "    - {name: " << b.name << ", min: " << v3(b.min) << ", max: " << v3(b.max) << "}\n";
+  }
   o << "wind:";
   if (s.wind.empty()) o << " []";
   o << "\n";

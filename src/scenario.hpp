@@ -63,6 +63,12 @@ struct PhaseSpec {
   double start = 0, end = 0;
 };
 
+/// A box of the scene (scene.boxes): drawn by scripts/plot_results.py, not simulated.
+struct SceneBox {
+  std::string name;
+  V3 min = V3::Zero(), max = V3::Zero();
+};
+
 struct Scenario {
   std::string file;  ///< where it was loaded from (for messages)
   std::string name;
@@ -83,6 +89,7 @@ struct Scenario {
   std::vector<ScheduleEntry> schedule;         ///< formation.schedule (empty: fixed offsets)
   GroundParams<double> ground;                 ///< plant.ground, plant.ground_crash_speed
   double safety_min_separation = 0;            ///< safety.min_separation [m]; 0: no check
+  std::vector<SceneBox> scene;                 ///< scene.boxes (for the figures only)
   std::vector<V3> initial_positions;
   std::vector<double> initial_yaws;
   std::vector<WindComponent<double>> wind;

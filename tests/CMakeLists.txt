@@ -64,3 +64,15 @@ if(TARGET formation_sim)
             ${CMAKE_CURRENT_BINARY_DIR}/plot_unseen_input ${CMAKE_CURRENT_BINARY_DIR}/plot_unseen_scratch)
   set_tests_properties(plot_results_unseen PROPERTIES FIXTURES_REQUIRED plot_unseen_input SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
+if(TARGET formation_sim)
+  # ... and on a mission (take-off, formation changes, a scene): the two mission figures too.
+  add_test(NAME plot_results_mission_input
+    COMMAND $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenarios/schedule_takeoff.yaml
+            --out ${CMAKE_CURRENT_BINARY_DIR}/plot_mission_input --quiet)
+  set_tests_properties(plot_results_mission_input PROPERTIES FIXTURES_SETUP plot_mission_input)
+  add_test(NAME plot_results_mission
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_results.sh
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_mission_input ${CMAKE_CURRENT_BINARY_DIR}/plot_mission_scratch
+            mission_3d.png phases_errors.png)
+  set_tests_properties(plot_results_mission PROPERTIES FIXTURES_REQUIRED plot_mission_input SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()

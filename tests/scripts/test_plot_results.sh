@@ -11,15 +11,16 @@
 set -euo pipefail
 
 prog=test_plot_results.sh
-if [ $# -ne 2 ]; then
-  echo "usage: $prog RESULTS_DIR SCRATCH_DIR" >&2
+if [ $# -lt 2 ]; then
+  echo "usage: $prog RESULTS_DIR SCRATCH_DIR [EXTRA_FIGURE...]" >&2
   exit 2
 fi
 results="$1"
 scratch="$2"
+shift 2
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 script="$here/../../scripts/plot_results.py"
-figures=(trajectories_3d.png errors.png disturbance.png wind.png errors_norm.png)
+figures=(trajectories_3d.png errors.png disturbance.png wind.png errors_norm.png "$@")
 min_bytes=10000     # an empty 100-dpi matplotlib figure is a few kB
 soft_max=200000     # the figures are meant to stay below this: a warning, not a failure
 

@@ -16,3 +16,6 @@ formation:
     - {name: triangle, start: 1.5, transition: 1.0, offsets: [[-1, -1, 0], [0, 1, 0], [1, -1, 0]]}
     - {name: column, start: 2.8, transition: 0.8, offsets: [[0, 0, -1], [0, 0, 0], [0, 0, 1]]}
 safety: {min_separation: 0.5}
+scene:
+  boxes:
+    - {name: post, min: [-0.2, 2.0, 0.0], max: [0.2, 2.4, 2.0]}

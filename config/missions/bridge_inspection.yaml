@@ -1,0 +1,109 @@
+# The paper's third experiment (its section "Validation with software-in-the-loop tests"),
+# reproduced as closely as its text allows: three Hummingbirds take off from the paper's start
+# positions on the ground, inspect the five columns of a scaled bridge in a vertical formation,
+# then change to the paper's triangular formation to sweep the side and the deck.
+#
+# Bridge (scene.boxes; drawn by scripts/plot_results.py, not collided with): five square columns
+# 1.0 m x 1.0 m, 6.0 m tall, centres at x = -8, -4, 0, 4, 8 (4 m apart), y = 0; a deck 21 m long
+# (x -10.5 to 10.5), 3 m wide (y -1.5 to 1.5), 0.6 m thick (z 6.0 to 6.6).
+#
+# Path (planned here; the paper's planner, its ref. Bui2024, is not published). Leader
+# waypoints at 1.5 m/s peak, rest to rest, yaw 0, times from the minimum-jerk legs
+# (1.875 x length / speed each):
+#   0     - 3.75 s   take-off: the reference climbs from the ground (the UAVs start exactly on
+#                    their references, in a "line" at the paper's positions) to 3 m
+#   3.75  - 18.14 s  to the first column; line -> vertical from 5 s over 10 s
+#   18.14 - 113.14 s stage 1: each column circled on a 3 m square (1 m from its faces, 15 s),
+#                    4 m along the south side to the next (5 s); vertical formation, UAVs at
+#                    1.5, 3 and 4.5 m (1.5 m under the deck)
+#   113.2 - 118.2 s  vertical -> triangular (the paper's Delta = [2,0,0], [0,0,2], [0,0,-2])
+#                    while moving out to the side sweep
+#   119.0 - 147.8 s  stage 2a: the side, 2 m out from the deck edge (y = -3.5), UAVs at 2.5,
+#                    4.5 and 6.5 m: columns and deck edge
+#   147.8 - 158.4 s  climb at y = -3.5 to 9.5 m, then in over the deck end
+#   158.4 - 187.2 s  stage 2b: the deck top, the lowest UAV 0.9 m above it; hold to 190 s
+#
+# Plant: the best this build has (the realistic plant of issue 9 and the robust controller of
+# issue 10 were not in main when this file was written): eq. 2 with the simulated attitude
+# (attitude_coupling: actual), the inner loop at 500 Hz (attitude_substeps: 5), thrust limited
+# to twice the Table 1 weight, the ground on. Light wind as forces (the paper's model has no
+# air-relative drag yet): a 0.36 N breeze, a 0.38 N sine, two 1-cosine gusts of about 1 N,
+# against a 6.67 N weight. With the realistic plant, replace the plant and wind blocks by
+# rotational: rigid_body, rotors, drag, sensors and a `type: dryden, intensity: light` wind.
+# For the paper's own wiring (its figures' ideal inner loop) set attitude_coupling: commanded.
+name: bridge_inspection
+description: "The paper's SIL bridge inspection (sec. Validation): take-off from the ground, vertical formation around five columns, triangular formation over the side and deck; paper plant with the simulated attitude, 500 Hz inner loop, thrust limits, light force wind."
+duration: 190.0
+dt: 0.01
+attitude_substeps: 5
+output_dt: 0.05
+settle_time: 5.0
+plant:
+  attitude_coupling: actual
+  thrust_limits: [0.0, 13.34]
+  ground: true
+  ground_crash_speed: 1.0
+leader:
+  type: waypoints
+  speed: 1.5
+  yaw: 0.0
+  points:
+    - [0, -8, 0]
+    - [0, -8, 3]
+    - [-9.5, -1.5, 3]
+    - [-9.5, 1.5, 3]
+    - [-6.5, 1.5, 3]
+    - [-6.5, -1.5, 3]
+    - [-9.5, -1.5, 3]
+    - [-5.5, -1.5, 3]
+    - [-5.5, 1.5, 3]
+    - [-2.5, 1.5, 3]
+    - [-2.5, -1.5, 3]
+    - [-5.5, -1.5, 3]
+    - [-1.5, -1.5, 3]
+    - [-1.5, 1.5, 3]
+    - [1.5, 1.5, 3]
+    - [1.5, -1.5, 3]
+    - [-1.5, -1.5, 3]
+    - [2.5, -1.5, 3]
+    - [2.5, 1.5, 3]
+    - [5.5, 1.5, 3]
+    - [5.5, -1.5, 3]
+    - [2.5, -1.5, 3]
+    - [6.5, -1.5, 3]
+    - [6.5, 1.5, 3]
+    - [9.5, 1.5, 3]
+    - [9.5, -1.5, 3]
+    - [6.5, -1.5, 3]
+    - [10.5, -3.5, 4.5]
+    - [-12.5, -3.5, 4.5]
+    - [-12.5, -3.5, 9.5]
+    - [-12.5, 0, 9.5]
+    - [10.5, 0, 9.5]
+formation:
+  name: line
+  offsets: [[-8, 0, 0], [-4, 0, 0], [4, 0, 0]]
+  initial_positions: [[-8, -8, 0], [-4, -8, 0], [4, -8, 0]]
+  schedule:
+    - name: vertical
+      start: 5.0
+      transition: 10.0
+      offsets: [[0, 0, 0], [0, 0, 1.5], [0, 0, -1.5]]
+    - name: triangular
+      start: 113.2
+      transition: 5.0
+      offsets: [[2, 0, 0], [0, 0, 2], [0, 0, -2]]
+safety: {min_separation: 1.0}
+wind:
+  - {type: constant, amplitude: [0.3, 0.2, 0.0]}
+  - {type: sine, amplitude: [0.3, 0.2, 0.1], angular_frequency: 0.5}
+  - {type: one_minus_cosine, start: 40.0, duration: 6.0, amplitude: [1.0, 0.5, 0.2]}
+  - {type: one_minus_cosine, start: 135.0, duration: 6.0, amplitude: [-0.8, 1.0, 0.2]}
+scene:
+  boxes:
+    - {name: column_1, min: [-8.5, -0.5, 0.0], max: [-7.5, 0.5, 6.0]}
+    - {name: column_2, min: [-4.5, -0.5, 0.0], max: [-3.5, 0.5, 6.0]}
+    - {name: column_3, min: [-0.5, -0.5, 0.0], max: [0.5, 0.5, 6.0]}
+    - {name: column_4, min: [3.5, -0.5, 0.0], max: [4.5, 0.5, 6.0]}
+    - {name: column_5, min: [7.5, -0.5, 0.0], max: [8.5, 0.5, 6.0]}
+    - {name: deck, min: [-10.5, -1.5, 6.0], max: [10.5, 1.5, 6.6]}
