@@ -76,3 +76,10 @@ if(TARGET formation_sim)
             mission_3d.png phases_errors.png)
   set_tests_properties(plot_results_mission PROPERTIES FIXTURES_REQUIRED plot_mission_input SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
+if(TARGET formation_sim)
+  # The per-phase table of that mission output: one row per controller, one column per phase.
+  add_test(NAME phases_table_mission
+    COMMAND bash -c "out=$(python3 \"$0\" \"$1\" --claim 0.05) || exit 1; rows=$(printf '%s\\n' \"$out\" | grep -Ec '^\\| (rbf_bsmc|bsmc|smc|mpc) \\|'); cols=$(printf '%s\\n' \"$out\" | grep -m1 '^| controller' | tr -cd '|' | wc -c); echo \"$out\"; [ \"$rows\" -eq 4 ] && [ \"$cols\" -eq 9 ]"
+            ${PROJECT_SOURCE_DIR}/scripts/phases_table.py ${CMAKE_CURRENT_BINARY_DIR}/plot_mission_input)
+  set_tests_properties(phases_table_mission PROPERTIES FIXTURES_REQUIRED plot_mission_input TIMEOUT 60)
+endif()

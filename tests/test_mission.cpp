@@ -115,6 +115,33 @@ TEST_CASE("formation schedule: held sets, blend endpoints, analytic offset rates
   CHECK(!bad.valid());
 }
 
+TEST_CASE("formation schedule and ground in single precision agree with double", "[schedule][ground]") {
+  const FormationScheduled d = twoChanges();
+  FormationSchedulef f;
+  for (const auto& v : d.initial) f.initial.push_back(v.cast<float>());
+  for (const auto& c : d.changes) {
+    FormationChange<float> cf;
+    cf.start = static_cast<float>(c.start);
+    cf.transition = static_cast<float>(c.transition);
+    for (const auto& v : c.offsets) cf.offsets.push_back(v.cast<float>());
+    f.changes.push_back(cf);
+  }
+  for (float t : {0.5f, 1.7f, 4.2f, 6.0f}) {
+    const OffsetSample<float> of = f.offset(1, t);
+    const OffsetSample<double> od = d.offset(1, static_cast<double>(t));
+    CHECK((of.delta.cast<double>() - od.delta).norm() < 1e-5);
+    CHECK((of.velocity.cast<double>() - od.velocity).norm() < 1e-4);
+    CHECK((of.acceleration.cast<double>() - od.acceleration).norm() < 1e-3);
+  }
+  GroundParamsf g;
+  g.enabled = true;
+  Vec3<float> p(0, 0, -0.01f), v(0.5f, 0, -2.0f);
+  const GroundContact<float> c = applyGround(g, p, v);
+  CHECK(c.crash);
+  CHECK(c.impact_speed == 2.0f);
+  CHECK(p.z() == 0.0f);
+}
+
 TEST_CASE("follower reference with a moving offset under a turning leader: eq. 3's derivatives are analytic",
           "[schedule]") {
   const FormationScheduled f = twoChanges();
