@@ -70,3 +70,29 @@ TEST_CASE("the allocation counter does count", "[allocation]") {
   delete p;
   CHECK(g_allocations.load() >= 2);
 }
+
+TEST_CASE("a formation schedule and the ground allocate nothing per step", "[allocation][schedule][ground]") {
+  UavModel<BsmcPositionController<double>> model;
+  model.ground.enabled = true;
+  QuadrotorState<double> x0;  // on the ground
+  auto data = makeUavData(model, x0, 7);
+  FormationSchedule<double> schedule;
+  schedule.initial = {V3(0, 0, 0), V3(1, 0, 0)};
+  FormationChange<double> change;
+  change.start = 2.0;
+  change.transition = 3.0;
+  change.offsets = {V3(0, 1, 1), V3(-1, 0, 2)};
+  schedule.changes = {change};
+  const LeaderTrajectory<double> leader = HarmonicTrajectory<double>::inspectionPath();
+  const Wind<double> wind;
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 1000; ++k) {
+    const double t = k * model.dt;
+    step(model, data, followerReference(evaluate(leader, t), schedule.offset(0, t)), wind, t);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  g_counting = false;
+  CHECK(g_allocations.load() == 0);
+}
