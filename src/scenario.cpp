@@ -670,8 +670,9 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "  initial_yaws: [";
   for (std::size_t i = 0; i < s.initial_yaws.size(); ++i) o << (i ? ", " : "") << num(s.initial_yaws[i]);
   o << "]\n";
+  if (!s.schedule.empty() || s.formation_name != "formation_0") o << "  name: " << s.formation_name << "\n";
   if (!s.schedule.empty()) {
-    o << "  name: " << s.formation_name << "\n  schedule:\n";
+    o << "  schedule:\n";
     for (const auto& e : s.schedule) {
       o << "    - name: " << e.name << "\n      start: " << num(e.change.start)
         << "\n      transition: " << num(e.change.transition) << "\n      offsets:\n";
