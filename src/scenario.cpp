@@ -459,7 +459,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains", "safety", "sensors"});
+              "gains", "safety", "sensors", "scene"});
   Scenario s;
   s.file = file;
   const YAML::Node name = r.required(root, "", "name");
@@ -569,6 +569,23 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   if (const YAML::Node safety = root["safety"]) {
     r.checkMap(safety, "safety", {"min_separation"});
     s.safety_min_separation = r.number(safety, "safety", "min_separation", 0.0, "> 0", positive);
+  }
+
+  if (const YAML::Node scene = root["scene"]) {
+    r.checkMap(scene, "scene", {"boxes"});
+    const YAML::Node boxes = r.required(scene, "scene", "boxes");
+    if (!boxes.IsSequence()) r.fail(boxes, "scene.boxes: expected a list of {name, min, max}");
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const std::string key = "scene.boxes[" + std::to_string(i) + "]";
+      r.checkMap(boxes[i], key, {"name", "min", "max"});
+      SceneBox b;
+      b.name = boxes[i]["name"] ? readPhaseName(r, boxes[i]["name"], key + ".name") : "box_" + std::to_string(i + 1);
+      b.min = r.vec3(r.required(boxes[i], key, "min"), key + ".min");
+      b.max = r.vec3(r.required(boxes[i], key, "max"), key + ".max");
+      for (int k = 0; k < 3; ++k)
+        if (!(b.min[k] < b.max[k])) r.fail(boxes[i]["max"], key + ": expected min < max on every axis");
+      s.scene.push_back(b);
+    }
   }
 
   if (const YAML::Node wind = root["wind"]) {
@@ -773,8 +790,9 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "  initial_yaws: [";
   for (std::size_t i = 0; i < s.initial_yaws.size(); ++i) o << (i ? ", " : "") << num(s.initial_yaws[i]);
   o << "]\n";
+  if (!s.schedule.empty() || s.formation_name != "formation_0") o << "  name: " << s.formation_name << "\n";
   if (!s.schedule.empty()) {
-    o << "  name: " << s.formation_name << "\n  schedule:\n";
+    o << "  schedule:\n";
     for (const auto& e : s.schedule) {
       o << "    - name: " << e.name << "\n      start: " << num(e.change.start)
         << "\n      transition: " << num(e.change.transition) << "\n      offsets:\n";
@@ -782,6 +800,10 @@ std::string scenarioToYaml(const Scenario& s) {
     }
   }
   if (s.safety_min_separation > 0) o << "safety:\n  min_separation: " << num(s.safety_min_separation) << "\n";
+  if (!s.scene.empty()) {
+    o << "scene:\n  boxes:\n";
+    for (const auto& b : s.scene) o << "    - {name: " << b.name << ", min: " << v3(b.min) << ", max: " << v3(b.max) << "}\n";
+  }
   o << "wind:";
   if (s.wind.empty()) o << " []";
   o << "\n";
