@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ void printHelp(std::ostream& out) {
          "\n"
          "usage:\n"
          "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--separation] [--quiet]\n"
+         "                [--max-output SIZE] [--max-steps N]\n"
          "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
@@ -37,6 +39,8 @@ void printHelp(std::ostream& out) {
          "  --separation         also write separation.csv (every pair's distance over time)\n"
          "  --quiet              no summary table on stdout\n"
          "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
+         "  --max-output SIZE    refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)\n"
+         "  --max-steps N        refuse runs of more than N position-loop steps in all (default 1e10)\n"
          "\n"
          "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all cores\n"
          "(runs.csv, aggregate.csv; resumable, shardable); merge combines shard folders.\n"
@@ -63,6 +67,7 @@ int runMain(int argc, char** argv) {
   std::string scenario_path, out_dir, controllers;
   bool quiet = false, have_controllers = false, separation = false;
   unsigned threads = 0;
+  ResourceBudget budget;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
@@ -78,6 +83,16 @@ int runMain(int argc, char** argv) {
         return exit_ok;
       } else if (a == "--out") {
         out_dir = value("--out");
+        if (out_dir.empty()) throw UsageError{"--out: expected a folder, got an empty path"};
+      } else if (a == "--max-output") {
+        const std::string v = value("--max-output");
+        if (!parseByteSize(v, budget.max_output_bytes))
+          throw UsageError{"--max-output: expected a size such as 500M or 8G, got '" + v + "'"};
+      } else if (a == "--max-steps") {
+        const std::string v = value("--max-steps");
+        long n = 0;
+        if (!parseLong(v, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + v + "'"};
+        budget.max_steps = n;
       } else if (a == "--controllers") {
         controllers = value("--controllers");
         have_controllers = true;
@@ -107,6 +122,7 @@ int runMain(int argc, char** argv) {
     s = loadScenario(scenario_path, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
     if (have_controllers) s.controllers = parseControllerList(controllers, "--controllers");
+    checkBudget(s, estimateResources(s), budget);
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;
@@ -114,10 +130,11 @@ int runMain(int argc, char** argv) {
 
   const std::filesystem::path out = out_dir.empty() ? std::filesystem::path("results") / s.name : std::filesystem::path(out_dir);
   try {
+    OutputSet set(out);  // an unwritable --out is reported here, before the simulation
     RunOptions options;
     options.threads = threads;
-    const std::vector<UavRun> runs = runScenario(s, options);
-    writeOutputs(out, s, runs, separation, threads);
+    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, separation);  // traces streamed to files
+    set.commit();
     for (const auto& v : separationViolations(s, runs))  // safety.min_separation
       std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
                 << " came within " << formatDouble(v.distance) << " m of each other at t = " << v.t
@@ -131,6 +148,10 @@ int runMain(int argc, char** argv) {
                   << m.thrust_limited_steps << " steps with the thrust clamped to its limits, "
                   << m.converter_singular_steps << " with uz + g = 0 (no thrust direction), "
                   << m.solver_warning_steps << " with the QP stopped at its iteration cap\n";
+      if (m.tilt_limited_steps || m.rotor_saturated_steps)
+        std::cerr << "formation_sim: note: " << r.controller << " UAV " << r.uav << ": " << m.tilt_limited_steps
+                  << " steps with the commanded tilt limited (vehicle.max_tilt), " << m.rotor_saturated_steps
+                  << " with a saturated rotor (plant.rotors)\n";
     }
     bool diverged = false;
     for (const auto& r : runs)
@@ -144,8 +165,14 @@ int runMain(int argc, char** argv) {
       std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
                 << "}.csv, scenario.yaml\n";
     return diverged ? exit_diverged : exit_ok;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "formation_sim: error: out of memory\n";
+    return exit_other;
   } catch (const std::exception& e) {
     std::cerr << "formation_sim: error: " << e.what() << "\n";
+    return exit_other;
+  } catch (...) {
+    std::cerr << "formation_sim: error: an unknown exception\n";
     return exit_other;
   }
 }

@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -129,8 +128,7 @@ AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, co
 RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.checkMap(n, path, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights"});
   RbfParams<double> p;
-  p.neurons = static_cast<int>(r.integer(n, path, "neurons", p.neurons, 1));
-  if (p.neurons > 100000) r.fail(n["neurons"], path + ".neurons: expected at most 100000 neurons");
+  p.neurons = r.integerAs<int>(n, path, "neurons", p.neurons, 1, 100000);
   p.a = r.number(n, path, "a", p.a, "> 0", positive);
   p.b = r.number(n, path, "b", p.b, "> 0", positive);
   p.eta = r.number(n, path, "eta", p.eta, ">= 0", nonnegative);
@@ -157,8 +155,7 @@ MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node&
   r.checkMap(n, path, {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight", "u_min",
                        "u_max", "max_iterations", "tolerance", "warm_start"});
   MpcPositionController<double>::Params p;
-  p.horizon = static_cast<int>(r.integer(n, path, "horizon", p.horizon, 1));
-  if (p.horizon > 1000) r.fail(n["horizon"], path + ".horizon: expected at most 1000 steps");
+  p.horizon = r.integerAs<int>(n, path, "horizon", p.horizon, 1, 1000);
   p.prediction_dt = r.number(n, path, "prediction_dt", p.prediction_dt, "> 0", positive);
   p.q_position = r.number(n, path, "q_position", p.q_position, ">= 0", nonnegative);
   p.q_velocity = r.number(n, path, "q_velocity", p.q_velocity, ">= 0", nonnegative);
@@ -169,7 +166,7 @@ MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node&
   for (int k = 0; k < 3; ++k)
     if (!(p.u_min[k] < p.u_max[k]))
       r.fail(n["u_max"] ? n["u_max"] : n["u_min"], path + ": u_min must be below u_max on every axis");
-  p.max_iterations = static_cast<int>(r.integer(n, path, "max_iterations", p.max_iterations, 1));
+  p.max_iterations = r.integerAs<int>(n, path, "max_iterations", p.max_iterations, 1, 1000000);
   p.tolerance = r.number(n, path, "tolerance", p.tolerance, "> 0", positive);
   p.warm_start = r.boolean(n, path, "warm_start", p.warm_start);
   return p;
@@ -248,24 +245,60 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n) {
   return spec;
 }
 
+/// `type: dryden` (dryden.hpp): intensity + altitude, or sigma + length_scale; airspeed.
+WindComponent<double> readDryden(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"type", "kind", "intensity", "altitude", "sigma", "length_scale", "airspeed"});
+  WindComponent<double> w;
+  w.type = WindType::dryden;
+  w.kind = WindKind::velocity;
+  if (n["kind"] && r.choice(n["kind"], path + ".kind", {"force", "velocity"}) != "velocity")
+    r.fail(n["kind"], path + ".kind: a dryden component is always an air velocity (kind: velocity)");
+  auto& d = w.dryden;
+  d.airspeed = r.requiredNumber(n, path, "airspeed", "> 0", positive);
+  if (n["intensity"]) {
+    if (n["sigma"]) r.fail(n["sigma"], path + ": give either intensity (with altitude) or sigma and length_scale");
+    if (n["length_scale"])
+      r.fail(n["length_scale"], path + ": give either intensity (with altitude) or sigma and length_scale");
+    const std::string level = r.choice(n["intensity"], path + ".intensity", {"light", "moderate", "severe"});
+    const double altitude = r.requiredNumber(n, path, "altitude", "in (0, 304.8] m (the low-altitude model, h <= 1000 ft)",
+                                             [](double v) { return v > 0 && v <= 304.8; });
+    drydenLowAltitude(level == "light" ? TurbulenceIntensity::light
+                                       : level == "moderate" ? TurbulenceIntensity::moderate : TurbulenceIntensity::severe,
+                      altitude, d.sigma, d.length_scale);
+  } else {
+    if (!n["sigma"]) r.fail(n, "missing required key '" + path + ".intensity' (or '" + path + ".sigma' and '" + path + ".length_scale')");
+    if (n["altitude"]) r.fail(n["altitude"], path + ".altitude: only used with intensity");
+    d.sigma = r.vec3(n["sigma"], path + ".sigma");
+    if (!(d.sigma.minCoeff() >= 0)) r.fail(n["sigma"], path + ".sigma: expected 3 numbers >= 0 (m/s)");
+    d.length_scale = r.vec3(r.required(n, path, "length_scale"), path + ".length_scale");
+    if (!(d.length_scale.minCoeff() > 0))
+      r.fail(n["length_scale"], path + ".length_scale: expected 3 numbers > 0 (m)");
+  }
+  return w;
+}
+
 WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::string& path) {
   if (!n.IsMap()) r.fail(n, path + ": expected a mapping with a 'type'");
   const std::string type = r.choice(r.required(n, path, "type"), path + ".type",
-                                    {"constant", "step", "rectangle", "one_minus_cosine", "sine"});
+                                    {"constant", "step", "rectangle", "one_minus_cosine", "sine", "dryden"});
+  if (type == "dryden") return readDryden(r, n, path);
   WindComponent<double> w;
+  if (n["kind"])
+    w.kind = r.choice(n["kind"], path + ".kind", {"force", "velocity"}) == "velocity" ? WindKind::velocity
+                                                                                     : WindKind::force;
   if (type == "constant") {
-    r.checkMap(n, path, {"type", "amplitude"});
+    r.checkMap(n, path, {"type", "kind", "amplitude"});
     w.type = WindType::constant;
   } else if (type == "step") {
-    r.checkMap(n, path, {"type", "start", "amplitude"});
+    r.checkMap(n, path, {"type", "kind", "start", "amplitude"});
     w.type = WindType::step;
     w.start = r.requiredNumber(n, path, "start");
   } else if (type == "rectangle" || type == "one_minus_cosine") {
     if (type == "rectangle") {
-      r.checkMap(n, path, {"type", "start", "duration", "amplitude"});
+      r.checkMap(n, path, {"type", "kind", "start", "duration", "amplitude"});
       w.type = WindType::rectangle;
     } else {
-      r.checkMap(n, path, {"type", "start", "duration", "amplitude", "wavelength"});
+      r.checkMap(n, path, {"type", "kind", "start", "duration", "amplitude", "wavelength"});
       w.type = WindType::one_minus_cosine;
       if (n["wavelength"])
         w.wavelength = r.choice(n["wavelength"], path + ".wavelength", {"full", "half"}) == "half"
@@ -275,7 +308,7 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
     w.start = r.requiredNumber(n, path, "start");
     w.duration = r.requiredNumber(n, path, "duration", "> 0", positive);
   } else {
-    r.checkMap(n, path, {"type", "amplitude", "angular_frequency", "phase"});
+    r.checkMap(n, path, {"type", "kind", "amplitude", "angular_frequency", "phase"});
     w.type = WindType::sine;
     w.angular_frequency = r.requiredNumber(n, path, "angular_frequency");
     w.phase = r.number(n, path, "phase", 0.0);
@@ -294,10 +327,7 @@ void readGround(const Reader& r, const YAML::Node& plant, GroundParams<double>& 
 }
 
 std::string readPhaseName(const Reader& r, const YAML::Node& n, const std::string& key) {
-  const std::string name = r.string(n, key);
-  if (!std::regex_match(name, std::regex("[A-Za-z0-9_-]+")))
-    r.fail(n, key + ": expected letters, digits, '_' or '-' only, got '" + name + "'");
-  return name;
+  return r.plainName(n, key);
 }
 
 // formation.schedule: a list of {start, offsets, transition[, name]}, starts increasing, each
@@ -343,9 +373,83 @@ std::vector<ScheduleEntry> readSchedule(const Reader& r, const YAML::Node& n, co
   return out;
 }
 
+RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::string& path, double arm_length) {
+  r.checkMap(n, path, {"configuration", "thrust_coefficient", "torque_coefficient", "max_speed", "max_thrust",
+                       "time_constant"});
+  RotorParams<double> p;
+  p.arm_length = arm_length;
+  p.configuration = r.choice(r.required(n, path, "configuration"), path + ".configuration", {"x", "plus"}) == "x"
+                        ? RotorConfiguration::x
+                        : RotorConfiguration::plus;
+  p.thrust_coefficient = r.requiredNumber(n, path, "thrust_coefficient", "> 0", positive);
+  p.torque_coefficient = r.requiredNumber(n, path, "torque_coefficient", "> 0", positive);
+  if (n["max_speed"] && n["max_thrust"])
+    r.fail(n["max_thrust"], path + ": give max_speed or max_thrust, not both");
+  if (n["max_speed"]) {
+    const double w = r.number(n, path, "max_speed", 0.0, "> 0", positive);
+    p.max_thrust = p.thrust_coefficient * w * w;
+  } else if (n["max_thrust"]) {
+    p.max_thrust = r.number(n, path, "max_thrust", 0.0, "> 0", positive);
+  } else {
+    r.fail(n, "missing required key '" + path + ".max_speed' (or '" + path + ".max_thrust')");
+  }
+  p.time_constant = r.number(n, path, "time_constant", 0.0, ">= 0", nonnegative);
+  return p;
+}
+
+/// A standard deviation: one number for all three axes, or [x, y, z]; every value >= 0.
+V3 readSigma(const Reader& r, const YAML::Node& map, const std::string& path, const std::string& key) {
+  const YAML::Node n = map[key];
+  if (!n) return V3::Zero();
+  const std::string full = path + "." + key;
+  V3 v = n.IsSequence() ? r.vec3(n, full) : V3::Constant(r.number(n, full));
+  if (!(v.minCoeff() >= 0)) r.fail(n, full + ": expected standard deviations >= 0");
+  return v;
+}
+
+SensorParams<double> readSensors(const Reader& r, const YAML::Node& n, double substep) {
+  const std::string path = "sensors";
+  r.checkMap(n, path, {"position_noise", "velocity_noise", "euler_noise", "rate_noise", "delay"});
+  SensorParams<double> p;
+  p.position_noise = readSigma(r, n, path, "position_noise");
+  p.velocity_noise = readSigma(r, n, path, "velocity_noise");
+  p.euler_noise = readSigma(r, n, path, "euler_noise");
+  p.rate_noise = readSigma(r, n, path, "rate_noise");
+  p.delay = r.number(n, path, "delay", 0.0, ">= 0", nonnegative);
+  if (p.delay > 0) {
+    const double k = p.delay / substep;
+    if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k))
+      r.fail(n["delay"], "sensors.delay: expected a whole multiple of the substep dt / attitude_substeps (" +
+                             formatDouble(substep) + " s)");
+    if (k > 100000) r.fail(n["delay"], "sensors.delay: at most 100000 substeps");
+  }
+  return p;
+}
+
 bool isWholeMultiple(double a, double b) {
   const double k = a / b;
   return k >= 1 - 1e-9 && std::abs(k - std::round(k)) < 1e-9 * std::max(1.0, k);
+}
+
+/// plant.rotational, plant.rotors, plant.drag, plant.mass, plant.inertia (physical_plant.hpp).
+void readPhysicalPlant(const Reader& r, const YAML::Node& plant, Scenario& s) {
+  if (plant["rotational"])
+    s.plant.rotational = r.choice(plant["rotational"], "plant.rotational", {"euler", "rigid_body"}) == "rigid_body"
+                             ? RotationalModel::rigid_body
+                             : RotationalModel::euler;
+  if (plant["rotors"]) {
+    s.plant.has_rotors = true;
+    s.plant.rotors = readRotors(r, plant["rotors"], "plant.rotors", s.vehicle.arm_length);
+  }
+  if (plant["drag"]) {
+    s.plant.drag = r.vec3(plant["drag"], "plant.drag");
+    if (!(s.plant.drag.minCoeff() >= 0)) r.fail(plant["drag"], "plant.drag: expected 3 numbers >= 0 (N s/m)");
+  }
+  if (plant["mass"]) s.plant.mass = r.number(plant, "plant", "mass", 0.0, "> 0", positive);
+  if (plant["inertia"]) {
+    s.plant.inertia = r.vec3(plant["inertia"], "plant.inertia");
+    if (!(s.plant.inertia.minCoeff() > 0)) r.fail(plant["inertia"], "plant.inertia: expected 3 numbers > 0");
+  }
 }
 
 Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
@@ -355,22 +459,24 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains", "safety"});
+              "gains", "safety", "sensors", "scene"});
   Scenario s;
   s.file = file;
   const YAML::Node name = r.required(root, "", "name");
-  s.name = r.string(name, "name");
-  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_-]+")))
-    r.fail(name, "name: expected letters, digits, '_' or '-' only, got '" + s.name + "'");
+  s.name = r.plainName(name, "name");
   if (root["description"]) s.description = r.string(root["description"], "description");
   s.duration = r.requiredNumber(root, "", "duration", "> 0", positive);
+  {
+    const YAML::Mark m = r.placeOf(root["duration"]);
+    s.duration_line = m.line >= 0 ? m.line + 1 : 1;
+    s.duration_column = m.column >= 0 ? m.column + 1 : 1;
+  }
   s.dt = r.requiredNumber(root, "", "dt", "> 0", positive);
   if (s.dt > s.duration) r.fail(root["dt"], "dt: must not exceed duration (" + formatDouble(s.duration) + " s)");
   if (!isWholeMultiple(s.duration, s.dt))
     r.fail(root["duration"], "duration: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
   if (s.duration / s.dt > 1e8) r.fail(root["duration"], "duration: more than 1e8 steps of dt");
-  s.attitude_substeps = static_cast<int>(r.integer(root, "", "attitude_substeps", 1, 1));
-  if (s.attitude_substeps > 10000) r.fail(root["attitude_substeps"], "attitude_substeps: expected at most 10000");
+  s.attitude_substeps = r.integerAs<int>(root, "", "attitude_substeps", 1, 1, 10000);
   s.output_dt = r.number(root, "", "output_dt", s.dt, "> 0", positive);
   if (!isWholeMultiple(s.output_dt, s.dt))
     r.fail(root["output_dt"], "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
@@ -388,7 +494,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
                                                                                         : Integrator::rk4;
 
   if (const YAML::Node v = root["vehicle"]) {
-    r.checkMap(v, "vehicle", {"mass", "gravity", "inertia", "arm_length"});
+    r.checkMap(v, "vehicle", {"mass", "gravity", "inertia", "arm_length", "max_tilt"});
     s.vehicle.mass = r.number(v, "vehicle", "mass", s.vehicle.mass, "> 0", positive);
     s.vehicle.gravity = r.number(v, "vehicle", "gravity", s.vehicle.gravity, "> 0", positive);
     if (v["inertia"]) {
@@ -396,12 +502,17 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
       if (!(s.vehicle.inertia.minCoeff() > 0)) r.fail(v["inertia"], "vehicle.inertia: expected 3 numbers > 0");
     }
     s.vehicle.arm_length = r.number(v, "vehicle", "arm_length", s.vehicle.arm_length, "> 0", positive);
+    if (v["max_tilt"])
+      s.vehicle.max_tilt = r.number(v, "vehicle", "max_tilt", 0.0, "in (0, pi/2) rad",
+                                    [](double x) { return x > 0 && x < M_PI / 2; });
   }
 
   const YAML::Node plant = root["plant"];
   if (plant) {
-    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits", "ground", "ground_crash_speed"});
+    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits", "rotational", "rotors", "drag", "mass",
+                                "inertia", "ground", "ground_crash_speed"});
     readGround(r, plant, s.ground);
+    readPhysicalPlant(r, plant, s);
     if (plant["attitude_coupling"])
       s.plant.attitude_coupling =
           r.choice(plant["attitude_coupling"], "plant.attitude_coupling", {"actual", "commanded"}) == "commanded"
@@ -460,6 +571,23 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     s.safety_min_separation = r.number(safety, "safety", "min_separation", 0.0, "> 0", positive);
   }
 
+  if (const YAML::Node scene = root["scene"]) {
+    r.checkMap(scene, "scene", {"boxes"});
+    const YAML::Node boxes = r.required(scene, "scene", "boxes");
+    if (!boxes.IsSequence()) r.fail(boxes, "scene.boxes: expected a list of {name, min, max}");
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const std::string key = "scene.boxes[" + std::to_string(i) + "]";
+      r.checkMap(boxes[i], key, {"name", "min", "max"});
+      SceneBox b;
+      b.name = boxes[i]["name"] ? readPhaseName(r, boxes[i]["name"], key + ".name") : "box_" + std::to_string(i + 1);
+      b.min = r.vec3(r.required(boxes[i], key, "min"), key + ".min");
+      b.max = r.vec3(r.required(boxes[i], key, "max"), key + ".max");
+      for (int k = 0; k < 3; ++k)
+        if (!(b.min[k] < b.max[k])) r.fail(boxes[i]["max"], key + ": expected min < max on every axis");
+      s.scene.push_back(b);
+    }
+  }
+
   if (const YAML::Node wind = root["wind"]) {
     if (!wind.IsSequence()) r.fail(wind, "wind: expected a list of components");
     for (std::size_t i = 0; i < wind.size(); ++i)
@@ -468,7 +596,10 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     const Wind<double> total{s.wind};
     const double weight = s.vehicle.mass * s.vehicle.gravity;
     double worst = -1e300, when = 0;
-    for (long k = 0; k <= s.steps(); ++k) {
+    // At every step up to 1e5 steps; beyond, at 1e5 evenly spaced steps, so that loading stays
+    // fast whatever the duration (a 1e8-step scenario took seconds here before it was refused).
+    const long steps = s.steps(), stride = std::max(1L, (steps + 99999) / 100000);
+    for (long k = 0; k <= steps; k += stride) {
       const double t = static_cast<double>(k) * s.dt;
       const double fz = total(t).z();
       if (fz > worst) {
@@ -482,6 +613,14 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
                        approx(weight) + " N: holding position then needs negative thrust",
              warnings);
   }
+
+  if (const YAML::Node wind = root["wind"])
+    for (std::size_t i = 0; i < s.wind.size(); ++i)
+      if (s.wind[i].kind == WindKind::velocity && !s.plant.drag.any())
+        r.fail(wind[i], "wind[" + std::to_string(i) + "]: an air-velocity component (" +
+                            (s.wind[i].type == WindType::dryden ? "type: dryden" : "kind: velocity") +
+                            ") acts only through drag; set plant.drag");
+  if (const YAML::Node sn = root["sensors"]) s.sensors = readSensors(r, sn, s.dt / s.attitude_substeps);
 
   s.controllers = knownControllers();
   if (const YAML::Node c = root["controllers"]) {
@@ -510,19 +649,8 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 }  // namespace
 
 Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);  // every document, so that nothing after a '---' goes unread
-  } catch (const YAML::ParserException& e) {
-    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
-  }
-  for (std::size_t i = 1; i < documents.size(); ++i)
-    if (!documents[i].IsNull()) {
-      const YAML::Mark m = documents[i].Mark();
-      throw InputError(file, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1,
-                       "a second YAML document; a scenario file holds exactly one");
-    }
-  return loadScenarioFromNode(documents.empty() ? YAML::Node() : documents[0], file, warnings);
+  // Every document is checked, so that nothing after a '---' goes unread; the limits first.
+  return loadScenarioFromNode(parseYamlDocument(text, file, "a scenario file"), file, warnings);
 }
 
 Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
@@ -534,17 +662,8 @@ Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, s
 }
 
 Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path, 1, 1, "cannot open the scenario file: no such file");
-  if (fs::is_directory(status)) throw InputError(path, 1, 1, "is a directory, not a scenario file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 1, 1, "cannot open the scenario file: permission denied or unreadable");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, 1, 1, "cannot read the scenario file");
-  const std::string text = ss.str();
+  const std::string text =
+      readInputFile(path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, 1, 1, "the file is empty; expected a scenario mapping");
   return loadScenarioFromString(text, path, warnings);
@@ -591,6 +710,22 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 std::string yawText(const YawMode<double>& y) { return y.heading ? "heading" : formatDouble(y.fixed); }
+std::string kindText(const WindComponent<double>& w) { return w.kind == WindKind::velocity ? ", kind: velocity" : ""; }
+// The physical-plant keys, each only when set, so that the echo of a scenario without them is unchanged.
+void echoPhysicalPlant(std::ostream& o, const PlantOptions<double>& p) {
+  if (p.rotational == RotationalModel::rigid_body) o << "  rotational: rigid_body\n";
+  if (p.has_rotors) {
+    const auto& r = p.rotors;
+    o << "  rotors:\n    configuration: " << (r.configuration == RotorConfiguration::x ? "x" : "plus")
+      << "\n    thrust_coefficient: " << formatDouble(r.thrust_coefficient)
+      << "\n    torque_coefficient: " << formatDouble(r.torque_coefficient)
+      << "\n    max_thrust: " << formatDouble(r.max_thrust) << "\n    time_constant: " << formatDouble(r.time_constant)
+      << "\n";
+  }
+  if (p.drag.any()) o << "  drag: " << v3(p.drag) << "\n";
+  if (p.mass > 0) o << "  mass: " << formatDouble(p.mass) << "\n";
+  if (p.inertia.any()) o << "  inertia: " << v3(p.inertia) << "\n";
+}
 }  // namespace
 
 std::string scenarioToYaml(const Scenario& s) {
@@ -609,10 +744,12 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "integrator: " << (s.integrator == Integrator::rk4 ? "rk4" : "euler") << "\n";
   o << "vehicle:\n  mass: " << num(s.vehicle.mass) << "\n  gravity: " << num(s.vehicle.gravity)
     << "\n  inertia: " << v3(s.vehicle.inertia) << "\n  arm_length: " << num(s.vehicle.arm_length) << "\n";
+  if (s.vehicle.hasTiltLimit()) o << "  max_tilt: " << num(s.vehicle.max_tilt) << "\n";
   o << "plant:\n  attitude_coupling: "
     << (s.plant.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual") << "\n";
   if (s.plant.limit_thrust)
     o << "  thrust_limits: [" << num(s.plant.thrust_min) << ", " << num(s.plant.thrust_max) << "]\n";
+  echoPhysicalPlant(o, s.plant);
   if (s.ground.enabled) o << "  ground: true\n  ground_crash_speed: " << num(s.ground.crash_speed) << "\n";
   o << "leader:\n";
   const LeaderSpec& l = s.leader;
@@ -653,8 +790,9 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "  initial_yaws: [";
   for (std::size_t i = 0; i < s.initial_yaws.size(); ++i) o << (i ? ", " : "") << num(s.initial_yaws[i]);
   o << "]\n";
+  if (!s.schedule.empty() || s.formation_name != "formation_0") o << "  name: " << s.formation_name << "\n";
   if (!s.schedule.empty()) {
-    o << "  name: " << s.formation_name << "\n  schedule:\n";
+    o << "  schedule:\n";
     for (const auto& e : s.schedule) {
       o << "    - name: " << e.name << "\n      start: " << num(e.change.start)
         << "\n      transition: " << num(e.change.transition) << "\n      offsets:\n";
@@ -662,29 +800,43 @@ std::string scenarioToYaml(const Scenario& s) {
     }
   }
   if (s.safety_min_separation > 0) o << "safety:\n  min_separation: " << num(s.safety_min_separation) << "\n";
+  if (!s.scene.empty()) {
+    o << "scene:\n  boxes:\n";
+    for (const auto& b : s.scene) o << "    - {name: " << b.name << ", min: " << v3(b.min) << ", max: " << v3(b.max) << "}\n";
+  }
   o << "wind:";
   if (s.wind.empty()) o << " []";
   o << "\n";
   for (const auto& w : s.wind) {
     switch (w.type) {
-      case WindType::constant: o << "  - {type: constant, amplitude: " << v3(w.amplitude) << "}\n"; break;
+      case WindType::constant: o << "  - {type: constant, amplitude: " << v3(w.amplitude) << kindText(w) << "}\n"; break;
       case WindType::step:
-        o << "  - {type: step, start: " << num(w.start) << ", amplitude: " << v3(w.amplitude) << "}\n";
+        o << "  - {type: step, start: " << num(w.start) << ", amplitude: " << v3(w.amplitude) << kindText(w) << "}\n";
         break;
       case WindType::rectangle:
         o << "  - {type: rectangle, start: " << num(w.start) << ", duration: " << num(w.duration)
-          << ", amplitude: " << v3(w.amplitude) << "}\n";
+          << ", amplitude: " << v3(w.amplitude) << kindText(w) << "}\n";
         break;
       case WindType::one_minus_cosine:
         o << "  - {type: one_minus_cosine, start: " << num(w.start) << ", duration: " << num(w.duration)
           << ", amplitude: " << v3(w.amplitude)
-          << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half") << "}\n";
+          << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half") << kindText(w) << "}\n";
+        break;
+      case WindType::dryden:
+        o << "  - {type: dryden, sigma: " << v3(w.dryden.sigma) << ", length_scale: " << v3(w.dryden.length_scale)
+          << ", airspeed: " << num(w.dryden.airspeed) << "}\n";
         break;
       case WindType::sine:
         o << "  - {type: sine, amplitude: " << v3(w.amplitude) << ", angular_frequency: " << num(w.angular_frequency)
-          << ", phase: " << num(w.phase) << "}\n";
+          << ", phase: " << num(w.phase) << kindText(w) << "}\n";
         break;
     }
+  }
+  if (s.sensors.enabled()) {
+    const auto& n = s.sensors;
+    o << "sensors:\n  position_noise: " << v3(n.position_noise) << "\n  velocity_noise: " << v3(n.velocity_noise)
+      << "\n  euler_noise: " << v3(n.euler_noise) << "\n  rate_noise: " << v3(n.rate_noise)
+      << "\n  delay: " << num(n.delay) << "\n";
   }
   o << "controllers: [" << join(s.controllers) << "]\n";
   const auto& p = s.position_gains;

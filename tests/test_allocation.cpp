@@ -13,22 +13,78 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-void* operator new(std::size_t n) {
+// Every replaceable form of operator new and delete goes through malloc/free, so that each
+// pair matches whatever the sanitizers intercept (under ASan a nothrow new, which the standard
+// library uses for temporary buffers, freed by a replaced delete was an alloc-dealloc mismatch).
+namespace {
+void* counted(std::size_t n) noexcept {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+  return std::malloc(n ? n : 1);
 }
+void* countedAligned(std::size_t n, std::align_val_t al) noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const auto a = static_cast<std::size_t>(al);
+  return std::aligned_alloc(a, ((n ? n : 1) + a - 1) / a * a);
+}
+void* orThrow(void* p) {
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return orThrow(counted(n)); }
+void* operator new[](std::size_t n) { return orThrow(counted(n)); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new(std::size_t n, std::align_val_t a) { return orThrow(countedAligned(n, a)); }
+void* operator new[](std::size_t n, std::align_val_t a) { return orThrow(countedAligned(n, a)); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return countedAligned(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept { return countedAligned(n, a); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace formation;
 using V3 = Vec3<double>;
 
 namespace {
-template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling) {
+/// Every feature of the physical plant and the sensors on (issue 9).
+template <class C> void setAllFeatures(UavModel<C>& model) {
+  model.plant.rotational = RotationalModel::rigid_body;
+  model.plant.has_rotors = true;
+  model.plant.rotors.time_constant = 0.0125;
+  model.plant.drag = V3(0.1, 0.1, 0.2);
+  model.plant.mass = 0.75;
+  model.plant.inertia = V3(0.008, 0.008, 0.013);
+  model.vehicle.max_tilt = 0.6;
+  model.sensors.position_noise = V3::Constant(0.01);
+  model.sensors.velocity_noise = V3::Constant(0.02);
+  model.sensors.euler_noise = V3::Constant(0.002);
+  model.sensors.rate_noise = V3::Constant(0.01);
+  model.sensors.delay = 0.01;
+  WindComponent<double> v;
+  v.kind = WindKind::velocity;
+  v.amplitude = V3(4, 0, 0);
+  WindComponent<double> d;
+  d.type = WindType::dryden;
+  d.kind = WindKind::velocity;
+  model.air.components = {v, d};
+}
+
+template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling, bool all_features = false) {
   UavModel<C> model;
   model.plant.attitude_coupling = coupling;
   model.plant.attitude_substeps = 2;
+  if (all_features) setAllFeatures(model);
   QuadrotorState<double> x0;
   x0.position = V3(1, 2, 3);
   auto data = makeUavData(model, x0, 7);
@@ -62,11 +118,47 @@ TEST_CASE("closed-loop step allocates nothing", "[allocation]") {
   }
 }
 
+TEST_CASE("closed-loop step with every physical-plant feature allocates nothing", "[allocation][physical]") {
+  for (auto coupling : {AttitudeCoupling::commanded, AttitudeCoupling::actual}) {
+    CHECK(allocationsIn1000Steps<RbfBsmcController<double>>(coupling, true) == 0);
+    CHECK(allocationsIn1000Steps<BsmcPositionController<double>>(coupling, true) == 0);
+    CHECK(allocationsIn1000Steps<MpcPositionController<double>>(coupling, true) == 0);
+  }
+}
+
 TEST_CASE("the allocation counter does count", "[allocation]") {
   g_allocations = 0;
   g_counting = true;
   auto* p = new std::vector<int>(10);
+  auto* q = new (std::nothrow) int[4];
   g_counting = false;
   delete p;
-  CHECK(g_allocations.load() >= 2);
+  delete[] q;
+  CHECK(g_allocations.load() >= 3);
+}
+
+TEST_CASE("a formation schedule and the ground allocate nothing per step", "[allocation][schedule][ground]") {
+  UavModel<BsmcPositionController<double>> model;
+  model.ground.enabled = true;
+  QuadrotorState<double> x0;  // on the ground
+  auto data = makeUavData(model, x0, 7);
+  FormationSchedule<double> schedule;
+  schedule.initial = {V3(0, 0, 0), V3(1, 0, 0)};
+  FormationChange<double> change;
+  change.start = 2.0;
+  change.transition = 3.0;
+  change.offsets = {V3(0, 1, 1), V3(-1, 0, 2)};
+  schedule.changes = {change};
+  const LeaderTrajectory<double> leader = HarmonicTrajectory<double>::inspectionPath();
+  const Wind<double> wind;
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 1000; ++k) {
+    const double t = k * model.dt;
+    step(model, data, followerReference(evaluate(leader, t), schedule.offset(0, t)), wind, t);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  g_counting = false;
+  CHECK(g_allocations.load() == 0);
 }
