@@ -98,6 +98,26 @@ BENCHMARK_CAPTURE(BM_Scenario1, all_four, std::vector<std::string>{"rbf_bsmc", "
     ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_Scenario1, all_four_with_csv, std::vector<std::string>{"rbf_bsmc", "bsmc", "smc", "mpc"}, true)
     ->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The cost of one UAV step of a whole scenario run (summaries only, 1 thread): the ideal plant
+// (eq. 2, actual coupling) against the physical plant with every feature on (issue 9), same
+// vehicle, leader, formation, wind and controller (bench/scenarios/). The time per item is the
+// time per UAV step, reference, controller, plant and metrics included.
+static void BM_ScenarioFile(benchmark::State& state, std::string file) {
+  std::vector<sim::Warning> warnings;
+  const sim::Scenario s = sim::loadScenario(FORMATION_SOURCE_DIR_BENCH "/bench/scenarios/" + file, warnings);
+  sim::RunOptions opt;
+  opt.threads = 1;
+  opt.keep_traces = false;
+  for (auto _ : state) {
+    auto runs = sim::runScenario(s, opt);
+    benchmark::DoNotOptimize(runs.data());
+  }
+  state.SetItemsProcessed(state.iterations() * s.steps() * static_cast<long>(s.uavCount() * s.controllers.size()));
+}
+BENCHMARK_CAPTURE(BM_ScenarioFile, ideal_plant, std::string("ideal_actual.yaml"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ScenarioFile, physical_plant_all_features, std::string("physical_all.yaml"))
+    ->Unit(benchmark::kMillisecond);
 #endif
 
 BENCHMARK_MAIN();

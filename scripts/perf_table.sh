@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Measures the figures of the README's performance table and prints them as Markdown, each a
 # median of repeated runs with the command that gives it:
-#   - closed-loop steps and the RBF update alone (bench/bench_closed_loop, Google Benchmark
+#   - closed-loop steps, the RBF update alone, and whole runs on the ideal and on the physical
+#     plant with every feature on (bench/bench_closed_loop, Google Benchmark
 #     --benchmark_repetitions: the medians of wall and CPU time);
 #   - config/scenario1.yaml, all four controllers, CSV written, whole formation_sim process on
 #     2 threads (hyperfine);
@@ -53,7 +54,7 @@ echo "| what | median wall (CPU: user + system) | command |"
 echo "|---|---:|---|"
 
 # Google Benchmark: the medians of wall and CPU time per iteration of each benchmark.
-"$bench" --benchmark_filter='BM_ClosedLoopStep|BM_RbfUpdate' --benchmark_repetitions="$reps" \
+"$bench" --benchmark_filter='BM_ClosedLoopStep|BM_RbfUpdate|BM_ScenarioFile' --benchmark_repetitions="$reps" \
   --benchmark_report_aggregates_only=true --benchmark_format=json 2> /dev/null > "$tmp/bench.json"
 /usr/bin/python3 - "$tmp/bench.json" "$reps" << 'PY'
 import json, sys
@@ -62,8 +63,11 @@ for b in json.load(open(sys.argv[1]))["benchmarks"]:
     if b.get("aggregate_name") != "median":
         continue
     name = b["run_name"]
-    print('| `%s` | %.0f %s (CPU %.0f %s) | `build/bench/bench_closed_loop --benchmark_filter="%s" --benchmark_repetitions=%s` |'
-          % (name, b["real_time"], b["time_unit"], b["cpu_time"], b["time_unit"], name, reps))
+    per = ""
+    if name.startswith("BM_ScenarioFile") and b.get("items_per_second"):
+        per = "; %.0f ns CPU per UAV step" % (1e9 / b["items_per_second"])
+    print('| `%s` | %.0f %s (CPU %.0f %s%s) | `build/bench/bench_closed_loop --benchmark_filter="%s" --benchmark_repetitions=%s` |'
+          % (name, b["real_time"], b["time_unit"], b["cpu_time"], b["time_unit"], per, name, reps))
 PY
 
 # hyperfine: median of whole-process wall times. $1 label, $2 runs, $3 prepare, $4 command.
