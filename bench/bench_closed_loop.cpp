@@ -44,8 +44,62 @@ template <class C> void BM_ClosedLoopStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+// The same step with every feature of the physical plant on (issue 9: rigid body, rotors with
+// lag, drag, velocity wind and Dryden turbulence, sensor noise and a 10 ms delay, model
+// mismatch, tilt limit), beside today's step on the same (actual) coupling: `physical` false
+// is today's plant, true the physical one. One attitude substep in both, as BM_ClosedLoopStep.
+template <class C> void BM_ClosedLoopStepActual(benchmark::State& state) {
+  const bool physical = state.range(0) != 0;
+  UavModel<C> model;
+  model.vehicle.mass = 1.0;
+  model.vehicle.inertia = V3(0.01, 0.01, 0.02);
+  model.plant.attitude_coupling = AttitudeCoupling::actual;
+  Wind<double> wind = scenario1Wind();
+  wind.scale(0.15);
+  if (physical) {
+    model.vehicle.max_tilt = M_PI / 4;
+    model.plant.rotational = RotationalModel::rigid_body;
+    model.plant.has_rotors = true;
+    model.plant.rotors.time_constant = 0.0125;
+    model.plant.drag = V3(0.142, 0.142, 0.071);
+    model.plant.mass = 1.15;
+    model.plant.inertia = V3(0.011, 0.011, 0.022);
+    model.sensors.position_noise = V3::Constant(0.01);
+    model.sensors.velocity_noise = V3::Constant(0.02);
+    model.sensors.euler_noise = V3::Constant(0.005);
+    model.sensors.rate_noise = V3::Constant(0.02);
+    model.sensors.delay = 0.01;
+    WindComponent<double> mean, gust;
+    mean.kind = gust.kind = WindKind::velocity;
+    mean.amplitude = V3(4, 0, 0);
+    gust.type = WindType::dryden;
+    drydenLowAltitude(TurbulenceIntensity::moderate, 2.0, gust.dryden.sigma, gust.dryden.length_scale);
+    gust.dryden.airspeed = 4;
+    model.air.components = {mean, gust};
+  }
+  SpiralTrajectory<double> leader;
+  leader.yaw_offset = M_PI / 2;
+  QuadrotorState<double> x0;
+  x0.position = V3(3, 2, 4);
+  auto data = makeUavData(model, x0, 1);
+  long k = 0;
+  for (auto _ : state) {
+    if (k == 2000) {
+      data = makeUavData(model, x0, 1);
+      k = 0;
+    }
+    const double t = static_cast<double>(k++) * model.dt;
+    const auto ref = followerReference(leader(t), V3(2, 0, 0));
+    benchmark::DoNotOptimize(step(model, data, ref, wind, t));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
 }  // namespace
 
+BENCHMARK_TEMPLATE(BM_ClosedLoopStepActual, BsmcPositionController<double>)->ArgName("physical")->Arg(0)->Arg(1);
+BENCHMARK_TEMPLATE(BM_ClosedLoopStepActual, SmcPositionController<double>)->ArgName("physical")->Arg(0)->Arg(1);
+BENCHMARK_TEMPLATE(BM_ClosedLoopStepActual, MpcPositionController<double>)->ArgName("physical")->Arg(0)->Arg(1);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcController<double>);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcController<double, 50>);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, BsmcPositionController<double>);

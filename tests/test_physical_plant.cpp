@@ -100,6 +100,10 @@ TEST_CASE("Euler angles <-> quaternion and rates round trip", "[physical][rigid_
   CHECK((eulerFromQuaternion(quaternionFromEuler(e)) - e).norm() < 1e-12);
   CHECK((eulerRatesFromBodyRates(e, bodyRatesFromEulerRates(e, rate)) - rate).norm() < 1e-12);
   CHECK((thrustDirection(e) - quaternionFromEuler(e) * V3::UnitZ()).norm() < 1e-12);
+  V3 e1, r1;
+  eulerAndRatesFromAttitude(quaternionFromEuler(e), bodyRatesFromEulerRates(e, rate), e1, r1);
+  CHECK((e1 - e).norm() < 1e-12);
+  CHECK((r1 - rate).norm() < 1e-12);
 }
 
 TEST_CASE("rotors: mixing then un-mixing is the identity inside the limits", "[physical][rotors]") {

@@ -129,13 +129,20 @@ template <class Scalar> struct DrydenModel {
 template <class Scalar> struct DrydenState {
   Scalar u = 0;
   Vec2<Scalar> x[2] = {Vec2<Scalar>::Zero(), Vec2<Scalar>::Zero()};
-  Random rng;
+  NormalStream rng;
 
   /// Starts from the stationary distribution.
   void reset(const DrydenModel<Scalar>& m, std::uint64_t seed) {
-    rng = Random(seed);
-    u = m.sigma_u * Scalar(rng.normal());
-    for (int j = 0; j < 2; ++j) x[j] = m.chol_p[j] * Vec2<Scalar>(Scalar(rng.normal()), Scalar(rng.normal()));
+    rng = NormalStream(seed);
+    u = m.sigma_u * Scalar(rng());
+    for (int j = 0; j < 2; ++j) x[j] = m.chol_p[j] * draw2();
+  }
+
+  /// Two draws in a fixed order (not as two arguments of one call, whose order is unspecified).
+  Vec2<Scalar> draw2() {
+    const Scalar a = Scalar(rng());
+    const Scalar b = Scalar(rng());
+    return Vec2<Scalar>(a, b);
   }
 
   /// Gust velocity now [m/s], world frame.
@@ -143,10 +150,9 @@ template <class Scalar> struct DrydenState {
 
   /// One substep.
   void advance(const DrydenModel<Scalar>& m) {
-    u = m.a_u * u + m.b_u * Scalar(rng.normal());
+    u = m.a_u * u + m.b_u * Scalar(rng());
     for (int j = 0; j < 2; ++j) {
-      const Vec2<Scalar> n(Scalar(rng.normal()), Scalar(rng.normal()));
-      x[j] = m.phi[j] * x[j] + m.chol_q[j] * n;
+      x[j] = m.phi[j] * x[j] + m.chol_q[j] * draw2();
     }
   }
 };

@@ -174,10 +174,11 @@ bool physicalPlantSubstep(const QuadrotorParams<Scalar>& vehicle, const PlantOpt
     pd.q = Quat<Scalar>(Eigen::Matrix<Scalar, 4, 1>(y.template segment<4>(6)));
     pd.q.normalize();
     pd.omega = y.template segment<3>(10);
-    Vec3<Scalar> e = eulerFromQuaternion(pd.q);
+    Vec3<Scalar> e, rate;
+    eulerAndRatesFromAttitude(pd.q, pd.omega, e, rate);
     e.z() = x.euler.z() + wrapAngle(e.z() - x.euler.z());  // continuous yaw
     x.euler = e;
-    x.euler_rate = eulerRatesFromBodyRates(e, pd.omega);
+    x.euler_rate = rate;
   }
   for (std::size_t j = 0; j < pd.dryden.size(); ++j) pd.dryden[j].advance(pd.dryden_models[j]);
   return saturated;

@@ -58,4 +58,33 @@ class Random {
   std::uint64_t s_[4] = {};
 };
 
+/// Standard normal draws for the per-step noise (turbulence, sensors): Marsaglia's polar method
+/// on a Random stream, two values per accepted pair (the second kept for the next call), so no
+/// trigonometric call and about 0.64 logarithms per value. Deterministic for a given seed.
+class NormalStream {
+ public:
+  explicit NormalStream(std::uint64_t seed = 1) : rng_(seed) {}
+  double operator()() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u, v, s;
+    do {
+      u = 2.0 * rng_.uniform() - 1.0;
+      v = 2.0 * rng_.uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double k = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * k;
+    has_spare_ = true;
+    return u * k;
+  }
+
+ private:
+  Random rng_;
+  double spare_ = 0;
+  bool has_spare_ = false;
+};
+
 }  // namespace formation

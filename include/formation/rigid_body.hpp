@@ -55,6 +55,29 @@ template <class Scalar> Vec3<Scalar> eulerRatesFromBodyRates(const Vec3<Scalar>&
   return Vec3<Scalar>(w.x() + a * st / ct, w.y() * cp - w.z() * sp, a / ct);
 }
 
+/// ZYX angles of q and their rates for body rates w in one pass, the sines and cosines taken
+/// from the rotation matrix (what eulerFromQuaternion and eulerRatesFromBodyRates give, with
+/// four trigonometric calls fewer; |cos theta| floored at 1e-9 likewise).
+template <class Scalar>
+void eulerAndRatesFromAttitude(const Quat<Scalar>& q, const Vec3<Scalar>& w, Vec3<Scalar>& euler, Vec3<Scalar>& rate) {
+  const Mat3<Scalar> R = q.toRotationMatrix();
+  const Scalar st = std::max(Scalar(-1), std::min(Scalar(1), -R(2, 0)));
+  Scalar ct = std::sqrt(R(2, 1) * R(2, 1) + R(2, 2) * R(2, 2));  // >= 0: theta in [-pi/2, pi/2]
+  euler = Vec3<Scalar>(std::atan2(R(2, 1), R(2, 2)), std::atan2(st, ct), std::atan2(R(1, 0), R(0, 0)));
+  Scalar sp, cp;
+  if (ct > Scalar(1e-6)) {
+    sp = R(2, 1) / ct;
+    cp = R(2, 2) / ct;
+  } else {
+    sp = std::sin(euler.x());
+    cp = std::cos(euler.x());
+  }
+  const Scalar floor = Scalar(1e-9);
+  if (ct < floor) ct = floor;
+  const Scalar a = w.y() * sp + w.z() * cp;
+  rate = Vec3<Scalar>(w.x() + a * st / ct, w.y() * cp - w.z() * sp, a / ct);
+}
+
 /// Euler's equations: w_dot = I^-1 (tau - w x I w), I = diag(inertia).
 template <class Scalar>
 Vec3<Scalar> rigidBodyAngularAcceleration(const Vec3<Scalar>& inertia, const Vec3<Scalar>& w, const Vec3<Scalar>& tau) {

@@ -34,7 +34,7 @@ template <class Scalar> struct SensorData {
   std::vector<QuadrotorState<Scalar>> history;  ///< ring of true states, one per substep
   int head = 0;                                 ///< index of the newest entry
   int count = 0;                                ///< entries pushed so far (up to history.size())
-  Random rng;
+  NormalStream rng;
   QuadrotorState<Scalar> measured;              ///< what the controllers saw last
 
   /// Sizes the ring for `delay` at substep h and seeds the noise.
@@ -43,7 +43,7 @@ template <class Scalar> struct SensorData {
     history.assign(static_cast<std::size_t>(samples + 1), QuadrotorState<Scalar>());
     head = 0;
     count = 0;
-    rng = Random(seed);
+    rng = NormalStream(seed);
   }
 
   /// Records the true state at the start of a substep.
@@ -63,7 +63,7 @@ template <class Scalar> struct SensorData {
 
   Vec3<Scalar> noise(const Vec3<Scalar>& sigma) {
     Vec3<Scalar> v;
-    for (int k = 0; k < 3; ++k) v[k] = sigma[k] > 0 ? sigma[k] * Scalar(rng.normal()) : Scalar(0);
+    for (int k = 0; k < 3; ++k) v[k] = sigma[k] > 0 ? sigma[k] * Scalar(rng()) : Scalar(0);
     return v;
   }
 
