@@ -2,12 +2,14 @@
 
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "batch.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
+#include "separation.hpp"
 #include "simulation.hpp"
 #include "text.hpp"
 
@@ -21,20 +23,24 @@ void printHelp(std::ostream& out) {
   out << "formation_sim " << kVersion << ": multi-quadrotor formation flight under wind, RBF-BSMC and baselines\n"
          "\n"
          "usage:\n"
-         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--quiet]\n"
+         "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--separation] [--quiet]\n"
+         "                [--max-output SIZE] [--max-steps N]\n"
          "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
          "\n"
          "Runs every listed controller on every UAV of the scenario and writes errors.csv,\n"
-         "disturbance.csv, states.csv, summary.csv and scenario.yaml into DIR\n"
+         "disturbance.csv, states.csv, summary.csv, phases.csv and scenario.yaml into DIR\n"
          "(default results/<name>/).\n"
          "\n"
          "options:\n"
          "  --out DIR            output folder\n"
          "  --controllers LIST   comma-separated subset of: rbf_bsmc,bsmc,smc,mpc\n"
+         "  --separation         also write separation.csv (every pair's distance over time)\n"
          "  --quiet              no summary table on stdout\n"
          "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
+         "  --max-output SIZE    refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)\n"
+         "  --max-steps N        refuse runs of more than N position-loop steps in all (default 1e10)\n"
          "\n"
          "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all cores\n"
          "(runs.csv, aggregate.csv; resumable, shardable); merge combines shard folders.\n"
@@ -59,8 +65,9 @@ int runMain(int argc, char** argv) {
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
   }
   std::string scenario_path, out_dir, controllers;
-  bool quiet = false, have_controllers = false;
+  bool quiet = false, have_controllers = false, separation = false;
   unsigned threads = 0;
+  ResourceBudget budget;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
@@ -76,9 +83,21 @@ int runMain(int argc, char** argv) {
         return exit_ok;
       } else if (a == "--out") {
         out_dir = value("--out");
+        if (out_dir.empty()) throw UsageError{"--out: expected a folder, got an empty path"};
+      } else if (a == "--max-output") {
+        const std::string v = value("--max-output");
+        if (!parseByteSize(v, budget.max_output_bytes))
+          throw UsageError{"--max-output: expected a size such as 500M or 8G, got '" + v + "'"};
+      } else if (a == "--max-steps") {
+        const std::string v = value("--max-steps");
+        long n = 0;
+        if (!parseLong(v, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + v + "'"};
+        budget.max_steps = n;
       } else if (a == "--controllers") {
         controllers = value("--controllers");
         have_controllers = true;
+      } else if (a == "--separation") {
+        separation = true;
       } else if (a == "--quiet" || a == "-q") {
         quiet = true;
       } else if (a == "--threads") {
@@ -103,6 +122,7 @@ int runMain(int argc, char** argv) {
     s = loadScenario(scenario_path, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
     if (have_controllers) s.controllers = parseControllerList(controllers, "--controllers");
+    checkBudget(s, estimateResources(s), budget);
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;
@@ -110,10 +130,15 @@ int runMain(int argc, char** argv) {
 
   const std::filesystem::path out = out_dir.empty() ? std::filesystem::path("results") / s.name : std::filesystem::path(out_dir);
   try {
+    OutputSet set(out);  // an unwritable --out is reported here, before the simulation
     RunOptions options;
     options.threads = threads;
-    const std::vector<UavRun> runs = runScenario(s, options);
-    writeOutputs(out, s, runs);
+    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, separation);  // traces streamed to files
+    set.commit();
+    for (const auto& v : separationViolations(s, runs))  // safety.min_separation
+      std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
+                << " came within " << formatDouble(v.distance) << " m of each other at t = " << v.t
+                << " s (safety.min_separation: " << formatDouble(s.safety_min_separation) << " m)\n";
     if (!quiet) printSummary(std::cout, s, runs);
     for (const auto& r : runs) {  // what the step reports counted, so that nothing passes silently
       if (quiet) break;
@@ -133,12 +158,21 @@ int runMain(int argc, char** argv) {
       if (r.diverged()) {
         diverged = true;
         std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav << " diverged at t = " << r.metrics.diverged_at
-                  << " s (traces kept up to then)\n";
+                  << " s" << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
+                  << " (traces kept up to then)\n";
       }
-    if (!quiet) std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary}.csv, scenario.yaml\n";
+    if (!quiet)
+      std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
+                << "}.csv, scenario.yaml\n";
     return diverged ? exit_diverged : exit_ok;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "formation_sim: error: out of memory\n";
+    return exit_other;
   } catch (const std::exception& e) {
     std::cerr << "formation_sim: error: " << e.what() << "\n";
+    return exit_other;
+  } catch (...) {
+    std::cerr << "formation_sim: error: an unknown exception\n";
     return exit_other;
   }
 }

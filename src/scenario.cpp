@@ -14,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -45,6 +44,38 @@ const std::vector<std::string>& knownControllers() {
 }
 
 long Scenario::steps() const { return std::lround(duration / dt); }
+
+FormationSchedule<double> Scenario::formationSchedule() const {
+  FormationSchedule<double> f;
+  f.initial = offsets;
+  for (const auto& e : schedule) f.changes.push_back(e.change);
+  return f;
+}
+
+std::vector<PhaseSpec> Scenario::phases() const {
+  std::vector<PhaseSpec> all;
+  all.push_back({ground.enabled ? "takeoff" : "approach", ground.enabled ? "takeoff" : "approach", 0.0, settle_time});
+  double t = settle_time;
+  std::string current = formation_name;
+  for (const auto& e : schedule) {
+    all.push_back({current, "formation", t, e.change.start});
+    all.push_back({"to_" + e.name, "transition", std::max(t, e.change.start), e.change.start + e.change.transition});
+    t = std::max(t, e.change.start + e.change.transition);
+    current = e.name;
+  }
+  all.push_back({current, "formation", t, duration});
+  std::vector<PhaseSpec> out;
+  double covered = 0;  // each phase starts where the previous one ended (take-off may overlap a transition)
+  for (auto p : all) {
+    p.start = std::max(p.start, covered);
+    p.end = std::min(p.end, duration);
+    if (p.end > p.start) {
+      out.push_back(p);
+      covered = p.end;
+    }
+  }
+  return out;
+}
 long Scenario::outputStride() const { return std::lround(output_dt / dt); }
 
 LeaderTrajectory<double> LeaderSpec::build() const {
@@ -97,8 +128,7 @@ AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, co
 RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.checkMap(n, path, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights"});
   RbfParams<double> p;
-  p.neurons = static_cast<int>(r.integer(n, path, "neurons", p.neurons, 1));
-  if (p.neurons > 100000) r.fail(n["neurons"], path + ".neurons: expected at most 100000 neurons");
+  p.neurons = r.integerAs<int>(n, path, "neurons", p.neurons, 1, 100000);
   p.a = r.number(n, path, "a", p.a, "> 0", positive);
   p.b = r.number(n, path, "b", p.b, "> 0", positive);
   p.eta = r.number(n, path, "eta", p.eta, ">= 0", nonnegative);
@@ -125,8 +155,7 @@ MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node&
   r.checkMap(n, path, {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight", "u_min",
                        "u_max", "max_iterations", "tolerance", "warm_start"});
   MpcPositionController<double>::Params p;
-  p.horizon = static_cast<int>(r.integer(n, path, "horizon", p.horizon, 1));
-  if (p.horizon > 1000) r.fail(n["horizon"], path + ".horizon: expected at most 1000 steps");
+  p.horizon = r.integerAs<int>(n, path, "horizon", p.horizon, 1, 1000);
   p.prediction_dt = r.number(n, path, "prediction_dt", p.prediction_dt, "> 0", positive);
   p.q_position = r.number(n, path, "q_position", p.q_position, ">= 0", nonnegative);
   p.q_velocity = r.number(n, path, "q_velocity", p.q_velocity, ">= 0", nonnegative);
@@ -137,7 +166,7 @@ MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node&
   for (int k = 0; k < 3; ++k)
     if (!(p.u_min[k] < p.u_max[k]))
       r.fail(n["u_max"] ? n["u_max"] : n["u_min"], path + ": u_min must be below u_max on every axis");
-  p.max_iterations = static_cast<int>(r.integer(n, path, "max_iterations", p.max_iterations, 1));
+  p.max_iterations = r.integerAs<int>(n, path, "max_iterations", p.max_iterations, 1, 1000000);
   p.tolerance = r.number(n, path, "tolerance", p.tolerance, "> 0", positive);
   p.warm_start = r.boolean(n, path, "warm_start", p.warm_start);
   return p;
@@ -288,6 +317,62 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
   return w;
 }
 
+void readGround(const Reader& r, const YAML::Node& plant, GroundParams<double>& g) {
+  g.enabled = r.boolean(plant, "plant", "ground", false);
+  if (plant["ground_crash_speed"]) {
+    if (!g.enabled)
+      r.fail(plant["ground_crash_speed"], "plant.ground_crash_speed: has no effect without plant.ground: true");
+    g.crash_speed = r.number(plant, "plant", "ground_crash_speed", g.crash_speed, "> 0", positive);
+  }
+}
+
+std::string readPhaseName(const Reader& r, const YAML::Node& n, const std::string& key) {
+  return r.plainName(n, key);
+}
+
+// formation.schedule: a list of {start, offsets, transition[, name]}, starts increasing, each
+// transition > 0 and over before the next start, one offset per UAV in every set.
+std::vector<ScheduleEntry> readSchedule(const Reader& r, const YAML::Node& n, const Scenario& s,
+                                        std::vector<Warning>& warnings) {
+  if (!n.IsSequence() || n.size() == 0)
+    r.fail(n, "formation.schedule: expected a non-empty list of {start, offsets, transition}");
+  std::vector<ScheduleEntry> out;
+  std::set<std::string> names = {s.formation_name};
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string key = "formation.schedule[" + std::to_string(i) + "]";
+    const YAML::Node e = n[i];
+    r.checkMap(e, key, {"start", "offsets", "transition", "name"});
+    ScheduleEntry entry;
+    FormationChange<double>& c = entry.change;
+    c.start = r.requiredNumber(e, key, "start", ">= 0", nonnegative);
+    c.transition = r.requiredNumber(e, key, "transition", "> 0", positive);
+    const YAML::Node offsets = r.required(e, key, "offsets");
+    c.offsets = r.vec3List(offsets, key + ".offsets");
+    if (c.offsets.size() != s.offsets.size())
+      r.fail(offsets, key + ".offsets: " + std::to_string(c.offsets.size()) + " offsets for " +
+                          std::to_string(s.offsets.size()) + " UAVs (formation.offsets); expected one per UAV");
+    entry.name = e["name"] ? readPhaseName(r, e["name"], key + ".name") : "formation_" + std::to_string(i + 1);
+    if (!names.insert(entry.name).second)
+      r.fail(e["name"] ? e["name"] : e, key + ".name: '" + entry.name + "' names an earlier formation too");
+    if (!out.empty()) {
+      const FormationChange<double>& p = out.back().change;
+      if (!(c.start > p.start))
+        r.fail(e["start"], key + ".start: " + formatDouble(c.start) + " s is not after the previous start (" +
+                               formatDouble(p.start) + " s); starts must increase");
+      if (!(p.start + p.transition <= c.start))
+        r.fail(e["start"], key + ".start: " + formatDouble(c.start) +
+                               " s is before the previous transition ends (" + formatDouble(p.start) + " + " +
+                               formatDouble(p.transition) + " = " + formatDouble(p.start + p.transition) + " s)");
+    }
+    if (c.start >= s.duration)
+      r.warn(e["start"], key + ".start: " + formatDouble(c.start) + " s is not before the end of the run (" +
+                             formatDouble(s.duration) + " s): this change has no effect",
+             warnings);
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
 RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::string& path, double arm_length) {
   r.checkMap(n, path, {"configuration", "thrust_coefficient", "torque_coefficient", "max_speed", "max_thrust",
                        "time_constant"});
@@ -374,22 +459,24 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains", "sensors"});
+              "gains", "safety", "sensors", "scene"});
   Scenario s;
   s.file = file;
   const YAML::Node name = r.required(root, "", "name");
-  s.name = r.string(name, "name");
-  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_-]+")))
-    r.fail(name, "name: expected letters, digits, '_' or '-' only, got '" + s.name + "'");
+  s.name = r.plainName(name, "name");
   if (root["description"]) s.description = r.string(root["description"], "description");
   s.duration = r.requiredNumber(root, "", "duration", "> 0", positive);
+  {
+    const YAML::Mark m = r.placeOf(root["duration"]);
+    s.duration_line = m.line >= 0 ? m.line + 1 : 1;
+    s.duration_column = m.column >= 0 ? m.column + 1 : 1;
+  }
   s.dt = r.requiredNumber(root, "", "dt", "> 0", positive);
   if (s.dt > s.duration) r.fail(root["dt"], "dt: must not exceed duration (" + formatDouble(s.duration) + " s)");
   if (!isWholeMultiple(s.duration, s.dt))
     r.fail(root["duration"], "duration: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
   if (s.duration / s.dt > 1e8) r.fail(root["duration"], "duration: more than 1e8 steps of dt");
-  s.attitude_substeps = static_cast<int>(r.integer(root, "", "attitude_substeps", 1, 1));
-  if (s.attitude_substeps > 10000) r.fail(root["attitude_substeps"], "attitude_substeps: expected at most 10000");
+  s.attitude_substeps = r.integerAs<int>(root, "", "attitude_substeps", 1, 1, 10000);
   s.output_dt = r.number(root, "", "output_dt", s.dt, "> 0", positive);
   if (!isWholeMultiple(s.output_dt, s.dt))
     r.fail(root["output_dt"], "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
@@ -422,8 +509,9 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 
   const YAML::Node plant = root["plant"];
   if (plant) {
-    r.checkMap(plant, "plant",
-               {"attitude_coupling", "thrust_limits", "rotational", "rotors", "drag", "mass", "inertia"});
+    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits", "rotational", "rotors", "drag", "mass",
+                                "inertia", "ground", "ground_crash_speed"});
+    readGround(r, plant, s.ground);
     readPhysicalPlant(r, plant, s);
     if (plant["attitude_coupling"])
       s.plant.attitude_coupling =
@@ -451,7 +539,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   s.leader = readLeader(r, r.required(root, "", "leader"));
 
   const YAML::Node f = r.required(root, "", "formation");
-  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws"});
+  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name"});
   const YAML::Node offsets = r.required(f, "formation", "offsets");
   s.offsets = r.vec3List(offsets, "formation.offsets");
   if (s.offsets.empty()) r.fail(offsets, "formation.offsets: expected at least one UAV");
@@ -471,6 +559,35 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
       s.initial_yaws[i] = r.number(yaws[i], "formation.initial_yaws[" + std::to_string(i) + "]");
   }
 
+  if (f["name"]) s.formation_name = readPhaseName(r, f["name"], "formation.name");
+  for (const auto& p : s.initial_positions)
+    if (s.ground.enabled && p.z() < 0)
+      r.fail(starts, "formation.initial_positions: a start below the ground (z = " + formatDouble(p.z()) +
+                         " m) with plant.ground: true; expected z >= 0");
+  if (const YAML::Node sched = f["schedule"]) s.schedule = readSchedule(r, sched, s, warnings);
+
+  if (const YAML::Node safety = root["safety"]) {
+    r.checkMap(safety, "safety", {"min_separation"});
+    s.safety_min_separation = r.number(safety, "safety", "min_separation", 0.0, "> 0", positive);
+  }
+
+  if (const YAML::Node scene = root["scene"]) {
+    r.checkMap(scene, "scene", {"boxes"});
+    const YAML::Node boxes = r.required(scene, "scene", "boxes");
+    if (!boxes.IsSequence()) r.fail(boxes, "scene.boxes: expected a list of {name, min, max}");
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const std::string key = "scene.boxes[" + std::to_string(i) + "]";
+      r.checkMap(boxes[i], key, {"name", "min", "max"});
+      SceneBox b;
+      b.name = boxes[i]["name"] ? readPhaseName(r, boxes[i]["name"], key + ".name") : "box_" + std::to_string(i + 1);
+      b.min = r.vec3(r.required(boxes[i], key, "min"), key + ".min");
+      b.max = r.vec3(r.required(boxes[i], key, "max"), key + ".max");
+      for (int k = 0; k < 3; ++k)
+        if (!(b.min[k] < b.max[k])) r.fail(boxes[i]["max"], key + ": expected min < max on every axis");
+      s.scene.push_back(b);
+    }
+  }
+
   if (const YAML::Node wind = root["wind"]) {
     if (!wind.IsSequence()) r.fail(wind, "wind: expected a list of components");
     for (std::size_t i = 0; i < wind.size(); ++i)
@@ -479,7 +596,10 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     const Wind<double> total{s.wind};
     const double weight = s.vehicle.mass * s.vehicle.gravity;
     double worst = -1e300, when = 0;
-    for (long k = 0; k <= s.steps(); ++k) {
+    // At every step up to 1e5 steps; beyond, at 1e5 evenly spaced steps, so that loading stays
+    // fast whatever the duration (a 1e8-step scenario took seconds here before it was refused).
+    const long steps = s.steps(), stride = std::max(1L, (steps + 99999) / 100000);
+    for (long k = 0; k <= steps; k += stride) {
       const double t = static_cast<double>(k) * s.dt;
       const double fz = total(t).z();
       if (fz > worst) {
@@ -529,19 +649,8 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 }  // namespace
 
 Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);  // every document, so that nothing after a '---' goes unread
-  } catch (const YAML::ParserException& e) {
-    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
-  }
-  for (std::size_t i = 1; i < documents.size(); ++i)
-    if (!documents[i].IsNull()) {
-      const YAML::Mark m = documents[i].Mark();
-      throw InputError(file, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1,
-                       "a second YAML document; a scenario file holds exactly one");
-    }
-  return loadScenarioFromNode(documents.empty() ? YAML::Node() : documents[0], file, warnings);
+  // Every document is checked, so that nothing after a '---' goes unread; the limits first.
+  return loadScenarioFromNode(parseYamlDocument(text, file, "a scenario file"), file, warnings);
 }
 
 Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
@@ -553,17 +662,8 @@ Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, s
 }
 
 Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw InputError(path, 1, 1, "cannot open the scenario file: no such file");
-  if (fs::is_directory(status)) throw InputError(path, 1, 1, "is a directory, not a scenario file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 1, 1, "cannot open the scenario file: permission denied or unreadable");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, 1, 1, "cannot read the scenario file");
-  const std::string text = ss.str();
+  const std::string text =
+      readInputFile(path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, 1, 1, "the file is empty; expected a scenario mapping");
   return loadScenarioFromString(text, path, warnings);
@@ -650,6 +750,7 @@ std::string scenarioToYaml(const Scenario& s) {
   if (s.plant.limit_thrust)
     o << "  thrust_limits: [" << num(s.plant.thrust_min) << ", " << num(s.plant.thrust_max) << "]\n";
   echoPhysicalPlant(o, s.plant);
+  if (s.ground.enabled) o << "  ground: true\n  ground_crash_speed: " << num(s.ground.crash_speed) << "\n";
   o << "leader:\n";
   const LeaderSpec& l = s.leader;
   switch (l.type) {
@@ -689,6 +790,20 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "  initial_yaws: [";
   for (std::size_t i = 0; i < s.initial_yaws.size(); ++i) o << (i ? ", " : "") << num(s.initial_yaws[i]);
   o << "]\n";
+  if (!s.schedule.empty() || s.formation_name != "formation_0") o << "  name: " << s.formation_name << "\n";
+  if (!s.schedule.empty()) {
+    o << "  schedule:\n";
+    for (const auto& e : s.schedule) {
+      o << "    - name: " << e.name << "\n      start: " << num(e.change.start)
+        << "\n      transition: " << num(e.change.transition) << "\n      offsets:\n";
+      for (const auto& d : e.change.offsets) o << "        - " << v3(d) << "\n";
+    }
+  }
+  if (s.safety_min_separation > 0) o << "safety:\n  min_separation: " << num(s.safety_min_separation) << "\n";
+  if (!s.scene.empty()) {
+    o << "scene:\n  boxes:\n";
+    for (const auto& b : s.scene) o << "    - {name: " << b.name << ", min: " << v3(b.min) << ", max: " << v3(b.max) << "}\n";
+  }
   o << "wind:";
   if (s.wind.empty()) o << " []";
   o << "\n";

@@ -3,7 +3,10 @@
 // the same wind. Runs are independent and may go on several threads; the result does not
 // depend on the thread count.
 
+#include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,15 @@ struct Sample {
   V3 torque = V3::Zero();       ///< applied tau [N m]
 };
 
+/// Tracking error over one phase of the run (phases.csv); the sums are over output samples.
+struct PhaseMetrics {
+  long samples = 0;
+  double sum_e2 = 0, sum_e = 0, max_e = 0;  ///< of |e| [m^2, m, m]
+  double rmse() const { return samples ? std::sqrt(sum_e2 / static_cast<double>(samples)) : std::nan(""); }
+  double mean() const { return samples ? sum_e / static_cast<double>(samples) : std::nan(""); }
+  double max() const { return samples ? max_e : std::nan(""); }
+};
+
 struct Metrics {
   double rmse = 0;              ///< sqrt(mean |e|^2) over all samples [m]
   double rmse_settled = 0;      ///< over t >= settle_time [m]
@@ -34,6 +46,10 @@ struct Metrics {
   long converter_singular_steps = 0;  ///< steps where uz + g = 0
   long thrust_limited_steps = 0;      ///< steps where the thrust was clamped
   long solver_warning_steps = 0;      ///< steps where an iterative solver did not report "solved"
+  std::string divergence_reason;      ///< why the run stopped early (empty: it did not)
+  double min_separation = std::numeric_limits<double>::quiet_NaN();  ///< [m] to the nearest other UAV of the
+                                      ///< same controller over the common samples; NaN: alone
+  std::vector<PhaseMetrics> phases;   ///< one per Scenario::phases()
   long tilt_limited_steps = 0;        ///< steps where the converter's tilt limit changed the demand
   long rotor_saturated_steps = 0;     ///< steps where a rotor saturated (plant.rotors)
 };
@@ -42,19 +58,63 @@ struct UavRun {
   std::string controller;
   int uav = 0;                  ///< from 1
   std::vector<Sample> samples;  ///< empty when traces are not kept
+  std::vector<V3> positions;    ///< the true position at every output sample (for the separation)
   Metrics metrics;
   bool diverged() const { return metrics.diverged_at == metrics.diverged_at; }
+};
+
+/// Receives the samples of one (controller, UAV) run as they are produced, so that long runs
+/// need not hold their traces in memory (the output writer streams them to files).
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void sample(const Sample& s) = 0;
+  /// Called once the run is over, with its metrics (a sink may flush and close files here;
+  /// it may throw, and the exception reaches the caller of runScenario).
+  virtual void end(const UavRun& /*run*/) {}
 };
 
 struct RunOptions {
   bool keep_traces = true;
   unsigned threads = 0;  ///< 0: all cores
+  /// Streaming: when set, job j (controller j / UAVs, UAV j % UAVs) sends its samples to
+  /// `sink_for(j)` (called on the job's thread) instead of keeping them (keep_traces is ignored).
+  std::function<std::unique_ptr<SampleSink>(std::size_t job)> sink_for;
 };
+
+/// What a run costs, estimated before it runs (INTERFACES.md "Limits").
+struct ResourceEstimate {
+  long long runs = 0;           ///< controllers x UAVs
+  long long steps = 0;          ///< position-loop steps of all runs
+  long long samples = 0;        ///< output samples of all runs (rows of each trace file)
+  long long trace_memory = 0;   ///< bytes the samples take when kept in memory (keep_traces)
+  long long output_bytes = 0;   ///< bytes of the trace files, about (errors, disturbance, states)
+};
+ResourceEstimate estimateResources(const Scenario& s);
+
+/// The budget a run must fit unless the user raises it (formation_sim --max-output, --max-steps).
+struct ResourceBudget {
+  long long max_output_bytes = 2LL << 30;          ///< trace files: 2 GiB
+  long long max_steps = 10000000000LL;             ///< position-loop steps of all runs: 1e10
+};
+
+/// Throws InputError at the scenario's `duration` when the estimate is past the budget; the
+/// message gives the estimate, the limit and the option that raises it.
+void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBudget& b);
+
+/// "1.5 GiB", "640 KiB", "12 bytes".
+std::string byteText(long long bytes);
+
+/// Parses a size: digits with an optional K, M, G or T (powers of 1024; "2G", "512M", "100000").
+bool parseByteSize(const std::string& text, long long& bytes);
 
 /// Runs every controller of `s.controllers` on every UAV; results ordered by controller, then UAV.
 std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options = {});
 
 /// Runs one controller on one UAV (0-based index).
 UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces);
+
+/// Runs one controller on one UAV, each sample to `sink` as it is produced (none kept).
+UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, SampleSink& sink);
 
 }  // namespace formation::sim

@@ -17,6 +17,8 @@
 #include "formation/physical_plant.hpp"
 #include "formation/trajectory.hpp"
 #include "formation/virtual_leader.hpp"
+#include "formation/schedule.hpp"
+#include "formation/ground.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/bsmc_position.hpp"
 #include "formation/rbf_estimator.hpp"

@@ -19,6 +19,7 @@ set -u -o pipefail
 export LC_ALL=C
 
 SIM="" COMPARE="" WORK=""
+CLI_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --sim) SIM=$2; shift 2 ;;
@@ -46,9 +47,11 @@ declare -A HEADER=(
   [errors.csv]="controller,uav,t,ex,ey,ez,norm"
   [disturbance.csv]="controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z"
   [states.csv]="controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi"
-  [summary.csv]="controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at"
+  [summary.csv]="controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation"
+  [phases.csv]="controller,uav,phase,kind,start,end,samples,rmse,mean,max"
+  [separation.csv]="controller,uav_a,uav_b,t,distance"
 )
-OUTPUTS="errors.csv disturbance.csv states.csv summary.csv scenario.yaml"
+OUTPUTS="errors.csv disturbance.csv states.csv summary.csv phases.csv scenario.yaml"
 TRACES="errors.csv disturbance.csv states.csv"
 
 # ---- helpers -------------------------------------------------------------------------------
@@ -110,14 +113,16 @@ expect_nothing_written() {
   left=$(cd "$WORK/cwd" && find . -mindepth 1 | head -n 5)
   [[ -z $left ]] || fail "files were written: $left"
 }
-# expect_outputs DIR: the five output files and nothing else, no temporaries, exact headers.
+# expect_outputs DIR [EXTRA]: the six output files (and EXTRA, e.g. separation.csv) and
+# nothing else, no temporaries, exact headers.
 expect_outputs() {
-  local dir=$1 f listing
+  local dir=$1 f listing expected
   [[ -d $dir ]] || { fail "no output folder $dir"; return; }
-  for f in $OUTPUTS; do [[ -f $dir/$f ]] || fail "missing $dir/$f"; done
+  for f in $OUTPUTS ${2:-}; do [[ -f $dir/$f ]] || fail "missing $dir/$f"; done
   listing=$(cd "$dir" && ls -A | sort | tr '\n' ' ')
-  [[ $listing == "disturbance.csv errors.csv scenario.yaml states.csv summary.csv " ]] ||
-    fail "the output folder holds [$listing], expected exactly the five output files"
+  expected=$(printf '%s\n' $OUTPUTS ${2:-} | sort | tr '\n' ' ')
+  [[ $listing == "$expected" ]] ||
+    fail "the output folder holds [$listing], expected exactly [$expected]"
   for f in "${!HEADER[@]}"; do
     [[ -f $dir/$f ]] || continue
     [[ $(head -n 1 "$dir/$f") == "${HEADER[$f]}" ]] ||
@@ -274,20 +279,69 @@ case_e2e() {
   local problems
   problems=$(awk -F, -v n=$((c * u)) '
     NR == 1 { next }
-    NF != 7 { print "line " NR ": " NF " cells"; next }
+    NF != 8 { print "line " NR ": " NF " cells"; next }
     $7 != "" { print "line " NR ": diverged_at is filled: " $7 }
     $3 == "" || $4 == "" || $5 == "" { print "line " NR ": an rmse cell is empty" }
     ($1 == "rbf_bsmc") != ($6 != "") { print "line " NR ": dhat_rmse_settled is \"" $6 "\" for " $1 }
-    END { if (NR - 1 != n) print NR - 1 " rows, expected " n }' "$out/summary.csv")
+    (u > 1) != ($8 != "") { print "line " NR ": min_separation is \"" $8 "\" with " u " UAV(s)" }
+    $8 != "" && !($8 > 0) { print "line " NR ": min_separation " $8 " is not positive" }
+    END { if (NR - 1 != n) print NR - 1 " rows, expected " n }' u="$u" "$out/summary.csv")
   [[ -z $problems ]] || fail "summary.csv: $problems"
+  # min_separation: per controller, the smallest value belongs to a pair, so it appears twice.
+  if [[ $u -gt 1 ]]; then
+    problems=$(awk -F, 'NR > 1 { if (!($1 in m) || $8 + 0 < m[$1]) { m[$1] = $8 + 0 } v[NR] = $8 + 0; c[NR] = $1 }
+      END { for (i in v) if (v[i] == m[c[i]]) k[c[i]]++; for (x in m) if (k[x] < 2) print x }' "$out/summary.csv")
+    [[ -z $problems ]] || fail "summary.csv: the smallest min_separation of [$problems] is not shared by a pair"
+  fi
+  # phases.csv: every controller and UAV has the same phases, which tile [0, duration) and
+  # hold every sample once.
+  problems=$(awk -F, -v n=$((c * u)) -v s="$s" -v T="$dur" '
+    NR == 1 { next }
+    { key = $1 "," $2; if (!(key in last)) { keys++; last[key] = 0; if ($5 != 0) print key ": starts at " $5 } }
+    $5 != last[key] { print key " " $3 ": starts at " $5 ", the previous phase ended at " last[key] }
+    { last[key] = $6; total[key] += $7 }
+    END { if (keys != n) print keys " controller/UAV pairs, expected " n
+          for (k in last) { if (last[k] != T) print k ": ends at " last[k] ", not " T
+                            if (total[k] != s) print k ": " total[k] " samples, expected " s } }' "$out/phases.csv")
+  [[ -z $problems ]] || fail "phases.csv: $problems"
   # The table on stdout: the summary's columns, one row per controller and UAV, in its order.
-  for col in rmse rmse_settled max_settled dhat_rmse_settled diverged_at; do
+  for col in rmse rmse_settled max_settled dhat_rmse_settled diverged_at min_separation; do
     grep -Eq "(^| )$col(\[|\s|$)" "$OUT" || fail "the summary table has no column $col"
   done
   local table expected
   table=$(grep -E '^(rbf_bsmc|bsmc|smc|mpc) +[0-9]+ ' "$OUT" | awk '{print $1 "," $2}')
   expected=$(tail -n +2 "$out/summary.csv" | cut -d, -f1,2)
   [[ $table == "$expected" ]] || fail "the summary table's rows [$(echo $table)] are not summary.csv's [$(echo $expected)]"
+}
+
+# --separation adds separation.csv: every pair of UAVs of a controller at every sample, whose
+# smallest distance per UAV is summary.csv's min_separation.
+case_separation() {
+  local file=$1 out=$WORK/out problems
+  run "$file" --out "$out" --quiet --separation
+  expect_status 0
+  expect_outputs "$out" separation.csv
+  [[ -f $out/separation.csv ]] || return
+  problems=$(awk -F, '
+    FNR == 1 { next }
+    FILENAME ~ /separation/ { pairs[$1 "," $2 "," $3]++; for (k = 2; k <= 3; k++) { key = $1 "," $k
+                              if (!(key in m) || $5 + 0 < m[key]) m[key] = $5 + 0 } ; next }
+    { u[$1]++; want[$1 "," $2] = $8 }
+    END { for (k in want) if (!(k in m) || (m[k] - want[k]) ^ 2 > (1e-9 * want[k]) ^ 2)
+            print k ": separation.csv gives " m[k] ", summary.csv " want[k]
+          for (c in u) { n = 0; for (p in pairs) if (index(p, c ",") == 1) n++
+                         if (n != u[c] * (u[c] - 1) / 2) print c ": " n " pairs, expected " u[c] * (u[c] - 1) / 2 } }
+    ' "$out/separation.csv" "$out/summary.csv")
+  [[ -z $problems ]] || fail "$problems"
+  # safety.min_separation: one warning per controller, at the first sample closer than it.
+  run "$CLI_DIR/separation_close.yaml" --out "$WORK/close" --quiet
+  expect_status 0
+  [[ $(grep -c '^formation_sim: warning: ' "$ERR") -eq 2 && $(wc -l <"$ERR") -eq 2 ]] ||
+    fail "expected two warnings on stderr, got: $(cat "$ERR")"
+  for c in bsmc smc; do
+    grep -qx "formation_sim: warning: $c: UAVs 1 and 2 came within 0.4 m of each other at t = 0 s (safety.min_separation: 0.5 m)" "$ERR" ||
+      fail "no separation warning for $c: $(cat "$ERR")"
+  done
 }
 
 # --controllers restricts the run (and overrides the file's list).
@@ -373,6 +427,12 @@ case_diverge() {
     fi
     div="$div $ctrl,$uav=$at"
   done
+  local reason
+  reason=$(header_value "$file" reason)
+  if [[ -n $reason ]]; then
+    [[ $(grep -c " diverged at t = [^ ]* s: $reason" "$ERR") -eq $(echo $got | wc -w) ]] ||
+      fail "stderr does not give the reason '$reason' for every divergence: $(cat "$ERR")"
+  fi
   [[ $(grep -c ' diverged at t = ' "$ERR") -eq $(echo $got | wc -w) ]] ||
     fail "stderr reports $(grep -c ' diverged at t = ' "$ERR") divergences, summary.csv $(echo $got | wc -w)"
   odt=$(yaml_value "$out/scenario.yaml" output_dt) dur=$(yaml_value "$out/scenario.yaml" duration)
@@ -409,23 +469,32 @@ case_threads() {
   done
 }
 
-# Files are written aside and renamed: no temporaries (names starting with '.') remain, after
-# a run, after a rerun into the same folder, and after a run whose renaming fails.
+# The output folder is replaced as a set (issue 12): no temporaries remain after a run, after a
+# rerun into the same folder, or after a run whose writing fails; a failed run leaves the old
+# set untouched; entries that are not output files (a figures/ folder) are kept.
 case_atomic() {
   local out=$WORK/out left
   run "$1" --out "$out" --quiet
   expect_status 0
-  run "$1" --out "$out" --quiet
+  mkdir -p "$out/figures" && echo png >"$out/figures/a.png"
+  run "$1" --out "$out" --quiet --controllers smc
   expect_status 0
+  [[ -f $out/figures/a.png ]] || fail "a rerun removed figures/ from the output folder"
+  rm -rf "$out/figures"
   expect_outputs "$out"
-  # summary.csv cannot be replaced (a folder is in the way): "anything else", exit 1.
-  rm -rf "$WORK/blocked" && mkdir -p "$WORK/blocked/summary.csv"
-  run "$1" --out "$WORK/blocked" --quiet
+  [[ $(tail -n +2 "$out/summary.csv" | cut -d, -f1 | sort -u) == smc ]] || fail "the rerun's set was not swapped in"
+  left=$(find "$WORK" -maxdepth 1 -name '.*')
+  [[ -z $left ]] || fail "temporaries left behind: $left"
+  # A write that fails part way (file size limit: EFBIG): exit 1, the old set as it was.
+  cp -a "$out" "$WORK/before"
+  (trap '' XFSZ; cd "$WORK/cwd" && prlimit --fsize=20000 -- "$SIM" "$1" --out "$out" --quiet) >"$WORK/fsize.out" 2>"$WORK/fsize.err"
+  RC=$? OUT=$WORK/fsize.out ERR=$WORK/fsize.err
   expect_status 1
-  expect_one_stderr_line "formation_sim: error: " "summary.csv"
-  left=$(find "$WORK/blocked" -name '.*')
+  expect_one_stderr_line "formation_sim: error: " "error while writing"
+  diff -r "$WORK/before" "$out" >/dev/null || fail "a failed run changed the old output set"
+  left=$(find "$WORK" -maxdepth 1 -name '.*')
   [[ -z $left ]] || fail "temporaries left behind after a failed write: $left"
-  # The output folder is a regular file: exit 1, the file untouched.
+  # The output folder is a regular file: exit 1, the file untouched, before any simulation.
   echo "not a folder" >"$WORK/a_file"
   run "$1" --out "$WORK/a_file" --quiet
   expect_status 1
@@ -433,6 +502,101 @@ case_atomic() {
   [[ $(cat "$WORK/a_file") == "not a folder" ]] || fail "--out FILE changed the file"
   left=$(find "$WORK" -maxdepth 1 -name '.*')
   [[ -z $left ]] || fail "temporaries left behind: $left"
+}
+
+# SIGKILL at each rename of a second run into the same --out (strace injects the signal at the
+# N-th rename system call): the folder holds the complete old set or the complete new set,
+# never a mix; the next run into it leaves the new set, the figures/ folder and no temporaries.
+case_kill_at_rename() {
+  command -v strace >/dev/null || skip "strace is not installed (scripts/install_deps.sh installs it)"
+  strace -o /dev/null -e inject=rename:signal=KILL:when=9999 true 2>/dev/null || skip "strace cannot inject signals here (no ptrace)"
+  local out=$WORK/out n f got rc
+  run "$1" --out "$WORK/old" --quiet
+  expect_status 0
+  run "$1" --out "$WORK/new" --quiet --controllers smc,bsmc
+  expect_status 0
+  # strace counts each system call on its own: kill at the n-th rename, the n-th renameat2, ...
+  local sc kills=0 killed
+  for n in 1 2 3 4; do
+    killed=0
+    for sc in rename renameat renameat2; do
+      rm -rf "$out" && cp -a "$WORK/old" "$out" && mkdir "$out/figures" && echo png >"$out/figures/a.png"
+      (cd "$WORK/cwd" && strace -f -o /dev/null -e trace=$sc -e inject=$sc:signal=KILL:when=$n \
+        "$SIM" "$1" --out "$out" --quiet --controllers smc,bsmc) >/dev/null 2>"$WORK/kill.err"
+      rc=$?
+      [[ $rc -eq 137 ]] && killed=1 kills=$((kills + 1))
+      got=none
+      for ref in old new; do
+        local same=1
+        for f in $OUTPUTS; do cmp -s "$WORK/$ref/$f" "$out/$f" || same=0; done
+        [[ $same -eq 1 ]] && got=$ref
+      done
+      [[ $got != none ]] || fail "killed at $sc $n: the folder holds neither the old nor the new set"
+      # The next run cleans up what the killed one left.
+      run "$1" --out "$out" --quiet --controllers smc,bsmc
+      expect_status 0
+      [[ -f $out/figures/a.png ]] || fail "killed at $sc $n: figures/ is lost after the next run"
+      rm -rf "$out/figures"
+      expect_outputs "$out"
+      for f in $OUTPUTS; do cmp -s "$WORK/new/$f" "$out/$f" || fail "killed at $sc $n: $f is not the new run's after the next run"; done
+      left=$(find "$WORK" -maxdepth 1 -name '.*')
+      [[ -z $left ]] || fail "killed at $sc $n: temporaries survive the next run: $left"
+    done
+    [[ $killed -eq 1 ]] || break  # no call had an n-th invocation: every rename was tried
+  done
+  [[ $kills -ge 2 ]] || fail "the writer was killed at $kills renames, expected at least 2 (the swap, the carried figures/)"
+}
+
+# --out "" is refused like other bad paths; an unwritable --out is reported before the
+# simulation (a 2000-second scenario would take minutes to fly).
+case_bad_out() {
+  run "$1" --out ""
+  expect_status 2
+  expect_one_stderr_line "formation_sim: error: " "--out: expected a folder"
+  expect_nothing_written
+  echo "not a folder" >"$WORK/a_file"
+  sed 's/^duration: .*/duration: 2000.0/' "$1" >"$WORK/long.yaml"
+  (cd "$WORK/cwd" && timeout -s KILL 20 "$SIM" "$WORK/long.yaml" --out "$WORK/a_file/sub" --quiet) >"$WORK/o" 2>"$WORK/e"
+  RC=$? OUT=$WORK/o ERR=$WORK/e
+  [[ $RC -ne 137 ]] || fail "an unwritable --out was not reported before the simulation (killed after 20 s)"
+  expect_status 1
+  expect_one_stderr_line "formation_sim: error: " "cannot create the output folder"
+}
+
+# The resource budget: a run past --max-output is refused before it starts (exit 2, one line
+# naming the file, duration's place and the limit, nothing written); raising it lets it run.
+case_budget() {
+  local place
+  place=$(grep -n '^duration:' "$1" | cut -d: -f1)
+  run "$1" --out "$WORK/out" --max-output 64K
+  expect_status 2
+  expect_one_stderr_line "$1:$place:11: error: " "duration: the run would write about"
+  grep -q "above the budget of 64 KiB (--max-output)" "$ERR" || fail "the message does not name the budget: $(cat "$ERR")"
+  [[ ! -e $WORK/out ]] || fail "a refused run wrote $WORK/out"
+  run "$1" --out "$WORK/out" --max-steps 10
+  expect_status 2
+  expect_one_stderr_line "$1:$place:11: error: " "above the budget of 10 steps (--max-steps)"
+  run "$1" --out "$WORK/out" --max-output 64M --max-steps 100000000 --quiet
+  expect_status 0
+  expect_outputs "$WORK/out"
+  run "$1" --max-output 12Q
+  expect_status 2
+  expect_one_stderr_line "formation_sim: error: " "--max-output: expected a size"
+}
+
+# Long runs stream their traces: a run whose traces held in memory (plus the CSV text) would
+# need several hundred MB runs within a 160 MB address-space cap, and gives the same files as
+# with no cap.
+case_streaming() {
+  sed -e 's/^duration: .*/duration: 400.0/' -e 's/^controllers: .*/controllers: [bsmc]/' "$1" >"$WORK/long.yaml"
+  (cd "$WORK/cwd" && prlimit --as=$((160 << 20)) -- "$SIM" "$WORK/long.yaml" --out "$WORK/capped" --quiet --threads 1) \
+    >"$WORK/o" 2>"$WORK/e"
+  RC=$? OUT=$WORK/o ERR=$WORK/e
+  expect_status 0
+  expect_outputs "$WORK/capped"
+  run "$WORK/long.yaml" --out "$WORK/free" --quiet --threads 2
+  expect_status 0
+  for f in $OUTPUTS; do cmp -s "$WORK/capped/$f" "$WORK/free/$f" || fail "$f differs with and without the memory cap"; done
 }
 
 # A scenario of config/ against its golden summary (tests/golden/NAME.csv, NAME.status).
@@ -481,7 +645,8 @@ case_compare() {
 }
 
 case "$CASE" in
-  bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | golden | compare)
+  bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
+    kill_at_rename | bad_out | budget | streaming | golden | compare | separation)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
