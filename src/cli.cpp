@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <new>
@@ -16,6 +17,12 @@
 namespace formation::sim {
 
 namespace {
+
+std::string shortNumber(double x) {  // 6 significant digits, for messages
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
 
 constexpr const char* kVersion = "0.1.0";
 
@@ -137,8 +144,8 @@ int runMain(int argc, char** argv) {
     set.commit();
     for (const auto& v : separationViolations(s, runs))  // safety.min_separation
       std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
-                << " came within " << formatDouble(v.distance) << " m of each other at t = " << v.t
-                << " s (safety.min_separation: " << formatDouble(s.safety_min_separation) << " m)\n";
+                << " came within " << shortNumber(v.distance) << " m of each other at t = " << v.t
+                << " s (safety.min_separation: " << shortNumber(s.safety_min_separation) << " m)\n";
     if (!quiet) printSummary(std::cout, s, runs);
     for (const auto& r : runs) {  // what the step reports counted, so that nothing passes silently
       if (quiet) break;

@@ -23,26 +23,35 @@
 #   147.8 - 158.4 s  climb at y = -3.5 to 9.5 m, then in over the deck end
 #   158.4 - 187.2 s  stage 2b: the deck top, the lowest UAV 0.9 m above it; hold to 190 s
 #
-# Plant: the best this build has (the realistic plant of issue 9 and the robust controller of
-# issue 10 were not in main when this file was written): eq. 2 with the simulated attitude
-# (attitude_coupling: actual), the inner loop at 500 Hz (attitude_substeps: 5), thrust limited
-# to twice the Table 1 weight, the ground on. Light wind as forces (the paper's model has no
-# air-relative drag yet): a 0.36 N breeze, a 0.38 N sine, two 1-cosine gusts of about 1 N,
-# against a 6.67 N weight. With the realistic plant, replace the plant and wind blocks by
-# rotational: rigid_body, rotors, drag, sensors and a `type: dryden, intensity: light` wind.
-# For the paper's own wiring (its figures' ideal inner loop) set attitude_coupling: commanded.
+# Plant: the physical plant of issue 9: rigid-body attitude, four rotors ("+", RotorS's
+# Hummingbird: thrust 8.54858e-6 N/(rad/s)^2, moment 1.367773e-7 N m/(rad/s)^2, 838 rad/s, i.e.
+# about 6 N per rotor; 12.5 ms motor lag), linear drag [0.1, 0.1, 0.15] N s/m, a true vehicle
+# 10 % heavier (0.75 kg) with 7 % more inertia than the controllers' Table 1 model, a 0.6 rad
+# tilt limit, sensor noise (2 mm, 1 cm/s, 1 mrad, 5 mrad/s) and a 10 ms delay, the inner loop at
+# 500 Hz; wind: a 0.58 m/s mean breeze plus light MIL-F-8785C Dryden turbulence (as air
+# velocity, at 5 m, for 1.5 m/s airspeed). The same values as tests/cli/physical/physical_plant.yaml.
+# Controllers: the paper's four with Table 2 gains. The robust RBF-BSMC and the
+# saturation-aware inner loop (issue 10) were not in main when this file was written: when they
+# are, add `rbf_bsmc_robust, bsmc_dob` to `controllers` and `gains: {attitude: {design: robust}}`.
 name: bridge_inspection
-description: "The paper's SIL bridge inspection (sec. Validation): take-off from the ground, vertical formation around five columns, triangular formation over the side and deck; paper plant with the simulated attitude, 500 Hz inner loop, thrust limits, light force wind."
+description: "The paper's SIL bridge inspection (sec. Validation): take-off from the ground, vertical formation around five columns, triangular formation over the side and deck; physical plant (rigid body, rotors with lag, drag, mass mismatch, tilt limit, noisy delayed sensors), light Dryden turbulence."
 duration: 190.0
 dt: 0.01
 attitude_substeps: 5
 output_dt: 0.05
 settle_time: 5.0
+vehicle: {mass: 0.68, gravity: 9.81, inertia: [0.007, 0.007, 0.012], arm_length: 0.17, max_tilt: 0.6}
 plant:
   attitude_coupling: actual
-  thrust_limits: [0.0, 13.34]
+  rotational: rigid_body
+  rotors: {configuration: plus, thrust_coefficient: 8.54858e-06, torque_coefficient: 1.367773e-07,
+           max_speed: 838, time_constant: 0.0125}
+  drag: [0.1, 0.1, 0.15]
+  mass: 0.75
+  inertia: [0.0075, 0.0075, 0.013]
   ground: true
   ground_crash_speed: 1.0
+sensors: {position_noise: 0.002, velocity_noise: 0.01, euler_noise: 0.001, rate_noise: 0.005, delay: 0.01}
 leader:
   type: waypoints
   speed: 1.5
@@ -95,10 +104,8 @@ formation:
       offsets: [[2, 0, 0], [0, 0, 2], [0, 0, -2]]
 safety: {min_separation: 1.0}
 wind:
-  - {type: constant, amplitude: [0.3, 0.2, 0.0]}
-  - {type: sine, amplitude: [0.3, 0.2, 0.1], angular_frequency: 0.5}
-  - {type: one_minus_cosine, start: 40.0, duration: 6.0, amplitude: [1.0, 0.5, 0.2]}
-  - {type: one_minus_cosine, start: 135.0, duration: 6.0, amplitude: [-0.8, 1.0, 0.2]}
+  - {type: constant, kind: velocity, amplitude: [0.5, 0.3, 0.0]}
+  - {type: dryden, intensity: light, altitude: 5, airspeed: 1.5}
 scene:
   boxes:
     - {name: column_1, min: [-8.5, -0.5, 0.0], max: [-7.5, 0.5, 6.0]}

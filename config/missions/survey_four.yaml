@@ -14,20 +14,27 @@
 # Every transition keeps at least 1.6 m between any two references (straight blends of
 # offsets chosen so that no two UAVs swap sides).
 #
-# Plant: as config/missions/bridge_inspection.yaml (paper eq. 2 with the simulated attitude,
-# 500 Hz inner loop, thrust limited to twice the weight, the ground on, light force wind).
+# Plant and sensors: as config/missions/bridge_inspection.yaml (the physical plant of issue 9);
+# wind: a 0.72 m/s mean breeze plus light Dryden turbulence at 3 m.
 name: survey_four
-description: "Four UAVs: take-off, line -> square -> diamond -> column around a survey rectangle (heading yaw), landing; paper plant with the simulated attitude, 500 Hz inner loop, thrust limits, light force wind."
+description: "Four UAVs: take-off, line -> square -> diamond -> column around a survey rectangle (heading yaw), landing; physical plant (rigid body, rotors, drag, mass mismatch, tilt limit, noisy delayed sensors), light Dryden turbulence."
 duration: 82.0
 dt: 0.01
 attitude_substeps: 5
 output_dt: 0.05
 settle_time: 4.0
+vehicle: {mass: 0.68, gravity: 9.81, inertia: [0.007, 0.007, 0.012], arm_length: 0.17, max_tilt: 0.6}
 plant:
   attitude_coupling: actual
-  thrust_limits: [0.0, 13.34]
+  rotational: rigid_body
+  rotors: {configuration: plus, thrust_coefficient: 8.54858e-06, torque_coefficient: 1.367773e-07,
+           max_speed: 838, time_constant: 0.0125}
+  drag: [0.1, 0.1, 0.15]
+  mass: 0.75
+  inertia: [0.0075, 0.0075, 0.013]
   ground: true
   ground_crash_speed: 1.0
+sensors: {position_noise: 0.002, velocity_noise: 0.01, euler_noise: 0.001, rate_noise: 0.005, delay: 0.01}
 leader:
   type: waypoints
   speed: 1.5
@@ -53,6 +60,5 @@ formation:
       offsets: [[-4.5, 0, 0], [-1.5, 0, 0], [4.5, 0, 0], [1.5, 0, 0]]
 safety: {min_separation: 1.0}
 wind:
-  - {type: constant, amplitude: [0.2, -0.3, 0.0]}
-  - {type: sine, amplitude: [0.3, 0.3, 0.1], angular_frequency: 0.4}
-  - {type: one_minus_cosine, start: 30.0, duration: 5.0, amplitude: [1.0, 0.8, 0.2]}
+  - {type: constant, kind: velocity, amplitude: [0.4, -0.6, 0.0]}
+  - {type: dryden, intensity: light, altitude: 3, airspeed: 1.5}
