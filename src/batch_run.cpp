@@ -34,6 +34,7 @@
 #include "cli.hpp"
 #include "output.hpp"
 #include "text.hpp"
+#include "yaml_reader.hpp"
 
 namespace formation::sim {
 
@@ -238,14 +239,10 @@ ShardInfo readShardYaml(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec))
     throw InputError(file, 1, 1, "not a batch shard folder: no shard.yaml (run 'formation_sim batch ... --shard I/N' into it)");
-  YAML::Node loaded;
-  try {
-    loaded = YAML::Load(readText(path));
-  } catch (const YAML::ParserException& e) {
-    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "YAML syntax: " + e.msg);
-  } catch (const std::exception& e) {
-    throw InputError(file, 1, 1, e.what());
-  }
+  // Within the same limits as every input file (size, regular file, depth, aliases).
+  const YAML::Node loaded = parseYamlDocument(
+      readInputFile(file, "shard file", [&](const std::string& m) { throw InputError(file, 1, 1, m); }), file,
+      "a shard.yaml");
   const YAML::Node& root = loaded;
   auto fail = [&](const YAML::Node& n, const std::string& what) -> void {
     const YAML::Mark m = n.IsDefined() ? n.Mark() : YAML::Mark::null_mark();
