@@ -328,7 +328,7 @@ BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
     if (const YAML::Node c = root["controllers"]) {
       if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
       spec.controllers.clear();
-      const auto& known = knownControllers();
+      const auto& known = allControllers();
       for (std::size_t i = 0; i < c.size(); ++i) {
         const std::string key = "controllers[" + std::to_string(i) + "]";
         const std::string name = r.string(c[i], key);

@@ -44,6 +44,11 @@ const std::vector<std::string>& knownControllers() {
   return names;
 }
 
+const std::vector<std::string>& allControllers() {
+  static const std::vector<std::string> names = {"rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"};
+  return names;
+}
+
 long Scenario::steps() const { return std::lround(duration / dt); }
 long Scenario::outputStride() const { return std::lround(output_dt / dt); }
 
@@ -83,7 +88,7 @@ BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n
 }
 
 AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon", "filter_frequency"});
+  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon", "filter_frequency", "design"});
   AttitudeGains<double> g;
   g.lambda = r.number(n, path, "lambda", g.lambda, "> 0", positive);
   g.gamma = r.number(n, path, "gamma", g.gamma, "> 0", positive);
@@ -91,7 +96,73 @@ AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, co
   g.c2 = r.number(n, path, "c2", g.c2, "> 0", positive);
   g.epsilon = r.number(n, path, "epsilon", g.epsilon, "> 0", positive);
   g.filter_frequency = r.number(n, path, "filter_frequency", g.filter_frequency, "> 0", positive);
+  if (n["design"])
+    g.design = r.choice(n["design"], path + ".design", {"paper", "robust"}) == "robust" ? AttitudeDesign::robust
+                                                                                     : AttitudeDesign::paper;
   return g;
+}
+
+/// A number > 0, or `auto` (kept as `automatic`: derived later).
+double autoNumber(const Reader& r, const YAML::Node& n, const std::string& path, const char* key, double automatic) {
+  const YAML::Node v = n[key];
+  if (!v) return automatic;
+  if (v.IsScalar() && v.Scalar() == "auto") return automatic;
+  return r.number(n, path, key, automatic, "> 0 or 'auto'", positive);
+}
+
+/// A per-axis bound: `auto`, one number > 0 (every axis) or [x, y, z] (each > 0).
+Vec3<double> autoBound(const Reader& r, const YAML::Node& n, const std::string& path, const Vec3<double>& automatic) {
+  const YAML::Node v = n["bound"];
+  const std::string key = path + ".bound";
+  if (!v) return automatic;
+  if (v.IsScalar() && v.Scalar() == "auto") return automatic;
+  Vec3<double> b;
+  if (v.IsSequence()) {
+    b = r.vec3(v, key);
+  } else {
+    const double x = r.number(v, key);
+    b = Vec3<double>::Constant(x);
+  }
+  if (!(b.minCoeff() > 0) || !b.allFinite()) r.fail(v, key + ": expected 'auto', a number > 0 or [x, y, z] each > 0 (m/s^2)");
+  return b;
+}
+
+RobustRbfParams<double> readRbfRobust(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"neurons", "b", "center_range", "bandwidth", "leakage", "dead_zone", "bound", "use_bound",
+                       "anti_windup", "initial_weights", "learning", "boundary_layer"});
+  RobustRbfParams<double> p;
+  p.neurons = static_cast<int>(r.integer(n, path, "neurons", p.neurons, 1));
+  if (p.neurons > 100000) r.fail(n["neurons"], path + ".neurons: expected at most 100000 neurons");
+  p.b = r.number(n, path, "b", p.b, "> 0", positive);
+  p.center_range = r.number(n, path, "center_range", p.center_range, "> 0", positive);
+  p.bandwidth = autoNumber(r, n, path, "bandwidth", p.bandwidth);
+  if (n["leakage"] && !(n["leakage"].IsScalar() && n["leakage"].Scalar() == "auto"))
+    p.leakage = r.number(n, path, "leakage", p.leakage, ">= 0 or 'auto'", nonnegative);
+  p.dead_zone = r.number(n, path, "dead_zone", p.dead_zone, ">= 0", nonnegative);
+  p.boundary_layer = autoNumber(r, n, path, "boundary_layer", p.boundary_layer);
+  p.bound = autoBound(r, n, path, p.bound);
+  p.use_bound = r.boolean(n, path, "use_bound", p.use_bound);
+  p.anti_windup = r.boolean(n, path, "anti_windup", p.anti_windup);
+  if (n["initial_weights"])
+    p.initial_weights = r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
+                            ? RbfInitialWeights::zero
+                            : RbfInitialWeights::uniform;
+  if (n["learning"]) {
+    const std::string l = r.choice(n["learning"], path + ".learning", {"prediction", "tracking", "composite"});
+    p.learning = l == "tracking" ? RbfLearning::tracking
+                                 : (l == "composite" ? RbfLearning::composite : RbfLearning::prediction);
+  }
+  return p;
+}
+
+ObserverParams<double> readDob(const Reader& r, const YAML::Node& n, const std::string& path) {
+  r.checkMap(n, path, {"bandwidth", "bound", "use_bound", "boundary_layer"});
+  ObserverParams<double> p;
+  p.bandwidth = autoNumber(r, n, path, "bandwidth", p.bandwidth);
+  p.boundary_layer = autoNumber(r, n, path, "boundary_layer", p.boundary_layer);
+  p.bound = autoBound(r, n, path, p.bound);
+  p.use_bound = r.boolean(n, path, "use_bound", p.use_bound);
+  return p;
 }
 
 RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::string& path) {
@@ -385,7 +456,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     s.controllers.clear();
     for (std::size_t i = 0; i < c.size(); ++i) {
       const std::string key = "controllers[" + std::to_string(i) + "]";
-      const std::string name_i = r.choice(c[i], key, knownControllers());
+      const std::string name_i = r.choice(c[i], key, allControllers());
       if (std::find(s.controllers.begin(), s.controllers.end(), name_i) != s.controllers.end())
         r.fail(c[i], key + ": '" + name_i + "' is listed twice");
       s.controllers.push_back(name_i);
@@ -393,10 +464,12 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   }
 
   if (const YAML::Node g = root["gains"]) {
-    r.checkMap(g, "gains", {"position", "attitude", "rbf", "smc", "mpc"});
+    r.checkMap(g, "gains", {"position", "attitude", "rbf", "rbf_robust", "dob", "smc", "mpc"});
     if (g["position"]) s.position_gains = readPositionGains(r, g["position"], "gains.position");
     if (g["attitude"]) s.attitude_gains = readAttitudeGains(r, g["attitude"], "gains.attitude");
     if (g["rbf"]) s.rbf = readRbf(r, g["rbf"], "gains.rbf");
+    if (g["rbf_robust"]) s.rbf_robust = readRbfRobust(r, g["rbf_robust"], "gains.rbf_robust");
+    if (g["dob"]) s.dob = readDob(r, g["dob"], "gains.dob");
     if (g["smc"]) s.smc = readSmc(r, g["smc"], "gains.smc");
     if (g["mpc"]) s.mpc = readMpc(r, g["mpc"], "gains.mpc");
   }
@@ -452,7 +525,7 @@ std::vector<std::string> parseControllerList(const std::string& list, const std:
   while (pos <= list.size()) {
     const std::size_t comma = list.find(',', pos);
     const std::string item = list.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    const auto& known = knownControllers();
+    const auto& known = allControllers();
     if (item.empty()) throw InputError(origin, 1, static_cast<int>(column), "--controllers: empty controller name");
     if (std::find(known.begin(), known.end(), item) == known.end())
       throw InputError(origin, 1, static_cast<int>(column),
@@ -581,10 +654,27 @@ std::string scenarioToYaml(const Scenario& s) {
     << ", c2: " << num(p.c2) << ", epsilon: " << num(p.epsilon) << "}\n";
   o << "  attitude: {lambda: " << num(a.lambda) << ", gamma: " << num(a.gamma) << ", c1: " << num(a.c1)
     << ", c2: " << num(a.c2) << ", epsilon: " << num(a.epsilon) << ", filter_frequency: " << num(a.filter_frequency)
-    << "}\n";
+    << ", design: " << (a.design == AttitudeDesign::robust ? "robust" : "paper") << "}\n";
   o << "  rbf:\n    neurons: " << r.neurons << "\n    a: " << num(r.a) << "\n    b: " << num(r.b)
     << "\n    eta: " << num(r.eta) << "\n    beta: " << num(r.beta) << "\n    center_range: " << num(r.center_range)
     << "\n    initial_weights: " << (r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform") << "\n";
+  const auto autoText = [&](double x) { return x > 0 ? num(x) : std::string("auto"); };
+  const auto boundText = [&](const V3& b) { return b.minCoeff() > 0 ? v3(b) : std::string("auto"); };
+  const auto& rr = s.rbf_robust;
+  o << "  rbf_robust:\n    neurons: " << rr.neurons << "\n    b: " << num(rr.b)
+    << "\n    center_range: " << num(rr.center_range) << "\n    bandwidth: " << autoText(rr.bandwidth)
+    << "\n    leakage: " << (rr.leakage >= 0 ? num(rr.leakage) : std::string("auto"))
+    << "\n    dead_zone: " << num(rr.dead_zone) << "\n    boundary_layer: " << autoText(rr.boundary_layer)
+    << "\n    bound: " << boundText(rr.bound)
+    << "\n    use_bound: " << (rr.use_bound ? "true" : "false")
+    << "\n    anti_windup: " << (rr.anti_windup ? "true" : "false")
+    << "\n    initial_weights: " << (rr.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform")
+    << "\n    learning: "
+    << (rr.learning == RbfLearning::tracking ? "tracking"
+                                             : (rr.learning == RbfLearning::composite ? "composite" : "prediction"))
+    << "\n";
+  o << "  dob: {bandwidth: " << autoText(s.dob.bandwidth) << ", boundary_layer: " << autoText(s.dob.boundary_layer) << ", bound: " << boundText(s.dob.bound)
+    << ", use_bound: " << (s.dob.use_bound ? "true" : "false") << "}\n";
   o << "  smc: {lambda: " << num(s.smc.lambda) << ", k_p: " << num(s.smc.k_p) << ", k_s: " << num(s.smc.k_s)
     << ", epsilon: " << num(s.smc.epsilon) << "}\n";
   const auto& m = s.mpc;

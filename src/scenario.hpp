@@ -73,6 +73,8 @@ struct Scenario {
   BsmcPositionGains<double> position_gains;
   AttitudeGains<double> attitude_gains;
   RbfParams<double> rbf;
+  RobustRbfParams<double> rbf_robust;  ///< derived values left at "derive" (simulation.cpp derives them)
+  ObserverParams<double> dob;
   SmcPositionController<double>::Params smc;
   MpcPositionController<double>::Params mpc;
 
@@ -81,8 +83,12 @@ struct Scenario {
   long outputStride() const;   ///< output_dt / dt
 };
 
-/// The controllers this build knows, in the default order.
+/// The default controller set, in order (a scenario that names no controllers runs these):
+/// the paper's four. The controllers added later run only when named.
 const std::vector<std::string>& knownControllers();
+
+/// Every controller this build knows: the default set, then rbf_bsmc_robust and bsmc_dob.
+const std::vector<std::string>& allControllers();
 
 /// Loads and validates a scenario file. Throws InputError; appends warnings.
 Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings);

@@ -22,6 +22,12 @@ template <> SmcPositionController<double>::Params controllerParams<SmcPositionCo
 template <> MpcPositionController<double>::Params controllerParams<MpcPositionController<double>>(const Scenario& s) {
   return s.mpc;
 }
+template <> RbfBsmcRobustController<double>::Params controllerParams<RbfBsmcRobustController<double>>(const Scenario& s) {
+  return {s.position_gains, s.rbf_robust};
+}
+template <> BsmcDobController<double>::Params controllerParams<BsmcDobController<double>>(const Scenario& s) {
+  return {s.position_gains, s.dob};
+}
 
 template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces) {
   UavModel<C> model;
@@ -30,6 +36,7 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   model.attitude = s.attitude_gains;
   model.position = controllerParams<C>(s);
   model.dt = s.dt;
+  deriveDefaults(model);  // the robust RBF's and the observer's "derive" values
 
   const LeaderTrajectory<double> leader = s.leader.build();
   const Wind<double> wind{s.wind};
@@ -108,6 +115,8 @@ UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav,
   if (controller == "bsmc") return fly<BsmcPositionController<double>>(s, uav, keep_traces);
   if (controller == "smc") return fly<SmcPositionController<double>>(s, uav, keep_traces);
   if (controller == "mpc") return fly<MpcPositionController<double>>(s, uav, keep_traces);
+  if (controller == "rbf_bsmc_robust") return fly<RbfBsmcRobustController<double>>(s, uav, keep_traces);
+  if (controller == "bsmc_dob") return fly<BsmcDobController<double>>(s, uav, keep_traces);
   throw std::invalid_argument("unknown controller '" + controller + "'");
 }
 

@@ -25,10 +25,16 @@ using namespace formation;
 using V3 = Vec3<double>;
 
 namespace {
-template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling) {
+template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling, bool robust = false) {
   UavModel<C> model;
   model.plant.attitude_coupling = coupling;
   model.plant.attitude_substeps = 2;
+  if (robust) {  // the saturation-aware inner loop, thrust limits, derived estimator values
+    model.attitude.design = AttitudeDesign::robust;
+    model.plant.limit_thrust = true;
+    model.plant.thrust_max = 2 * model.vehicle.mass * model.vehicle.gravity;
+    deriveDefaults(model);
+  }
   QuadrotorState<double> x0;
   x0.position = V3(1, 2, 3);
   auto data = makeUavData(model, x0, 7);
@@ -59,6 +65,11 @@ TEST_CASE("closed-loop step allocates nothing", "[allocation]") {
   for (auto coupling : {AttitudeCoupling::commanded, AttitudeCoupling::actual}) {
     CHECK(allocationsIn1000Steps<RbfBsmcController<double>>(coupling) == 0);
     CHECK(allocationsIn1000Steps<BsmcPositionController<double>>(coupling) == 0);
+    CHECK(allocationsIn1000Steps<RbfBsmcRobustController<double>>(coupling) == 0);
+    CHECK(allocationsIn1000Steps<BsmcDobController<double>>(coupling) == 0);
+    CHECK(allocationsIn1000Steps<RbfBsmcRobustController<double>>(coupling, true) == 0);
+    CHECK(allocationsIn1000Steps<BsmcDobController<double>>(coupling, true) == 0);
+    CHECK(allocationsIn1000Steps<SmcPositionController<double>>(coupling, true) == 0);
   }
 }
 

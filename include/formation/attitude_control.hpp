@@ -28,6 +28,11 @@
 
 namespace formation {
 
+/// Which attitude law the closed loop uses: the paper's eqs. 20-29 with these gains, or the
+/// saturation-aware design of robust_attitude.hpp (its gains derived from the substep and
+/// the vehicle; c1 and epsilon taken from here).
+enum class AttitudeDesign { paper, robust };
+
 /// Attitude gains, shared by roll, pitch and yaw. Defaults: paper Table 2; epsilon as the
 /// position loop's (authors' code); filter_frequency is this project's (see file comment).
 template <class Scalar> struct AttitudeGains {
@@ -37,6 +42,7 @@ template <class Scalar> struct AttitudeGains {
   Scalar c2 = 2;                           ///< proportional reaching gain [1/s]
   Scalar epsilon = Scalar(0.05);           ///< boundary layer of sg [rad/s]
   Scalar filter_frequency = 50;            ///< wn of the command filter [rad/s]
+  AttitudeDesign design = AttitudeDesign::paper;  ///< `gains.attitude.design`
 };
 
 /// Desired angles with their first two derivatives.

@@ -14,6 +14,7 @@
 /// e_dd + (lambda + gamma + c2) e_dot + c2 (gamma + lambda) e = D - c1 sg(s) settles at
 /// e = (D - c1) / (c2 (gamma + lambda)) per axis when D > c1 (REFERENCE_NOTES.md).
 
+#include "formation/estimator.hpp"
 #include "formation/position_loop.hpp"
 
 namespace formation {
@@ -46,23 +47,61 @@ Vec3<Scalar> bsmcControl(const BsmcPositionGains<Scalar>& g, const PositionLoopI
   return U_eq + U_sw;                                                  // eq. 15
 }
 
-/// Plain BSMC: the paper's position loop with the estimate held at zero.
-template <class Scalar_> struct BsmcPositionController {
-  using Scalar = Scalar_;
-  using Params = BsmcPositionGains<Scalar>;
-  struct State {};
-  static constexpr bool has_estimator = false;
-  static constexpr const char* name = "bsmc";
+/// Where a BSMC-with-estimator controller finds its gains and its estimator's parameters:
+/// `p.position` and `p.estimator` by default; the paper's types keep their own layout
+/// (BsmcPositionGains for bsmc, RbfBsmcParams's `rbf` for rbf_bsmc) through overloads.
+template <class Scalar, class EstimatorParams> struct BsmcEstimatorParams {
+  BsmcPositionGains<Scalar> position;
+  EstimatorParams estimator;
+};
+template <class P> const auto& bsmcGains(const P& p) { return p.position; }
+template <class Scalar> const BsmcPositionGains<Scalar>& bsmcGains(const BsmcPositionGains<Scalar>& p) { return p; }
+template <class P> const auto& bsmcEstimatorParams(const P& p) { return p.estimator; }
+template <class Scalar> typename NoEstimator<Scalar>::Params bsmcEstimatorParams(const BsmcPositionGains<Scalar>&) {
+  return {};
+}
 
-  static State init(const Params&, std::uint64_t) { return {}; }
-  static void update(const Params& p, State&, const PositionLoopInput<Scalar>& in, PositionLoopOutput<Scalar>& out) {
-    out.s = bsmcSurface(p, in);
-    out.D_hat.setZero();
-    out.U = bsmcControl(p, in, out.s, out.D_hat);
+/// The BSMC position loop (eqs. 5-15) with a disturbance estimate from `Estimator`
+/// (estimator.hpp). Each control step: the surface s from the current state, one estimator
+/// update at (xi, xi_dot, s), then U with that estimate. bsmc, rbf_bsmc, rbf_bsmc_robust and
+/// bsmc_dob are this template with four estimators; a user's estimator plugs in the same way.
+template <class Scalar_, class Estimator,
+          class Params_ = BsmcEstimatorParams<Scalar_, typename Estimator::Params>>
+struct BsmcWithEstimator {
+  using Scalar = Scalar_;
+  using Params = Params_;
+  using State = typename Estimator::State;
+  using EstimatorType = Estimator;
+  static constexpr bool has_estimator = Estimator::has_estimate;
+  static constexpr const char* name = Estimator::controller_name;
+
+  static State init(const Params& p, std::uint64_t seed) { return Estimator::init(bsmcEstimatorParams(p), seed); }
+
+  static void update(const Params& p, State& st, const PositionLoopInput<Scalar>& in,
+                     PositionLoopOutput<Scalar>& out) {
+    const BsmcPositionGains<Scalar>& g = bsmcGains(p);
+    const auto& ep = bsmcEstimatorParams(p);
+    out.s = bsmcSurface(g, in);
+    EstimatorInput<Scalar> ei;
+    ei.dt = in.dt;
+    ei.position = in.position;
+    ei.velocity = in.velocity;
+    ei.s = out.s;
+    if (Estimator::has_estimate) ei.reaching = g.c1 * sg(out.s, g.epsilon) + g.c2 * out.s;  // eq. 13
+    ei.applied_acceleration = in.applied_acceleration;
+    ei.saturation = in.saturation;
+    ei.applied_valid = in.applied_valid;
+    out.D_hat = Estimator::update(ep, st, ei);
+    out.U = bsmcControl(g, in, out.s, out.D_hat);
+    Estimator::commit(ep, st, out.U);
     out.status = ControlStatus::ok;
     out.iterations = 0;
   }
 };
+
+/// Plain BSMC: the paper's position loop with the estimate held at zero.
+template <class Scalar> using BsmcPositionController =
+    BsmcWithEstimator<Scalar, NoEstimator<Scalar>, BsmcPositionGains<Scalar>>;
 
 using Bsmcd = BsmcPositionController<double>;
 using Bsmcf = BsmcPositionController<float>;

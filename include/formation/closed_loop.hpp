@@ -18,8 +18,10 @@
 
 #include "formation/attitude_control.hpp"
 #include "formation/converter.hpp"
+#include "formation/estimator.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/quadrotor.hpp"
+#include "formation/robust_attitude.hpp"
 #include "formation/virtual_leader.hpp"
 
 namespace formation {
@@ -55,6 +57,43 @@ struct StepReport {
   bool thrust_limited = false;                           ///< thrust was clamped at some substep
 };
 
+/// What an estimator derives its defaults from, for this model (estimator.hpp).
+template <class Controller> LoopContext<typename Controller::Scalar> loopContext(const UavModel<Controller>& model) {
+  using Scalar = typename Controller::Scalar;
+  LoopContext<Scalar> c;
+  c.dt = model.dt;
+  c.attitude_bandwidth = attitudeBandwidth(model.attitude, model.dt / Scalar(model.plant.attitude_substeps));
+  c.gravity = model.vehicle.gravity;
+  c.mass = model.vehicle.mass;
+  c.limit_thrust = model.plant.limit_thrust;
+  c.thrust_min = model.plant.thrust_min;
+  c.thrust_max = model.plant.thrust_max;
+  return c;
+}
+
+namespace detail {
+template <class P> auto applyBoundaryLayer(P& p, int) -> decltype(p.estimator.boundary_layer, void()) {
+  p.position.epsilon = p.estimator.boundary_layer;
+}
+template <class P> void applyBoundaryLayer(P&, long) {}
+template <class P, class C> auto deriveParams(P& p, C c, int) -> decltype(p.estimator.derive(c), void()) {
+  c.c1 = p.position.c1;
+  c.c2 = p.position.c2;
+  p.estimator.derive(c);
+  applyBoundaryLayer(p, 0);
+}
+template <class P, class C> void deriveParams(P&, const C&, long) {}
+}  // namespace detail
+
+/// Fills the parameters that a controller derives from the loops and the vehicle (the
+/// robust RBF's and the observer's bandwidth, bound, leakage and boundary layer: every value
+/// left at its "derive" default; an estimator's `boundary_layer` replaces the position loop's
+/// epsilon). A no-op for controllers that derive nothing. Call it after setting
+/// the vehicle, plant, attitude gains and dt, before makeUavData.
+template <class Controller> void deriveDefaults(UavModel<Controller>& model) {
+  detail::deriveParams(model.position, loopContext(model), 0);
+}
+
 /// Sets up the data for `initial` state; `seed` feeds the controller's random choices.
 template <class Controller>
 UavData<Controller> makeUavData(const UavModel<Controller>& model,
@@ -88,7 +127,12 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   report.control = data.position_output.status;
 
   // Converter (eq. 19).
-  data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U, reference.yaw);
+  // The robust design converts at the vehicle's own heading (tilt first, yaw second: the
+  // thrust direction is right even while the yaw, which has the least torque, lags its
+  // reference; robust_attitude.hpp), and tracks the reference yaw beside it.
+  const bool robust = model.attitude.design == AttitudeDesign::robust;
+  data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U,
+                                   robust ? data.state.euler.z() : reference.yaw);
   report.converter = data.command.status;
   const Scalar thrust = model.plant.clampThrust(data.command.thrust);
   report.thrust_limited = thrust != data.command.thrust;
@@ -98,6 +142,8 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   const int n = model.plant.attitude_substeps;
   const Scalar h = model.dt / Scalar(n);
   AttitudeReference<Scalar>& ref = data.attitude_reference;
+  const TorqueAuthority<Scalar> authority =
+      robust ? torqueAuthority(model.vehicle, model.plant, thrust) : TorqueAuthority<Scalar>{};
   for (int k = 0; k < n; ++k) {
     const Scalar tau = h * Scalar(k);
     commandFilterStep(data.filter_model, data.filter_phi, data.command.phi, ref.angle.x(), ref.rate.x(),
@@ -111,8 +157,27 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
 
     data.input.thrust = thrust;
     data.input.torque =
-        bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
+        robust ? robustAttitudeTorque(model.attitude, authority, h, model.vehicle.inertia, data.state.euler,
+                                      data.state.euler_rate, ref)
+               : bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
     integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
+  }
+  // Feedback for the next step's estimator (PositionLoopInput): the acceleration the thrust
+  // gave along the body z axis that drives the translation, and the clamped part of U.
+  {
+    const bool commanded = model.plant.attitude_coupling == AttitudeCoupling::commanded;
+    Vec3<Scalar> a = thrustDirection(commanded ? commanded_euler : Vec3<Scalar>(data.state.euler)) *
+                     (thrust / model.vehicle.mass);
+    a.z() -= model.vehicle.gravity;
+    in.applied_acceleration = a;
+    in.applied_valid = true;
+    if (report.thrust_limited) {
+      Vec3<Scalar> achievable = thrustDirection(commanded_euler) * (thrust / model.vehicle.mass);
+      achievable.z() -= model.vehicle.gravity;
+      in.saturation = data.position_output.U - achievable;
+    } else {
+      in.saturation.setZero();
+    }
   }
   report.finite = data.state.allFinite() && data.position_output.U.allFinite() &&
                   data.position_output.D_hat.allFinite() && std::isfinite(data.input.thrust) &&

@@ -32,6 +32,14 @@ template <class Scalar> struct PositionLoopInput {
   Vec3<Scalar> position = Vec3<Scalar>::Zero();   ///< xi [m]
   Vec3<Scalar> velocity = Vec3<Scalar>::Zero();   ///< xi_dot [m/s]
   TranslationalReference<Scalar> reference;
+  /// Feedback from the plant side, for estimators that need it (estimator.hpp); the closed
+  /// loop fills it, a user calling update() by hand may leave it (then applied_valid = false):
+  /// the acceleration the vehicle was given over the last step (thrust along the body z axis
+  /// over the nominal mass, minus g), and U minus what the vehicle could give (zero unless
+  /// the thrust was clamped) [m/s^2].
+  Vec3<Scalar> applied_acceleration = Vec3<Scalar>::Zero();
+  Vec3<Scalar> saturation = Vec3<Scalar>::Zero();
+  bool applied_valid = false;
 };
 
 enum class ControlStatus {

@@ -14,25 +14,28 @@ template <class Scalar> struct RbfBsmcParams {
   RbfParams<Scalar> rbf;
 };
 
-template <class Scalar_, int Neurons = Eigen::Dynamic> struct RbfBsmcController {
+/// The paper's RBF network as an estimator (estimator.hpp): Algorithm 1 exactly as
+/// rbf_estimator.hpp implements it.
+template <class Scalar_, int Neurons = Eigen::Dynamic> struct PaperRbfEstimator {
   using Scalar = Scalar_;
-  using Params = RbfBsmcParams<Scalar>;
+  using Params = RbfParams<Scalar>;
   using State = RbfState<Scalar, Neurons>;
-  static constexpr bool has_estimator = true;
-  static constexpr const char* name = "rbf_bsmc";
+  static constexpr bool has_estimate = true;
+  static constexpr const char* controller_name = "rbf_bsmc";
 
   /// Draws the initial weights from `seed` (uniform mode).
-  static State init(const Params& p, std::uint64_t seed) { return rbfInit<Scalar, Neurons>(p.rbf, seed); }
-
-  static void update(const Params& p, State& st, const PositionLoopInput<Scalar>& in,
-                     PositionLoopOutput<Scalar>& out) {
-    out.s = bsmcSurface(p.position, in);
-    out.D_hat = rbfUpdate(p.rbf, st, in.position, in.velocity, out.s);
-    out.U = bsmcControl(p.position, in, out.s, out.D_hat);
-    out.status = ControlStatus::ok;
-    out.iterations = 0;
+  static State init(const Params& p, std::uint64_t seed) { return rbfInit<Scalar, Neurons>(p, seed); }
+  static Vec3<Scalar> update(const Params& p, State& st, const EstimatorInput<Scalar>& in) {
+    return rbfUpdate(p, st, in.position, in.velocity, in.s);
   }
+  static void commit(const Params&, State&, const Vec3<Scalar>&) {}
 };
+
+template <class Scalar> const RbfParams<Scalar>& bsmcEstimatorParams(const RbfBsmcParams<Scalar>& p) { return p.rbf; }
+
+/// RBF-BSMC: BSMC with the paper's RBF estimate.
+template <class Scalar, int Neurons = Eigen::Dynamic>
+using RbfBsmcController = BsmcWithEstimator<Scalar, PaperRbfEstimator<Scalar, Neurons>, RbfBsmcParams<Scalar>>;
 
 using RbfBsmcd = RbfBsmcController<double>;
 using RbfBsmcf = RbfBsmcController<float>;
