@@ -21,11 +21,18 @@ using formation::testing::scenario1Wind;
 
 // One closed-loop step (reference + controller + converter + attitude + RK4 plant), the
 // Scenario 1 spiral and wind, commanded coupling; the clock wraps every 20 s of sim time.
-template <class C> void BM_ClosedLoopStep(benchmark::State& state) {
+// `robust`: the saturation-aware inner loop with thrust limits (gains.attitude.design: robust).
+template <class C, bool robust = false> void BM_ClosedLoopStep(benchmark::State& state) {
   UavModel<C> model;
   model.vehicle.mass = 1.0;
   model.vehicle.inertia = V3(0.01, 0.01, 0.02);
   model.plant.attitude_coupling = AttitudeCoupling::commanded;
+  if (robust) {
+    model.attitude.design = AttitudeDesign::robust;
+    model.plant.limit_thrust = true;
+    model.plant.thrust_max = 4 * model.vehicle.mass * model.vehicle.gravity;
+  }
+  deriveDefaults(model);  // the robust RBF's and the observer's derived values; no-op for the others
   SpiralTrajectory<double> leader;
   leader.yaw_offset = M_PI / 2;
   const Wind<double> wind = scenario1Wind();
@@ -51,6 +58,12 @@ BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcController<double, 50>);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, BsmcPositionController<double>);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, SmcPositionController<double>);
 BENCHMARK_TEMPLATE(BM_ClosedLoopStep, MpcPositionController<double>);
+// rbf_bsmc_robust against rbf_bsmc (issue 10's budget: at most 1.5x), same model, same run.
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcRobustController<double>);
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, BsmcDobController<double>);
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcController<double>, true);
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, RbfBsmcRobustController<double>, true);
+BENCHMARK_TEMPLATE(BM_ClosedLoopStep, BsmcDobController<double>, true);
 
 #ifdef FORMATION_SOURCE_DIR_BENCH
 // A whole config/scenario1.yaml run, traces kept, as formation_sim does it (without writing files).
