@@ -19,6 +19,7 @@
 #include "formation/attitude_control.hpp"
 #include "formation/converter.hpp"
 #include "formation/estimator.hpp"
+#include "formation/ground.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/quadrotor.hpp"
 #include "formation/robust_attitude.hpp"
@@ -32,6 +33,7 @@ template <class Controller> struct UavModel {
   PlantOptions<Scalar> plant;                 ///< coupling, thrust limits, substeps, integrator
   AttitudeGains<Scalar> attitude;             ///< defaults: paper Table 2
   typename Controller::Params position;       ///< the position controller's parameters
+  GroundParams<Scalar> ground;                ///< ground contact (off by default), ground.hpp
   Scalar dt = Scalar(0.01);                   ///< position-loop step [s]
 };
 
@@ -55,6 +57,8 @@ struct StepReport {
   ConverterStatus converter = ConverterStatus::ok;
   ControlStatus control = ControlStatus::ok;
   bool thrust_limited = false;                           ///< thrust was clamped at some substep
+  bool ground_crash = false;   ///< reached the ground faster than model.ground.crash_speed
+  double impact_speed = 0;     ///< [m/s] the crash's touch-down speed (when ground_crash)
 };
 
 /// What an estimator derives its defaults from, for this model (estimator.hpp).
@@ -161,6 +165,11 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
                                       data.state.euler_rate, ref)
                : bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
     integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
+    const GroundContact<Scalar> contact = applyGround(model.ground, data.state.position, data.state.velocity);
+    if (contact.crash && !report.ground_crash) {
+      report.ground_crash = true;
+      report.impact_speed = static_cast<double>(contact.impact_speed);
+    }
   }
   // Feedback for the next step's estimator (PositionLoopInput): the acceleration the thrust
   // gave along the body z axis that drives the translation, and the clamped part of U.
