@@ -12,6 +12,10 @@
 /// stage. With `AttitudeCoupling::commanded` the translational dynamics are driven by the
 /// converter's commanded angles and thrust (the authors' wiring): xi_dd = U + d/m exactly
 /// when thrust is unlimited; the attitude loop then runs beside it without touching position.
+///
+/// The physical plant (physical_plant.hpp: rigid body, rotors, drag, air-velocity wind and
+/// turbulence, model mismatch), the sensors (sensors.hpp: noise, delay) and the tilt limit
+/// (converter.hpp) join in only when set; with none set the step is the one above, bit for bit.
 
 #include <cmath>
 #include <cstdint>
@@ -20,6 +24,7 @@
 #include "formation/converter.hpp"
 #include "formation/estimator.hpp"
 #include "formation/ground.hpp"
+#include "formation/physical_plant.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/quadrotor.hpp"
 #include "formation/robust_attitude.hpp"
@@ -35,6 +40,11 @@ template <class Controller> struct UavModel {
   typename Controller::Params position;       ///< the position controller's parameters
   GroundParams<Scalar> ground;                ///< ground contact (off by default), ground.hpp
   Scalar dt = Scalar(0.01);                   ///< position-loop step [s]
+  SensorParams<Scalar> sensors;               ///< default: the exact state, no delay
+  Wind<Scalar> air;                           ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
+
+  /// Whether the physical plant (rather than eq. 2 as is) is simulated.
+  bool physical() const { return plant.physical() || !air.components.empty(); }
 };
 
 template <class Controller> struct UavData {
@@ -48,7 +58,8 @@ template <class Controller> struct UavData {
   PositionLoopOutput<Scalar> position_output;
   AttitudeCommand<Scalar> command;            ///< converter output
   AttitudeReference<Scalar> attitude_reference;  ///< at the last substep
-  QuadrotorInput<Scalar> input;               ///< thrust (after limits) and torques, last substep
+  QuadrotorInput<Scalar> input;               ///< thrust (after limits) and torques, last substep (realised, with rotors)
+  PlantData<Scalar> plant;                    ///< physical plant and sensors (unused when not set)
 };
 
 /// Result of one closed-loop step.
@@ -57,6 +68,8 @@ struct StepReport {
   ConverterStatus converter = ConverterStatus::ok;
   ControlStatus control = ControlStatus::ok;
   bool thrust_limited = false;                           ///< thrust was clamped at some substep
+  bool tilt_limited = false;                             ///< the converter's tilt limit changed the demand
+  bool rotor_saturated = false;                          ///< a rotor saturated at some substep
   bool ground_crash = false;   ///< reached the ground faster than model.ground.crash_speed
   double impact_speed = 0;     ///< [m/s] the crash's touch-down speed (when ground_crash)
 };
@@ -69,9 +82,10 @@ template <class Controller> LoopContext<typename Controller::Scalar> loopContext
   c.attitude_bandwidth = attitudeBandwidth(model.attitude, model.dt / Scalar(model.plant.attitude_substeps));
   c.gravity = model.vehicle.gravity;
   c.mass = model.vehicle.mass;
-  c.limit_thrust = model.plant.limit_thrust;
-  c.thrust_min = model.plant.thrust_min;
-  c.thrust_max = model.plant.thrust_max;
+  c.limit_thrust = model.plant.limit_thrust || model.plant.has_rotors;
+  c.thrust_min = model.plant.limit_thrust ? model.plant.thrust_min : Scalar(0);
+  c.thrust_max = model.plant.thrustCeiling();
+  c.max_tilt = model.vehicle.hasTiltLimit() ? model.vehicle.max_tilt : Scalar(0);
   return c;
 }
 
@@ -98,16 +112,27 @@ template <class Controller> void deriveDefaults(UavModel<Controller>& model) {
   detail::deriveParams(model.position, loopContext(model), 0);
 }
 
-/// Sets up the data for `initial` state; `seed` feeds the controller's random choices.
+/// Sets up the data for `initial` state; `seed` feeds the controller's random choices and,
+/// unless `plant_seed` is given, the turbulence and the sensor noise (the simulation passes
+/// the UAV's seed for both, so every controller meets the same gusts and noise).
 template <class Controller>
 UavData<Controller> makeUavData(const UavModel<Controller>& model,
                                 const QuadrotorState<typename Controller::Scalar>& initial, std::uint64_t seed) {
+  return makeUavData(model, initial, seed, seed);
+}
+
+template <class Controller>
+UavData<Controller> makeUavData(const UavModel<Controller>& model,
+                                const QuadrotorState<typename Controller::Scalar>& initial, std::uint64_t seed,
+                                std::uint64_t plant_seed) {
   using Scalar = typename Controller::Scalar;
   UavData<Controller> data;
   data.state = initial;
   data.controller = Controller::init(model.position, seed);
   const Scalar h = model.dt / Scalar(model.plant.attitude_substeps);
   data.filter_model = CommandFilterModel<Scalar>::make(model.attitude.filter_frequency, h);
+  if (model.physical() || model.sensors.enabled())
+    resetPlantData(data.plant, model.vehicle, model.plant, model.air, model.sensors, h, initial, plant_seed);
   return data;
 }
 
@@ -122,21 +147,32 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
 
   // Position loop (eqs. 5-15) with its estimator.
   PositionLoopInput<Scalar>& in = data.position_input;
+  const bool sensing = model.sensors.enabled();
+  if (sensing) {
+    data.plant.sensors.push(data.state);
+    data.plant.sensors.measureTranslation(model.sensors);
+  }
+  const QuadrotorState<Scalar>& seen = sensing ? data.plant.sensors.measured : data.state;
   in.t = t;
   in.dt = model.dt;
-  in.position = data.state.position;
-  in.velocity = data.state.velocity;
+  in.position = seen.position;
+  in.velocity = seen.velocity;
   in.reference = reference.translation;
   Controller::update(model.position, data.controller, in, data.position_output);
   report.control = data.position_output.status;
 
   // Converter (eq. 19).
-  // The robust design converts at the vehicle's own heading (tilt first, yaw second: the
-  // thrust direction is right even while the yaw, which has the least torque, lags its
-  // reference; robust_attitude.hpp), and tracks the reference yaw beside it.
+  // The robust design converts at the vehicle's own (measured) heading (tilt first, yaw
+  // second: the thrust direction is right even while the yaw, which has the least torque, lags
+  // its reference; robust_attitude.hpp), and tracks the reference yaw beside it.
   const bool robust = model.attitude.design == AttitudeDesign::robust;
-  data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U,
-                                   robust ? data.state.euler.z() : reference.yaw);
+  const Scalar heading = robust ? Scalar(seen.euler.z()) : reference.yaw;
+  if (model.vehicle.hasTiltLimit())
+    data.command = convertToAttitudeTiltLimited(model.vehicle.mass, model.vehicle.gravity, data.position_output.U,
+                                                heading, model.vehicle.max_tilt, model.plant.thrustCeiling(),
+                                                report.tilt_limited);
+  else
+    data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U, heading);
   report.converter = data.command.status;
   const Scalar thrust = model.plant.clampThrust(data.command.thrust);
   report.thrust_limited = thrust != data.command.thrust;
@@ -145,6 +181,7 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   // Attitude loop (eqs. 20-29) and plant (eq. 2) at the substep.
   const int n = model.plant.attitude_substeps;
   const Scalar h = model.dt / Scalar(n);
+  const bool physical = model.physical();
   AttitudeReference<Scalar>& ref = data.attitude_reference;
   const TorqueAuthority<Scalar> authority =
       robust ? torqueAuthority(model.vehicle, model.plant, thrust) : TorqueAuthority<Scalar>{};
@@ -159,12 +196,20 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
     ref.rate.z() = reference.yaw_rate + reference.yaw_acceleration * tau;
     ref.acceleration.z() = reference.yaw_acceleration;
 
+    if (sensing) {
+      if (k > 0) data.plant.sensors.push(data.state);
+      data.plant.sensors.measureAttitude(model.sensors);
+    }
     data.input.thrust = thrust;
     data.input.torque =
-        robust ? robustAttitudeTorque(model.attitude, authority, h, model.vehicle.inertia, data.state.euler,
-                                      data.state.euler_rate, ref)
-               : bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, data.state.euler, data.state.euler_rate, ref);
-    integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
+        robust ? robustAttitudeTorque(model.attitude, authority, h, model.vehicle.inertia, seen.euler, seen.euler_rate,
+                                      ref)
+               : bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, seen.euler, seen.euler_rate, ref);
+    if (physical)
+      report.rotor_saturated |= physicalPlantSubstep(model.vehicle, model.plant, model.air, data.plant, data.state,
+                                                     data.input, commanded_euler, wind, t + tau, h, k == 0);
+    else
+      integratePlant(model.vehicle, model.plant, data.state, data.input, commanded_euler, wind, t + tau, h);
     const GroundContact<Scalar> contact = applyGround(model.ground, data.state.position, data.state.velocity);
     if (contact.crash && !report.ground_crash) {
       report.ground_crash = true;
@@ -175,12 +220,12 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   // gave along the body z axis that drives the translation, and the clamped part of U.
   {
     const bool commanded = model.plant.attitude_coupling == AttitudeCoupling::commanded;
-    Vec3<Scalar> a = thrustDirection(commanded ? commanded_euler : Vec3<Scalar>(data.state.euler)) *
-                     (thrust / model.vehicle.mass);
+    Vec3<Scalar> a = thrustDirection(commanded ? commanded_euler : Vec3<Scalar>(seen.euler)) *
+                     (data.input.thrust / model.vehicle.mass);
     a.z() -= model.vehicle.gravity;
     in.applied_acceleration = a;
     in.applied_valid = true;
-    if (report.thrust_limited) {
+    if (report.thrust_limited || report.tilt_limited) {
       Vec3<Scalar> achievable = thrustDirection(commanded_euler) * (thrust / model.vehicle.mass);
       achievable.z() -= model.vehicle.gravity;
       in.saturation = data.position_output.U - achievable;

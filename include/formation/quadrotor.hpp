@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 
+#include "formation/rotors.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
@@ -21,7 +22,12 @@ template <class Scalar> struct QuadrotorParams {
   Scalar mass = Scalar(0.68);     ///< m [kg]
   Scalar gravity = Scalar(9.81);  ///< g [m/s^2]
   Vec3<Scalar> inertia = Vec3<Scalar>(Scalar(0.007), Scalar(0.007), Scalar(0.012));  ///< Ix, Iy, Iz [kg m^2]
-  Scalar arm_length = Scalar(0.17);  ///< l [m] (not used by eq. 2, kept for allocation / reporting)
+  Scalar arm_length = Scalar(0.17);  ///< l [m] (not used by eq. 2; the rotors' arm, plant.rotors)
+  /// Tilt limit [rad] every converter keeps the commanded attitude within (converter.hpp,
+  /// convertToAttitudeTiltLimited); infinity: none.
+  Scalar max_tilt = std::numeric_limits<Scalar>::infinity();
+
+  bool hasTiltLimit() const { return max_tilt < std::numeric_limits<Scalar>::infinity(); }
 };
 
 /// State of one vehicle: position, velocity, Euler angles (roll, pitch, yaw) and their rates.
@@ -50,14 +56,24 @@ template <class Scalar> Vec3<Scalar> thrustDirection(const Vec3<Scalar>& euler) 
   return Vec3<Scalar>(cphi * sth * cpsi + sphi * spsi, cphi * sth * spsi - sphi * cpsi, cphi * cth);
 }
 
+/// Translational acceleration of eq. 2 from the thrust term R e3 ft/m already computed
+/// (`thrust_acceleration`) [m/s^2].
+template <class Scalar>
+Vec3<Scalar> translationalAccelerationFromThrust(const QuadrotorParams<Scalar>& p,
+                                                 const NonDeducedT<Vec3<Scalar>>& thrust_acceleration,
+                                                 const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
+  Vec3<Scalar> a = thrust_acceleration + disturbance_force / p.mass;
+  a.z() -= p.gravity;
+  return a;
+}
+
 /// Translational acceleration of eq. 2 for thrust direction given by `euler` [m/s^2].
 template <class Scalar>
 Vec3<Scalar> translationalAcceleration(const QuadrotorParams<Scalar>& p, const NonDeducedT<Vec3<Scalar>>& euler,
                                        NonDeducedT<Scalar> thrust,
                                        const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
-  Vec3<Scalar> a = thrustDirection(euler) * (thrust / p.mass) + disturbance_force / p.mass;
-  a.z() -= p.gravity;
-  return a;
+  return translationalAccelerationFromThrust(p, Vec3<Scalar>(thrustDirection(euler) * (thrust / p.mass)),
+                                             disturbance_force);
 }
 
 /// Rotational acceleration of eq. 2 [rad/s^2].
@@ -79,6 +95,12 @@ enum class AttitudeCoupling {
 
 enum class Integrator { rk4, euler };
 
+/// Rotational dynamics of the simulated vehicle (INTERFACES.md `plant.rotational`).
+enum class RotationalModel {
+  euler,       ///< eq. 2 as printed: Euler-angle accelerations driven by the torques
+  rigid_body,  ///< quaternion attitude, body rates, I w_dot = tau - w x I w (rigid_body.hpp)
+};
+
 /// Plant options. Thrust limits are off unless `limit_thrust`.
 template <class Scalar> struct PlantOptions {
   AttitudeCoupling attitude_coupling = AttitudeCoupling::actual;
@@ -87,6 +109,32 @@ template <class Scalar> struct PlantOptions {
   Scalar thrust_max = Scalar(20);          ///< [N], used when limit_thrust
   int attitude_substeps = 1;               ///< attitude loop + plant run at dt / attitude_substeps
   Integrator integrator = Integrator::rk4;
+  // The physical plant (physical_plant.hpp); every member's default keeps eq. 2 as today.
+  RotationalModel rotational = RotationalModel::euler;
+  bool has_rotors = false;                 ///< rotors with limits and lag (plant.rotors)
+  RotorParams<Scalar> rotors;              ///< used when has_rotors
+  Vec3<Scalar> drag = Vec3<Scalar>::Zero();  ///< linear drag [N s/m], world frame: F = drag * (v_air - v)
+  Scalar mass = 0;                          ///< true mass [kg] when it differs from the vehicle's; 0: the same
+  Vec3<Scalar> inertia = Vec3<Scalar>::Zero();  ///< true Ix, Iy, Iz [kg m^2]; 0: the vehicle's
+
+  /// Whether any physical-plant feature is set (otherwise the plant is eq. 2 exactly as before).
+  bool physical() const {
+    return rotational != RotationalModel::euler || has_rotors || drag.any() || mass > 0 || inertia.any();
+  }
+  /// The simulated vehicle: `vehicle` with the true mass and inertia where they are set.
+  QuadrotorParams<Scalar> trueVehicle(const QuadrotorParams<Scalar>& vehicle) const {
+    QuadrotorParams<Scalar> v = vehicle;
+    if (mass > 0) v.mass = mass;
+    if (inertia.any()) v.inertia = inertia;
+    return v;
+  }
+  /// The largest total thrust the plant can give [N] (thrust limits, rotors), infinity if none.
+  Scalar thrustCeiling() const {
+    Scalar c = std::numeric_limits<Scalar>::infinity();
+    if (limit_thrust) c = std::min(c, thrust_max);
+    if (has_rotors) c = std::min(c, rotors.maxCollective());
+    return c;
+  }
 
   Scalar clampThrust(Scalar ft) const { return limit_thrust ? std::clamp(ft, thrust_min, thrust_max) : ft; }
 };
@@ -119,23 +167,37 @@ QuadrotorState<Scalar> addScaled(const QuadrotorState<Scalar>& x, Scalar h, cons
 /// Advances the plant by h with the input held (zero-order hold) and the disturbance force
 /// evaluated at each integrator stage: `wind(t)` returns a force [N] in the world frame.
 /// `commanded_euler` is used for the translational dynamics when the coupling is `commanded`.
+///
+/// What does not change between the stages is computed once (the same numbers, bit for bit,
+/// as evaluating stateDerivative at every stage): with commanded coupling the thrust term
+/// R(commanded) e3 ft/m (six trigonometric functions), and RK4's two midpoint stages share
+/// one wind evaluation at t + h/2 (`wind` is a function of time).
 template <class Scalar, class WindFn>
 void integratePlant(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>& options, QuadrotorState<Scalar>& x,
                     const QuadrotorInput<Scalar>& u, const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
                     NonDeducedT<Scalar> t, NonDeducedT<Scalar> h) {
   const bool commanded = options.attitude_coupling == AttitudeCoupling::commanded;
-  auto f = [&](const QuadrotorState<Scalar>& s, Scalar ts) {
-    return stateDerivative(p, s, u, commanded ? commanded_euler : s.euler, Vec3<Scalar>(wind(ts)));
+  const Vec3<Scalar> commanded_thrust = commanded ? Vec3<Scalar>(thrustDirection(commanded_euler) * (u.thrust / p.mass))
+                                                  : Vec3<Scalar>::Zero();
+  auto f = [&](const QuadrotorState<Scalar>& s, const Vec3<Scalar>& force) {
+    QuadrotorState<Scalar> dx;
+    dx.position = s.velocity;
+    dx.velocity = commanded ? translationalAccelerationFromThrust(p, commanded_thrust, force)
+                            : translationalAcceleration(p, s.euler, u.thrust, force);
+    dx.euler = s.euler_rate;
+    dx.euler_rate = rotationalAcceleration(p, s.euler_rate, u.torque);
+    return dx;
   };
   if (options.integrator == Integrator::euler) {
-    x = addScaled(x, h, f(x, t));
+    x = addScaled(x, h, f(x, Vec3<Scalar>(wind(t))));
     return;
   }
   const Scalar half = h / 2;
-  const QuadrotorState<Scalar> k1 = f(x, t);
-  const QuadrotorState<Scalar> k2 = f(addScaled(x, half, k1), t + half);
-  const QuadrotorState<Scalar> k3 = f(addScaled(x, half, k2), t + half);
-  const QuadrotorState<Scalar> k4 = f(addScaled(x, h, k3), t + h);
+  const Vec3<Scalar> wind_half(wind(t + half));
+  const QuadrotorState<Scalar> k1 = f(x, Vec3<Scalar>(wind(t)));
+  const QuadrotorState<Scalar> k2 = f(addScaled(x, half, k1), wind_half);
+  const QuadrotorState<Scalar> k3 = f(addScaled(x, half, k2), wind_half);
+  const QuadrotorState<Scalar> k4 = f(addScaled(x, h, k3), Vec3<Scalar>(wind(t + h)));
   const Scalar w = h / 6;
   x.position += w * (k1.position + 2 * k2.position + 2 * k3.position + k4.position);
   x.velocity += w * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);

@@ -44,8 +44,9 @@ template <class Scalar> struct TorqueAuthority {
 /// moment constant of RotorS (rotors_description, hummingbird.xacro: 0.016).
 template <class Scalar> constexpr Scalar kDefaultYawTorqueRatio = Scalar(0.016);
 
-/// What four equal rotors can give around `thrust` [N] when only the total thrust limits and
-/// the arm length are known (plus configuration, the conservative one: roll and pitch torque
+/// What the rotors can give around `thrust` [N]: from `plant.rotors` when present (its
+/// torqueAuthority, floored at a quarter of each rotor's range), else, when only the total
+/// thrust limits and the arm length are known, from four equal rotors (plus configuration, the conservative one: roll and pitch torque
 /// 2 l d, yaw 4 kappa d for a differential rotor thrust d). d is the room each rotor has
 /// around its share of the thrust, never less than a quarter of its range: near the thrust
 /// limits attitude keeps authority and the collective thrust gives way (flight stacks'
@@ -54,6 +55,10 @@ template <class Scalar>
 TorqueAuthority<Scalar> torqueAuthority(const QuadrotorParams<Scalar>& v, const PlantOptions<Scalar>& p,
                                         NonDeducedT<Scalar> thrust) {
   TorqueAuthority<Scalar> a;
+  if (p.has_rotors) {  // the rotors' own geometry and limits (rotors.hpp), with the same floor
+    a.max = p.rotors.torqueAuthority(thrust).cwiseMax(p.rotors.torqueAuthority(p.rotors.max_thrust));
+    return a;
+  }
   if (!p.limit_thrust) return a;
   const Scalar f_max = p.thrust_max / 4, f_min = std::max(p.thrust_min, Scalar(0)) / 4;
   const Scalar f0 = std::clamp(thrust / 4, f_min, f_max);
