@@ -317,7 +317,7 @@ BatchSpec loadBatchFromText(const std::string& text, const std::string& path, st
     if (const YAML::Node c = root["controllers"]) {
       if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
       spec.controllers.clear();
-      const auto& known = knownControllers();
+      const auto& known = allControllers();
       for (std::size_t i = 0; i < c.size(); ++i) {
         const std::string key = "controllers[" + std::to_string(i) + "]";
         const std::string name = r.string(c[i], key);

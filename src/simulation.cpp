@@ -34,6 +34,12 @@ template <> SmcPositionController<double>::Params controllerParams<SmcPositionCo
 template <> MpcPositionController<double>::Params controllerParams<MpcPositionController<double>>(const Scenario& s) {
   return s.mpc;
 }
+template <> RbfBsmcRobustController<double>::Params controllerParams<RbfBsmcRobustController<double>>(const Scenario& s) {
+  return {s.position_gains, s.rbf_robust};
+}
+template <> BsmcDobController<double>::Params controllerParams<BsmcDobController<double>>(const Scenario& s) {
+  return {s.position_gains, s.dob};
+}
 
 template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces, SampleSink* sink) {
   UavModel<C> model;
@@ -44,6 +50,7 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   model.dt = s.dt;
   model.ground = s.ground;
   model.sensors = s.sensors;
+  deriveDefaults(model);  // the robust RBF's and the observer's "derive" values
 
   const LeaderTrajectory<double> leader = s.leader.build();
   const Wind<double> wind{s.wind};  // its force components (operator() leaves air velocity out)
@@ -153,6 +160,8 @@ UavRun dispatch(const Scenario& s, const std::string& controller, std::size_t ua
   if (controller == "bsmc") return fly<BsmcPositionController<double>>(s, uav, keep_traces, sink);
   if (controller == "smc") return fly<SmcPositionController<double>>(s, uav, keep_traces, sink);
   if (controller == "mpc") return fly<MpcPositionController<double>>(s, uav, keep_traces, sink);
+  if (controller == "rbf_bsmc_robust") return fly<RbfBsmcRobustController<double>>(s, uav, keep_traces, sink);
+  if (controller == "bsmc_dob") return fly<BsmcDobController<double>>(s, uav, keep_traces, sink);
   throw std::invalid_argument("unknown controller '" + controller + "'");
 }
 }  // namespace

@@ -80,11 +80,17 @@ template <class C> void setAllFeatures(UavModel<C>& model) {
   model.air.components = {v, d};
 }
 
-template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling, bool all_features = false) {
+template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling, bool all_features = false, bool robust = false) {
   UavModel<C> model;
   model.plant.attitude_coupling = coupling;
   model.plant.attitude_substeps = 2;
   if (all_features) setAllFeatures(model);
+  if (robust) {  // the saturation-aware inner loop, thrust limits, derived estimator values
+    model.attitude.design = AttitudeDesign::robust;
+    model.plant.limit_thrust = true;
+    model.plant.thrust_max = 2 * model.vehicle.mass * model.vehicle.gravity;
+    deriveDefaults(model);
+  }
   QuadrotorState<double> x0;
   x0.position = V3(1, 2, 3);
   auto data = makeUavData(model, x0, 7);
@@ -115,6 +121,11 @@ TEST_CASE("closed-loop step allocates nothing", "[allocation]") {
   for (auto coupling : {AttitudeCoupling::commanded, AttitudeCoupling::actual}) {
     CHECK(allocationsIn1000Steps<RbfBsmcController<double>>(coupling) == 0);
     CHECK(allocationsIn1000Steps<BsmcPositionController<double>>(coupling) == 0);
+    CHECK(allocationsIn1000Steps<RbfBsmcRobustController<double>>(coupling) == 0);
+    CHECK(allocationsIn1000Steps<BsmcDobController<double>>(coupling) == 0);
+    CHECK(allocationsIn1000Steps<RbfBsmcRobustController<double>>(coupling, false, true) == 0);
+    CHECK(allocationsIn1000Steps<BsmcDobController<double>>(coupling, false, true) == 0);
+    CHECK(allocationsIn1000Steps<SmcPositionController<double>>(coupling, false, true) == 0);
   }
 }
 
@@ -123,6 +134,9 @@ TEST_CASE("closed-loop step with every physical-plant feature allocates nothing"
     CHECK(allocationsIn1000Steps<RbfBsmcController<double>>(coupling, true) == 0);
     CHECK(allocationsIn1000Steps<BsmcPositionController<double>>(coupling, true) == 0);
     CHECK(allocationsIn1000Steps<MpcPositionController<double>>(coupling, true) == 0);
+    // with the saturation-aware inner loop and the robust estimators (issue 10)
+    CHECK(allocationsIn1000Steps<RbfBsmcRobustController<double>>(coupling, true, true) == 0);
+    CHECK(allocationsIn1000Steps<BsmcDobController<double>>(coupling, true, true) == 0);
   }
 }
 

@@ -22,10 +22,12 @@
 
 #include "formation/attitude_control.hpp"
 #include "formation/converter.hpp"
+#include "formation/estimator.hpp"
 #include "formation/ground.hpp"
 #include "formation/physical_plant.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/quadrotor.hpp"
+#include "formation/robust_attitude.hpp"
 #include "formation/virtual_leader.hpp"
 
 namespace formation {
@@ -71,6 +73,44 @@ struct StepReport {
   bool ground_crash = false;   ///< reached the ground faster than model.ground.crash_speed
   double impact_speed = 0;     ///< [m/s] the crash's touch-down speed (when ground_crash)
 };
+
+/// What an estimator derives its defaults from, for this model (estimator.hpp).
+template <class Controller> LoopContext<typename Controller::Scalar> loopContext(const UavModel<Controller>& model) {
+  using Scalar = typename Controller::Scalar;
+  LoopContext<Scalar> c;
+  c.dt = model.dt;
+  c.attitude_bandwidth = attitudeBandwidth(model.attitude, model.dt / Scalar(model.plant.attitude_substeps));
+  c.gravity = model.vehicle.gravity;
+  c.mass = model.vehicle.mass;
+  c.limit_thrust = model.plant.limit_thrust || model.plant.has_rotors;
+  c.thrust_min = model.plant.limit_thrust ? model.plant.thrust_min : Scalar(0);
+  c.thrust_max = model.plant.thrustCeiling();
+  c.max_tilt = model.vehicle.hasTiltLimit() ? model.vehicle.max_tilt : Scalar(0);
+  return c;
+}
+
+namespace detail {
+template <class P> auto applyBoundaryLayer(P& p, int) -> decltype(p.estimator.boundary_layer, void()) {
+  p.position.epsilon = p.estimator.boundary_layer;
+}
+template <class P> void applyBoundaryLayer(P&, long) {}
+template <class P, class C> auto deriveParams(P& p, C c, int) -> decltype(p.estimator.derive(c), void()) {
+  c.c1 = p.position.c1;
+  c.c2 = p.position.c2;
+  p.estimator.derive(c);
+  applyBoundaryLayer(p, 0);
+}
+template <class P, class C> void deriveParams(P&, const C&, long) {}
+}  // namespace detail
+
+/// Fills the parameters that a controller derives from the loops and the vehicle (the
+/// robust RBF's and the observer's bandwidth, bound, leakage and boundary layer: every value
+/// left at its "derive" default; an estimator's `boundary_layer` replaces the position loop's
+/// epsilon). A no-op for controllers that derive nothing. Call it after setting
+/// the vehicle, plant, attitude gains and dt, before makeUavData.
+template <class Controller> void deriveDefaults(UavModel<Controller>& model) {
+  detail::deriveParams(model.position, loopContext(model), 0);
+}
 
 /// Sets up the data for `initial` state; `seed` feeds the controller's random choices and,
 /// unless `plant_seed` is given, the turbulence and the sensor noise (the simulation passes
@@ -122,12 +162,17 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   report.control = data.position_output.status;
 
   // Converter (eq. 19).
+  // The robust design converts at the vehicle's own (measured) heading (tilt first, yaw
+  // second: the thrust direction is right even while the yaw, which has the least torque, lags
+  // its reference; robust_attitude.hpp), and tracks the reference yaw beside it.
+  const bool robust = model.attitude.design == AttitudeDesign::robust;
+  const Scalar heading = robust ? Scalar(seen.euler.z()) : reference.yaw;
   if (model.vehicle.hasTiltLimit())
     data.command = convertToAttitudeTiltLimited(model.vehicle.mass, model.vehicle.gravity, data.position_output.U,
-                                                reference.yaw, model.vehicle.max_tilt, model.plant.thrustCeiling(),
+                                                heading, model.vehicle.max_tilt, model.plant.thrustCeiling(),
                                                 report.tilt_limited);
   else
-    data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U, reference.yaw);
+    data.command = convertToAttitude(model.vehicle.mass, model.vehicle.gravity, data.position_output.U, heading);
   report.converter = data.command.status;
   const Scalar thrust = model.plant.clampThrust(data.command.thrust);
   report.thrust_limited = thrust != data.command.thrust;
@@ -138,6 +183,8 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   const Scalar h = model.dt / Scalar(n);
   const bool physical = model.physical();
   AttitudeReference<Scalar>& ref = data.attitude_reference;
+  const TorqueAuthority<Scalar> authority =
+      robust ? torqueAuthority(model.vehicle, model.plant, thrust) : TorqueAuthority<Scalar>{};
   for (int k = 0; k < n; ++k) {
     const Scalar tau = h * Scalar(k);
     commandFilterStep(data.filter_model, data.filter_phi, data.command.phi, ref.angle.x(), ref.rate.x(),
@@ -154,7 +201,10 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
       data.plant.sensors.measureAttitude(model.sensors);
     }
     data.input.thrust = thrust;
-    data.input.torque = bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, seen.euler, seen.euler_rate, ref);
+    data.input.torque =
+        robust ? robustAttitudeTorque(model.attitude, authority, h, model.vehicle.inertia, seen.euler, seen.euler_rate,
+                                      ref)
+               : bsmcAttitudeTorque(model.attitude, model.vehicle.inertia, seen.euler, seen.euler_rate, ref);
     if (physical)
       report.rotor_saturated |= physicalPlantSubstep(model.vehicle, model.plant, model.air, data.plant, data.state,
                                                      data.input, commanded_euler, wind, t + tau, h, k == 0);
@@ -164,6 +214,23 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
     if (contact.crash && !report.ground_crash) {
       report.ground_crash = true;
       report.impact_speed = static_cast<double>(contact.impact_speed);
+    }
+  }
+  // Feedback for the next step's estimator (PositionLoopInput): the acceleration the thrust
+  // gave along the body z axis that drives the translation, and the clamped part of U.
+  {
+    const bool commanded = model.plant.attitude_coupling == AttitudeCoupling::commanded;
+    Vec3<Scalar> a = thrustDirection(commanded ? commanded_euler : Vec3<Scalar>(seen.euler)) *
+                     (data.input.thrust / model.vehicle.mass);
+    a.z() -= model.vehicle.gravity;
+    in.applied_acceleration = a;
+    in.applied_valid = true;
+    if (report.thrust_limited || report.tilt_limited) {
+      Vec3<Scalar> achievable = thrustDirection(commanded_euler) * (thrust / model.vehicle.mass);
+      achievable.z() -= model.vehicle.gravity;
+      in.saturation = data.position_output.U - achievable;
+    } else {
+      in.saturation.setZero();
     }
   }
   report.finite = data.state.allFinite() && data.position_output.U.allFinite() &&
