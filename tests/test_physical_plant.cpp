@@ -386,3 +386,44 @@ TEST_CASE("closed loop with every feature of the physical plant converges on a h
   }
   CHECK((data.state.position - V3(0, 0, 2)).norm() < 0.1);
 }
+
+TEST_CASE("the physical plant in single precision holds a hover like the double one", "[physical][float]") {
+  using V3f = Vec3<float>;
+  auto run = [](auto scalar) {
+    using S = decltype(scalar);
+    using V = Vec3<S>;
+    UavModel<BsmcPositionController<S>> model;
+    model.plant.attitude_substeps = 5;
+    model.plant.rotational = RotationalModel::rigid_body;
+    model.plant.has_rotors = true;
+    model.plant.rotors.time_constant = S(0.0125);
+    model.plant.drag = V(S(0.14), S(0.14), S(0.07));
+    model.vehicle.max_tilt = S(0.6);
+    model.sensors.delay = S(0.004);
+    WindComponent<S> c;
+    c.kind = WindKind::velocity;
+    c.amplitude = V(2, 0, 0);
+    WindComponent<S> d;
+    d.type = WindType::dryden;
+    d.kind = WindKind::velocity;
+    d.dryden.sigma = V(S(0.3), S(0.3), S(0.1));
+    model.air.components = {c, d};
+    QuadrotorState<S> x0;
+    x0.position = V(S(0.2), S(-0.2), S(1.8));
+    auto data = makeUavData(model, x0, 5);
+    HoverTrajectory<S> hover;
+    hover.position = V(0, 0, 2);
+    for (int k = 0; k < 1000; ++k) {
+      const S t = S(k) * model.dt;
+      step(model, data, followerReference(hover(t), V::Zero()), NoWind<S>{}, t);
+    }
+    return (data.state.position - V(0, 0, 2)).norm();
+  };
+  const float ef = run(0.0f);
+  const double ed = run(0.0);
+  INFO("|e| at 10 s: float " << ef << ", double " << ed);
+  CHECK(std::isfinite(ef));
+  CHECK(ef < 0.3f);
+  CHECK(std::abs(double(ef) - ed) < 0.05);
+  (void)V3f::Zero();
+}
