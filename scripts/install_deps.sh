@@ -9,7 +9,7 @@
 set -euo pipefail
 
 packages=(cmake g++ make libeigen3-dev libyaml-cpp-dev catch2 libbenchmark-dev clang-14 libclang-rt-14-dev strace
-          util-linux ccache)
+          util-linux ccache hyperfine)
 plot=(python3 python3-matplotlib python3-numpy)
 for arg in "$@"; do
   case "$arg" in
