@@ -17,14 +17,22 @@ description: >-
   payload); tilt limit 45 deg (PX4's MPC_TILTMAX_AIR default). Sensors (this project's choice,
   of the order of a motion-capture or GNSS/INS estimate): 1 cm position, 2 cm/s velocity,
   5 mrad angles, 0.02 rad/s rates (one standard deviation), all 10 ms old. Attitude loop and
-  plant at 500 Hz (5 substeps of the 100 Hz position loop). Gains: the project's defaults
-  (paper Table 2, the authors' RBF values); the MPC keeps its default box.
+  plant at 500 Hz (5 substeps of the 100 Hz position loop). Inner loop: the
+  saturation-aware design (gains.attitude.design: robust; bandwidth min(30, 0.1/h) = 30 rad/s at
+  h = 2 ms, torque authority from plant.rotors, tilt limit from vehicle.max_tilt), shared by
+  every controller (issue 10), so the comparison is one of position loops. Controllers: the
+  paper's four, then rbf_bsmc_robust and bsmc_dob. Gains: the project's defaults (paper Table 2,
+  the authors' RBF values; gains.rbf_robust and gains.dob at their derived defaults); the MPC
+  keeps its default box. Nothing is tuned for this file.
 duration: 30.0
 dt: 0.01
 attitude_substeps: 5
 output_dt: 0.05
 seed: 1
 settle_time: 2.0
+controllers: [rbf_bsmc, bsmc, smc, mpc, rbf_bsmc_robust, bsmc_dob]
+gains:
+  attitude: {design: robust}
 vehicle:
   mass: 0.68
   gravity: 9.81
