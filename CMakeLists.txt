@@ -40,8 +40,30 @@ if(FORMATION_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 
+# ---- the Python module `formation` (pybind11 from Debian, Debian's /usr/bin/python3) -------
+# On by default when pybind11 is found; it needs the program's code (FORMATION_BUILD_APPS).
+set(FORMATION_PYTHON_DEFAULT OFF)
+if(FORMATION_IS_TOP_LEVEL AND FORMATION_BUILD_APPS)
+  include(cmake/FormationPython.cmake)
+  formation_find_python(FORMATION_PYTHON_DEFAULT)
+endif()
+option(FORMATION_BUILD_PYTHON "Build the Python module formation (needs pybind11-dev, python3-dev)" ${FORMATION_PYTHON_DEFAULT})
+if(FORMATION_BUILD_PYTHON AND NOT FORMATION_BUILD_APPS)
+  message(FATAL_ERROR "formation: FORMATION_BUILD_PYTHON needs FORMATION_BUILD_APPS (the module wraps the program's code)")
+endif()
+
 if(FORMATION_BUILD_TESTS)
   enable_testing()
+endif()
+if(FORMATION_BUILD_PYTHON)
+  if(NOT COMMAND formation_find_python)
+    include(cmake/FormationPython.cmake)
+  endif()
+  formation_find_python(_formation_python_found REQUIRED)
+  add_subdirectory(python)
+endif()
+
+if(FORMATION_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 

@@ -2,19 +2,23 @@
 # Installs, idempotently, the Debian packages that building, testing, benchmarking and
 # plotting need. Run as root on a fresh Debian machine (CI does), or as a user with sudo.
 #   bash scripts/install_deps.sh              # everything (the figures need python3-matplotlib)
-#   bash scripts/install_deps.sh --no-plot    # only what the C++ build and its tests need
+#   bash scripts/install_deps.sh --no-plot    # without the plotting packages
+#   bash scripts/install_deps.sh --no-python  # without the Python module's packages (pybind11, pytest)
 set -euo pipefail
 
 packages=(cmake g++ make libeigen3-dev libyaml-cpp-dev catch2 libbenchmark-dev)
 plot=(python3 python3-matplotlib python3-numpy)
+# The Python module formation (python/): pybind11 and the headers of Debian's python3, numpy, pytest.
+python=(python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest)
 for arg in "$@"; do
   case "$arg" in
     --no-plot) plot=() ;;
+    --no-python) python=() ;;
     --plot) ;;  # the default; accepted for older instructions
-    *) echo "install_deps.sh: unknown option '$arg' (known: --no-plot)" >&2; exit 2 ;;
+    *) echo "install_deps.sh: unknown option '$arg' (known: --no-plot, --no-python)" >&2; exit 2 ;;
   esac
 done
-packages+=("${plot[@]}")
+packages+=("${plot[@]}" "${python[@]}")
 
 missing=()
 for p in "${packages[@]}"; do

@@ -119,6 +119,10 @@ std::string summaryCsv(const std::vector<UavRun>& runs) {
   return o;
 }
 
+std::vector<std::pair<std::string, std::string>> traceCsvs(const std::vector<UavRun>& runs) {
+  return {{"errors.csv", errorsCsv(runs)}, {"disturbance.csv", disturbanceCsv(runs)}, {"states.csv", statesCsv(runs)}};
+}
+
 namespace {
 std::filesystem::path temporaryName(const std::filesystem::path& path) {
   return path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "simulation.hpp"
@@ -18,6 +19,10 @@ void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std
 
 /// The summary.csv text (also used by the batch runner and the golden tests).
 std::string summaryCsv(const std::vector<UavRun>& runs);
+
+/// The trace files as writeOutputs writes them: (file name, text) for errors.csv,
+/// disturbance.csv and states.csv, in that order (the Python module reads its columns here).
+std::vector<std::pair<std::string, std::string>> traceCsvs(const std::vector<UavRun>& runs);
 
 /// The summary as an aligned table for a terminal.
 void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun>& runs);

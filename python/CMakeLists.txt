@@ -1,0 +1,65 @@
+# The Python module `formation`: a package folder with the pybind11 extension `_core` beside
+# its pure-Python part. In the build tree it is assembled in ${CMAKE_BINARY_DIR}/python, so
+#   PYTHONPATH=build/python /usr/bin/python3 -c "import formation"
+# works after `cmake --build build --target formation_python`.
+
+# The program's code again, compiled position-independent for the shared module (the
+# formation_sim executable keeps its non-PIC copy).
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+file(GLOB FORMATION_PY_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(formation_sim_core_pic STATIC ${FORMATION_PY_CORE_SOURCES})
+set_target_properties(formation_sim_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(formation_sim_core_pic PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formation_sim_core_pic PUBLIC formation::formation yaml-cpp Threads::Threads)
+
+set(FORMATION_PY_DIR ${CMAKE_BINARY_DIR}/python/formation)
+# NO_EXTRAS: no LTO (a serial link of minutes on a shared 2-core machine, and nothing to gain:
+# the hot loops are inlined within each translation unit).
+pybind11_add_module(formation_python_core MODULE NO_EXTRAS
+  src/module.cpp src/library.cpp src/controllers.cpp src/program.cpp)
+set_target_properties(formation_python_core PROPERTIES
+  OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${FORMATION_PY_DIR})
+target_link_libraries(formation_python_core PRIVATE formation_sim_core_pic formation_warnings)
+
+# The pure-Python part, copied next to the extension on every build.
+file(GLOB FORMATION_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/formation/*.py)
+set(FORMATION_PY_COPIES "")
+foreach(f ${FORMATION_PY_FILES})
+  get_filename_component(n ${f} NAME)
+  add_custom_command(OUTPUT ${FORMATION_PY_DIR}/${n}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${FORMATION_PY_DIR}/${n}
+    DEPENDS ${f} VERBATIM)
+  list(APPEND FORMATION_PY_COPIES ${FORMATION_PY_DIR}/${n})
+endforeach()
+add_custom_target(formation_python ALL DEPENDS formation_python_core ${FORMATION_PY_COPIES})
+
+# Install: <prefix>/lib/pythonX.Y/dist-packages/formation for a Debian interpreter (on its
+# sys.path for the prefixes /usr/local and /usr), site-packages otherwise.
+execute_process(COMMAND ${Python_EXECUTABLE} -c "import sys; print('dist-packages' if any(p.endswith('dist-packages') for p in sys.path) else 'site-packages')"
+  OUTPUT_VARIABLE _formation_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT _formation_site)
+  set(_formation_site site-packages)
+endif()
+set(FORMATION_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${_formation_site}"
+  CACHE STRING "Where `cmake --install` puts the Python package formation (relative to the prefix)")
+if(FORMATION_INSTALL)
+  install(TARGETS formation_python_core LIBRARY DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation)
+  install(FILES ${FORMATION_PY_FILES} DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation)
+endif()
+message(STATUS "formation: Python package installs to <prefix>/${FORMATION_PYTHON_INSTALL_DIR}/formation")
+
+# ---- pytest, run by ctest with the same interpreter (skipped with a message without pytest)
+if(FORMATION_BUILD_TESTS)
+  file(GLOB FORMATION_PY_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+  foreach(t ${FORMATION_PY_TESTS})
+    get_filename_component(n ${t} NAME_WE)
+    add_test(NAME python_${n}
+      COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/run_pytest.py ${t}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_${n} PROPERTIES
+      LABELS python TIMEOUT 600 SKIP_RETURN_CODE 77
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORMATION_SIM=$<TARGET_FILE:formation_sim>;FORMATION_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORMATION_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/pytest_work/${n}")
+  endforeach()
+endif()

@@ -1,0 +1,150 @@
+// UavModel / UavData / step for each position controller (closed_loop.hpp), one UAV at a time.
+#include <type_traits>
+
+#include "common.hpp"
+#include "scenario.hpp"
+
+namespace formation::python {
+
+namespace sim = formation::sim;
+
+namespace {
+
+template <class C> typename C::Params scenarioParams(const sim::Scenario& s);
+template <> RbfBsmcd::Params scenarioParams<RbfBsmcd>(const sim::Scenario& s) { return {s.position_gains, s.rbf}; }
+template <> Bsmcd::Params scenarioParams<Bsmcd>(const sim::Scenario& s) { return s.position_gains; }
+template <> Smcd::Params scenarioParams<Smcd>(const sim::Scenario& s) { return s.smc; }
+template <> Mpcd::Params scenarioParams<Mpcd>(const sim::Scenario& s) { return s.mpc; }
+
+/// A Python callable wind: f(t) -> force [N] (3 numbers). Slow (a Python call per integrator
+/// stage); formation.Wind runs in C++.
+struct PyWind {
+  py::function f;
+  Vec3<double> operator()(double t) const { return f(t).cast<Vec3<double>>(); }
+};
+
+template <class C> void bindController(py::module_& m, const std::string& suffix, const char* params_doc) {
+  using Model = UavModel<C>;
+  using Data = UavData<C>;
+  const std::string model_name = "UavModel" + suffix, data_name = "UavData" + suffix;
+  py::class_<Model> model(m, model_name.c_str(),
+                          ("Every parameter of one UAV in closed loop with " + std::string(C::name) +
+                           " (closed_loop.hpp): vehicle, plant, attitude gains, the position controller's\n"
+                           "parameters and the position-loop step dt [s]. Constant while flying (Data holds the state).")
+                              .c_str());
+  model.def(py::init<>())
+      .def_readwrite("vehicle", &Model::vehicle, "QuadrotorParams (defaults: paper Table 1)")
+      .def_readwrite("plant", &Model::plant, "PlantOptions: coupling, thrust limits, substeps, integrator")
+      .def_readwrite("attitude", &Model::attitude, "AttitudeGains (defaults: paper Table 2)")
+      .def_readwrite("position", &Model::position, params_doc)
+      .def_readwrite("dt", &Model::dt, "position-loop step [s] (default 0.01)")
+      .def_property_readonly_static("controller", [](py::object) { return std::string(C::name); },
+                                    "The controller's name in scenario files and CSVs.")
+      .def_property_readonly_static("has_estimator", [](py::object) { return C::has_estimator; },
+                                    "Whether position_output.D_hat is a disturbance estimate.")
+      .def("make_data",
+           [](const Model& mdl, const QuadrotorState<double>& initial, std::uint64_t seed) {
+             return makeUavData(mdl, initial, seed);
+           },
+           py::arg("initial") = QuadrotorState<double>{}, py::arg("seed") = 1,
+           "The data (state and controller memory) for the initial state; `seed` feeds the controller's\n"
+           "random choices (the RBF weights).");
+  model.attr("_fields") = py::make_tuple("vehicle", "plant", "attitude", "position", "dt");
+
+  py::class_<Data> data(m, data_name.c_str(),
+                        ("The mutable side of one UAV with " + std::string(C::name) +
+                         ": the vehicle's state, the controller's memory and the last step's signals.")
+                            .c_str());
+  data.def_readwrite("state", &Data::state, "QuadrotorState of the simulated vehicle")
+      .def_property_readonly("U", [](const Data& d) { return d.position_output.U; },
+                             "commanded acceleration of the last step (eq. 8) [m/s^2]")
+      .def_property_readonly("D_hat", [](const Data& d) { return d.position_output.D_hat; },
+                             "disturbance estimate of the last step as an acceleration [m/s^2]; the force is m D_hat")
+      .def_property_readonly("s", [](const Data& d) { return d.position_output.s; },
+                             "sliding variable of the last step (eq. 9; zero for MPC)")
+      .def_property_readonly("control_status", [](const Data& d) { return d.position_output.status; })
+      .def_property_readonly("iterations", [](const Data& d) { return d.position_output.iterations; },
+                             "solver iterations of the last step (0 for closed-form laws)")
+      .def_readwrite("command", &Data::command, "AttitudeCommand: the converter's output (eq. 19)")
+      .def_readwrite("input", &Data::input, "QuadrotorInput applied at the last substep (thrust after limits)")
+      .def_property_readonly("attitude_reference",
+                             [](const Data& d) {
+                               py::dict r;
+                               r["angle"] = d.attitude_reference.angle;
+                               r["rate"] = d.attitude_reference.rate;
+                               r["acceleration"] = d.attitude_reference.acceleration;
+                               return r;
+                             },
+                             "The attitude loop's reference at the last substep: angle [rad], rate [rad/s],\n"
+                             "acceleration [rad/s^2].")
+      .def("copy", [](const Data& d) { return Data(d); }, "An independent copy (e.g. to branch a simulation).");
+  if constexpr (std::is_same_v<C, RbfBsmcd>) {
+    data.def_property_readonly("weights", [](const Data& d) { return Eigen::MatrixXd(d.controller.W1); },
+                               "The RBF weights W_hat (neurons x 3), Algorithm 1's W1.");
+    data.def_property_readonly("hidden", [](const Data& d) { return Eigen::VectorXd(d.controller.h); },
+                               "The hidden layer h of the last update (eq. 11).");
+  }
+
+  const char* step_doc =
+      "Advances one UAV by one position-loop step dt from time t [s] (closed_loop.hpp): position loop\n"
+      "(eqs. 5-15) with its estimator, converter (eq. 19), attitude loop (eqs. 20-29) and plant (eq. 2)\n"
+      "at dt / attitude_substeps. `wind` is a Wind (C++), None (no wind), or a Python callable t -> force\n"
+      "[N] (much slower). Returns a StepReport.";
+  m.def("step", [](const Model& mdl, Data& d, const FollowerReference<double>& ref, const Wind<double>& w, double t) {
+    return step(mdl, d, ref, w, t);
+  }, py::arg("model"), py::arg("data"), py::arg("reference"), py::arg("wind"), py::arg("t"), step_doc);
+  m.def("step", [](const Model& mdl, Data& d, const FollowerReference<double>& ref, py::none, double t) {
+    return step(mdl, d, ref, NoWind<double>{}, t);
+  }, py::arg("model"), py::arg("data"), py::arg("reference"), py::arg("wind"), py::arg("t"));
+  m.def("step", [](const Model& mdl, Data& d, const FollowerReference<double>& ref, const py::function& w, double t) {
+    return step(mdl, d, ref, PyWind{w}, t);
+  }, py::arg("model"), py::arg("data"), py::arg("reference"), py::arg("wind"), py::arg("t"));
+}
+
+template <class C> py::object scenarioModel(const sim::Scenario& s) {
+  // As simulation.cpp's fly() sets it up.
+  UavModel<C> model;
+  model.vehicle = s.vehicle;
+  model.plant = s.plant;
+  model.attitude = s.attitude_gains;
+  model.position = scenarioParams<C>(s);
+  model.dt = s.dt;
+  return py::cast(model);
+}
+
+}  // namespace
+
+py::object scenarioUavModel(const sim::Scenario& s, const std::string& controller) {
+  if (controller == "rbf_bsmc") return scenarioModel<RbfBsmcd>(s);
+  if (controller == "bsmc") return scenarioModel<Bsmcd>(s);
+  if (controller == "smc") return scenarioModel<Smcd>(s);
+  if (controller == "mpc") return scenarioModel<Mpcd>(s);
+  throw py::value_error("unknown controller '" + controller + "' (known: " + [] {
+    std::string k;
+    for (const auto& n : sim::knownControllers()) k += (k.empty() ? "" : ", ") + n;
+    return k;
+  }() + ")");
+}
+
+void bindControllers(py::module_& m) {
+  py::class_<StepReport> report(m, "StepReport", "Result of one closed-loop step.");
+  report.def_readonly("finite", &StepReport::finite,
+                      "the state and every signal of the step (U, D_hat, thrust, torques) are finite")
+      .def_readonly("converter", &StepReport::converter, "ConverterStatus")
+      .def_readonly("control", &StepReport::control, "ControlStatus")
+      .def_readonly("thrust_limited", &StepReport::thrust_limited, "thrust was clamped at some substep");
+  report.attr("_fields") = py::make_tuple("finite", "converter", "control", "thrust_limited");
+
+  bindController<RbfBsmcd>(m, "RbfBsmc", "RbfBsmcParams: BSMC position gains and RBF parameters");
+  bindController<Bsmcd>(m, "Bsmc", "BsmcPositionGains");
+  bindController<Smcd>(m, "Smc", "SmcParams");
+  bindController<Mpcd>(m, "Mpc", "MpcParams");
+  py::dict types;
+  types["rbf_bsmc"] = m.attr("UavModelRbfBsmc");
+  types["bsmc"] = m.attr("UavModelBsmc");
+  types["smc"] = m.attr("UavModelSmc");
+  types["mpc"] = m.attr("UavModelMpc");
+  m.attr("model_types") = types;
+}
+
+}  // namespace formation::python

@@ -1,0 +1,346 @@
+// The library's level: vehicle, plant options, gains, trajectories, the virtual leader, wind.
+// Vectors are numpy arrays of 3 floats; defaults and doc strings are the headers' (units,
+// equation numbers of Bui & Phung 2024).
+#include "common.hpp"
+
+namespace formation::python {
+
+namespace {
+
+/// Vectors read as read-only numpy copies (so a stored value does not change under a later
+/// step, and `x.position[0] = 1` is an error rather than a silent no-op); assign a whole vector.
+inline py::array readonlyCopy(const Vec3<double>& v) {
+  py::array_t<double> a(3);
+  std::copy(v.data(), v.data() + 3, a.mutable_data());
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return std::move(a);
+}
+template <class T> auto vget(Vec3<double> T::*pm) {
+  return [pm](const T& t) { return readonlyCopy(t.*pm); };
+}
+template <class T> auto vset(Vec3<double> T::*pm) {
+  return [pm](T& t, const Vec3<double>& v) { t.*pm = v; };
+}
+
+/// Records the field names of a bound struct in `_fields` (for repr, to_dict and keyword
+/// construction in formation/__init__.py) and adds a constructor taking them as keywords.
+template <class T, class... Extra> void withFields(py::class_<T, Extra...>& cls, std::vector<std::string> fields) {
+  cls.attr("_fields") = py::tuple(py::cast(fields));
+  cls.def(py::init([](const py::kwargs& kw) {
+            py::object obj = py::cast(T{});
+            for (auto item : kw) obj.attr(item.first) = item.second;  // unknown names raise AttributeError
+            return obj.cast<T>();
+          }),
+          "Defaults, then any field given as a keyword.");
+  cls.def("copy", [](const T& t) { return T(t); }, "An independent copy.");
+  cls.def("__copy__", [](const T& t) { return T(t); });
+  cls.def("__deepcopy__", [](const T& t, const py::dict&) { return T(t); });
+}
+
+}  // namespace
+
+void bindLibrary(py::module_& m) {
+  using V3 = Vec3<double>;
+
+  // ---- enums ------------------------------------------------------------------------------------
+  py::enum_<AttitudeCoupling>(m, "AttitudeCoupling",
+                              "How the simulated vehicle is closed around the controller (INTERFACES.md `plant`).")
+      .value("actual", AttitudeCoupling::actual, "eq. 2 as is: the translational dynamics see the simulated attitude")
+      .value("commanded", AttitudeCoupling::commanded,
+             "translational dynamics driven by the converter's commanded angles (ideal inner loop), as the\n"
+             "authors' Simulink model that produced the paper's figures is wired");
+  py::enum_<Integrator>(m, "Integrator", "Fixed-step integrator of the plant.")
+      .value("rk4", Integrator::rk4)
+      .value("euler", Integrator::euler);
+  py::enum_<RbfInitialWeights>(m, "RbfInitialWeights", "Initial RBF weights W0 (Algorithm 1, lines 3-4).")
+      .value("uniform", RbfInitialWeights::uniform, "uniform in [0, 1), as the authors' code")
+      .value("zero", RbfInitialWeights::zero);
+  py::enum_<WindType>(m, "WindType", "Shape of a wind component (see WindComponent).")
+      .value("constant", WindType::constant)
+      .value("step", WindType::step)
+      .value("rectangle", WindType::rectangle)
+      .value("one_minus_cosine", WindType::one_minus_cosine)
+      .value("sine", WindType::sine);
+  py::enum_<GustWavelength>(m, "GustWavelength", "Full or half wavelength of a 1-cosine gust.")
+      .value("full", GustWavelength::full)
+      .value("half", GustWavelength::half);
+  py::enum_<ConverterStatus>(m, "ConverterStatus", "Outcome of the converter (eq. 19).")
+      .value("ok", ConverterStatus::ok)
+      .value("vertical_singular", ConverterStatus::vertical_singular,
+             "|uz + g| below the threshold: no thrust direction realises U")
+      .value("non_finite_input", ConverterStatus::non_finite_input, "U or psi_d is not finite: the outputs are NaN");
+  py::enum_<ControlStatus>(m, "ControlStatus", "Outcome of a position-controller step.")
+      .value("ok", ControlStatus::ok)
+      .value("solver_max_iterations", ControlStatus::solver_max_iterations,
+             "an iterative solver stopped at its cap; U is its best iterate")
+      .value("solver_failed", ControlStatus::solver_failed, "an iterative solver failed; U is a safe fallback");
+
+  // ---- vehicle and plant -------------------------------------------------------------------------
+  {
+    using T = QuadrotorParams<double>;
+    py::class_<T> c(m, "QuadrotorParams", "Vehicle parameters. Defaults: paper Table 1 (AscTec Hummingbird).");
+    c.def_readwrite("mass", &T::mass, "m [kg] (default 0.68)")
+        .def_readwrite("gravity", &T::gravity, "g [m/s^2] (default 9.81)")
+        .def_property("inertia", vget(&T::inertia), vset(&T::inertia), "Ix, Iy, Iz [kg m^2] (default [0.007, 0.007, 0.012])")
+        .def_readwrite("arm_length", &T::arm_length, "l [m] (default 0.17; not used by eq. 2)");
+    withFields(c, {"mass", "gravity", "inertia", "arm_length"});
+  }
+  {
+    using T = QuadrotorState<double>;
+    py::class_<T> c(m, "QuadrotorState", "State of one vehicle: position, velocity, Euler angles and their rates.");
+    c.def_property("position", vget(&T::position), vset(&T::position), "xi = [x, y, z] [m]")
+        .def_property("velocity", vget(&T::velocity), vset(&T::velocity), "xi_dot [m/s]")
+        .def_property("euler", vget(&T::euler), vset(&T::euler), "Xi = [phi, theta, psi] (roll, pitch, yaw) [rad]")
+        .def_property("euler_rate", vget(&T::euler_rate), vset(&T::euler_rate), "Xi_dot [rad/s]")
+        .def("all_finite", &T::allFinite);
+    withFields(c, {"position", "velocity", "euler", "euler_rate"});
+  }
+  {
+    using T = QuadrotorInput<double>;
+    py::class_<T> c(m, "QuadrotorInput", "Control inputs of eq. 1: total thrust and body torques.");
+    c.def_readwrite("thrust", &T::thrust, "ft [N]").def_property("torque", vget(&T::torque), vset(&T::torque), "tau_phi, tau_theta, tau_psi [N m]");
+    withFields(c, {"thrust", "torque"});
+  }
+  {
+    using T = PlantOptions<double>;
+    py::class_<T> c(m, "PlantOptions", "Plant options (INTERFACES.md `plant`). Thrust limits are off unless limit_thrust.");
+    c.def_readwrite("attitude_coupling", &T::attitude_coupling, "AttitudeCoupling (default actual)")
+        .def_readwrite("limit_thrust", &T::limit_thrust, "clamp the thrust to [thrust_min, thrust_max] (default False)")
+        .def_readwrite("thrust_min", &T::thrust_min, "[N] (default 0), used when limit_thrust")
+        .def_readwrite("thrust_max", &T::thrust_max, "[N] (default 20), used when limit_thrust")
+        .def_readwrite("attitude_substeps", &T::attitude_substeps,
+                       "attitude loop + plant run at dt / attitude_substeps (default 1)")
+        .def_readwrite("integrator", &T::integrator, "Integrator (default rk4)")
+        .def("clamp_thrust", &T::clampThrust, py::arg("ft"), "ft clamped to the limits when limit_thrust [N]");
+    withFields(c, {"attitude_coupling", "limit_thrust", "thrust_min", "thrust_max", "attitude_substeps", "integrator"});
+  }
+
+  // ---- gains -------------------------------------------------------------------------------------
+  {
+    using T = AttitudeGains<double>;
+    py::class_<T> c(m, "AttitudeGains",
+                    "Attitude gains (eqs. 20-29), shared by roll, pitch and yaw. Defaults: paper Table 2; epsilon\n"
+                    "as the position loop's (authors' code); filter_frequency is this project's command filter.");
+    c.def_readwrite("lambda_", &T::lambda, "lambda, eq. 21 [1/s] (default 5)")
+        .def_readwrite("gamma", &T::gamma, "gamma, eq. 24 [1/s] (default 5)")
+        .def_readwrite("c1", &T::c1, "switching gain [rad/s^2] (default 2)")
+        .def_readwrite("c2", &T::c2, "proportional reaching gain [1/s] (default 2)")
+        .def_readwrite("epsilon", &T::epsilon, "boundary layer of sg [rad/s] (default 0.05)")
+        .def_readwrite("filter_frequency", &T::filter_frequency, "wn of the command filter [rad/s] (default 50)");
+    withFields(c, {"lambda_", "gamma", "c1", "c2", "epsilon", "filter_frequency"});
+  }
+  {
+    using T = BsmcPositionGains<double>;
+    py::class_<T> c(m, "BsmcPositionGains",
+                    "Position-loop gains of BSMC and RBF-BSMC (eqs. 5-15). Defaults: paper Table 2; epsilon from the\n"
+                    "authors' code.");
+    c.def_readwrite("lambda_", &T::lambda, "lambda_xi, eq. 6 [1/s] (default 3)")
+        .def_readwrite("gamma", &T::gamma, "gamma_xi, eq. 9 [1/s] (default 2)")
+        .def_readwrite("c1", &T::c1, "switching gain, eq. 13 [m/s^2] (default 2)")
+        .def_readwrite("c2", &T::c2, "proportional reaching gain, eq. 13 [1/s] (default 2)")
+        .def_readwrite("epsilon", &T::epsilon, "boundary layer of sg [m/s] (default 0.05)");
+    withFields(c, {"lambda_", "gamma", "c1", "c2", "epsilon"});
+  }
+  {
+    using T = RbfParams<double>;
+    py::class_<T> c(m, "RbfParams",
+                    "RBF network parameters (eqs. 11-14, Algorithm 1). Defaults: the authors' code, the values behind\n"
+                    "the published figures (Table 2 prints a = 0.1 and b = 10; see config/as_printed/).");
+    c.def_readwrite("neurons", &T::neurons, "m, hidden neurons (default 50)")
+        .def_readwrite("a", &T::a, "learning rate, eq. 14 (default 0.2; Table 2: 0.1)")
+        .def_readwrite("b", &T::b, "width, eq. 11 exp(-(..)/b^2) (default 28.2842712474619 = 20 sqrt 2)")
+        .def_readwrite("eta", &T::eta, "leakage (e-modification) gain, eq. 14 (default 0.2)")
+        .def_readwrite("beta", &T::beta, "momentum factor, Algorithm 1 (default 0.3; code, not in the paper)")
+        .def_readwrite("center_range", &T::center_range, "r: centres linspace(-r, r, m) [m and m/s] (default 15)")
+        .def_readwrite("initial_weights", &T::initial_weights, "RbfInitialWeights (default uniform)");
+    withFields(c, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights"});
+  }
+  {
+    using T = RbfBsmcParams<double>;
+    py::class_<T> c(m, "RbfBsmcParams", "RBF-BSMC's parameters: the BSMC position gains and the RBF network's.");
+    c.def_readwrite("position", &T::position, "BsmcPositionGains").def_readwrite("rbf", &T::rbf, "RbfParams");
+    withFields(c, {"position", "rbf"});
+  }
+  {
+    using T = SmcPositionController<double>::Params;
+    py::class_<T> c(m, "SmcParams",
+                    "Gains of the first-order sliding-mode baseline `smc`: s = e_dot + lambda e,\n"
+                    "U = xi_d_ddot - lambda e_dot - k_s sg(s, epsilon) - k_p s (smc_position.hpp).");
+    c.def_readwrite("lambda_", &T::lambda, "sliding-surface slope [1/s] (default 2)")
+        .def_readwrite("k_p", &T::k_p, "proportional reaching gain [1/s] (default 5)")
+        .def_readwrite("k_s", &T::k_s, "switching gain [m/s^2] (default 2)")
+        .def_readwrite("epsilon", &T::epsilon, "boundary-layer half-width of sg [m/s] (default 0.05)");
+    withFields(c, {"lambda_", "k_p", "k_s", "epsilon"});
+  }
+  {
+    using T = MpcPositionController<double>::Params;
+    py::class_<T> c(m, "MpcParams", "Parameters of the box-constrained linear MPC baseline `mpc` (mpc_position.hpp).");
+    c.def_readwrite("horizon", &T::horizon, "N, prediction steps (default 20)")
+        .def_readwrite("prediction_dt", &T::prediction_dt, "h, prediction step [s] (default 0.1)")
+        .def_readwrite("q_position", &T::q_position, "weight on the squared position error [1/s^4] (default 100)")
+        .def_readwrite("q_velocity", &T::q_velocity, "weight on the squared velocity error [1/s^2] (default 29)")
+        .def_readwrite("r_input", &T::r_input, "weight on the squared input deviation (default 0.35)")
+        .def_readwrite("terminal_weight", &T::terminal_weight, "P = terminal_weight * P_inf (default 1)")
+        .def_property("u_min", vget(&T::u_min), vset(&T::u_min), "lower bound on each component of U [m/s^2]")
+        .def_property("u_max", vget(&T::u_max), vset(&T::u_max), "upper bound on each component of U [m/s^2]")
+        .def_readwrite("max_iterations", &T::max_iterations, "QP iteration cap per axis and step (default 50)")
+        .def_readwrite("tolerance", &T::tolerance, "QP KKT tolerance (default 1e-9)")
+        .def_readwrite("warm_start", &T::warm_start, "start each QP from the shifted previous plan (default True)");
+    withFields(c, {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight", "u_min",
+                   "u_max", "max_iterations", "tolerance", "warm_start"});
+  }
+
+  // ---- references, leader and formation ------------------------------------------------------------
+  {
+    using T = TranslationalReference<double>;
+    py::class_<T> c(m, "TranslationalReference", "Desired translational motion of one UAV (world frame).");
+    c.def_property("position", vget(&T::position), vset(&T::position), "xi_d [m]")
+        .def_property("velocity", vget(&T::velocity), vset(&T::velocity), "xi_d_dot [m/s]")
+        .def_property("acceleration", vget(&T::acceleration), vset(&T::acceleration), "xi_d_ddot [m/s^2]");
+    withFields(c, {"position", "velocity", "acceleration"});
+  }
+  {
+    using T = LeaderSample<double>;
+    py::class_<T> c(m, "LeaderSample", "The leader's pose and its derivatives at one instant (world frame).");
+    c.def_property("position", vget(&T::position), vset(&T::position), "xi_L [m]")
+        .def_property("velocity", vget(&T::velocity), vset(&T::velocity), "[m/s]")
+        .def_property("acceleration", vget(&T::acceleration), vset(&T::acceleration), "[m/s^2]")
+        .def_readwrite("yaw", &T::yaw, "psi_L [rad]")
+        .def_readwrite("yaw_rate", &T::yaw_rate, "[rad/s]")
+        .def_readwrite("yaw_acceleration", &T::yaw_acceleration, "[rad/s^2]");
+    withFields(c, {"position", "velocity", "acceleration", "yaw", "yaw_rate", "yaw_acceleration"});
+  }
+  {
+    using T = FollowerReference<double>;
+    py::class_<T> c(m, "FollowerReference", "The desired motion of one follower (eq. 3): translation and yaw.");
+    c.def_readwrite("translation", &T::translation, "TranslationalReference for the position loop")
+        .def_readwrite("yaw", &T::yaw, "psi_d [rad]")
+        .def_readwrite("yaw_rate", &T::yaw_rate, "[rad/s]")
+        .def_readwrite("yaw_acceleration", &T::yaw_acceleration, "[rad/s^2]");
+    withFields(c, {"translation", "yaw", "yaw_rate", "yaw_acceleration"});
+  }
+  m.def("follower_reference", &followerReference<double>, py::arg("leader"), py::arg("delta"),
+        "eq. 3 and its first two time derivatives: xi_i^d = Rot_z(psi_L) Delta_i + xi_L, psi_i^d = psi_L,\n"
+        "for the leader sample and the offset delta (Delta_i, leader frame) [m].");
+
+  {
+    using T = SpiralTrajectory<double>;
+    py::class_<T> c(m, "SpiralTrajectory",
+                    "Scenario 1 of the paper (eq. 30): x = cx + r cos(w t + phase), y = cy + r sin(w t + phase),\n"
+                    "z = cz + climb_rate t, psi = w t + phase + yaw_offset, w = 2 pi / period.");
+    c.def_property("center", vget(&T::center), vset(&T::center), "[m] (default [0, 0, 5])")
+        .def_readwrite("radius", &T::radius, "[m] (default 5)")
+        .def_readwrite("period", &T::period, "[s] (default 20)")
+        .def_readwrite("climb_rate", &T::climb_rate, "[m/s] (default 0.5)")
+        .def_readwrite("phase", &T::phase, "[rad] (default 0)")
+        .def_readwrite("yaw_offset", &T::yaw_offset, "[rad] (default 0)")
+        .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
+    withFields(c, {"center", "radius", "period", "climb_rate", "phase", "yaw_offset"});
+  }
+  {
+    using T = HarmonicTerm<double>;
+    py::class_<T> c(m, "HarmonicTerm", "One term amplitude * sin(angular_frequency * t + phase).");
+    c.def_readwrite("amplitude", &T::amplitude, "[m]")
+        .def_readwrite("angular_frequency", &T::angular_frequency, "[rad/s]")
+        .def_readwrite("phase", &T::phase, "[rad]");
+    withFields(c, {"amplitude", "angular_frequency", "phase"});
+  }
+  {
+    using T = YawMode<double>;
+    py::class_<T> c(m, "YawMode", "Yaw of the leader: the heading of the horizontal velocity, or a fixed angle.");
+    c.def_readwrite("heading", &T::heading, "psi = atan2(y_dot, x_dot) (default True)")
+        .def_readwrite("fixed", &T::fixed, "[rad], when not heading");
+    withFields(c, {"heading", "fixed"});
+  }
+  {
+    using T = HarmonicTrajectory<double>;
+    py::class_<T> c(m, "HarmonicTrajectory",
+                    "Each axis is offset + a sum of sines (HarmonicTerm); the authors' Scenario 2 path is one.");
+    c.def_property("offset", vget(&T::offset), vset(&T::offset), "[m]")
+        .def_property("x", [](const T& h) { return h.axis[0]; }, [](T& h, std::vector<HarmonicTerm<double>> v) { h.axis[0] = std::move(v); }, "terms of x")
+        .def_property("y", [](const T& h) { return h.axis[1]; }, [](T& h, std::vector<HarmonicTerm<double>> v) { h.axis[1] = std::move(v); }, "terms of y")
+        .def_property("z", [](const T& h) { return h.axis[2]; }, [](T& h, std::vector<HarmonicTerm<double>> v) { h.axis[2] = std::move(v); }, "terms of z")
+        .def_readwrite("yaw", &T::yaw, "YawMode")
+        .def_static("inspection_path", &T::inspectionPath, "The authors' Scenario 2 inspection path (REFERENCE_NOTES.md).")
+        .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
+    withFields(c, {"offset", "x", "y", "z", "yaw"});
+  }
+  {
+    using T = WaypointTrajectory<double>;
+    py::class_<T>(m, "WaypointTrajectory",
+                  "Piecewise path through points, minimum-jerk legs s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (at rest\n"
+                  "at every point, peak speed `speed`), turning in place to face each leg with heading yaw.")
+        .def(py::init([](const std::vector<V3>& points, double speed, const YawMode<double>& yaw, double turn_rate) {
+               if (points.size() < 2) throw py::value_error("WaypointTrajectory: at least 2 points");
+               if (!(speed > 0) || !(turn_rate > 0)) throw py::value_error("WaypointTrajectory: speed and turn_rate must be > 0");
+               return T::make(points, speed, yaw, turn_rate);
+             }),
+             py::arg("points"), py::arg("speed") = 1.0, py::arg("yaw") = YawMode<double>{}, py::arg("turn_rate") = 1.0,
+             "points [m], speed [m/s] (peak of each leg), yaw (YawMode), turn_rate [rad/s] (peak).")
+        .def("end_time", &T::endTime, "Total time of the path [s]; after it the leader holds the last point.")
+        .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
+  }
+  {
+    using T = HoverTrajectory<double>;
+    py::class_<T> c(m, "HoverTrajectory", "A fixed pose.");
+    c.def_property("position", vget(&T::position), vset(&T::position), "[m]")
+        .def_readwrite("yaw", &T::yaw, "[rad]")
+        .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
+    withFields(c, {"position", "yaw"});
+  }
+
+  // ---- wind ------------------------------------------------------------------------------------
+  {
+    using T = WindComponent<double>;
+    py::class_<T> c(m, "WindComponent",
+                    "One wind component, a force [N] in the world frame. By type: constant A; step A for t >= start;\n"
+                    "rectangle A on [start, start + duration); one_minus_cosine (full) A/2 (1 - cos(2 pi tau / duration))\n"
+                    "on [0, duration] with tau = t - start, (half) A/2 (1 - cos(pi tau / duration)) then A; sine\n"
+                    "A sin(angular_frequency t + phase).");
+    c.def_readwrite("type", &T::type, "WindType")
+        .def_property("amplitude", vget(&T::amplitude), vset(&T::amplitude), "A [N]")
+        .def_readwrite("start", &T::start, "[s]")
+        .def_readwrite("duration", &T::duration, "[s], rectangle and 1-cosine")
+        .def_readwrite("wavelength", &T::wavelength, "GustWavelength")
+        .def_readwrite("angular_frequency", &T::angular_frequency, "[rad/s], sine")
+        .def_readwrite("phase", &T::phase, "[rad], sine")
+        .def("__call__", &T::operator(), py::arg("t"), "The component's force at time t [N].");
+    withFields(c, {"type", "amplitude", "start", "duration", "wavelength", "angular_frequency", "phase"});
+  }
+  {
+    using T = Wind<double>;
+    py::class_<T>(m, "Wind", "A sum of wind components: wind(t) is the force [N] at time t [s].")
+        .def(py::init([](const std::vector<WindComponent<double>>& c) { return T{c}; }),
+             py::arg("components") = std::vector<WindComponent<double>>{})
+        .def_readwrite("components", &T::components, "the WindComponent list")
+        .def("scale", &T::scale, py::arg("k"), "Multiplies every component's amplitude by k.")
+        .def("__call__", &T::operator(), py::arg("t"), "The force at time t [N].");
+  }
+
+  // ---- formulas ------------------------------------------------------------------------------------
+  {
+    using T = AttitudeCommand<double>;
+    py::class_<T> c(m, "AttitudeCommand", "Converter output (eq. 19).");
+    c.def_readwrite("phi", &T::phi, "phi_d [rad]")
+        .def_readwrite("theta", &T::theta, "theta_d [rad]")
+        .def_readwrite("psi", &T::psi, "psi_d [rad] (passed through)")
+        .def_readwrite("thrust", &T::thrust, "ft [N]")
+        .def_readwrite("status", &T::status, "ConverterStatus");
+    withFields(c, {"phi", "theta", "psi", "thrust", "status"});
+  }
+  m.def("convert_to_attitude",
+        [](double mass, double gravity, const V3& U, double psi_d, double threshold) {
+          return convertToAttitude<double>(mass, gravity, U, psi_d, threshold);
+        },
+        py::arg("mass"), py::arg("gravity"), py::arg("U"), py::arg("psi_d"), py::arg("singular_threshold") = 1e-9,
+        "eq. 19: theta_d = atan((ux cos psi_d + uy sin psi_d) / (uz + g)),\n"
+        "phi_d = atan(cos theta_d (ux sin psi_d - uy cos psi_d) / (uz + g)), ft = m (uz + g) / (cos phi_d cos theta_d).");
+  m.def("thrust_direction", &thrustDirection<double>, py::arg("euler"),
+        "Body z axis in the world frame, R(phi, theta, psi) e3 (ZYX Euler angles), as in eq. 2.");
+  m.def("sg", [](double x, double epsilon) { return sg(x, epsilon); }, py::arg("x"), py::arg("epsilon"),
+        "The saturation of every sliding-mode law (after eq. 8): x/epsilon for |x| <= epsilon, sign(x) outside.");
+  m.def("derive_seed", &deriveSeed, py::arg("base"), py::arg("stream"),
+        "A seed derived from a base seed and a stream index (a UAV or a run id), as formation_sim derives them.");
+}
+
+}  // namespace formation::python

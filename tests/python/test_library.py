@@ -1,0 +1,133 @@
+"""The library level: the structs' defaults, the formulas, and the paper's loop written in Python."""
+import math
+
+import numpy as np
+import pytest
+
+import formation
+from conftest import SOURCE_DIR
+
+
+def test_defaults_are_the_papers():
+    v = formation.QuadrotorParams()
+    assert (v.mass, v.gravity, v.arm_length) == (0.68, 9.81, 0.17)  # Table 1
+    assert v.inertia.tolist() == [0.007, 0.007, 0.012]
+    g = formation.BsmcPositionGains()
+    assert (g.lambda_, g.gamma, g.c1, g.c2, g.epsilon) == (3, 2, 2, 2, 0.05)  # Table 2
+    a = formation.AttitudeGains()
+    assert (a.lambda_, a.gamma, a.c1, a.c2, a.filter_frequency) == (5, 5, 2, 2, 50)
+    r = formation.RbfParams()
+    assert (r.neurons, r.a, r.eta, r.beta, r.center_range) == (50, 0.2, 0.2, 0.3, 15)
+    assert r.b == pytest.approx(20 * math.sqrt(2), rel=1e-15)
+    p = formation.PlantOptions()
+    assert p.attitude_coupling == formation.AttitudeCoupling.actual and not p.limit_thrust
+    m = formation.UavModel("rbf_bsmc")
+    assert m.dt == 0.01 and m.controller == "rbf_bsmc" and m.has_estimator
+    assert formation.UavModel("smc").position.k_p == 5
+    assert "[kg]" in formation.QuadrotorParams.mass.__doc__
+    assert "eq. 6" in formation.BsmcPositionGains.lambda_.__doc__
+
+
+def test_keyword_construction_and_repr():
+    v = formation.QuadrotorParams(mass=1.0, inertia=[0.01, 0.01, 0.02])
+    assert v.mass == 1.0 and v.inertia.tolist() == [0.01, 0.01, 0.02]
+    assert "mass=1.0" in repr(v)
+    assert formation.PlantOptions(attitude_coupling=formation.AttitudeCoupling.commanded).to_dict()["attitude_coupling"] \
+        == formation.AttitudeCoupling.commanded
+    with pytest.raises(AttributeError):
+        formation.QuadrotorParams(masss=1.0)
+    with pytest.raises(ValueError):
+        formation.UavModel("pid")
+
+
+def test_follower_reference_is_eq3():
+    leader = formation.SpiralTrajectory()  # centre [0, 0, 5], r = 5, period 20 s
+    s = leader(5.0)  # a quarter turn: at (0, 5, 7.5), heading pi/2
+    assert np.allclose(s.position, [0, 5, 7.5], atol=1e-12) and s.yaw == pytest.approx(math.pi / 2)
+    ref = formation.follower_reference(s, np.array([2.0, 0.0, -1.0]))
+    # Rot_z(pi/2) [2, 0, -1] = [0, 2, -1]
+    assert np.allclose(ref.translation.position, [0, 7, 6.5], atol=1e-12)
+    assert ref.yaw == s.yaw and ref.yaw_rate == pytest.approx(2 * math.pi / 20)
+
+
+def test_converter_inverts_eq18():
+    U = np.array([1.5, -2.0, 0.7])
+    cmd = formation.convert_to_attitude(1.2, 9.81, U, 0.4)
+    assert cmd.status == formation.ConverterStatus.ok
+    a = formation.thrust_direction(np.array([cmd.phi, cmd.theta, cmd.psi])) * cmd.thrust / 1.2 - np.array([0, 0, 9.81])
+    assert np.allclose(a, U, atol=1e-12)
+    assert formation.convert_to_attitude(1.0, 9.81, np.array([0, 0, -9.81]), 0.0).status == \
+        formation.ConverterStatus.vertical_singular
+
+
+def test_wind_components():
+    w = formation.Wind([formation.WindComponent(type=formation.WindType.step, start=1.0, amplitude=[1, 2, 3]),
+                        formation.WindComponent(type=formation.WindType.sine, amplitude=[1, 0, 0],
+                                                angular_frequency=math.pi)])
+    assert w(0.5).tolist() == [1.0, 0, 0]
+    assert np.allclose(w(2.0), [1, 2, 3], atol=1e-12)
+
+
+def _fly(model, data, leader, offset, wind, steps, dt, stride):
+    """The loop of formation_sim (src/simulation.cpp) in Python: the sample at t is the state before
+    the step and the signals applied over [t, t + dt)."""
+    rows = []
+    for k in range(steps):
+        t = k * dt
+        ref = formation.follower_reference(leader(t), offset)
+        position = data.state.position
+        e = position - ref.translation.position
+        before = (position, data.state.velocity, data.state.euler)
+        report = formation.step(model, data, ref, wind, t)
+        assert report.finite
+        if k % stride == 0:
+            dhat = model.vehicle.mass * data.D_hat if model.has_estimator else np.zeros(3)
+            rows.append(np.concatenate([[t], e, wind(t), dhat, *before, ref.translation.position, [ref.yaw, data.input.thrust],
+                                        data.input.torque]))
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("controller", ["rbf_bsmc", "mpc"])
+def test_python_loop_reproduces_formation_sim_on_scenario1(controller):
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    result = formation.run(sc, controllers=[controller])
+    model, leader, wind = sc.uav_model(controller), sc.leader(), sc.wind()
+    columns = ["t", "ex", "ey", "ez", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z", "x", "y", "z", "vx", "vy", "vz",
+               "phi", "theta", "psi", "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi", "tau_theta", "tau_psi"]
+    for i in range(sc.uav_count):
+        data = model.make_data(sc.initial_state(i), sc.uav_seed(i))
+        mine = _fly(model, data, leader, sc.offset(i), wind, sc.steps, sc.get("dt"), sc.output_stride)
+        theirs = result.traces(controller, i + 1)
+        for c, name in enumerate(columns):
+            assert np.array_equal(mine[:, c], theirs[name]), (controller, i + 1, name)
+
+
+def test_bsmc_steady_state_under_constant_wind():
+    # eq. 13 without estimate, xi_dd = U + D exactly (commanded coupling): a constant D > c1 per axis
+    # leaves e = (D - c1) / (c2 (gamma + lambda)) (bsmc_position.hpp, REFERENCE_NOTES.md).
+    model = formation.UavModel("bsmc")
+    model.plant.attitude_coupling = formation.AttitudeCoupling.commanded
+    mass = model.vehicle.mass
+    D = np.array([4.0, -3.0, 6.0])  # [m/s^2]
+    wind = formation.Wind([formation.WindComponent(type=formation.WindType.constant, amplitude=mass * D)])
+    data = formation.UavData(model, formation.QuadrotorState(position=[0.0, 0.0, 5.0]))
+    hover = formation.HoverTrajectory(position=[0.0, 0.0, 5.0])
+    for k in range(2000):
+        ref = formation.follower_reference(hover(k * 0.01), np.zeros(3))
+        formation.step(model, data, ref, wind, k * 0.01)
+    g = model.position
+    expected = (D - np.sign(D) * g.c1) / (g.c2 * (g.gamma + g.lambda_))
+    assert np.allclose(data.state.position - [0, 0, 5], expected, atol=1e-6), data.state.position
+
+
+def test_python_wind_callable_equals_the_cpp_wind():
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    model, leader, wind = sc.uav_model("rbf_bsmc"), sc.leader(), sc.wind()
+    a = model.make_data(sc.initial_state(0), sc.uav_seed(0))
+    b = a.copy()
+    for k in range(700):  # past the first wind step at 5 s
+        ref = formation.follower_reference(leader(k * 0.01), sc.offset(0))
+        formation.step(model, a, ref, wind, k * 0.01)
+        formation.step(model, b, ref, lambda t: wind(t), k * 0.01)
+    assert np.array_equal(a.state.position, b.state.position)
+    assert np.array_equal(a.weights, b.weights) and a.weights.shape == (50, 3)

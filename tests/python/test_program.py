@@ -1,0 +1,199 @@
+"""The program level: formation.load_scenario / Scenario / run against formation_sim itself."""
+import os
+import pathlib
+import re
+import shlex
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import formation
+from conftest import SOURCE_DIR, assert_bits_equal, read_csv_columns, run_sim
+
+# Every scenario of config/ (globbed, so that scenarios added later are covered); config/batch/
+# holds batch files, not scenarios.
+CONFIGS = sorted(p for p in (SOURCE_DIR / "config").rglob("*.yaml") if "batch" not in p.relative_to(SOURCE_DIR / "config").parts)
+BAD = sorted((SOURCE_DIR / "tests" / "cli" / "bad").glob("*.yaml"))
+OUTPUTS = ["errors.csv", "disturbance.csv", "states.csv", "summary.csv", "scenario.yaml"]
+
+
+def test_configs_found():
+    assert len(CONFIGS) >= 6, CONFIGS
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: str(p.relative_to(SOURCE_DIR / "config")))
+def test_run_equals_formation_sim_bit_for_bit(sim, work, path):
+    cli = work / "cli"
+    run_sim(sim, path, "--out", cli, "--quiet", expect=(0, 3))  # 3: a run diverged (physical variants)
+    result = formation.run(formation.load_scenario(str(path)))
+    # The same bytes in every file...
+    py = work / "py"
+    result.write(str(py))
+    for name in OUTPUTS:
+        assert (py / name).read_bytes() == (cli / name).read_bytes(), name
+        assert result.csv(name).encode() == (cli / name).read_bytes(), name
+    # ... and the arrays hold exactly the numbers of the files.
+    summary = read_csv_columns(cli / "summary.csv")
+    assert list(result.summary) == list(summary)
+    assert list(result.summary["controller"]) == summary["controller"]
+    assert result.summary["uav"].tolist() == [int(u) for u in summary["uav"]]
+    for column in list(summary)[2:]:
+        assert_bits_equal(result.summary[column], summary[column], "summary.csv " + column)
+    files = {n: read_csv_columns(cli / n) for n in OUTPUTS[:3]}
+    for controller, uav in result.runs:
+        traces = result.traces(controller, uav)
+        seen = set()
+        for name, table in files.items():
+            rows = [i for i, (c, u) in enumerate(zip(table["controller"], table["uav"])) if c == controller and int(u) == uav]
+            for column in list(table)[2:]:
+                seen.add(column)
+                assert_bits_equal(traces[column], [table[column][i] for i in rows], "%s %s %s/%d" % (name, column, controller, uav))
+        assert set(traces) == seen
+
+
+@pytest.mark.parametrize("path", BAD, ids=lambda p: p.stem)
+def test_bad_files_raise_the_cli_error(sim, path):
+    # "# args: --controllers LIST" in the file's leading comments: the error is in that option.
+    header = [l for l in path.read_text().splitlines() if l.startswith("#")]
+    args = next((shlex.split(l[len("# args:"):]) for l in header if l.startswith("# args:")), [])
+    p = run_sim(sim, path, "--out", "/nonexistent/never_written", "--quiet", *args, expect=(2,))
+    line = p.stderr.strip().splitlines()[0]
+    with pytest.raises(formation.ScenarioError) as info:
+        if args:
+            assert args[0] == "--controllers", args
+            formation.run(formation.load_scenario(str(path)), controllers=args[1])
+        else:
+            formation.load_scenario(str(path))
+    e = info.value
+    m = re.match(r"^(.*):(\d+):(\d+): error: (.*)$", line)
+    assert m, line
+    assert (e.line, e.column, e.message) == (int(m.group(2)), int(m.group(3)), m.group(4))
+    if args:  # the place is the keyword argument `controllers`, as it is the option for the CLI
+        assert e.file == "controllers" and str(e) == "controllers" + line[len("--controllers"):]
+    else:
+        assert e.file == m.group(1) and str(e) == line
+    assert isinstance(e, ValueError)
+    # The file's "# expect: LINE:COLUMN: TEXT" says where.
+    expect = path.read_text().splitlines()[0]
+    em = re.match(r"# expect: (\d+):(\d+) (.*)", expect)
+    if em:
+        assert (e.line, e.column) == (int(em.group(1)), int(em.group(2)))
+        assert em.group(3) in e.message
+
+
+def test_missing_file():
+    with pytest.raises(formation.ScenarioError) as info:
+        formation.load_scenario("/nonexistent/scenario.yaml")
+    assert (info.value.line, info.value.column) == (1, 1)
+    assert "no such file" in str(info.value)
+
+
+def test_edits_are_validated_by_the_loader():
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    assert sc.get("gains.rbf.a") == 0.2
+    assert sc.gains.rbf.a == 0.2
+    assert sc["gains.smc.k_p"] == 5  # not in the file: its default, as scenario.yaml echoes it
+    before = sc.yaml
+    with pytest.raises(formation.ScenarioError) as info:
+        sc.set("gains.rbf.a", -1.0)
+    assert "gains.rbf.a" in str(info.value)
+    with pytest.raises(formation.ScenarioError) as info:
+        sc.gains.rbf.aa = 0.1
+    assert "unknown key 'gains.rbf.aa'" in str(info.value) and "did you mean 'a'" in str(info.value)
+    with pytest.raises(formation.ScenarioError):
+        sc.set("formation.offsets", [[1, 2]])  # not 3 numbers
+    with pytest.raises(formation.ScenarioError):
+        sc.dt = 0.03  # duration 20 is not a whole multiple
+    assert sc.yaml == before  # a rejected edit changes nothing
+    sc.gains.rbf.a = 0.1
+    sc["wind.0.amplitude"] = np.array([1.0, 2.0, 3.0])
+    sc.formation.offsets[1] = [0, 1, 2]
+    assert sc.gains.rbf.a == 0.1 and sc.get("wind.0.amplitude") == [1.0, 2.0, 3.0]
+    assert sc.get("formation.offsets.1") == [0, 1, 2]
+    sc.unset("gains.rbf.a")
+    assert sc.gains.rbf.a == 0.2  # the library default
+    with pytest.raises(KeyError):
+        sc.get("gains.nothing_here")
+    copy = sc.copy()
+    copy.seed = 5
+    assert sc.seed == 1 and copy.seed == 5
+
+
+def test_edited_scenario_runs_as_the_same_edit_in_a_file(sim, work):
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    sc.gains.rbf.a = 0.1
+    sc.set("plant.attitude_coupling", "actual")
+    sc.duration = 6.0
+    path = work / "edited.yaml"
+    path.write_text(sc.source_yaml)
+    run_sim(sim, path, "--out", work / "cli", "--quiet", "--controllers", "rbf_bsmc,smc", expect=(0, 3))
+    result = formation.run(sc, controllers=["rbf_bsmc", "smc"])
+    assert result.csv("summary.csv") == (work / "cli" / "summary.csv").read_text()
+    assert result.csv("states.csv") == (work / "cli" / "states.csv").read_text()
+    assert formation.run(sc, controllers="smc").runs == [("smc", 1), ("smc", 2), ("smc", 3)]
+    with pytest.raises(formation.ScenarioError):
+        formation.run(sc, controllers=["smcc"])
+
+
+def test_result_does_not_depend_on_threads():
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    sc.duration = 5.0
+    one = formation.run(sc, threads=1)
+    two = formation.run(sc, threads=2)
+    assert one.csv("errors.csv") == two.csv("errors.csv")
+    no_traces = formation.run(sc, threads=2, traces=False)
+    assert no_traces.csv("summary.csv") == one.csv("summary.csv")
+    with pytest.raises(ValueError):
+        no_traces.traces("rbf_bsmc", 1)
+    with pytest.raises(KeyError):
+        one.traces("rbf_bsmc", 0)  # UAVs count from 1
+
+
+def test_gil_is_released_while_running():
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    sc.duration = 60.0
+    done = []
+    th = threading.Thread(target=lambda: done.append(formation.run(sc, threads=1, traces=False)))
+    th.start()
+    ticks = 0
+    while th.is_alive():
+        ticks += 1
+        time.sleep(0.001)
+    th.join()
+    assert done
+    # Holding the GIL, run() would leave this thread no turn at all while it simulates.
+    assert ticks >= 20, ticks
+
+
+LONG_RUN = r"""
+import sys, time, formation
+sc = formation.load_scenario(sys.argv[1])
+sc.duration = 20000.0
+sc.output_dt = 1.0
+print("running", flush=True)
+t0 = time.monotonic()
+try:
+    formation.run(sc, threads=1, traces=False)
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("interrupted after %.1f s" % (time.monotonic() - t0), flush=True)
+"""
+
+
+def test_ctrl_c_interrupts_a_long_run():
+    p = subprocess.Popen([sys.executable, "-c", LONG_RUN, str(SOURCE_DIR / "config" / "scenario1.yaml")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=os.environ.copy())
+    assert p.stdout.readline().strip() == "running"
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    waited = time.monotonic() - sent
+    assert out.startswith("interrupted"), (out, err)
+    # 20000 s x 4 controllers x 3 UAVs takes minutes; the one UAV run under way ends within seconds.
+    assert waited < 60, waited
