@@ -5,16 +5,19 @@ depend on the machine and on what else runs on it).
     PYTHONPATH=build/python /usr/bin/python3 scripts/bench_python.py [--rounds 11] [--threads 1]
 
 1. formation.run on a scenario (default config/scenario1.yaml) against `formation_sim` on the
-   same file, interleaved round by round: the median wall time of each and their ratio. Both
+   same file, interleaved round by round: the median wall and CPU time (user + system, all
+   threads; the steadier figure on a shared machine) of each and their ratio. Both
    sides do the same work: load, simulate, write the five output files (formation.run +
    Result.write); the time of formation.run alone (no files) is shown too.
-2. The per-call cost of formation.step from Python on Scenario 1's rbf_bsmc UAV 1: the step call
-   alone (references precomputed), a whole Python loop iteration (leader, follower_reference,
-   step), against the C++ cost per step inside formation.run (one thread, no traces).
+2. The per-call cost of formation.step from Python on Scenario 1's UAV 1 (rbf_bsmc, bsmc, mpc):
+   the step call alone (references precomputed), a whole Python loop iteration (leader,
+   follower_reference, step), against the C++ cost per step inside formation.run (one
+   thread, no traces; it includes the leader, the reference and the metrics).
 """
 import argparse
 import os
 import pathlib
+import resource
 import shutil
 import statistics
 import subprocess
@@ -32,61 +35,83 @@ def main():
     ap.add_argument("--bin", default=str(ROOT / "build" / "apps" / "formation_sim"))
     ap.add_argument("--rounds", type=int, default=11)
     ap.add_argument("--threads", type=int, default=1, help="threads of both runners (default %(default)s)")
+    ap.add_argument("--duration", type=float, help="run the scenario with this duration [s] instead (a copy in a temporary folder)")
     ap.add_argument("--steps", type=int, default=2000, help="Python step calls per timing (default %(default)s)")
     args = ap.parse_args()
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="formation_bench_"))
     try:
-        cli, py, py_run = [], [], []
+        if args.duration:
+            edited = formation.load_scenario(args.scenario)
+            edited.duration = args.duration
+            path = tmp / ("%s_%gs.yaml" % (edited.name, args.duration))
+            path.write_text(edited.source_yaml)
+            args.scenario = str(path)
+        cli, py, py_run, cli_cpu, py_cpu = [], [], [], [], []
+
+        def children_cpu():
+            u = resource.getrusage(resource.RUSAGE_CHILDREN)
+            return u.ru_utime + u.ru_stime
+
         for _ in range(args.rounds):
-            t0 = time.perf_counter()
+            c0, t0 = children_cpu(), time.perf_counter()
             subprocess.run([args.bin, args.scenario, "--out", str(tmp / "cli"), "--quiet", "--threads", str(args.threads)],
-                           check=True)
+                           check=True, stderr=subprocess.DEVNULL)
             cli.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
+            cli_cpu.append(children_cpu() - c0)
+            c0, t0 = time.process_time(), time.perf_counter()
             r = formation.run(formation.load_scenario(args.scenario), threads=args.threads)
             t1 = time.perf_counter()
             r.write(str(tmp / "py"))
             py.append(time.perf_counter() - t0)
+            py_cpu.append(time.process_time() - c0)
             py_run.append(t1 - t0)
         for name in ("errors.csv", "disturbance.csv", "states.csv", "summary.csv", "scenario.yaml"):
             assert (tmp / "cli" / name).read_bytes() == (tmp / "py" / name).read_bytes(), name
-        m_cli, m_py, m_run = (statistics.median(x) for x in (cli, py, py_run))
-        print("%s, %d thread(s), median of %d interleaved rounds:" % (os.path.relpath(args.scenario), args.threads, args.rounds))
-        print("  formation_sim (process, load, run, write)   %8.1f ms" % (1e3 * m_cli))
-        print("  formation.run + Result.write                 %8.1f ms   ratio to formation_sim %.3f" % (1e3 * m_py, m_py / m_cli))
-        print("  formation.run alone (no files)               %8.1f ms   ratio to formation_sim %.3f" % (1e3 * m_run, m_run / m_cli))
+        m_cli, m_py, m_run, c_cli, c_py = (statistics.median(x) for x in (cli, py, py_run, cli_cpu, py_cpu))
+        ratios = [p / c for p, c in zip(py, cli)]
+        cpu_ratios = [p / c for p, c in zip(py_cpu, cli_cpu)]
+        print("%s%s, %d thread(s), median of %d interleaved rounds:" % (
+            os.path.relpath(args.scenario) if not args.duration else "the scenario",
+            " with duration %g s" % args.duration if args.duration else "", args.threads, args.rounds))
+        print("                                              wall [ms]   CPU [ms]")
+        print("  formation_sim (process, load, run, write)   %8.1f   %8.1f" % (1e3 * m_cli, 1e3 * c_cli))
+        print("  formation.run + Result.write (same work)    %8.1f   %8.1f" % (1e3 * m_py, 1e3 * c_py))
+        print("  formation.run alone (no files)              %8.1f" % (1e3 * m_run))
+        print("  ratio Python / formation_sim, median of the per-round ratios: wall %.3f, CPU %.3f" % (
+            statistics.median(ratios), statistics.median(cpu_ratios)))
 
         sc = formation.load_scenario(args.scenario)
-        model, leader, wind = sc.uav_model("rbf_bsmc"), sc.leader(), sc.wind()
-        dt, n = sc.get("dt"), args.steps
+        leader, wind, dt, n = sc.leader(), sc.wind(), sc.get("dt"), args.steps
         refs = [formation.follower_reference(leader(k * dt), sc.offset(0)) for k in range(n)]
-        call, loop = [], []
-        for _ in range(args.rounds):
-            data = model.make_data(sc.initial_state(0), sc.uav_seed(0))
-            step = formation.step
-            t0 = time.perf_counter()
-            for k in range(n):
-                step(model, data, refs[k], wind, k * dt)
-            call.append((time.perf_counter() - t0) / n)
-            data = model.make_data(sc.initial_state(0), sc.uav_seed(0))
-            offset = sc.offset(0)
-            t0 = time.perf_counter()
-            for k in range(n):
-                t = k * dt
-                ref = formation.follower_reference(leader(t), offset)
-                step(model, data, ref, wind, t)
-            loop.append((time.perf_counter() - t0) / n)
-        one = formation.load_scenario(args.scenario)
-        cpp = []
-        for _ in range(args.rounds):
-            t0 = time.perf_counter()
-            formation.run(one, controllers=["rbf_bsmc"], threads=1, traces=False)
-            cpp.append((time.perf_counter() - t0) / (one.steps * one.uav_count))
-        m_call, m_loop, m_cpp = (statistics.median(x) for x in (call, loop, cpp))
-        print("rbf_bsmc (50 neurons) per step, median of %d rounds of %d steps:" % (args.rounds, n))
-        print("  formation.step called from Python            %8.2f us" % (1e6 * m_call))
-        print("  Python loop iteration (leader, reference, step) %5.2f us" % (1e6 * m_loop))
-        print("  C++ step inside formation.run                %8.2f us   (Python call / C++ = %.1f)" % (1e6 * m_cpp, m_call / m_cpp))
+        print("per step of UAV 1, CPU time, median of %d rounds of %d steps [us]:" % (args.rounds, n))
+        print("  controller   step from Python   Python loop iteration   C++ step in formation.run   Python - C++")
+        for controller in ("rbf_bsmc", "bsmc", "mpc"):
+            model = sc.uav_model(controller)
+            call, loop, cpp = [], [], []
+            for _ in range(args.rounds):
+                data = model.make_data(sc.initial_state(0), sc.uav_seed(0))
+                step = formation.step
+                t0 = time.process_time()
+                for k in range(n):
+                    step(model, data, refs[k], wind, k * dt)
+                call.append((time.process_time() - t0) / n)
+                data = model.make_data(sc.initial_state(0), sc.uav_seed(0))
+                offset = sc.offset(0)
+                t0 = time.process_time()
+                for k in range(n):
+                    t = k * dt
+                    step(model, data, formation.follower_reference(leader(t), offset), wind, t)
+                loop.append((time.process_time() - t0) / n)
+                t0 = time.process_time()
+                formation.run(sc, controllers=[controller], threads=1, traces=False)
+                cpp.append((time.process_time() - t0) / (sc.steps * sc.uav_count))
+            m_call, m_loop, m_cpp = (statistics.median(x) for x in (call, loop, cpp))
+            print("  %-10s %16.2f %23.2f %27.2f %14.2f" % (controller, 1e6 * m_call, 1e6 * m_loop, 1e6 * m_cpp,
+                                                          1e6 * (m_call - m_cpp)))
+        t0 = time.process_time()
+        for _ in range(n):
+            formation.sg(0.01, 0.05)
+        print("  (a trivial bound call, formation.sg: %.2f us)" % (1e6 * (time.process_time() - t0) / n))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

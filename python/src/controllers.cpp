@@ -23,6 +23,31 @@ struct PyWind {
   Vec3<double> operator()(double t) const { return f(t).cast<Vec3<double>>(); }
 };
 
+/// One step with the wind given as a Wind, None (no wind) or a Python callable t -> force.
+template <class C>
+StepReport stepAs(py::handle model, py::handle data, const FollowerReference<double>& ref, py::handle wind, double t) {
+  const auto& mdl = model.cast<const UavModel<C>&>();
+  if (!py::isinstance<UavData<C>>(data))
+    throw py::type_error(std::string("step: the data is not a UavData of ") + C::name + " (use model.make_data)");
+  auto& d = data.cast<UavData<C>&>();
+  if (wind.is_none()) return step(mdl, d, ref, NoWind<double>{}, t);
+  if (py::isinstance<Wind<double>>(wind)) return step(mdl, d, ref, wind.cast<const Wind<double>&>(), t);
+  if (PyCallable_Check(wind.ptr())) return step(mdl, d, ref, PyWind{py::reinterpret_borrow<py::function>(wind)}, t);
+  throw py::type_error("step: wind must be a formation.Wind, None or a callable t -> force [N]");
+}
+
+using StepFn = StepReport (*)(py::handle, py::handle, const FollowerReference<double>&, py::handle, double);
+struct StepEntry {
+  PyTypeObject* model_type;
+  StepFn fn;
+};
+/// Model type -> its step: one bound `step` that dispatches on the model's exact type (an
+/// overload per controller and wind kind costs microseconds of overload resolution per call).
+std::vector<StepEntry>& stepDispatch() {
+  static std::vector<StepEntry> table;
+  return table;
+}
+
 template <class C> void bindController(py::module_& m, const std::string& suffix, const char* params_doc) {
   using Model = UavModel<C>;
   using Data = UavData<C>;
@@ -85,20 +110,7 @@ template <class C> void bindController(py::module_& m, const std::string& suffix
                                "The hidden layer h of the last update (eq. 11).");
   }
 
-  const char* step_doc =
-      "Advances one UAV by one position-loop step dt from time t [s] (closed_loop.hpp): position loop\n"
-      "(eqs. 5-15) with its estimator, converter (eq. 19), attitude loop (eqs. 20-29) and plant (eq. 2)\n"
-      "at dt / attitude_substeps. `wind` is a Wind (C++), None (no wind), or a Python callable t -> force\n"
-      "[N] (much slower). Returns a StepReport.";
-  m.def("step", [](const Model& mdl, Data& d, const FollowerReference<double>& ref, const Wind<double>& w, double t) {
-    return step(mdl, d, ref, w, t);
-  }, py::arg("model"), py::arg("data"), py::arg("reference"), py::arg("wind"), py::arg("t"), step_doc);
-  m.def("step", [](const Model& mdl, Data& d, const FollowerReference<double>& ref, py::none, double t) {
-    return step(mdl, d, ref, NoWind<double>{}, t);
-  }, py::arg("model"), py::arg("data"), py::arg("reference"), py::arg("wind"), py::arg("t"));
-  m.def("step", [](const Model& mdl, Data& d, const FollowerReference<double>& ref, const py::function& w, double t) {
-    return step(mdl, d, ref, PyWind{w}, t);
-  }, py::arg("model"), py::arg("data"), py::arg("reference"), py::arg("wind"), py::arg("t"));
+  stepDispatch().push_back({reinterpret_cast<PyTypeObject*>(model.ptr()), &stepAs<C>});
 }
 
 template <class C> py::object scenarioModel(const sim::Scenario& s) {
@@ -139,6 +151,20 @@ void bindControllers(py::module_& m) {
   bindController<Bsmcd>(m, "Bsmc", "BsmcPositionGains");
   bindController<Smcd>(m, "Smc", "SmcParams");
   bindController<Mpcd>(m, "Mpc", "MpcParams");
+  m.def("step",
+        [](py::handle model, py::handle data, const FollowerReference<double>& reference, py::handle wind, double t) {
+          for (const auto& e : stepDispatch())
+            if (Py_TYPE(model.ptr()) == e.model_type) return e.fn(model, data, reference, wind, t);
+          for (const auto& e : stepDispatch())  // a Python subclass of a model type
+            if (PyObject_IsInstance(model.ptr(), reinterpret_cast<PyObject*>(e.model_type)) == 1)
+              return e.fn(model, data, reference, wind, t);
+          throw py::type_error("step: the model is not a UavModel (use formation.UavModel(controller))");
+        },
+        py::arg("model"), py::arg("data"), py::arg("reference"), py::arg("wind"), py::arg("t"),
+        "Advances one UAV by one position-loop step dt from time t [s] (closed_loop.hpp): position loop\n"
+        "(eqs. 5-15) with its estimator, converter (eq. 19), attitude loop (eqs. 20-29) and plant (eq. 2)\n"
+        "at dt / attitude_substeps. `wind` is a Wind (C++), None (no wind), or a Python callable t -> force\n"
+        "[N] (much slower). Returns a StepReport; the data holds the new state and the step's signals.");
   py::dict types;
   types["rbf_bsmc"] = m.attr("UavModelRbfBsmc");
   types["bsmc"] = m.attr("UavModelBsmc");
