@@ -63,3 +63,13 @@ if(FORMATION_BUILD_TESTS)
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORMATION_SIM=$<TARGET_FILE:formation_sim>;FORMATION_SOURCE_DIR=${PROJECT_SOURCE_DIR};FORMATION_TEST_WORK=${CMAKE_CURRENT_BINARY_DIR}/pytest_work/${n}")
   endforeach()
 endif()
+
+# ---- the installed package imports and runs (from the prefix alone) ---------------------------
+if(FORMATION_BUILD_TESTS AND FORMATION_INSTALL)
+  add_test(NAME python_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install_test
+      -DPACKAGE_DIR=${FORMATION_PYTHON_INSTALL_DIR} -DPYTHON=${Python_EXECUTABLE}
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/config/scenario1.yaml
+      -P ${PROJECT_SOURCE_DIR}/tests/python/install_test.cmake)
+  set_tests_properties(python_install PROPERTIES LABELS python TIMEOUT 120)
+endif()

@@ -575,6 +575,7 @@ py::object scenarioUavModel(const sim::Scenario& s, const std::string& controlle
 void bindProgram(py::module_& m) {
   g_error_type = new py::object(py::reinterpret_borrow<py::object>(
       py::exception<sim::InputError>(m, "ScenarioError", PyExc_ValueError)));
+  g_error_type->attr("__module__") = "formation";  // shown as formation.ScenarioError in tracebacks
   g_error_type->attr("__doc__") =
       "A bad scenario or batch file, or a rejected edit: str(e) is `FILE:LINE:COLUMN: error: WHAT`, as\n"
       "formation_sim prints it; the attributes file, line, column (1-based) and message give the parts.";

@@ -131,3 +131,31 @@ def test_python_wind_callable_equals_the_cpp_wind():
         formation.step(model, b, ref, lambda t: wind(t), k * 0.01)
     assert np.array_equal(a.state.position, b.state.position)
     assert np.array_equal(a.weights, b.weights) and a.weights.shape == (50, 3)
+
+
+def test_step_checks_its_arguments():
+    model, other = formation.UavModel("rbf_bsmc"), formation.UavModel("bsmc")
+    ref = formation.follower_reference(formation.HoverTrajectory()(0.0), np.zeros(3))
+    with pytest.raises(TypeError, match="not a UavData of rbf_bsmc"):
+        formation.step(model, other.make_data(), ref, None, 0.0)
+    with pytest.raises(TypeError, match="not a UavModel"):
+        formation.step("rbf_bsmc", model.make_data(), ref, None, 0.0)
+    with pytest.raises(TypeError, match="wind must be"):
+        formation.step(model, model.make_data(), ref, 3.0, 0.0)
+    data = model.make_data(formation.QuadrotorState(position=[0.0, 0.0, 1.0]))
+    kept = data.state.position
+    formation.step(model, data, ref, None, 0.0)
+    assert kept.tolist() == [0.0, 0.0, 1.0]  # a vector read is a copy: a later step leaves it alone
+    with pytest.raises(ValueError):
+        data.state.position[0] = 5.0  # read-only: assign the whole vector instead
+    data.state.position = [0.0, 0.0, 2.0]
+    assert data.state.position.tolist() == [0.0, 0.0, 2.0]
+
+
+def test_scenario_from_yaml_text():
+    text = (SOURCE_DIR / "config" / "scenario1.yaml").read_text()
+    sc = formation.scenario_from_yaml(text, "inline.yaml")
+    assert sc.name == "scenario1" and sc.uav_count == 3 and sc.steps == 2000
+    with pytest.raises(formation.ScenarioError) as info:
+        formation.scenario_from_yaml(text.replace("dt: 0.01", "dt: zero"), "inline.yaml")
+    assert (info.value.file, info.value.line, info.value.column) == ("inline.yaml", 9, 5) and "dt" in info.value.message
