@@ -3,18 +3,13 @@
 
 #include "common.hpp"
 #include "scenario.hpp"
+#include "simulation.hpp"
 
 namespace formation::python {
 
 namespace sim = formation::sim;
 
 namespace {
-
-template <class C> typename C::Params scenarioParams(const sim::Scenario& s);
-template <> RbfBsmcd::Params scenarioParams<RbfBsmcd>(const sim::Scenario& s) { return {s.position_gains, s.rbf}; }
-template <> Bsmcd::Params scenarioParams<Bsmcd>(const sim::Scenario& s) { return s.position_gains; }
-template <> Smcd::Params scenarioParams<Smcd>(const sim::Scenario& s) { return s.smc; }
-template <> Mpcd::Params scenarioParams<Mpcd>(const sim::Scenario& s) { return s.mpc; }
 
 /// A Python callable wind: f(t) -> force [N] (3 numbers). Slow (a Python call per integrator
 /// stage); formation.Wind runs in C++.
@@ -63,6 +58,7 @@ template <class C> void bindController(py::module_& m, const std::string& suffix
       .def_readwrite("attitude", &Model::attitude, "AttitudeGains (defaults: paper Table 2)")
       .def_readwrite("position", &Model::position, params_doc)
       .def_readwrite("dt", &Model::dt, "position-loop step [s] (default 0.01)")
+      .def_readwrite("ground", &Model::ground, "GroundParams: ground contact (off by default)")
       .def_property_readonly_static("controller", [](py::object) { return std::string(C::name); },
                                     "The controller's name in scenario files and CSVs.")
       .def_property_readonly_static("has_estimator", [](py::object) { return C::has_estimator; },
@@ -74,7 +70,7 @@ template <class C> void bindController(py::module_& m, const std::string& suffix
            py::arg("initial") = QuadrotorState<double>{}, py::arg("seed") = 1,
            "The data (state and controller memory) for the initial state; `seed` feeds the controller's\n"
            "random choices (the RBF weights).");
-  model.attr("_fields") = py::make_tuple("vehicle", "plant", "attitude", "position", "dt");
+  model.attr("_fields") = py::make_tuple("vehicle", "plant", "attitude", "position", "dt", "ground");
 
   py::class_<Data> data(m, data_name.c_str(),
                         ("The mutable side of one UAV with " + std::string(C::name) +
@@ -113,16 +109,7 @@ template <class C> void bindController(py::module_& m, const std::string& suffix
   stepDispatch().push_back({reinterpret_cast<PyTypeObject*>(model.ptr()), &stepAs<C>});
 }
 
-template <class C> py::object scenarioModel(const sim::Scenario& s) {
-  // As simulation.cpp's fly() sets it up.
-  UavModel<C> model;
-  model.vehicle = s.vehicle;
-  model.plant = s.plant;
-  model.attitude = s.attitude_gains;
-  model.position = scenarioParams<C>(s);
-  model.dt = s.dt;
-  return py::cast(model);
-}
+template <class C> py::object scenarioModel(const sim::Scenario& s) { return py::cast(sim::uavModelFor<C>(s)); }
 
 }  // namespace
 
@@ -144,8 +131,10 @@ void bindControllers(py::module_& m) {
                       "the state and every signal of the step (U, D_hat, thrust, torques) are finite")
       .def_readonly("converter", &StepReport::converter, "ConverterStatus")
       .def_readonly("control", &StepReport::control, "ControlStatus")
-      .def_readonly("thrust_limited", &StepReport::thrust_limited, "thrust was clamped at some substep");
-  report.attr("_fields") = py::make_tuple("finite", "converter", "control", "thrust_limited");
+      .def_readonly("thrust_limited", &StepReport::thrust_limited, "thrust was clamped at some substep")
+      .def_readonly("ground_crash", &StepReport::ground_crash, "reached the ground faster than model.ground.crash_speed")
+      .def_readonly("impact_speed", &StepReport::impact_speed, "[m/s] the crash's touch-down speed (when ground_crash)");
+  report.attr("_fields") = py::make_tuple("finite", "converter", "control", "thrust_limited", "ground_crash", "impact_speed");
 
   bindController<RbfBsmcd>(m, "RbfBsmc", "RbfBsmcParams: BSMC position gains and RBF parameters");
   bindController<Bsmcd>(m, "Bsmc", "BsmcPositionGains");

@@ -219,7 +219,9 @@ void bindLibrary(py::module_& m) {
         .def_readwrite("yaw_acceleration", &T::yaw_acceleration, "[rad/s^2]");
     withFields(c, {"translation", "yaw", "yaw_rate", "yaw_acceleration"});
   }
-  m.def("follower_reference", &followerReference<double>, py::arg("leader"), py::arg("delta"),
+  m.def("follower_reference",
+        [](const LeaderSample<double>& leader, const V3& delta) { return followerReference<double>(leader, delta); },
+        py::arg("leader"), py::arg("delta"),
         "eq. 3 and its first two time derivatives: xi_i^d = Rot_z(psi_L) Delta_i + xi_L, psi_i^d = psi_L,\n"
         "for the leader sample and the offset delta (Delta_i, leader frame) [m].");
 
@@ -287,6 +289,47 @@ void bindLibrary(py::module_& m) {
         .def_readwrite("yaw", &T::yaw, "[rad]")
         .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
     withFields(c, {"position", "yaw"});
+  }
+
+  // ---- formation changes (schedule.hpp) and the ground (ground.hpp) -------------------------------
+  {
+    using T = OffsetSample<double>;
+    py::class_<T> c(m, "OffsetSample", "One offset Delta_i(t) and its time derivatives.");
+    c.def_property("delta", vget(&T::delta), vset(&T::delta), "[m]")
+        .def_property("velocity", vget(&T::velocity), vset(&T::velocity), "[m/s]")
+        .def_property("acceleration", vget(&T::acceleration), vset(&T::acceleration), "[m/s^2]")
+        .def_readwrite("moving", &T::moving, "False while the offset is held (derivatives exactly zero)");
+    withFields(c, {"delta", "velocity", "acceleration", "moving"});
+  }
+  {
+    using T = FormationChange<double>;
+    py::class_<T> c(m, "FormationChange", "One formation change: from start, the offsets move to `offsets` over `transition`.");
+    c.def_readwrite("start", &T::start, "[s]")
+        .def_readwrite("transition", &T::transition, "[s], > 0")
+        .def_readwrite("offsets", &T::offsets, "the new Delta_i, one per UAV [m]");
+    withFields(c, {"start", "transition", "offsets"});
+  }
+  {
+    using T = FormationSchedule<double>;
+    py::class_<T> c(m, "FormationSchedule",
+                    "The offsets over time: `initial`, then each change along the 7th-order smoothstep.");
+    c.def_readwrite("initial", &T::initial, "offsets before the first change [m]")
+        .def_readwrite("changes", &T::changes, "FormationChange list")
+        .def("valid", &T::valid)
+        .def("offset", &T::offset, py::arg("uav"), py::arg("t"), "OffsetSample of UAV `uav` (0-based) at time t [s].");
+    withFields(c, {"initial", "changes"});
+  }
+  m.def("follower_reference",
+        [](const LeaderSample<double>& leader, const OffsetSample<double>& offset) { return followerReference(leader, offset); },
+        py::arg("leader"), py::arg("offset"),
+        "eq. 3 with a moving offset Delta(t) (an OffsetSample): xi_d = Rot_z(psi_L) Delta(t) + xi_L and its\n"
+        "first two time derivatives; a held offset gives exactly follower_reference(leader, delta).");
+  {
+    using T = GroundParams<double>;
+    py::class_<T> c(m, "GroundParams", "Ground contact: the plane z = 0 stops a UAV (off by default).");
+    c.def_readwrite("enabled", &T::enabled, "off: no ground, as in the paper's model")
+        .def_readwrite("crash_speed", &T::crash_speed, "[m/s] a touch-down faster than this is a crash (default 1)");
+    withFields(c, {"enabled", "crash_speed"});
   }
 
   // ---- wind ------------------------------------------------------------------------------------

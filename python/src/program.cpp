@@ -19,6 +19,7 @@
 #include "common.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
+#include "separation.hpp"
 #include "simulation.hpp"
 #include "text.hpp"
 
@@ -136,48 +137,35 @@ py::dict toDict(const std::vector<std::pair<std::string, py::object>>& columns) 
 
 // ---- jobs on threads, the GIL released, Ctrl-C honoured ---------------------------------------
 
-/// Runs job(j, worker) for j in [0, n) on `threads` threads with the GIL released. The calling
-/// thread checks for Python signals every 50 ms; on Ctrl-C no further job starts, the running
-/// ones end, and KeyboardInterrupt is raised. The first C++ exception of a job is rethrown.
-template <class Job> void runJobs(std::size_t n, unsigned threads, const Job& job) {
-  threads = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, n)));
-  if (n == 0) return;
-  std::atomic<std::size_t> next{0};
+/// Runs body(stop) on a thread of its own with the GIL released. The calling thread checks for
+/// Python signals every 50 ms; on one (Ctrl-C) it sets `stop`, waits for body to return and
+/// raises the signal's exception (KeyboardInterrupt). body's first C++ exception is rethrown.
+template <class Body> void runWatched(const Body& body) {
   std::atomic<bool> stop{false};
   std::exception_ptr error;
   std::mutex mutex;
   std::condition_variable cv;
-  unsigned finished = 0;
-  bool interrupted = false;
-  auto worker = [&](unsigned w) {
-    for (;;) {
-      if (stop) break;
-      const std::size_t j = next.fetch_add(1);
-      if (j >= n) break;
-      try {
-        job(j, w);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
-    }
-    std::lock_guard<std::mutex> lock(mutex);
-    ++finished;
-    cv.notify_all();
-  };
+  bool done = false, interrupted = false;
   {
     py::gil_scoped_release release;
-    std::vector<std::thread> pool;
-    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker, k);
+    std::thread th([&] {
+      try {
+        body(stop);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+      cv.notify_all();
+    });
     std::unique_lock<std::mutex> lock(mutex);
-    while (finished < threads) {
+    while (!done) {
       cv.wait_for(lock, std::chrono::milliseconds(50));
-      if (finished >= threads || interrupted) continue;
+      if (done || interrupted) continue;
       lock.unlock();
       {
         py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) {  // the error (KeyboardInterrupt) stays set on this thread
+        if (PyErr_CheckSignals() != 0) {  // the exception stays set on this thread
           interrupted = true;
           stop = true;
         }
@@ -185,10 +173,38 @@ template <class Job> void runJobs(std::size_t n, unsigned threads, const Job& jo
       lock.lock();
     }
     lock.unlock();
-    for (auto& th : pool) th.join();
+    th.join();
   }
   if (interrupted) throw py::error_already_set();
   if (error) std::rethrow_exception(error);
+}
+
+/// job(j, worker) for j in [0, n) on `threads` threads, watched as runWatched: on Ctrl-C no
+/// further job starts. The first exception of a job stops the others and is rethrown.
+template <class Job> void runJobs(std::size_t n, unsigned threads, const Job& job) {
+  threads = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, n)));
+  if (n == 0) return;
+  runWatched([&](const std::atomic<bool>& stop) {
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::exception_ptr error;
+    std::mutex mutex;
+    auto worker = [&](unsigned w) {
+      for (std::size_t j; !stop && !failed && (j = next.fetch_add(1)) < n;) {
+        try {
+          job(j, w);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+          failed = true;
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker, k);
+    for (auto& th : pool) th.join();
+    if (error) std::rethrow_exception(error);
+  });
 }
 
 unsigned threadCount(const py::object& threads, const char* what) {
@@ -441,6 +457,8 @@ struct PyResult {
 
   std::string csv(const std::string& name) const {
     if (name == "summary.csv") return sim::summaryCsv(*runs);
+    if (name == "phases.csv") return sim::phasesCsv(scenario, *runs);
+    if (name == "separation.csv") return sim::separationCsv(scenario, *runs);
     if (name == "scenario.yaml") return sim::scenarioToYaml(scenario);
     for (auto& [n, text] : sim::traceCsvs(*runs))
       if (n == name) return text;
@@ -481,12 +499,13 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
     }
   }
   res.traces_kept = traces;
-  const sim::Scenario& s = res.scenario;
-  const std::size_t n_uav = s.uavCount(), n_jobs = s.controllers.size() * n_uav;
-  auto runs = std::make_shared<std::vector<sim::UavRun>>(n_jobs);
-  // The jobs of sim::runScenario, in its order: controller-major, then UAV.
-  runJobs(n_jobs, threadCount(threads, "threads"), [&](std::size_t j, unsigned) {
-    (*runs)[j] = sim::runUav(s, s.controllers[j / n_uav], j % n_uav, traces);
+  auto runs = std::make_shared<std::vector<sim::UavRun>>();
+  sim::RunOptions options;
+  options.keep_traces = traces;
+  options.threads = threadCount(threads, "threads");
+  runWatched([&](const std::atomic<bool>& stop) {
+    options.stop = &stop;
+    *runs = sim::runScenario(res.scenario, options);  // formation_sim's runner, as it is
   });
   res.runs = std::move(runs);
   return res;
@@ -660,6 +679,9 @@ void bindProgram(py::module_& m) {
         x0.euler.z() = p.scenario.initial_yaws[i];
         return x0;
       }, py::arg("uav"), "UAV `uav`'s (0-based) initial state: position and yaw from the file, at rest.")
+      .def("formation_schedule", [](const PyScenario& p) { return p.scenario.formationSchedule(); },
+           "The offsets over time (formation.offsets and formation.schedule), a FormationSchedule:\n"
+           "follower_reference(leader(t), schedule.offset(i, t)) is the reference formation_sim flies.")
       .def("uav_seed", [](const PyScenario& p, std::size_t i) { return deriveSeed(p.scenario.seed, i); }, py::arg("uav"),
            "The seed of UAV `uav`'s (0-based) controller: derive_seed(seed, uav).")
       .def("__repr__", [](const PyScenario& p) {
@@ -690,9 +712,14 @@ void bindProgram(py::module_& m) {
            "singular, solver at its cap).")
       .def("csv", &PyResult::csv, py::arg("name"),
            "The text of one output file as formation_sim writes it: errors.csv, disturbance.csv,\n"
-           "states.csv, summary.csv or scenario.yaml.")
-      .def("write", [](const PyResult& r, const std::string& dir) { sim::writeOutputs(dir, r.scenario, *r.runs); },
-           py::arg("dir"), "Writes formation_sim's output files into `dir` (the same bytes).")
+           "states.csv, summary.csv, phases.csv, separation.csv or scenario.yaml.")
+      .def_property_readonly("phases", [](const PyResult& r) { return toDict(csvColumns(sim::phasesCsv(r.scenario, *r.runs))); },
+                             "phases.csv as a dict: column -> numpy array (per controller, UAV and phase).")
+      .def("write", [](const PyResult& r, const std::string& dir, bool separation) {
+        sim::writeOutputs(dir, r.scenario, *r.runs, separation);
+      }, py::arg("dir"), py::arg("separation") = false,
+           "Writes formation_sim's output files into `dir` (the same bytes; separation: also\n"
+           "separation.csv, as --separation).")
       .def_property_readonly("runs", [](const PyResult& r) {
         py::list l;
         for (const auto& x : *r.runs) l.append(py::make_tuple(x.controller, x.uav));

@@ -68,13 +68,13 @@ def test_wind_components():
     assert np.allclose(w(2.0), [1, 2, 3], atol=1e-12)
 
 
-def _fly(model, data, leader, offset, wind, steps, dt, stride):
+def _fly(model, data, leader, schedule, i, wind, steps, dt, stride):
     """The loop of formation_sim (src/simulation.cpp) in Python: the sample at t is the state before
     the step and the signals applied over [t, t + dt)."""
     rows = []
     for k in range(steps):
         t = k * dt
-        ref = formation.follower_reference(leader(t), offset)
+        ref = formation.follower_reference(leader(t), schedule.offset(i, t))
         position = data.state.position
         e = position - ref.translation.position
         before = (position, data.state.velocity, data.state.euler)
@@ -87,16 +87,19 @@ def _fly(model, data, leader, offset, wind, steps, dt, stride):
     return np.array(rows)
 
 
-@pytest.mark.parametrize("controller", ["rbf_bsmc", "mpc"])
-def test_python_loop_reproduces_formation_sim_on_scenario1(controller):
+@pytest.mark.parametrize("controller,variant", [("rbf_bsmc", "file"), ("mpc", "file"), ("rbf_bsmc", "schedule")])
+def test_python_loop_reproduces_formation_sim_on_scenario1(controller, variant):
     sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    if variant == "schedule":  # a key the bindings never name: set and validated through the loader
+        sc.set("formation.schedule", [{"start": 6.0, "transition": 3.0, "offsets": [[0, 2, 0], [-2, 0, 0], [0, -2, 0]]}])
+        assert sc.formation_schedule().offset(0, 7.0).moving
     result = formation.run(sc, controllers=[controller])
     model, leader, wind = sc.uav_model(controller), sc.leader(), sc.wind()
     columns = ["t", "ex", "ey", "ez", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z", "x", "y", "z", "vx", "vy", "vz",
                "phi", "theta", "psi", "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi", "tau_theta", "tau_psi"]
     for i in range(sc.uav_count):
         data = model.make_data(sc.initial_state(i), sc.uav_seed(i))
-        mine = _fly(model, data, leader, sc.offset(i), wind, sc.steps, sc.get("dt"), sc.output_stride)
+        mine = _fly(model, data, leader, sc.formation_schedule(), i, wind, sc.steps, sc.get("dt"), sc.output_stride)
         theirs = result.traces(controller, i + 1)
         for c, name in enumerate(columns):
             assert np.array_equal(mine[:, c], theirs[name]), (controller, i + 1, name)

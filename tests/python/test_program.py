@@ -34,7 +34,10 @@ def test_run_equals_formation_sim_bit_for_bit(sim, work, path):
     # The same bytes in every file...
     py = work / "py"
     result.write(str(py))
-    for name in OUTPUTS:
+    written = sorted(p.name for p in cli.iterdir())  # every file formation_sim writes, also ones added later
+    assert set(OUTPUTS) <= set(written)
+    assert sorted(p.name for p in py.iterdir()) == written
+    for name in written:
         assert (py / name).read_bytes() == (cli / name).read_bytes(), name
         assert result.csv(name).encode() == (cli / name).read_bytes(), name
     # ... and the arrays hold exactly the numbers of the files.
