@@ -131,6 +131,10 @@ std::string summaryCsv(const std::vector<UavRun>& runs) {
   return o;
 }
 
+std::vector<std::pair<std::string, std::string>> traceCsvs(const std::vector<UavRun>& runs) {
+  return {{"errors.csv", errorsCsv(runs)}, {"disturbance.csv", disturbanceCsv(runs)}, {"states.csv", statesCsv(runs)}};
+}
+
 std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs) {
   const std::vector<PhaseSpec> phases = s.phases();
   std::string o = "controller,uav,phase,kind,start,end,samples,rmse,mean,max\n";

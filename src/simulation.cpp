@@ -41,7 +41,9 @@ template <> BsmcDobController<double>::Params controllerParams<BsmcDobController
   return {s.position_gains, s.dob};
 }
 
-template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces, SampleSink* sink) {
+}  // namespace
+
+template <class C> UavModel<C> uavModelFor(const Scenario& s) {
   UavModel<C> model;
   model.vehicle = s.vehicle;
   model.plant = s.plant;
@@ -50,7 +52,21 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   model.dt = s.dt;
   model.ground = s.ground;
   model.sensors = s.sensors;
+  model.air = Wind<double>{s.wind}.airPart();
   deriveDefaults(model);  // the robust RBF's and the observer's "derive" values
+  return model;
+}
+template UavModel<RbfBsmcController<double>> uavModelFor(const Scenario&);
+template UavModel<BsmcPositionController<double>> uavModelFor(const Scenario&);
+template UavModel<SmcPositionController<double>> uavModelFor(const Scenario&);
+template UavModel<MpcPositionController<double>> uavModelFor(const Scenario&);
+template UavModel<RbfBsmcRobustController<double>> uavModelFor(const Scenario&);
+template UavModel<BsmcDobController<double>> uavModelFor(const Scenario&);
+
+namespace {
+
+template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces, SampleSink* sink) {
+  UavModel<C> model = uavModelFor<C>(s);
 
   const LeaderTrajectory<double> leader = s.leader.build();
   const Wind<double> wind{s.wind};  // its force components (operator() leaves air velocity out)
@@ -205,6 +221,7 @@ std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options) {
   auto worker = [&]() noexcept {
     try {
       for (std::size_t j; !failed && (j = next.fetch_add(1)) < n_jobs;) {
+        if (options.stop && options.stop->load()) break;
         if (options.sink_for) {
           const std::unique_ptr<SampleSink> sink = options.sink_for(j);
           results[j] = runUav(s, s.controllers[j / n_uav], j % n_uav, *sink);

@@ -3,6 +3,7 @@
 // the same wind. Runs are independent and may go on several threads; the result does not
 // depend on the thread count.
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -77,6 +78,9 @@ class SampleSink {
 struct RunOptions {
   bool keep_traces = true;
   unsigned threads = 0;  ///< 0: all cores
+  /// When set and it becomes true (from another thread, e.g. on Ctrl-C in the Python module),
+  /// no further (controller, UAV) run starts; the runs under way finish and the result is partial.
+  const std::atomic<bool>* stop = nullptr;
   /// Streaming: when set, job j (controller j / UAVs, UAV j % UAVs) sends its samples to
   /// `sink_for(j)` (called on the job's thread) instead of keeping them (keep_traces is ignored).
   std::function<std::unique_ptr<SampleSink>(std::size_t job)> sink_for;
@@ -110,6 +114,11 @@ bool parseByteSize(const std::string& text, long long& bytes);
 
 /// Runs every controller of `s.controllers` on every UAV; results ordered by controller, then UAV.
 std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options = {});
+
+/// The closed-loop model runUav flies with controller C (vehicle, plant, gains, dt, ...): one
+/// place for it, shared with the Python module's library hooks. Instantiated for the four
+/// controllers (RbfBsmcd, Bsmcd, Smcd, Mpcd).
+template <class C> UavModel<C> uavModelFor(const Scenario& s);
 
 /// Runs one controller on one UAV (0-based index).
 UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces);
