@@ -30,9 +30,10 @@
 # tilt limit, sensor noise (2 mm, 1 cm/s, 1 mrad, 5 mrad/s) and a 10 ms delay, the inner loop at
 # 500 Hz; wind: a 0.58 m/s mean breeze plus light MIL-F-8785C Dryden turbulence (as air
 # velocity, at 5 m, for 1.5 m/s airspeed). The same values as tests/cli/physical/physical_plant.yaml.
-# Controllers: the paper's four with Table 2 gains. The robust RBF-BSMC and the
-# saturation-aware inner loop (issue 10) were not in main when this file was written: when they
-# are, add `rbf_bsmc_robust, bsmc_dob` to `controllers` and `gains: {attitude: {design: robust}}`.
+# Controllers: the paper's four with Table 2 gains, then issue 10's robust RBF-BSMC and BSMC
+# with a disturbance observer (their defaults, derived from the vehicle and the loop rates);
+# every controller flies the saturation-aware inner loop (gains.attitude.design: robust), so
+# the comparison is one of position loops.
 name: bridge_inspection
 description: "The paper's SIL bridge inspection (sec. Validation): take-off from the ground, vertical formation around five columns, triangular formation over the side and deck; physical plant (rigid body, rotors with lag, drag, mass mismatch, tilt limit, noisy delayed sensors), light Dryden turbulence."
 duration: 190.0
@@ -114,3 +115,6 @@ scene:
     - {name: column_4, min: [3.5, -0.5, 0.0], max: [4.5, 0.5, 6.0]}
     - {name: column_5, min: [7.5, -0.5, 0.0], max: [8.5, 0.5, 6.0]}
     - {name: deck, min: [-10.5, -1.5, 6.0], max: [10.5, 1.5, 6.6]}
+controllers: [rbf_bsmc, bsmc, smc, mpc, rbf_bsmc_robust, bsmc_dob]
+gains:
+  attitude: {design: robust}

@@ -62,3 +62,6 @@ safety: {min_separation: 1.0}
 wind:
   - {type: constant, kind: velocity, amplitude: [0.4, -0.6, 0.0]}
   - {type: dryden, intensity: light, altitude: 3, airspeed: 1.5}
+controllers: [rbf_bsmc, bsmc, smc, mpc, rbf_bsmc_robust, bsmc_dob]
+gains:
+  attitude: {design: robust}
