@@ -375,7 +375,8 @@ void printAggregate(std::ostream& out, const std::string& aggregate) {
 }
 
 void printBatchHelp(std::ostream& out) {
-  out << "usage: formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet] [--max-steps N]\n"
+  out << "usage: formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces [--format csv|npy]]\n"
+         "                           [--quiet] [--max-steps N]\n"
          "\n"
          "Runs every run of the batch (grid points x Monte Carlo draws) with every listed controller\n"
          "and writes runs.csv and aggregate.csv into DIR (default results/<batch name>/;\n"
@@ -388,6 +389,7 @@ void printBatchHelp(std::ostream& out) {
          "  --shard I/N    run only the run ids with run_id % N == I - 1 (1 <= I <= N); without it,\n"
          "                 a Slurm array task takes I/N from SLURM_ARRAY_TASK_{ID,MIN,STEP,COUNT}\n"
          "  --traces       also write each run's traces into DIR/runs/<run_id>/\n"
+         "  --format F     the traces' format with --traces: csv (default) or npy (as formation_sim --format)\n"
          "  --quiet        no progress on stderr, no table on stdout\n"
          "  --max-steps N  refuse batches of more than N position-loop steps in all (default 1e10)\n"
          "\n"
@@ -409,7 +411,8 @@ void printMergeHelp(std::ostream& out) {
 
 int runBatchCommand(const std::vector<std::string>& args) {
   std::string batch_path, out_arg;
-  bool quiet = false, traces = false;
+  bool quiet = false, traces = false, have_format = false;
+  TraceFormat format = TraceFormat::csv;
   unsigned jobs = 0;
   long long max_steps = ResourceBudget{}.max_steps;
   std::optional<std::string> shard_text;
@@ -437,6 +440,9 @@ int runBatchCommand(const std::vector<std::string>& args) {
         max_steps = n;
       } else if (a == "--traces") {
         traces = true;
+      } else if (a == "--format") {
+        format = parseFormatOption(value("--format"));
+        have_format = true;
       } else if (a == "--quiet" || a == "-q") {
         quiet = true;
       } else if (!a.empty() && a[0] == '-') {
@@ -448,6 +454,7 @@ int runBatchCommand(const std::vector<std::string>& args) {
       }
     }
     if (batch_path.empty()) throw UsageError{"batch: no batch file given (see formation_sim batch --help)"};
+    if (have_format && !traces) throw UsageError{"batch: --format is the format of the traces: give --traces too"};
   } catch (const UsageError& e) {
     std::cerr << "formation_sim: error: " << e.message << "\n";
     return exit_input;
@@ -511,7 +518,10 @@ int runBatchCommand(const std::vector<std::string>& args) {
     std::vector<long> todo;
     for (long id : shard_ids) {
       const bool recorded = !readRecord(partial / (std::to_string(id) + ".csv"), id, columns, rows_per_run).empty();
-      const bool traced = !traces || fs::exists(out / "runs" / std::to_string(id) / "summary.csv", ec);
+      // A run traced in the other format is run again (its folder is replaced as a set).
+      const fs::path run_dir = out / "runs" / std::to_string(id);
+      const bool traced = !traces || (fs::exists(run_dir / "summary.csv", ec) &&
+                                      fs::exists(run_dir / traceFileNames(format)[2], ec));
       if (!(recorded && traced)) todo.push_back(id);
     }
     const long skipped = static_cast<long>(shard_ids.size() - todo.size());
@@ -553,7 +563,7 @@ int runBatchCommand(const std::vector<std::string>& args) {
             std::vector<UavRun> results;
             if (traces) {  // the traces streamed into runs/<id>/, swapped in as a set
               OutputSet set(out / "runs" / std::to_string(id));
-              results = runIntoOutputs(set, run.scenario, options);
+              results = runIntoOutputs(set, run.scenario, options, false, format);
               set.commit();
             } else {
               results = runScenario(run.scenario, options);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "batch.hpp"
+#include "npy.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
 #include "separation.hpp"
@@ -31,8 +32,8 @@ void printHelp(std::ostream& out) {
          "\n"
          "usage:\n"
          "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--separation] [--quiet]\n"
-         "                [--max-output SIZE] [--max-steps N]\n"
-         "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces] [--quiet]\n"
+         "                [--format csv|npy] [--max-output SIZE] [--max-steps N]\n"
+         "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces [--format csv|npy]] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
          "\n"
@@ -46,6 +47,9 @@ void printHelp(std::ostream& out) {
          "  --separation         also write separation.csv (every pair's distance over time)\n"
          "  --quiet              no summary table on stdout\n"
          "  --threads N          run on N threads (default: all cores; results do not depend on it)\n"
+         "  --format csv|npy     the trace files: csv (default) or npy (errors.npy, disturbance.npy,\n"
+         "                       states.npy: NumPy structured arrays with the CSV's columns, np.load reads\n"
+         "                       them; summary.csv, phases.csv, scenario.yaml are the same)\n"
          "  --max-output SIZE    refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)\n"
          "  --max-steps N        refuse runs of more than N position-loop steps in all (default 1e10)\n"
          "\n"
@@ -65,6 +69,15 @@ unsigned parseThreadCount(const std::string& option, const std::string& value) {
   return static_cast<unsigned>(n);
 }
 
+TraceFormat parseFormatOption(const std::string& value) {
+  TraceFormat format = TraceFormat::csv;
+  if (!parseTraceFormat(value, format)) throw UsageError{"--format: expected csv or npy, got '" + value + "'"};
+  if (format == TraceFormat::npy && !npy::hostIsLittleEndian())
+    throw UsageError{"--format npy: this host is big-endian; the npy traces are written on little-endian hosts only "
+                     "(use --format csv)"};
+  return format;
+}
+
 int runMain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && (args[0] == "batch" || args[0] == "merge")) {
@@ -74,6 +87,7 @@ int runMain(int argc, char** argv) {
   std::string scenario_path, out_dir, controllers;
   bool quiet = false, have_controllers = false, separation = false;
   unsigned threads = 0;
+  TraceFormat format = TraceFormat::csv;
   ResourceBudget budget;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -109,6 +123,8 @@ int runMain(int argc, char** argv) {
         quiet = true;
       } else if (a == "--threads") {
         threads = parseThreadCount("--threads", value("--threads"));
+      } else if (a == "--format") {
+        format = parseFormatOption(value("--format"));
       } else if (!a.empty() && a[0] == '-') {
         throw UsageError{"unknown option '" + a + "' (see --help)"};
       } else if (scenario_path.empty()) {
@@ -129,7 +145,7 @@ int runMain(int argc, char** argv) {
     s = loadScenario(scenario_path, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
     if (have_controllers) s.controllers = parseControllerList(controllers, "--controllers");
-    checkBudget(s, estimateResources(s), budget);
+    checkBudget(s, estimateResources(s, format), budget);
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;
@@ -140,7 +156,7 @@ int runMain(int argc, char** argv) {
     OutputSet set(out);  // an unwritable --out is reported here, before the simulation
     RunOptions options;
     options.threads = threads;
-    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, separation);  // traces streamed to files
+    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, separation, format);  // traces streamed to files
     set.commit();
     for (const auto& v : separationViolations(s, runs))  // safety.min_separation
       std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
@@ -168,7 +184,10 @@ int runMain(int argc, char** argv) {
                   << " s" << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
                   << " (traces kept up to then)\n";
       }
-    if (!quiet)
+    if (!quiet && format == TraceFormat::npy)
+      std::cout << "wrote " << out.string() << "/{errors,disturbance,states}.npy, {summary,phases"
+                << (separation ? ",separation" : "") << "}.csv, scenario.yaml\n";
+    else if (!quiet)
       std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
                 << "}.csv, scenario.yaml\n";
     return diverged ? exit_diverged : exit_ok;

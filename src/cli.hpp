@@ -14,4 +14,8 @@ struct UsageError {
 
 /// The value of a thread-count option (`--threads`, `--jobs`): an integer from 1 to 1024.
 unsigned parseThreadCount(const std::string& option, const std::string& value);
+
+enum class TraceFormat;
+/// The value of `--format`: csv or npy (npy refused on a big-endian host).
+TraceFormat parseFormatOption(const std::string& value);
 }  // namespace formation::sim

@@ -13,8 +13,10 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
+#include "npy.hpp"
 #include "scenario.hpp"
 #include "separation.hpp"
 #include "text.hpp"
@@ -209,7 +211,8 @@ bool processGone(const std::string& pid_text) {
 
 const std::vector<std::string>& outputFileNames() {
   static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",    "summary.csv",
-                                                 "phases.csv",  "scenario.yaml",   "separation.csv"};
+                                                 "phases.csv",  "scenario.yaml",   "separation.csv", "errors.npy",
+                                                 "disturbance.npy", "states.npy"};
   return names;
 }
 
@@ -318,19 +321,22 @@ void OutputSet::commit() {
 
 namespace {
 
-const char* const kTraceFiles[3] = {"errors.csv", "disturbance.csv", "states.csv"};
+const char* const kTraceStems[3] = {"errors", "disturbance", "states"};
 const RowFn kTraceRows[3] = {errorsRow, disturbanceRow, statesRow};
 const char* const kTraceHeaders[3] = {kErrorsHeader, kDisturbanceHeader, kStatesHeader};
 constexpr std::size_t kFlushBytes = 1 << 20;
 
-fs::path chunkPath(const fs::path& staging, std::size_t job, int file) {
-  return staging / ("." + std::to_string(job) + "." + kTraceFiles[file] + ".part");
+fs::path chunkPath(const fs::path& staging, std::size_t job, const std::string& file) {
+  return staging / ("." + std::to_string(job) + "." + file + ".part");
 }
 
-/// Appends `content` to the open file `out` (throws naming `path`).
-void put(std::FILE* out, const std::string& content, const fs::path& path) {
-  if (!content.empty() && std::fwrite(content.data(), 1, content.size(), out) != content.size())
+/// Appends `size` bytes to the open file `out` (throws naming `path`).
+void put(std::FILE* out, const char* data, std::size_t size, const fs::path& path) {
+  if (size && std::fwrite(data, 1, size, out) != size)
     throw std::runtime_error("error while writing " + path.string() + ": " + errnoText());
+}
+void put(std::FILE* out, const std::string& content, const fs::path& path) {
+  put(out, content.data(), content.size(), path);
 }
 
 struct File {
@@ -352,13 +358,13 @@ struct File {
   File& operator=(const File&) = delete;
 };
 
-/// A job's rows of the three trace files, buffered and written to its chunk files.
-class ChunkSink : public SampleSink {
+/// A job's rows of the three CSV trace files, buffered and written to its chunk files.
+class CsvChunkSink : public SampleSink {
  public:
-  ChunkSink(const fs::path& staging, std::size_t job, const std::string& prefix)
+  CsvChunkSink(const fs::path& staging, std::size_t job, const std::string& prefix)
       : prefix_(prefix),
-        files_{File(chunkPath(staging, job, 0), "wb"), File(chunkPath(staging, job, 1), "wb"),
-               File(chunkPath(staging, job, 2), "wb")} {
+        files_{File(chunkPath(staging, job, "errors.csv"), "wb"), File(chunkPath(staging, job, "disturbance.csv"), "wb"),
+               File(chunkPath(staging, job, "states.csv"), "wb")} {
     for (auto& b : buffers_) b.reserve(kFlushBytes + 4096);
   }
   void sample(const Sample& s) override {
@@ -384,22 +390,163 @@ class ChunkSink : public SampleSink {
   File files_[3];
 };
 
+// ---- npy records: the CSV's columns, packed, little-endian (src/npy.hpp) ----
+
+// The numbers of a row after controller and uav, in the CSV's column order (the same
+// expressions as errorsRow, disturbanceRow and statesRow).
+constexpr int kNpyNumbers[3] = {5, 7, 18};
+void put3(double*& v, const V3& x) {
+  *v++ = x[0];
+  *v++ = x[1];
+  *v++ = x[2];
+}
+void errorsNumbers(const Sample& s, double* v) {
+  *v++ = s.t;
+  put3(v, s.error);
+  *v = s.error.norm();
+}
+void disturbanceNumbers(const Sample& s, double* v) {
+  *v++ = s.t;
+  put3(v, s.disturbance);
+  put3(v, s.estimate);
+}
+void statesNumbers(const Sample& s, double* v) {
+  *v++ = s.t;
+  put3(v, s.state.position);
+  put3(v, s.state.velocity);
+  put3(v, s.state.euler);
+  put3(v, s.reference);
+  *v++ = s.yaw_reference;
+  *v++ = s.thrust;
+  put3(v, s.torque);
+}
+using NumbersFn = void (*)(const Sample&, double*);
+const NumbersFn kNpyRows[3] = {errorsNumbers, disturbanceNumbers, statesNumbers};
+
+std::size_t controllerWidth(const std::vector<std::string>& controllers) {
+  std::size_t n = 1;
+  for (const auto& c : controllers) n = std::max(n, c.size());
+  return n;
+}
+
+/// A job's records of the three npy trace files: each record is the job's fixed prefix
+/// (controller, uav) and the row's doubles copied into a buffer that is written out in blocks
+/// of about 1 MiB (nothing allocated per sample).
+class NpyChunkSink : public SampleSink {
+ public:
+  NpyChunkSink(const fs::path& staging, std::size_t job, const std::string& controller, std::size_t width, int uav)
+      : prefix_(width + 4, '\0'),
+        files_{File(chunkPath(staging, job, "errors.npy"), "wb"), File(chunkPath(staging, job, "disturbance.npy"), "wb"),
+               File(chunkPath(staging, job, "states.npy"), "wb")} {
+    controller.copy(&prefix_[0], std::min(width, controller.size()));  // NUL padded, as numpy's 'S'
+    const std::int32_t u = uav;
+    std::memcpy(&prefix_[width], &u, 4);  // little-endian: the caller checks npy::hostIsLittleEndian()
+    for (int k = 0; k < 3; ++k) {
+      record_[k] = prefix_.size() + 8 * static_cast<std::size_t>(kNpyNumbers[k]);
+      buffers_[k].reset(new char[kFlushBytes + record_[k]]);
+    }
+  }
+  void sample(const Sample& s) override {
+    double v[18];
+    for (int k = 0; k < 3; ++k) {
+      char* p = buffers_[k].get() + used_[k];
+      std::memcpy(p, prefix_.data(), prefix_.size());
+      kNpyRows[k](s, v);
+      std::memcpy(p + prefix_.size(), v, 8 * static_cast<std::size_t>(kNpyNumbers[k]));
+      used_[k] += record_[k];
+      if (used_[k] >= kFlushBytes) flush(k);
+    }
+  }
+  void end(const UavRun&) override {
+    for (int k = 0; k < 3; ++k) {
+      flush(k);
+      files_[k].close();
+    }
+  }
+
+ private:
+  void flush(int k) {
+    put(files_[k].f, buffers_[k].get(), used_[k], files_[k].path);
+    used_[k] = 0;
+  }
+  std::string prefix_;
+  std::unique_ptr<char[]> buffers_[3];
+  std::size_t used_[3] = {0, 0, 0}, record_[3] = {0, 0, 0};
+  File files_[3];
+};
+
 }  // namespace
 
-std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options, bool separation) {
+std::vector<std::string> traceFileNames(TraceFormat format) {
+  const std::string ext = format == TraceFormat::npy ? ".npy" : ".csv";
+  return {kTraceStems[0] + ext, kTraceStems[1] + ext, kTraceStems[2] + ext};
+}
+
+std::vector<npy::Field> npyTraceFields(int file, std::size_t controller_width) {
+  static const std::vector<std::string> columns[3] = {
+      {"t", "ex", "ey", "ez", "norm"},
+      {"t", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z"},
+      {"t", "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi",
+       "tau_theta", "tau_psi"}};
+  if (file < 0 || file > 2) throw std::invalid_argument("npyTraceFields: no trace file " + std::to_string(file));
+  std::vector<npy::Field> f = {{"controller", "|S" + std::to_string(controller_width)}, {"uav", "<i4"}};
+  for (const auto& c : columns[file]) f.push_back({c, "<f8"});
+  return f;
+}
+
+long long npyTraceBytes(const std::vector<std::string>& controllers, long long rows) {
+  const std::size_t width = controllerWidth(controllers);
+  long long bytes = 0;
+  for (int k = 0; k < 3; ++k) {
+    const auto fields = npyTraceFields(k, width);
+    bytes += static_cast<long long>(npy::headerSize(fields)) + rows * static_cast<long long>(npy::recordSize(fields));
+  }
+  return bytes;
+}
+
+std::unique_ptr<SampleSink> makeTraceSink(const fs::path& staging, std::size_t job, const std::string& controller,
+                                          std::size_t controller_width, int uav, TraceFormat format) {
+  if (format == TraceFormat::npy) return std::make_unique<NpyChunkSink>(staging, job, controller, controller_width, uav);
+  return std::make_unique<CsvChunkSink>(staging, job, controller + "," + std::to_string(uav) + ",");
+}
+
+std::size_t traceControllerWidth(const std::vector<std::string>& controllers) { return controllerWidth(controllers); }
+
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options, bool separation,
+                                   TraceFormat format) {
   const fs::path staging = set.staging();
   const std::size_t n_uav = s.uavCount(), n_jobs = s.controllers.size() * n_uav;
-  options.sink_for = [&](std::size_t j) -> std::unique_ptr<SampleSink> {
-    return std::make_unique<ChunkSink>(staging, j, s.controllers[j / n_uav] + "," + std::to_string(j % n_uav + 1) + ",");
+  const bool npy = format == TraceFormat::npy;
+  if (npy && !npy::hostIsLittleEndian())
+    throw std::runtime_error("the npy traces are written on little-endian hosts only (use the csv format)");
+  const std::size_t width = controllerWidth(s.controllers);
+  options.sink_for = [&](std::size_t j) {
+    return makeTraceSink(staging, j, s.controllers[j / n_uav], width, static_cast<int>(j % n_uav + 1), format);
   };
   const std::vector<UavRun> runs = runScenario(s, options);
-  // The chunks, in job order (controller, then UAV), after each file's header.
+  // The chunks, in job order (controller, then UAV), after each file's header. An npy header
+  // is written here, when the rows are counted (its length does not depend on the count).
+  const std::vector<std::string> names = traceFileNames(format);
   std::vector<char> buf(kFlushBytes);
   for (int k = 0; k < 3; ++k) {
-    File out(staging / kTraceFiles[k], "wb");
-    put(out.f, kTraceHeaders[k], out.path);
+    File out(staging / names[k], "wb");
+    if (npy) {
+      const auto fields = npyTraceFields(k, width);
+      const std::size_t record = npy::recordSize(fields);
+      unsigned long long rows = 0;
+      for (std::size_t j = 0; j < n_jobs; ++j) {
+        const fs::path chunk = chunkPath(staging, j, names[k]);
+        std::error_code ec;
+        const std::uintmax_t size = fs::file_size(chunk, ec);
+        if (ec || size % record != 0) throw std::runtime_error("the trace chunk " + chunk.string() + " is missing or damaged");
+        rows += size / record;
+      }
+      put(out.f, npy::header(fields, rows), out.path);
+    } else {
+      put(out.f, kTraceHeaders[k], out.path);
+    }
     for (std::size_t j = 0; j < n_jobs; ++j) {
-      const fs::path chunk = chunkPath(staging, j, k);
+      const fs::path chunk = chunkPath(staging, j, names[k]);
       {
         File in(chunk, "rb");
         for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), in.f)) > 0;)

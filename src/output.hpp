@@ -1,13 +1,15 @@
 #pragma once
-// Output files (INTERFACES.md "Output files"): errors.csv, disturbance.csv, states.csv,
-// summary.csv and scenario.yaml, each written aside and renamed into place.
+// Output files (INTERFACES.md "Output files"): errors.csv, disturbance.csv, states.csv (or
+// their .npy forms), summary.csv, phases.csv and scenario.yaml, written as a set.
 
 #include <filesystem>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "npy.hpp"
 #include "simulation.hpp"
 
 namespace formation::sim {
@@ -60,8 +62,32 @@ std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs);
 
 /// Runs the scenario and writes its outputs into `set` (then call set.commit()), streaming the
 /// traces to files as they are produced: memory does not grow with the length of the run.
-/// The files are byte for byte those of runScenario() followed by writeOutputs().
-std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options = {}, bool separation = false);
+/// With TraceFormat::csv the files are byte for byte those of runScenario() followed by
+/// writeOutputs(); with TraceFormat::npy the traces are errors.npy, disturbance.npy and
+/// states.npy instead (npyTraceFields()), the other files the same.
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options = {}, bool separation = false,
+                                   TraceFormat format = TraceFormat::csv);
+
+/// The trace files' names in `format`: errors, disturbance, states (.csv or .npy).
+std::vector<std::string> traceFileNames(TraceFormat format);
+
+/// The record of trace file `file` (0 errors, 1 disturbance, 2 states) in npy: the CSV's
+/// columns, `controller` as '|S<controller_width>', `uav` as '<i4', every other one '<f8'.
+std::vector<npy::Field> npyTraceFields(int file, std::size_t controller_width);
+
+/// The width of the npy traces' `controller` field: the longest name of `controllers` (at least 1).
+std::size_t traceControllerWidth(const std::vector<std::string>& controllers);
+
+/// The sink runIntoOutputs gives job `job` (controller `controller`, UAV `uav` from 1): it
+/// streams the job's rows of the three trace files in `format` into chunk files `.JOB.NAME.part`
+/// of `staging`, buffered in blocks of about 1 MiB (its sample() allocates nothing).
+std::unique_ptr<SampleSink> makeTraceSink(const std::filesystem::path& staging, std::size_t job,
+                                          const std::string& controller, std::size_t controller_width, int uav,
+                                          TraceFormat format);
+
+/// The bytes of the three npy trace files of a run of `controllers` with `rows` samples in all
+/// (rows of each file): headers and records, exactly.
+long long npyTraceBytes(const std::vector<std::string>& controllers, long long rows);
 
 /// The summary.csv text (also used by the batch runner and the golden tests).
 std::string summaryCsv(const std::vector<UavRun>& runs);

@@ -1,5 +1,6 @@
 #include "simulation.hpp"
 
+#include "output.hpp"
 #include "separation.hpp"
 
 #include <atomic>
@@ -192,8 +193,18 @@ UavRun runUav(const Scenario& s, const std::string& controller, std::size_t uav,
   return run;
 }
 
-ResourceEstimate estimateResources(const Scenario& s) {
+bool parseTraceFormat(const std::string& text, TraceFormat& format) {
+  if (text == "csv") format = TraceFormat::csv;
+  else if (text == "npy") format = TraceFormat::npy;
+  else return false;
+  return true;
+}
+
+const char* traceFormatName(TraceFormat format) { return format == TraceFormat::npy ? "npy" : "csv"; }
+
+ResourceEstimate estimateResources(const Scenario& s, TraceFormat format) {
   ResourceEstimate e;
+  e.format = format;
   e.runs = static_cast<long long>(s.controllers.size() * s.uavCount());
   const long long steps = s.steps(), stride = std::max(1L, s.outputStride());
   e.steps = e.runs * steps;
@@ -203,6 +214,9 @@ ResourceEstimate estimateResources(const Scenario& s) {
   // 19 characters each in shortest round-trip form, plus the row prefixes (measured on
   // config/scenario1.yaml: 518 bytes per sample in all; 640 keeps the estimate on the safe side).
   e.output_bytes = e.samples * 640;
+  // npy: fixed-size records after headers whose length does not depend on the row count, so
+  // the size is exact (a run that diverges writes fewer rows).
+  if (format == TraceFormat::npy) e.output_bytes = npyTraceBytes(s.controllers, e.samples);
   return e;
 }
 
@@ -290,9 +304,10 @@ void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBud
   char what[400];
   if (e.output_bytes > b.max_output_bytes) {
     std::snprintf(what, sizeof what,
-                  "duration: the run would write about %s of traces (%lld runs x %lld samples), above the budget of "
+                  "duration: the run would write %s %s of %s traces (%lld runs x %lld samples), above the budget of "
                   "%s (--max-output); give a larger output_dt, or raise the budget with --max-output SIZE",
-                  byteText(e.output_bytes).c_str(), e.runs, e.runs ? e.samples / e.runs : 0,
+                  e.format == TraceFormat::npy ? "up to" : "about", byteText(e.output_bytes).c_str(),
+                  traceFormatName(e.format), e.runs, e.runs ? e.samples / e.runs : 0,
                   byteText(b.max_output_bytes).c_str());
     throw InputError(s.file, s.duration_line, s.duration_column, what);
   }

@@ -86,15 +86,28 @@ struct RunOptions {
   std::function<std::unique_ptr<SampleSink>(std::size_t job)> sink_for;
 };
 
+/// The format of the trace files (formation_sim --format): csv (errors.csv, disturbance.csv,
+/// states.csv) or npy (errors.npy, disturbance.npy, states.npy: NumPy structured arrays with the
+/// same columns, src/npy.hpp). summary.csv, phases.csv and scenario.yaml are the same in both.
+enum class TraceFormat { csv, npy };
+
+/// Parses "csv" or "npy"; false for anything else.
+bool parseTraceFormat(const std::string& text, TraceFormat& format);
+
+/// "csv" or "npy": the trace files' extension.
+const char* traceFormatName(TraceFormat format);
+
 /// What a run costs, estimated before it runs (INTERFACES.md "Limits").
 struct ResourceEstimate {
   long long runs = 0;           ///< controllers x UAVs
   long long steps = 0;          ///< position-loop steps of all runs
   long long samples = 0;        ///< output samples of all runs (rows of each trace file)
   long long trace_memory = 0;   ///< bytes the samples take when kept in memory (keep_traces)
-  long long output_bytes = 0;   ///< bytes of the trace files, about (errors, disturbance, states)
+  long long output_bytes = 0;   ///< bytes of the trace files (errors, disturbance, states): about,
+                                ///< for csv; for npy exact (at most, when a run diverges)
+  TraceFormat format = TraceFormat::csv;  ///< of the trace files counted in output_bytes
 };
-ResourceEstimate estimateResources(const Scenario& s);
+ResourceEstimate estimateResources(const Scenario& s, TraceFormat format = TraceFormat::csv);
 
 /// The budget a run must fit unless the user raises it (formation_sim --max-output, --max-steps).
 struct ResourceBudget {

@@ -176,3 +176,43 @@ TEST_CASE("a formation schedule and the ground allocate nothing per step", "[all
   g_counting = false;
   CHECK(g_allocations.load() == 0);
 }
+
+#ifdef FORMATION_HAVE_SIM_CORE
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "output.hpp"
+
+// The trace writers the per-step loop feeds (formation_sim's streaming outputs): a row of the
+// CSV files is formatted, an npy record copied, into buffers reserved up front and written out
+// in blocks; neither allocates, across the block flushes too.
+TEST_CASE("the trace sinks allocate nothing per sample, csv and npy", "[allocation][npy]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("formation_test_sink_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  formation::sim::Sample s;
+  s.state.position = V3(1.0 / 3, -2.5e-17, 12345.678);
+  s.error = V3(0.1, 0.2, 0.3);
+  s.thrust = 9.81;
+  for (auto format : {formation::sim::TraceFormat::csv, formation::sim::TraceFormat::npy}) {
+    auto sink = formation::sim::makeTraceSink(dir, 0, "rbf_bsmc", 8, 1, format);
+    s.t = 0;
+    sink->sample(s);  // the FILE buffers of the first write (malloc, not operator new)
+    g_allocations = 0;
+    g_counting = true;
+    for (int k = 1; k < 30000; ++k) {  // past two 1 MiB flushes of states.csv (~100 bytes a row) and .npy (156)
+      s.t = k * 0.01;
+      s.state.velocity[0] = std::sqrt(k);
+      sink->sample(s);
+    }
+    g_counting = false;
+    CHECK(g_allocations.load() == 0);
+    sink->end(formation::sim::UavRun{});
+    const auto names = formation::sim::traceFileNames(format);
+    CHECK(fs::file_size(dir / (".0." + names[2] + ".part")) > (2u << 20));
+  }
+  fs::remove_all(dir);
+}
+#endif

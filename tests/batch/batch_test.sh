@@ -17,6 +17,10 @@
 #               writes the same files as an uninterrupted run
 #   traces      --traces: runs/<id>/ holds the normal outputs; the run's scenario.yaml, run as a
 #               scenario, gives the same summary; runs.csv is the same as without --traces
+#   traces_npy  --traces --format npy: runs/<id>/ holds errors.npy, disturbance.npy, states.npy
+#               (no CSV traces), byte for byte those of its scenario.yaml run with --format npy;
+#               runs.csv the same; the same folder run again with CSV traces re-traces every run
+#               in CSV; --format without --traces and a bad --format are usage errors (exit 2)
 #   merge_errors  a missing shard, a shard given twice, shards of another batch: exit 2, one
 #               FILE:LINE:COLUMN: error: line, nothing written
 #   bad NAME    tests/batch/bad/NAME.yaml (its first line: "# expect: LINE:COLUMN: TEXT"):
@@ -200,6 +204,36 @@ case "$case_name" in
     grep '^7,' "$work/tr/runs.csv" | sed -E 's/^.*,(rbf_bsmc|bsmc),/\1,/' > "$work/rows7.txt"
     tail -n +2 "$work/tr/runs/7/summary.csv" > "$work/summary7.txt"
     same "$work/rows7.txt" "$work/summary7.txt"
+    ;;
+
+  traces_npy)
+    reference
+    "$bin" batch "$small" --out "$work/tr" --traces --format npy --jobs 2 --quiet
+    same_results "$work/tr" "$work/single"
+    [ "$(find "$work/tr/runs" -mindepth 1 -maxdepth 1 -type d | wc -l)" -eq 24 ] || fail "expected 24 run folders"
+    [ "$(find "$work/tr/runs" -name '*.npy' | wc -l)" -eq 72 ] || fail "expected 3 npy files in each of the 24 run folders"
+    [ "$(find "$work/tr/runs" -name 'errors.csv' -o -name 'disturbance.csv' -o -name 'states.csv' | wc -l)" -eq 0 ] ||
+      fail "CSV traces written with --format npy"
+    "$bin" "$work/tr/runs/7/scenario.yaml" --out "$work/rerun7" --quiet --format npy
+    for f in errors.npy disturbance.npy states.npy summary.csv; do same "$work/rerun7/$f" "$work/tr/runs/7/$f"; done
+    # The same folder with CSV traces: the records are kept, every run is traced again in CSV.
+    "$bin" batch "$small" --out "$work/tr" --traces --jobs 2 --quiet
+    same_results "$work/tr" "$work/single"
+    [ "$(find "$work/tr/runs" -name '*.npy' | wc -l)" -eq 0 ] || fail "npy traces left after a CSV-traced run"
+    [ "$(find "$work/tr/runs" -name 'states.csv' | wc -l)" -eq 24 ] || fail "expected states.csv in every run folder"
+    set +e
+    "$bin" batch "$small" --out "$work/nt" --format npy --quiet 2> "$work/err.txt"
+    status=$?
+    set -e
+    [ "$status" -eq 2 ] || fail "--format without --traces: exit $status, expected 2"
+    one_error_line "$work/err.txt" "^formation_sim: error: batch: --format is the format of the traces: give --traces too$"
+    set +e
+    "$bin" batch "$small" --out "$work/nt" --traces --format hdf5 --quiet 2> "$work/err.txt"
+    status=$?
+    set -e
+    [ "$status" -eq 2 ] || fail "--format hdf5: exit $status, expected 2"
+    one_error_line "$work/err.txt" "^formation_sim: error: --format: expected csv or npy, got 'hdf5'$"
+    [ ! -e "$work/nt" ] || fail "a refused batch wrote $work/nt"
     ;;
 
   merge_errors)

@@ -45,6 +45,8 @@ cli_test(bad_out bad_out ${CLI_SCENARIO})
 cli_test(budget budget ${CLI_SCENARIO})
 cli_test(streaming streaming ${PROJECT_SOURCE_DIR}/tests/batch/tiny_scenario.yaml)
 cli_test(separation_option separation ${CLI_DIR}/scenarios/schedule_takeoff.yaml)
+cli_test(format_npy npy ${CLI_SCENARIO})
+cli_test(format_npy_diverge npy_diverge ${CLI_DIR}/diverge/physical_rbf_bsmc.yaml)
 
 # ---- end to end and the echo round trip, per small scenario ---------------------------------
 file(GLOB CLI_SCENARIOS CONFIGURE_DEPENDS ${CLI_DIR}/scenarios/*.yaml)
@@ -69,7 +71,7 @@ foreach(f ${CLI_BAD})
   cli_test(bad_${n} bad ${f})
 endforeach()
 foreach(kind missing directory empty blank comments_only unreadable no_argument unknown_option
-             option_without_value bad_threads two_scenarios)
+             option_without_value bad_threads two_scenarios bad_format format_without_value)
   cli_test(file_${kind} file ${kind} ${CLI_SCENARIO})
 endforeach()
 

@@ -229,6 +229,10 @@ case_file() {
       run "$2" --threads 0; expect_one_stderr_line "formation_sim: error: " "--threads" ;;
     two_scenarios)
       run "$2" "$2"; expect_one_stderr_line "formation_sim: error: " "more than one scenario file" ;;
+    bad_format)
+      run "$2" --format xml; expect_one_stderr_line "formation_sim: error: " "--format: expected csv or npy, got 'xml'" ;;
+    format_without_value)
+      run "$2" --format; expect_one_stderr_line "formation_sim: error: " "--format needs a value" ;;
     *) fail "unknown file case '$kind'"; return ;;
   esac
   expect_status 2
@@ -599,6 +603,78 @@ case_streaming() {
   for f in $OUTPUTS; do cmp -s "$WORK/capped/$f" "$WORK/free/$f" || fail "$f differs with and without the memory cap"; done
 }
 
+# --format npy (INTERFACES.md "Binary traces"): the three trace files are .npy instead of .csv,
+# the other files the same bytes as the CSV run's; np.load of each (Debian's numpy under
+# /usr/bin/python3, skipped where it is missing) equals the CSV run's values bit for bit; the
+# budget's estimate is the files' exact size (--max-output at it runs, one byte less refuses,
+# exit 2, nothing written); a folder of CSV traces run again with npy holds no CSV traces after.
+NPY_OUTPUTS="errors.npy disturbance.npy states.npy summary.csv phases.csv scenario.yaml"
+expect_npy_outputs() {
+  local dir=$1 listing expected
+  listing=$(cd "$dir" && ls -A | sort | tr '\n' ' ')
+  expected=$(printf '%s\n' $NPY_OUTPUTS ${2:-} | sort | tr '\n' ' ')
+  [[ $listing == "$expected" ]] || fail "the output folder holds [$listing], expected exactly [$expected]"
+  for f in errors disturbance states; do
+    [[ $(head -c 6 "$dir/$f.npy" | od -An -c | tr -d ' ') == '223NUMPY' ]] || fail "$f.npy does not start with the npy magic"
+  done
+}
+# npy_values CSV_DIR NPY_DIR: the npy files hold the CSV files' values (exit 77 without numpy).
+npy_values() {
+  [[ -x /usr/bin/python3 ]] || skip "no /usr/bin/python3 (Debian's python3 with numpy)"
+  /usr/bin/python3 "$CLI_DIR/npy_check.py" "$1" "$2" >"$WORK/npy_check.out" 2>"$WORK/npy_check.err"
+  local rc=$?
+  [[ $rc -ne 77 ]] || skip "$(cat "$WORK/npy_check.out")"
+  [[ $rc -eq 0 ]] || fail "the npy traces differ from the CSV traces: $(head -c 2000 "$WORK/npy_check.err")"
+}
+case_npy() {
+  local f size
+  run "$1" --out "$WORK/csv" --quiet
+  expect_status 0
+  run "$1" --out "$WORK/npy" --format npy
+  expect_status 0
+  expect_empty_stderr
+  grep -q "^wrote $WORK/npy/{errors,disturbance,states}.npy, {summary,phases}.csv, scenario.yaml$" "$OUT" ||
+    fail "stdout does not say which files were written: $(tail -n 1 "$OUT")"
+  expect_npy_outputs "$WORK/npy"
+  for f in summary.csv phases.csv scenario.yaml; do cmp -s "$WORK/csv/$f" "$WORK/npy/$f" || fail "$f differs between csv and npy"; done
+  # The thread count changes nothing.
+  run "$1" --out "$WORK/npy1" --format npy --quiet --threads 1
+  for f in errors disturbance states; do cmp -s "$WORK/npy/$f.npy" "$WORK/npy1/$f.npy" || fail "$f.npy depends on the thread count"; done
+  # The budget: exact for npy.
+  size=$(($(stat -c %s "$WORK/npy/errors.npy") + $(stat -c %s "$WORK/npy/disturbance.npy") + $(stat -c %s "$WORK/npy/states.npy")))
+  run "$1" --out "$WORK/exact" --format npy --max-output "$size" --quiet
+  expect_status 0
+  run "$1" --out "$WORK/short" --format npy --max-output $((size - 1)) --quiet
+  expect_status 2
+  expect_one_stderr_line "$1:$(grep -n '^duration:' "$1" | cut -d: -f1):11: error: " "duration: the run would write up to"
+  grep -q "of npy traces (.*), above the budget of .* (--max-output)" "$ERR" ||
+    fail "the message does not give the npy budget: $(cat "$ERR")"
+  [[ ! -e $WORK/short ]] || fail "a refused run wrote $WORK/short"
+  # CSV traces replaced by npy ones as a set; other entries kept.
+  cp -r "$WORK/csv" "$WORK/swap" && mkdir "$WORK/swap/figures"
+  run "$1" --out "$WORK/swap" --format npy --quiet
+  expect_status 0
+  expect_npy_outputs "$WORK/swap" figures
+  [[ -z $(find "$WORK" -maxdepth 1 -name '.*staging*') ]] || fail "a staging folder was left"
+  npy_values "$WORK/csv" "$WORK/npy"
+}
+
+# --format npy on runs that diverge early: the header's shape is the number of rows written
+# (fewer than the estimate), the values those of the CSV run.
+case_npy_diverge() {
+  local f rows
+  run "$1" --out "$WORK/csv" --quiet
+  expect_status 3
+  run "$1" --out "$WORK/npy" --quiet --format npy
+  expect_status 3
+  expect_npy_outputs "$WORK/npy"
+  for f in errors disturbance states; do
+    rows=$(head -c 4096 "$WORK/npy/$f.npy" | grep -ao "'shape': ([0-9]*,)" | tr -cd '0-9')
+    [[ $rows == "$(data_rows "$WORK/csv/$f.csv")" ]] || fail "$f.npy's shape says $rows rows, the CSV has $(data_rows "$WORK/csv/$f.csv")"
+  done
+  npy_values "$WORK/csv" "$WORK/npy"
+}
+
 # A scenario of config/ against its golden summary (tests/golden/NAME.csv, NAME.status).
 case_golden() {
   local file=$1 golden=$2 status
@@ -646,7 +722,7 @@ case_compare() {
 
 case "$CASE" in
   bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
-    kill_at_rename | bad_out | budget | streaming | golden | compare | separation)
+    kill_at_rename | bad_out | budget | streaming | golden | compare | separation | npy | npy_diverge)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
