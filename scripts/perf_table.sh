@@ -5,7 +5,7 @@
 #     plant with every feature on (bench/bench_closed_loop, Google Benchmark
 #     --benchmark_repetitions: the medians of wall and CPU time);
 #   - config/scenario1.yaml, all four controllers, CSV written, whole formation_sim process on
-#     2 threads (hyperfine);
+#     2 and 1 threads, and with the npy traces (--format npy) on 2 threads (hyperfine);
 #   - the Scenario 1 Monte Carlo campaign (config/batch/scenario1_monte_carlo.yaml, summaries
 #     only) at 200 and 1000 runs on 1 and 2 jobs (hyperfine; the output folder is removed before
 #     each run so that nothing is resumed);
@@ -87,6 +87,8 @@ PY
 hf "config/scenario1.yaml, 4 controllers x 3 UAVs, CSV written, 2 threads (whole process)" "$reps" \
   "rm -rf $tmp/s1" "$sim $root/config/scenario1.yaml --out $tmp/s1 --quiet --threads 2"
 hf "the same, 1 thread" "$reps" "rm -rf $tmp/s1" "$sim $root/config/scenario1.yaml --out $tmp/s1 --quiet --threads 1"
+hf "the same with binary traces (--format npy), 2 threads" "$reps" \
+  "rm -rf $tmp/s1" "$sim $root/config/scenario1.yaml --out $tmp/s1 --quiet --threads 2 --format npy"
 
 counts=(200)
 [ "$quick" = 1 ] || counts+=(1000)
