@@ -145,7 +145,12 @@ bool physicalPlantSubstep(const QuadrotorParams<Scalar>& vehicle, const PlantOpt
       const Vec3<Scalar> dir = commanded ? commanded_dir : thrustDirection(eul);
       Vec3<Scalar> a = dir * (thrust / truth.mass) + force(vel, ts) / truth.mass;
       a.z() -= truth.gravity;
-      d << vel, a, rate, rotationalAcceleration(truth, rate, torque);
+      // Segment assignments, not a comma initialiser: the same values, without GCC 12's false
+      // -Warray-bounds on the float instantiation (a 16-byte load reported past a Vec3f).
+      d.template segment<3>(0) = vel;
+      d.template segment<3>(3) = a;
+      d.template segment<3>(6) = rate;
+      d.template segment<3>(9) = rotationalAcceleration(truth, rate, torque);
       return d;
     };
     detail::rk4Step<12>(y, f, Scalar(t), Scalar(h), options.integrator);
@@ -165,7 +170,10 @@ bool physicalPlantSubstep(const QuadrotorParams<Scalar>& vehicle, const PlantOpt
       const Vec3<Scalar> dir = commanded ? commanded_dir : Vec3<Scalar>(q * Vec3<Scalar>::UnitZ());
       Vec3<Scalar> a = dir * (thrust / truth.mass) + force(vel, ts) / truth.mass;
       a.z() -= truth.gravity;
-      d << vel, a, quaternionDerivative(q, w), rigidBodyAngularAcceleration(truth.inertia, w, torque);
+      d.template segment<3>(0) = vel;  // segments, as above
+      d.template segment<3>(3) = a;
+      d.template segment<4>(6) = quaternionDerivative(q, w);
+      d.template segment<3>(10) = rigidBodyAngularAcceleration(truth.inertia, w, torque);
       return d;
     };
     detail::rk4Step<13>(y, f, Scalar(t), Scalar(h), options.integrator);
