@@ -119,7 +119,7 @@ BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n
 }
 
 AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon", "filter_frequency", "design"});
+  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon", "filter_frequency", "design", "bandwidth"});
   AttitudeGains<double> g;
   g.lambda = r.number(n, path, "lambda", g.lambda, "> 0", positive);
   g.gamma = r.number(n, path, "gamma", g.gamma, "> 0", positive);
@@ -130,6 +130,12 @@ AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, co
   if (n["design"])
     g.design = r.choice(n["design"], path + ".design", {"paper", "robust"}) == "robust" ? AttitudeDesign::robust
                                                                                      : AttitudeDesign::paper;
+  if (const YAML::Node b = n["bandwidth"]) {
+    if (g.design != AttitudeDesign::robust)
+      r.fail(b, path + ".bandwidth: only the robust inner loop has a bandwidth (set design: robust)");
+    if (!(b.IsScalar() && b.Scalar() == "auto"))
+      g.bandwidth = r.number(n, path, "bandwidth", 0.0, "> 0 or 'auto'", positive);
+  }
   return g;
 }
 
@@ -920,7 +926,8 @@ std::string scenarioToYaml(const Scenario& s) {
     << ", c2: " << num(p.c2) << ", epsilon: " << num(p.epsilon) << "}\n";
   o << "  attitude: {lambda: " << num(a.lambda) << ", gamma: " << num(a.gamma) << ", c1: " << num(a.c1)
     << ", c2: " << num(a.c2) << ", epsilon: " << num(a.epsilon) << ", filter_frequency: " << num(a.filter_frequency)
-    << ", design: " << (a.design == AttitudeDesign::robust ? "robust" : "paper") << "}\n";
+    << ", design: " << (a.design == AttitudeDesign::robust ? "robust" : "paper")
+    << (a.bandwidth > 0 ? ", bandwidth: " + num(a.bandwidth) : std::string()) << "}\n";
   o << "  rbf:\n    neurons: " << r.neurons << "\n    a: " << num(r.a) << "\n    b: " << num(r.b)
     << "\n    eta: " << num(r.eta) << "\n    beta: " << num(r.beta) << "\n    center_range: " << num(r.center_range)
     << "\n    initial_weights: " << (r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform") << "\n";

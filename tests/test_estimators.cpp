@@ -58,6 +58,7 @@ struct Flight {
   double max_error_tail = 0;
   V3 last_D_hat = V3::Zero();
   double max_torque_ratio = 0;  // max over steps of |tau_i| / authority_i
+  double max_tilt_tail = 0;     // [rad] over the tail
 };
 
 template <class C, class WindFn>
@@ -79,6 +80,7 @@ Flight hover(const UavModel<C>& model, const V3& start_offset, const WindFn& win
     if (t >= duration - tail) {
       f.mean_error_tail += e;
       f.max_error_tail = std::max(f.max_error_tail, e.norm());
+      f.max_tilt_tail = std::max(f.max_tilt_tail, std::acos(std::cos(data.state.euler.x()) * std::cos(data.state.euler.y())));
       ++n_tail;
     }
     const auto rep = step(model, data, ref, wind, t);
@@ -440,6 +442,70 @@ TEST_CASE("robust attitude: a large upset recovers within the rotors' authority;
   CHECK(r.max_torque_ratio <= 1.0 + 1e-12);  // never asks more than the rotors give
   CHECK(r.max_error_tail < 1e-3);            // and settles back on the reference
   CHECK(p.max_torque_ratio > 2.0);           // the paper's gains ask for torque no rotor gives
+}
+
+TEST_CASE("robust attitude: the bandwidth rule takes the motor lag and the sensor delay", "[attitude_robust]") {
+  // No lag: min(30, 0.1 / h); the lag term 0.35 / (h / 2) = 0.7 / h never binds.
+  CHECK(robustAttitudeBandwidth(0.002) == 30.0);
+  CHECK(robustAttitudeBandwidth(0.004) == Approx(25.0));
+  CHECK(robustAttitudeBandwidth(0.004, 0.0) == robustAttitudeBandwidth(0.004));
+  // 12.5 ms motors + 10 ms sensors at 500 Hz: 0.35 / (0.0225 + 0.001).
+  CHECK(robustAttitudeBandwidth(0.002, 0.0225) == Approx(0.35 / 0.0235));
+  auto m = hoverModel<RbfBsmcRobustd>();
+  m.plant.attitude_substeps = 5;  // h = 2 ms
+  m.plant.has_rotors = true;
+  m.plant.rotors.time_constant = 0.0125;
+  m.sensors.delay = 0.01;
+  CHECK(attitudeLag(m) == Approx(0.0225));
+  deriveDefaults(m);
+  CHECK(m.attitude.bandwidth == Approx(0.35 / 0.0235));
+  CHECK(m.position.estimator.bandwidth == Approx(0.35 / 0.0235 / 5));  // the estimator follows it
+  // An explicit bandwidth is kept, and the paper's design has none.
+  auto kept = m;
+  kept.attitude.bandwidth = 22;
+  kept.position.estimator.bandwidth = -1;  // derive it again
+  deriveDefaults(kept);
+  CHECK(kept.attitude.bandwidth == 22.0);
+  CHECK(kept.position.estimator.bandwidth == Approx(22.0 / 5));
+  auto paper = m;
+  paper.attitude.design = AttitudeDesign::paper;
+  paper.attitude.bandwidth = 0;
+  deriveDefaults(paper);
+  CHECK(paper.attitude.bandwidth == 0.0);
+}
+
+TEST_CASE("robust attitude: with motor lag and sensor delay the derived bandwidth holds, 30 rad/s limit-cycles",
+          "[attitude_robust]") {
+  // The realistic files' loop: rigid body, RotorS rotors with a 12.5 ms lag, 10 ms old and
+  // noisy position and velocity (1 cm, 2 cm/s), 500 Hz, 45 deg tilt limit, a vehicle 15 % heavier than the model, in a steady
+  // 2 N updraught (the collective, and with it the rotors' room, goes down). 30 rad/s (the
+  // rule without lag) leaves no phase margin: 2.06 * 30 * 0.0235 = 1.45 rad of delay
+  // against 76 deg (robust_attitude.hpp).
+  auto derived = hoverModel<BsmcDobd>();
+  derived.plant.attitude_substeps = 5;
+  derived.plant.rotational = RotationalModel::rigid_body;
+  derived.plant.has_rotors = true;
+  derived.plant.limit_thrust = false;
+  derived.plant.rotors.time_constant = 0.0125;
+  derived.sensors.delay = 0.01;
+  derived.vehicle.max_tilt = 0.7853981633974483;
+  derived.plant.mass = 0.78;
+  derived.sensors.position_noise = V3::Constant(0.01);  // the noise excites what the margin leaves
+  derived.sensors.velocity_noise = V3::Constant(0.02);
+  auto fast = derived;
+  fast.attitude.bandwidth = 30;
+  deriveDefaults(derived);
+  deriveDefaults(fast);
+  REQUIRE(derived.attitude.bandwidth < 15);
+  const V3 offset(1.0, -0.5, 0.3);
+  const auto updraught = constantWind(V3(0, 0, 2.0));
+  const auto d = hover(derived, offset, updraught, 10.0, 3.0);
+  const auto f = hover(fast, offset, updraught, 10.0, 3.0);
+  REQUIRE(d.finite);
+  CHECK(d.max_error_tail < 0.05);  // settled on the reference, within the noise's few cm (measured 1.0 cm)
+  CHECK(d.max_tilt_tail < 0.25);   // and nearly level: noise only (measured 0.12 rad)
+  CHECK(f.max_tilt_tail > 0.785);  // past the 45 deg limit at hover: the attitude is lost (measured 1.2 rad)
+  CHECK(f.max_error_tail > 0.1);   // and with it the position (measured 0.34 m)
 }
 
 TEST_CASE("robust controllers on the real loop: hover in a steady wind, no offset", "[rbf_robust][dob]") {

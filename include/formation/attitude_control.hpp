@@ -43,6 +43,9 @@ template <class Scalar> struct AttitudeGains {
   Scalar epsilon = Scalar(0.05);           ///< boundary layer of sg [rad/s]
   Scalar filter_frequency = 50;            ///< wn of the command filter [rad/s]
   AttitudeDesign design = AttitudeDesign::paper;  ///< `gains.attitude.design`
+  /// The robust design's w_att [rad/s] (`gains.attitude.bandwidth`); 0: derived from the substep,
+  /// the motor lag and the sensor delay (robustAttitudeBandwidth, filled in by deriveDefaults).
+  Scalar bandwidth = 0;
 };
 
 /// Desired angles with their first two derivatives.

@@ -74,12 +74,23 @@ struct StepReport {
   double impact_speed = 0;     ///< [m/s] the crash's touch-down speed (when ground_crash)
 };
 
+/// The lag around the attitude loop [s]: the rotors' time constant (when modelled) plus the
+/// sensor delay (when set); robustAttitudeBandwidth's `lag`.
+template <class Controller> typename Controller::Scalar attitudeLag(const UavModel<Controller>& model) {
+  using Scalar = typename Controller::Scalar;
+  Scalar lag = 0;
+  if (model.plant.has_rotors) lag += model.plant.rotors.time_constant;
+  if (model.sensors.enabled()) lag += model.sensors.delay;
+  return lag;
+}
+
 /// What an estimator derives its defaults from, for this model (estimator.hpp).
 template <class Controller> LoopContext<typename Controller::Scalar> loopContext(const UavModel<Controller>& model) {
   using Scalar = typename Controller::Scalar;
   LoopContext<Scalar> c;
   c.dt = model.dt;
-  c.attitude_bandwidth = attitudeBandwidth(model.attitude, model.dt / Scalar(model.plant.attitude_substeps));
+  c.attitude_bandwidth =
+      attitudeBandwidth(model.attitude, model.dt / Scalar(model.plant.attitude_substeps), attitudeLag(model));
   c.gravity = model.vehicle.gravity;
   c.mass = model.vehicle.mass;
   c.limit_thrust = model.plant.limit_thrust || model.plant.has_rotors;
@@ -104,11 +115,16 @@ template <class P, class C> void deriveParams(P&, const C&, long) {}
 }  // namespace detail
 
 /// Fills the parameters that a controller derives from the loops and the vehicle (the
+/// robust inner loop's w_att when `model.attitude.bandwidth` is 0; the
 /// robust RBF's and the observer's bandwidth, bound, leakage and boundary layer: every value
 /// left at its "derive" default; an estimator's `boundary_layer` replaces the position loop's
 /// epsilon). A no-op for controllers that derive nothing. Call it after setting
 /// the vehicle, plant, attitude gains and dt, before makeUavData.
 template <class Controller> void deriveDefaults(UavModel<Controller>& model) {
+  using Scalar = typename Controller::Scalar;
+  if (model.attitude.design == AttitudeDesign::robust && !(model.attitude.bandwidth > 0))
+    model.attitude.bandwidth =
+        robustAttitudeBandwidth(model.dt / Scalar(model.plant.attitude_substeps), attitudeLag(model));
   detail::deriveParams(model.position, loopContext(model), 0);
 }
 

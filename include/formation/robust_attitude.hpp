@@ -2,11 +2,22 @@
 /// \file robust_attitude.hpp
 /// The saturation-aware attitude loop, `gains.attitude.design: robust`: the BSMC law of
 /// eqs. 20-29 with
-///   - gains from the substep h instead of Table 2: lambda + gamma = c2 = w_att with
-///       w_att = min(30 rad/s, 0.1 / h)
-///     (both poles of the error dynamics at -w_att; 25 rad/s at 250 Hz, 5x the position
-///     loop's fastest pole lambda + gamma = 5 rad/s; the paper's loop has a pole at
-///     -c2 = -2 rad/s, as slow as the position loop it should serve). c1 and epsilon stay.
+///   - gains from the substep h, the motor lag and the sensor delay instead of Table 2:
+///     lambda + gamma = c2 = w_att with
+///       w_att = min(30 rad/s, 0.1 / h, 0.35 / tau),  tau = T_motor + T_delay + h / 2
+///     (both poles of the error dynamics at -w_att; 25 rad/s at 250 Hz without lag, 5x the
+///     position loop's fastest pole lambda + gamma = 5 rad/s; the paper's loop has a pole at
+///     -c2 = -2 rad/s, as slow as the position loop it should serve). The lag term: the
+///     angle-rate cascade with both poles at w_att has the open loop (2 w s + w^2) / s^2,
+///     crossing over at sqrt(2 + sqrt(5)) w_att = 2.06 w_att with 76 deg of phase; a pure
+///     delay tau (the rotors' first-order lag counted as its time constant, the zero-order
+///     hold as h / 2) takes 2.06 w_att tau rad of it, so w_att tau = 0.35 leaves about 35 deg
+///     of phase margin (14.9 rad/s with the realistic files' 12.5 ms motors and 10 ms sensors
+///     at 500 Hz). Measured there with 30 rad/s, past the margin: the position and velocity
+///     noise excite the undamped mode, the torque saturates and the tilt reaches 60-85 deg
+///     (robust RBF-BSMC settled RMS error 67-121 mm against 31-39 mm with the rule, on
+///     config/realistic/scenario1.yaml). `gains.attitude.bandwidth` sets w_att instead. c1 and
+///     epsilon stay.
 ///   - a bounded virtual rate: the angle error asks for the rate -w_att e, but never more than
 ///     sqrt(2 rho alpha_max |e|), the rate from which half the available angular acceleration
 ///     (rho = 1/2) stops the vehicle at the reference (the "square-root" controller of
@@ -67,13 +78,26 @@ TorqueAuthority<Scalar> torqueAuthority(const QuadrotorParams<Scalar>& v, const 
   return a;
 }
 
-/// w_att of the robust design for the attitude substep h [rad/s].
-template <class Scalar> Scalar robustAttitudeBandwidth(Scalar h) { return std::min(Scalar(30), Scalar(0.1) / h); }
+/// w_att of the robust design [rad/s] for the attitude substep h [s] and the lag around the loop
+/// [s] (motor time constant plus sensor delay; file comment): min(30, 0.1 / h, 0.35 / (lag + h / 2)).
+/// Without lag the last term (0.7 / h) never binds.
+template <class Scalar> Scalar robustAttitudeBandwidth(Scalar h, NonDeducedT<Scalar> lag = Scalar(0)) {
+  const Scalar by_rate = std::min(Scalar(30), Scalar(0.1) / h);
+  const Scalar by_lag = Scalar(0.35) / (lag + h / 2);
+  return std::min(by_rate, by_lag);
+}
+
+/// The robust design's w_att: `g.bandwidth` when set (> 0), else the rule for h and lag.
+template <class Scalar>
+Scalar robustAttitudeBandwidth(const AttitudeGains<Scalar>& g, NonDeducedT<Scalar> h, NonDeducedT<Scalar> lag = Scalar(0)) {
+  return g.bandwidth > 0 ? g.bandwidth : robustAttitudeBandwidth(h, lag);
+}
 
 /// The slowest pole of the attitude loop [rad/s]: min(c2, lambda + gamma) for the paper's law
 /// (its error dynamics s_dot = -c2 s, e_dot = -(lambda + gamma) e + s), w_att for the robust one.
-template <class Scalar> Scalar attitudeBandwidth(const AttitudeGains<Scalar>& g, NonDeducedT<Scalar> h) {
-  return g.design == AttitudeDesign::robust ? robustAttitudeBandwidth(h) : std::min(g.c2, g.lambda + g.gamma);
+template <class Scalar>
+Scalar attitudeBandwidth(const AttitudeGains<Scalar>& g, NonDeducedT<Scalar> h, NonDeducedT<Scalar> lag = Scalar(0)) {
+  return g.design == AttitudeDesign::robust ? robustAttitudeBandwidth(g, h, lag) : std::min(g.c2, g.lambda + g.gamma);
 }
 
 /// The robust law (file comment): body torques [N m] for substep h.
@@ -82,7 +106,7 @@ Vec3<Scalar> robustAttitudeTorque(const AttitudeGains<Scalar>& g, const TorqueAu
                                   NonDeducedT<Scalar> h, const NonDeducedT<Vec3<Scalar>>& inertia,
                                   const NonDeducedT<Vec3<Scalar>>& euler, const NonDeducedT<Vec3<Scalar>>& euler_rate,
                                   const AttitudeReference<Scalar>& ref) {
-  const Scalar w = robustAttitudeBandwidth(h);
+  const Scalar w = robustAttitudeBandwidth(g, h);  // g.bandwidth once deriveDefaults has run
   const Scalar rho = Scalar(0.5);
   Vec3<Scalar> e = euler - ref.angle;
   e.z() = wrapAngle(e.z());
