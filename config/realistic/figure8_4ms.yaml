@@ -18,8 +18,8 @@ description: >-
   of the order of a motion-capture or GNSS/INS estimate): 1 cm position, 2 cm/s velocity,
   5 mrad angles, 0.02 rad/s rates (one standard deviation), all 10 ms old. Attitude loop and
   plant at 500 Hz (5 substeps of the 100 Hz position loop). Inner loop: the
-  saturation-aware design (gains.attitude.design: robust; bandwidth min(30, 0.1/h) = 30 rad/s at
-  h = 2 ms, torque authority from plant.rotors, tilt limit from vehicle.max_tilt), shared by
+  saturation-aware design (gains.attitude.design: robust; bandwidth min(30, 0.1/h, 0.35/(lag + h/2))
+  = 14.9 rad/s at h = 2 ms with the 22.5 ms of motor lag and sensor delay, torque authority from plant.rotors, tilt limit from vehicle.max_tilt), shared by
   every controller (issue 10), so the comparison is one of position loops. Controllers: the
   paper's four, then rbf_bsmc_robust and bsmc_dob. Gains: the project's defaults (paper Table 2,
   the authors' RBF values; gains.rbf_robust and gains.dob at their derived defaults); the MPC
