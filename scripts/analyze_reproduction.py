@@ -56,7 +56,6 @@ on stderr. Needs numpy; when the interpreter running it lacks numpy it re-runs i
 """
 
 import argparse
-import csv
 import math
 import os
 import sys
@@ -323,35 +322,15 @@ def read_csv(folder, name):
     if not os.path.isfile(path):
         raise InputError(f"{path}: missing (is {folder} a formation_sim output folder?)")
     want = COLUMNS[name]
+    num = want[2:]  # after controller, uav
     groups = {}
-    try:
-        with open(path, newline="") as f:
-            reader = csv.reader(f)
-            try:
-                header = [h.strip().lstrip("\ufeff") for h in next(reader)]
-            except StopIteration:
-                raise InputError(f"{path}: empty file (expected a header row)")
-            absent = [c for c in want if c not in header]
-            if absent:
-                raise InputError(f"{path}:1: missing column(s) {', '.join(absent)}")
-            ic, iu = header.index("controller"), header.index("uav")
-            num = [c for c in want if c not in ("controller", "uav")]
-            inum = [header.index(c) for c in num]
-            for line, row in enumerate(reader, start=2):
-                if not row:
-                    continue
-                if len(row) < len(header):
-                    raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(header)}")
-                try:
-                    key = (row[ic].strip(), int(row[iu]))
-                    vals = [float(row[i]) if row[i].strip() != "" else math.nan for i in inum]
-                except ValueError:
-                    raise InputError(f"{path}:{line}: a value is not a number")
-                groups.setdefault(key, []).append(vals)
-    except OSError as e:
-        raise InputError(f"{path}: {e.strerror}")
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text file")
+    for line, r in formation_py.read_csv(path, want):
+        try:
+            key = (r["controller"], int(r["uav"]))
+            vals = [float(r[c]) if r[c] != "" else math.nan for c in num]
+        except ValueError:
+            raise InputError(f"{path}:{line}: a value is not a number")
+        groups.setdefault(key, []).append(vals)
     out = {}
     for key, rows in groups.items():
         arr = np.array(rows, dtype=float)
@@ -366,20 +345,14 @@ def read_summary(folder):
     if not os.path.isfile(path):
         raise InputError(f"{path}: missing (is {folder} a formation_sim output folder?)")
     rows = []
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        absent = [c for c in COLUMNS["summary.csv"] if c not in (reader.fieldnames or [])]
-        if absent:
-            raise InputError(f"{path}:1: missing column(s) {', '.join(absent)}")
-        for line, r in enumerate(reader, start=2):
-            try:
-                d = {"controller": r["controller"].strip(), "uav": int(r["uav"])}
-                for c in COLUMNS["summary.csv"][2:]:
-                    v = (r[c] or "").strip()
-                    d[c] = float(v) if v else None
-            except ValueError:
-                raise InputError(f"{path}:{line}: a value is not a number")
-            rows.append(d)
+    for line, r in formation_py.read_csv(path, COLUMNS["summary.csv"]):
+        try:
+            d = {"controller": r["controller"], "uav": int(r["uav"])}
+            for c in COLUMNS["summary.csv"][2:]:
+                d[c] = float(r[c]) if r[c] else None
+        except ValueError:
+            raise InputError(f"{path}:{line}: a value is not a number")
+        rows.append(d)
     if not rows:
         raise InputError(f"{path}: no data rows")
     return rows

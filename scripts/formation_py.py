@@ -1,7 +1,9 @@
 """Shared pieces of the project's Python scripts (plot_results.py, metrics_table.py,
-analyze_reproduction.py): one-line errors, finding an interpreter that has the needed Debian
-modules, atomic writes. Standard library only."""
+analyze_reproduction.py, phases_table.py): one-line errors, reading formation_sim's CSV files,
+finding an interpreter that has the needed Debian modules, atomic writes. Standard library
+only."""
 
+import csv
 import os
 import sys
 
@@ -23,6 +25,48 @@ OUTPUT_COLUMNS = {
 
 class InputError(Exception):
     """Bad input: reported as one line, exit status 2."""
+
+
+def csv_header(path, reader, columns):
+    """Reads the header row of the CSV `reader` (of the file `path`) and returns {name: index}
+    for every column of the header (spaces around a name and a byte-order mark are dropped).
+    Raises InputError when the file is empty or the header lacks one of `columns`."""
+    try:
+        header = [h.strip().lstrip("\ufeff") for h in next(reader)]
+    except StopIteration:
+        raise InputError(f"{path}: empty file (expected a header row)")
+    absent = [c for c in columns if c not in header]
+    if absent:
+        raise InputError(f"{path}:1: missing column(s) {', '.join(absent)}; "
+                         f"expected header {','.join(columns)}")
+    return {c: header.index(c) for c in header}
+
+
+def read_csv(path, columns):
+    """The data rows of the CSV file `path` whose header names `columns` (in any order, among
+    others): yields (line, fields) for each row, `line` its line number (the header is line 1),
+    `fields` {column: its text, stripped} for `columns`. Blank lines are skipped. Every problem
+    raises InputError with one line naming the file (and the line): the file cannot be read or
+    is not text, it is empty, a column is missing, a row has fewer fields than the header, or
+    the CSV is malformed. The caller converts the values (and reports a bad one with `line`)."""
+    line = 1
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.reader(f)
+            idx = csv_header(path, reader, columns)
+            sel = [(c, idx[c]) for c in columns]
+            for line, row in enumerate(reader, start=2):
+                if len(row) < len(idx):
+                    if not row or (len(row) == 1 and not row[0].strip()):
+                        continue
+                    raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(idx)}")
+                yield line, {c: row[k].strip() for c, k in sel}
+    except OSError as e:
+        raise InputError(f"{path}: cannot read: {e.strerror}")
+    except csv.Error as e:
+        raise InputError(f"{path}:{line}: {e}")
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text file")
 
 
 def fail(prog, msg, status=2):

@@ -16,7 +16,6 @@ Only the standard library: any python3 runs it.
 """
 
 import argparse
-import csv
 import math
 import os
 import sys
@@ -76,44 +75,20 @@ def read_summary(folder):
     if not os.path.isfile(path):
         raise InputError(f"{path}: missing (is {folder} a formation_sim output folder?)")
     rows = []
-    try:
-        with open(path, newline="") as f:
-            reader = csv.reader(f)
+    for line, r in formation_py.read_csv(path, COLUMNS):
+        try:
+            if int(r["uav"]) < 1:
+                raise ValueError
+        except ValueError:
+            raise InputError(f"{path}:{line}: uav '{r['uav']}' is not an integer >= 1")
+        for c in NUMERIC:
+            if r[c] == "":  # no value: no estimator, or no sample after settle_time
+                continue
             try:
-                header = [h.strip().lstrip("\ufeff") for h in next(reader)]
-            except StopIteration:
-                raise InputError(f"{path}: empty file (expected a header row)")
-            absent = [c for c in COLUMNS if c not in header]
-            if absent:
-                raise InputError(f"{path}:1: missing column(s) {', '.join(absent)}; "
-                                 f"expected header {','.join(COLUMNS)}")
-            idx = {c: header.index(c) for c in COLUMNS}
-            width = max(idx.values()) + 1
-            for line, row in enumerate(reader, start=2):
-                if not row or (len(row) == 1 and not row[0].strip()):
-                    continue
-                if len(row) < width:
-                    raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(header)}")
-                r = {c: row[idx[c]].strip() for c in COLUMNS}
-                try:
-                    if int(r["uav"]) < 1:
-                        raise ValueError
-                except ValueError:
-                    raise InputError(f"{path}:{line}: uav '{r['uav']}' is not an integer >= 1")
-                for c in NUMERIC:
-                    if r[c] == "":  # no value: no estimator, or no sample after settle_time
-                        continue
-                    try:
-                        float(r[c])
-                    except ValueError:
-                        raise InputError(f"{path}:{line}: {c} '{r[c]}' is not a number")
-                rows.append(r)
-    except OSError as e:
-        raise InputError(f"{path}: {e.strerror}")
-    except csv.Error as e:
-        raise InputError(f"{path}: {e}")
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text file")
+                float(r[c])
+            except ValueError:
+                raise InputError(f"{path}:{line}: {c} '{r[c]}' is not a number")
+        rows.append(r)
     if not rows:
         raise InputError(f"{path}: no data rows")
     return rows

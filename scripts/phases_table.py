@@ -14,7 +14,6 @@ Standard library only. Exit 0 done, 2 bad input (one line on stderr), 1 a write 
 """
 
 import argparse
-import csv
 import os
 import sys
 
@@ -27,35 +26,17 @@ COLUMNS = ["controller", "uav", "phase", "kind", "start", "end", "samples", "rms
 
 
 def read(path):
-    try:
-        with open(path, newline="") as f:
-            reader = csv.reader(f)
-            try:
-                header = [h.strip().lstrip("\ufeff") for h in next(reader)]
-            except StopIteration:
-                raise InputError(f"{path}: empty file (expected a header row)")
-            absent = [c for c in COLUMNS if c not in header]
-            if absent:
-                raise InputError(f"{path}: missing column(s) {', '.join(absent)}")
-            idx = {c: header.index(c) for c in COLUMNS}
-            rows = []
-            for line, row in enumerate(reader, start=2):
-                if not row:
-                    continue
-                if len(row) < len(header):
-                    raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(header)}")
-                r = {c: row[idx[c]].strip() for c in COLUMNS}
-                try:
-                    for c in ("start", "end"):
-                        r[c] = float(r[c])
-                    for c in ("mean", "max"):
-                        r[c] = float(r[c]) if r[c] else None
-                except ValueError:
-                    raise InputError(f"{path}:{line}: a number is not a number")
-                rows.append(r)
-            return rows
-    except OSError as e:
-        raise InputError(f"{path}: cannot read: {e.strerror}")
+    rows = []
+    for line, r in formation_py.read_csv(path, COLUMNS):
+        try:
+            for c in ("start", "end"):
+                r[c] = float(r[c])
+            for c in ("mean", "max"):
+                r[c] = float(r[c]) if r[c] else None
+        except ValueError:
+            raise InputError(f"{path}:{line}: a number is not a number")
+        rows.append(r)
+    return rows
 
 
 def main():

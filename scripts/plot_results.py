@@ -108,22 +108,6 @@ def check_inputs(results_dir):
                          f"(is it a formation_sim output folder?)")
 
 
-def read_header(path, reader):
-    try:
-        header = next(reader)
-    except StopIteration:
-        raise InputError(f"{path}: empty file (expected a header row)")
-    header = [h.strip() for h in header]
-    if header and header[0].startswith("\ufeff"):
-        header[0] = header[0][1:]
-    name = os.path.basename(path)
-    absent = [c for c in COLUMNS[name] if c not in header]
-    if absent:
-        raise InputError(f"{path}:1: missing column(s) {', '.join(absent)}; "
-                         f"expected header {','.join(COLUMNS[name])}")
-    return {c: header.index(c) for c in header}
-
-
 def parse_uav(path, line, text):
     try:
         u = int(text)
@@ -143,9 +127,9 @@ def read_trace(results_dir, name):
     groups, order = {}, []
     line = 1
     try:
-        with open(path, newline="") as f:
+        with open(path, newline="", encoding="utf-8") as f:
             reader = csv.reader(f)
-            idx = read_header(path, reader)
+            idx = formation_py.csv_header(path, reader, COLUMNS[name])
             ci, ui = idx["controller"], idx["uav"]
             sel = [idx[c] for c in cols]
             width = max(idx.values()) + 1
@@ -165,6 +149,8 @@ def read_trace(results_dir, name):
                             order.append(key[0])
                     key_text = kt
                 buf.extend([float(row[k]) for k in sel])  # compact: 8 bytes a value
+    except UnicodeDecodeError:  # before ValueError, its base class
+        raise InputError(f"{path}: not a text file")
     except ValueError:
         for c, k in zip(cols, sel):
             try:
@@ -173,11 +159,9 @@ def read_trace(results_dir, name):
                 raise InputError(f"{path}:{line}: {c} '{row[k].strip()}' is not a number")
         raise
     except OSError as e:
-        raise InputError(f"{path}: {e.strerror}")
+        raise InputError(f"{path}: cannot read: {e.strerror}")
     except csv.Error as e:
         raise InputError(f"{path}:{line}: {e}")
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text file")
     if not groups:
         raise InputError(f"{path}: no data rows")
     out = {}
@@ -193,34 +177,20 @@ def read_summary(results_dir):
     """{(controller, uav): diverged_at or None}, controllers in order."""
     path = os.path.join(results_dir, "summary.csv")
     res, order = {}, []
-    try:
-        with open(path, newline="") as f:
-            reader = csv.reader(f)
-            idx = read_header(path, reader)
-            for line, row in enumerate(reader, start=2):
-                if not row or (len(row) == 1 and not row[0].strip()):
-                    continue
-                if len(row) <= max(idx.values()):
-                    raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(idx)}")
-                c = row[idx["controller"]].strip()
-                u = parse_uav(path, line, row[idx["uav"]].strip())
-                d = row[idx["diverged_at"]].strip()
-                if d:
-                    try:
-                        d = float(d)
-                    except ValueError:
-                        raise InputError(f"{path}:{line}: diverged_at '{d}' is not a number")
-                else:
-                    d = None
-                res[(c, u)] = d
-                if c not in order:
-                    order.append(c)
-    except OSError as e:
-        raise InputError(f"{path}: {e.strerror}")
-    except csv.Error as e:
-        raise InputError(f"{path}: {e}")
-    except UnicodeDecodeError:
-        raise InputError(f"{path}: not a text file")
+    for line, r in formation_py.read_csv(path, COLUMNS["summary.csv"]):
+        c = r["controller"]
+        u = parse_uav(path, line, r["uav"])
+        d = r["diverged_at"]
+        if d:
+            try:
+                d = float(d)
+            except ValueError:
+                raise InputError(f"{path}:{line}: diverged_at '{d}' is not a number")
+        else:
+            d = None
+        res[(c, u)] = d
+        if c not in order:
+            order.append(c)
     return res, order
 
 
@@ -234,35 +204,17 @@ def read_phases(results_dir):
     if not os.path.isfile(path):
         return None
     phases, means = [], {}
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        idx = read_header_columns(path, reader, PHASE_COLUMNS)
-        for line, row in enumerate(reader, start=2):
-            if not row:
-                continue
-            if len(row) < len(idx):
-                raise InputError(f"{path}:{line}: {len(row)} fields, expected {len(idx)}")
-            try:
-                start, end = float(row[idx["start"]]), float(row[idx["end"]])
-                mean = float(row[idx["mean"]]) if row[idx["mean"]].strip() else float("nan")
-            except ValueError:
-                raise InputError(f"{path}:{line}: start, end or mean is not a number")
-            key = (row[idx["phase"]].strip(), row[idx["kind"]].strip(), start, end)
-            if key not in phases:
-                phases.append(key)
-            means[(row[idx["controller"]].strip(), parse_uav(path, line, row[idx["uav"]]), key[0])] = mean
+    for line, r in formation_py.read_csv(path, PHASE_COLUMNS):
+        try:
+            start, end = float(r["start"]), float(r["end"])
+            mean = float(r["mean"]) if r["mean"] else float("nan")
+        except ValueError:
+            raise InputError(f"{path}:{line}: start, end or mean is not a number")
+        key = (r["phase"], r["kind"], start, end)
+        if key not in phases:
+            phases.append(key)
+        means[(r["controller"], parse_uav(path, line, r["uav"]), key[0])] = mean
     return phases, means
-
-
-def read_header_columns(path, reader, want):
-    try:
-        header = [h.strip().lstrip("\ufeff") for h in next(reader)]
-    except StopIteration:
-        raise InputError(f"{path}: empty file (expected a header row)")
-    absent = [c for c in want if c not in header]
-    if absent:
-        raise InputError(f"{path}: missing column(s) {', '.join(absent)}; expected header {','.join(want)}")
-    return {c: header.index(c) for c in header}
 
 
 def read_scene(results_dir):
