@@ -5,7 +5,8 @@
 
 #include <formation/formation.hpp>
 
-#include "../tests/support/scenario1_wind.hpp"
+#include "all_features.hpp"
+#include "scenario1_wind.hpp"
 
 #ifdef FORMATION_SOURCE_DIR_BENCH
 #include "output.hpp"
@@ -19,23 +20,11 @@ using V3 = Vec3<double>;
 namespace {
 using formation::testing::scenario1Wind;
 
-// One closed-loop step (reference + controller + converter + attitude + RK4 plant), the
-// Scenario 1 spiral and wind, commanded coupling; the clock wraps every 20 s of sim time.
-// `robust`: the saturation-aware inner loop with thrust limits (gains.attitude.design: robust).
-template <class C, bool robust = false> void BM_ClosedLoopStep(benchmark::State& state) {
-  UavModel<C> model;
-  model.vehicle.mass = 1.0;
-  model.vehicle.inertia = V3(0.01, 0.01, 0.02);
-  model.plant.attitude_coupling = AttitudeCoupling::commanded;
-  if (robust) {
-    model.attitude.design = AttitudeDesign::robust;
-    model.plant.limit_thrust = true;
-    model.plant.thrust_max = 4 * model.vehicle.mass * model.vehicle.gravity;
-  }
-  deriveDefaults(model);  // the robust RBF's and the observer's derived values; no-op for the others
+// The timed loop of both closed-loop benchmarks: one UAV following the Scenario 1 spiral
+// 2 m to the side, restarted from the same state every 2000 steps (20 s at 100 Hz).
+template <class C> void runSteps(benchmark::State& state, const UavModel<C>& model, const Wind<double>& wind) {
   SpiralTrajectory<double> leader;
   leader.yaw_offset = M_PI / 2;
-  const Wind<double> wind = scenario1Wind();
   QuadrotorState<double> x0;
   x0.position = V3(3, 2, 4);
   auto data = makeUavData(model, x0, 1);
@@ -52,6 +41,23 @@ template <class C, bool robust = false> void BM_ClosedLoopStep(benchmark::State&
   state.SetItemsProcessed(state.iterations());
 }
 
+// One closed-loop step (reference + controller + converter + attitude + RK4 plant), the
+// Scenario 1 spiral and wind, commanded coupling; the clock wraps every 20 s of sim time.
+// `robust`: the saturation-aware inner loop with thrust limits (gains.attitude.design: robust).
+template <class C, bool robust = false> void BM_ClosedLoopStep(benchmark::State& state) {
+  UavModel<C> model;
+  model.vehicle.mass = 1.0;
+  model.vehicle.inertia = V3(0.01, 0.01, 0.02);
+  model.plant.attitude_coupling = AttitudeCoupling::commanded;
+  if (robust) {
+    model.attitude.design = AttitudeDesign::robust;
+    model.plant.limit_thrust = true;
+    model.plant.thrust_max = 4 * model.vehicle.mass * model.vehicle.gravity;
+  }
+  deriveDefaults(model);  // the robust RBF's and the observer's derived values; no-op for the others
+  runSteps(state, model, scenario1Wind());
+}
+
 // The same step with every feature of the physical plant on (issue 9: rigid body, rotors with
 // lag, drag, velocity wind and Dryden turbulence, sensor noise and a 10 ms delay, model
 // mismatch, tilt limit), beside today's step on the same (actual) coupling: `physical` false
@@ -64,43 +70,8 @@ template <class C> void BM_ClosedLoopStepActual(benchmark::State& state) {
   model.plant.attitude_coupling = AttitudeCoupling::actual;
   Wind<double> wind = scenario1Wind();
   wind.scale(0.15);
-  if (physical) {
-    model.vehicle.max_tilt = M_PI / 4;
-    model.plant.rotational = RotationalModel::rigid_body;
-    model.plant.has_rotors = true;
-    model.plant.rotors.time_constant = 0.0125;
-    model.plant.drag = V3(0.142, 0.142, 0.071);
-    model.plant.mass = 1.15;
-    model.plant.inertia = V3(0.011, 0.011, 0.022);
-    model.sensors.position_noise = V3::Constant(0.01);
-    model.sensors.velocity_noise = V3::Constant(0.02);
-    model.sensors.euler_noise = V3::Constant(0.005);
-    model.sensors.rate_noise = V3::Constant(0.02);
-    model.sensors.delay = 0.01;
-    WindComponent<double> mean, gust;
-    mean.kind = gust.kind = WindKind::velocity;
-    mean.amplitude = V3(4, 0, 0);
-    gust.type = WindType::dryden;
-    drydenLowAltitude(TurbulenceIntensity::moderate, 2.0, gust.dryden.sigma, gust.dryden.length_scale);
-    gust.dryden.airspeed = 4;
-    model.air.components = {mean, gust};
-  }
-  SpiralTrajectory<double> leader;
-  leader.yaw_offset = M_PI / 2;
-  QuadrotorState<double> x0;
-  x0.position = V3(3, 2, 4);
-  auto data = makeUavData(model, x0, 1);
-  long k = 0;
-  for (auto _ : state) {
-    if (k == 2000) {
-      data = makeUavData(model, x0, 1);
-      k = 0;
-    }
-    const double t = static_cast<double>(k++) * model.dt;
-    const auto ref = followerReference(leader(t), V3(2, 0, 0));
-    benchmark::DoNotOptimize(step(model, data, ref, wind, t));
-  }
-  state.SetItemsProcessed(state.iterations());
+  if (physical) formation::testing::setAllFeatures(model);
+  runSteps(state, model, wind);
 }
 }  // namespace
 

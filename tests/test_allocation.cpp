@@ -8,6 +8,8 @@
 
 #include <formation/formation.hpp>
 
+#include "all_features.hpp"
+
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
@@ -57,28 +59,7 @@ using namespace formation;
 using V3 = Vec3<double>;
 
 namespace {
-/// Every feature of the physical plant and the sensors on (issue 9).
-template <class C> void setAllFeatures(UavModel<C>& model) {
-  model.plant.rotational = RotationalModel::rigid_body;
-  model.plant.has_rotors = true;
-  model.plant.rotors.time_constant = 0.0125;
-  model.plant.drag = V3(0.1, 0.1, 0.2);
-  model.plant.mass = 0.75;
-  model.plant.inertia = V3(0.008, 0.008, 0.013);
-  model.vehicle.max_tilt = 0.6;
-  model.sensors.position_noise = V3::Constant(0.01);
-  model.sensors.velocity_noise = V3::Constant(0.02);
-  model.sensors.euler_noise = V3::Constant(0.002);
-  model.sensors.rate_noise = V3::Constant(0.01);
-  model.sensors.delay = 0.01;
-  WindComponent<double> v;
-  v.kind = WindKind::velocity;
-  v.amplitude = V3(4, 0, 0);
-  WindComponent<double> d;
-  d.type = WindType::dryden;
-  d.kind = WindKind::velocity;
-  model.air.components = {v, d};
-}
+using formation::testing::setAllFeatures;
 
 template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling, bool all_features = false, bool robust = false) {
   UavModel<C> model;

@@ -7,6 +7,8 @@
 
 #include <formation/formation.hpp>
 
+#include "all_features.hpp"
+
 using namespace formation;
 using V3 = Vec3<double>;
 using V4 = Vec4<double>;
@@ -359,20 +361,10 @@ TEST_CASE("sensors: the controllers see the state `delay` old, noise with the gi
 }
 
 TEST_CASE("closed loop with every feature of the physical plant converges on a hover", "[physical][closed_loop]") {
+  // The realistic files' plant, sensors and air (tests/support/all_features.hpp), BSMC at 500 Hz.
   UavModel<BsmcPositionController<double>> model;
   model.plant.attitude_substeps = 5;
-  model.plant.rotational = RotationalModel::rigid_body;
-  model.plant.has_rotors = true;
-  model.plant.rotors.time_constant = 0.0125;
-  model.plant.drag = V3(0.1, 0.1, 0.1);
-  model.plant.mass = 0.75;
-  model.vehicle.max_tilt = 0.5;
-  model.sensors.position_noise = V3::Constant(0.002);
-  model.sensors.delay = 0.004;
-  WindComponent<double> c;
-  c.kind = WindKind::velocity;
-  c.amplitude = V3(2, 0, 0);
-  model.air.components.push_back(c);
+  formation::testing::setAllFeatures(model);
   QuadrotorState<double> x0;
   x0.position = V3(0.5, -0.5, 1.5);
   auto data = makeUavData(model, x0, 5);
@@ -384,6 +376,7 @@ TEST_CASE("closed loop with every feature of the physical plant converges on a h
     const StepReport rep = step(model, data, ref, NoWind<double>{}, t);
     REQUIRE(rep.finite);
   }
+  INFO("|e| at 15 s: " << (data.state.position - V3(0, 0, 2)).norm());  // measured 0.059 m
   CHECK((data.state.position - V3(0, 0, 2)).norm() < 0.1);
 }
 
