@@ -24,9 +24,11 @@ __all__ = [n for n in dir(_core) if not n.startswith("_")] + ["UavModel", "to_da
 
 
 def UavModel(controller="rbf_bsmc", **fields):
-    """The closed-loop model of one UAV flown by `controller` (rbf_bsmc, bsmc, smc, mpc), every
-    parameter at its default (paper Tables 1-2), then the given fields (vehicle, plant,
-    attitude, position, dt). Build its data with model.make_data(initial_state, seed)."""
+    """The closed-loop model of one UAV flown by `controller` (rbf_bsmc, bsmc, smc, mpc,
+    rbf_bsmc_robust, bsmc_dob), every parameter at its default (paper Tables 1-2), then the
+    given fields (vehicle, plant, attitude, position, dt, ground, sensors). Build its data with
+    model.make_data(initial_state, seed); for rbf_bsmc_robust, bsmc_dob or the robust attitude
+    loop, call derive_defaults(model) first (as formation_sim does)."""
     try:
         cls = _core.model_types[controller]
     except KeyError:

@@ -43,6 +43,14 @@ std::vector<StepEntry>& stepDispatch() {
   return table;
 }
 
+constexpr const char* kDeriveDefaultsDoc =
+    "Fills, in place, every value left to be derived (closed_loop.hpp deriveDefaults), as formation_sim\n"
+    "does before it flies: with attitude.design robust and attitude.bandwidth 0, the inner loop's\n"
+    "bandwidth min(30, 0.1 / h, 0.35 / (lag + h / 2)) (h = dt / attitude_substeps, lag = the rotors'\n"
+    "time constant when plant.has_rotors plus the sensor delay); for rbf_bsmc_robust and bsmc_dob the\n"
+    "estimator's bandwidth, leakage, boundary layer (copied to position.epsilon) and bound. Explicit\n"
+    "values are kept; a no-op for the paper's controllers with the paper's attitude loop.";
+
 template <class C> void bindController(py::module_& m, const std::string& suffix, const char* params_doc) {
   using Model = UavModel<C>;
   using Data = UavData<C>;
@@ -59,6 +67,7 @@ template <class C> void bindController(py::module_& m, const std::string& suffix
       .def_readwrite("position", &Model::position, params_doc)
       .def_readwrite("dt", &Model::dt, "position-loop step [s] (default 0.01)")
       .def_readwrite("ground", &Model::ground, "GroundParams: ground contact (off by default)")
+      .def_readwrite("sensors", &Model::sensors, "SensorParams: what the controllers measure (default: the exact state)")
       .def_property_readonly_static("controller", [](py::object) { return std::string(C::name); },
                                     "The controller's name in scenario files and CSVs.")
       .def_property_readonly_static("has_estimator", [](py::object) { return C::has_estimator; },
@@ -69,8 +78,9 @@ template <class C> void bindController(py::module_& m, const std::string& suffix
            },
            py::arg("initial") = QuadrotorState<double>{}, py::arg("seed") = 1,
            "The data (state and controller memory) for the initial state; `seed` feeds the controller's\n"
-           "random choices (the RBF weights).");
-  model.attr("_fields") = py::make_tuple("vehicle", "plant", "attitude", "position", "dt", "ground");
+           "random choices (the RBF weights).")
+      .def("derive_defaults", [](Model& mdl) { deriveDefaults(mdl); }, kDeriveDefaultsDoc);
+  model.attr("_fields") = py::make_tuple("vehicle", "plant", "attitude", "position", "dt", "ground", "sensors");
 
   py::class_<Data> data(m, data_name.c_str(),
                         ("The mutable side of one UAV with " + std::string(C::name) +
@@ -118,9 +128,11 @@ py::object scenarioUavModel(const sim::Scenario& s, const std::string& controlle
   if (controller == "bsmc") return scenarioModel<Bsmcd>(s);
   if (controller == "smc") return scenarioModel<Smcd>(s);
   if (controller == "mpc") return scenarioModel<Mpcd>(s);
+  if (controller == "rbf_bsmc_robust") return scenarioModel<RbfBsmcRobustd>(s);
+  if (controller == "bsmc_dob") return scenarioModel<BsmcDobd>(s);
   throw py::value_error("unknown controller '" + controller + "' (known: " + [] {
     std::string k;
-    for (const auto& n : sim::knownControllers()) k += (k.empty() ? "" : ", ") + n;
+    for (const auto& n : sim::allControllers()) k += (k.empty() ? "" : ", ") + n;
     return k;
   }() + ")");
 }
@@ -140,6 +152,19 @@ void bindControllers(py::module_& m) {
   bindController<Bsmcd>(m, "Bsmc", "BsmcPositionGains");
   bindController<Smcd>(m, "Smc", "SmcParams");
   bindController<Mpcd>(m, "Mpc", "MpcParams");
+  bindController<RbfBsmcRobustd>(m, "RbfBsmcRobust", "RbfBsmcRobustParams: BSMC position gains and the robust RBF's");
+  bindController<BsmcDobd>(m, "BsmcDob", "BsmcDobParams: BSMC position gains and the observer's");
+  m.def("derive_defaults",
+        [](py::object model) {
+          for (const auto& e : stepDispatch())
+            if (PyObject_IsInstance(model.ptr(), reinterpret_cast<PyObject*>(e.model_type)) == 1) {
+              model.attr("derive_defaults")();
+              return;
+            }
+          throw py::type_error("derive_defaults: the model is not a UavModel (use formation.UavModel(controller))");
+        },
+        py::arg("model"),
+        (std::string("The same as model.derive_defaults(), for any UavModel. ") + kDeriveDefaultsDoc).c_str());
   m.def("step",
         [](py::handle model, py::handle data, const FollowerReference<double>& reference, py::handle wind, double t) {
           for (const auto& e : stepDispatch())
@@ -159,6 +184,8 @@ void bindControllers(py::module_& m) {
   types["bsmc"] = m.attr("UavModelBsmc");
   types["smc"] = m.attr("UavModelSmc");
   types["mpc"] = m.attr("UavModelMpc");
+  types["rbf_bsmc_robust"] = m.attr("UavModelRbfBsmcRobust");
+  types["bsmc_dob"] = m.attr("UavModelBsmcDob");
   m.attr("model_types") = types;
 }
 

@@ -74,6 +74,23 @@ void bindLibrary(py::module_& m) {
       .value("solver_max_iterations", ControlStatus::solver_max_iterations,
              "an iterative solver stopped at its cap; U is its best iterate")
       .value("solver_failed", ControlStatus::solver_failed, "an iterative solver failed; U is a safe fallback");
+  py::enum_<AttitudeDesign>(m, "AttitudeDesign", "The attitude loop (INTERFACES.md `gains.attitude.design`).")
+      .value("paper", AttitudeDesign::paper, "eqs. 20-29 with Table 2's gains")
+      .value("robust", AttitudeDesign::robust,
+             "the saturation-aware loop of robust_attitude.hpp: gains from the substep and the lag,\n"
+             "torque authority from the thrust limits or the rotors");
+  py::enum_<RotationalModel>(m, "RotationalModel", "Rotational dynamics of the simulated vehicle (`plant.rotational`).")
+      .value("euler", RotationalModel::euler, "eq. 2 as printed: Euler-angle accelerations driven by the torques")
+      .value("rigid_body", RotationalModel::rigid_body,
+             "unit quaternion and body rates, I w_dot = tau - w x I w (rigid_body.hpp)");
+  py::enum_<RotorConfiguration>(m, "RotorConfiguration", "Rotor layout of the mixer (`plant.rotors.configuration`).")
+      .value("x", RotorConfiguration::x)
+      .value("plus", RotorConfiguration::plus);
+  py::enum_<RbfLearning>(m, "RbfLearning", "What drives the robust RBF estimator (`gains.rbf_robust.learning`).")
+      .value("prediction", RbfLearning::prediction,
+             "the velocity model's prediction error: D_hat_dot = bandwidth (D - D_hat)")
+      .value("tracking", RbfLearning::tracking, "the reaching term of eq. 13 (the paper's signal), normalised")
+      .value("composite", RbfLearning::composite, "the sum of both");
 
   // ---- vehicle and plant -------------------------------------------------------------------------
   {
@@ -82,8 +99,10 @@ void bindLibrary(py::module_& m) {
     c.def_readwrite("mass", &T::mass, "m [kg] (default 0.68)")
         .def_readwrite("gravity", &T::gravity, "g [m/s^2] (default 9.81)")
         .def_property("inertia", vget(&T::inertia), vset(&T::inertia), "Ix, Iy, Iz [kg m^2] (default [0.007, 0.007, 0.012])")
-        .def_readwrite("arm_length", &T::arm_length, "l [m] (default 0.17; not used by eq. 2)");
-    withFields(c, {"mass", "gravity", "inertia", "arm_length"});
+        .def_readwrite("arm_length", &T::arm_length, "l [m] (default 0.17; not used by eq. 2)")
+        .def_readwrite("max_tilt", &T::max_tilt,
+                       "tilt limit of every controller's converter [rad] (`vehicle.max_tilt`; default inf: none)");
+    withFields(c, {"mass", "gravity", "inertia", "arm_length", "max_tilt"});
   }
   {
     using T = QuadrotorState<double>;
@@ -102,6 +121,34 @@ void bindLibrary(py::module_& m) {
     withFields(c, {"thrust", "torque"});
   }
   {
+    using T = RotorParams<double>;
+    py::class_<T> c(m, "RotorParams",
+                    "Rotors (`plant.rotors`, rotors.hpp): mixer, per-rotor thrust limit, first-order lag. Defaults:\n"
+                    "RotorS's hummingbird.xacro.");
+    c.def_readwrite("configuration", &T::configuration, "RotorConfiguration (default plus)")
+        .def_readwrite("thrust_coefficient", &T::thrust_coefficient, "k_f [N/(rad/s)^2] (default 8.54858e-6)")
+        .def_readwrite("torque_coefficient", &T::torque_coefficient, "k_m [N m/(rad/s)^2] (default 1.3677728e-7)")
+        .def_readwrite("max_thrust", &T::max_thrust, "per rotor [N] (default k_f 838^2 = 6.0)")
+        .def_readwrite("time_constant", &T::time_constant, "first-order lag [s] (default 0: none)")
+        .def_readwrite("arm_length", &T::arm_length, "l [m] (default 0.17; set it to the vehicle's)")
+        .def("max_collective", &T::maxCollective, "4 max_thrust [N]");
+    withFields(c, {"configuration", "thrust_coefficient", "torque_coefficient", "max_thrust", "time_constant",
+                   "arm_length"});
+  }
+  {
+    using T = SensorParams<double>;
+    py::class_<T> c(m, "SensorParams",
+                    "What the controllers measure (`sensors`, sensors.hpp): Gaussian noise (one standard deviation)\n"
+                    "and a delay. Default: the exact state, no delay.");
+    c.def_property("position_noise", vget(&T::position_noise), vset(&T::position_noise), "[m] per axis")
+        .def_property("velocity_noise", vget(&T::velocity_noise), vset(&T::velocity_noise), "[m/s] per axis")
+        .def_property("euler_noise", vget(&T::euler_noise), vset(&T::euler_noise), "[rad] per angle")
+        .def_property("rate_noise", vget(&T::rate_noise), vset(&T::rate_noise), "[rad/s] per rate")
+        .def_readwrite("delay", &T::delay, "[s], a whole multiple of dt / attitude_substeps (default 0)")
+        .def("enabled", &T::enabled, "Whether any noise or a delay is set.");
+    withFields(c, {"position_noise", "velocity_noise", "euler_noise", "rate_noise", "delay"});
+  }
+  {
     using T = PlantOptions<double>;
     py::class_<T> c(m, "PlantOptions", "Plant options (INTERFACES.md `plant`). Thrust limits are off unless limit_thrust.");
     c.def_readwrite("attitude_coupling", &T::attitude_coupling, "AttitudeCoupling (default actual)")
@@ -111,8 +158,19 @@ void bindLibrary(py::module_& m) {
         .def_readwrite("attitude_substeps", &T::attitude_substeps,
                        "attitude loop + plant run at dt / attitude_substeps (default 1)")
         .def_readwrite("integrator", &T::integrator, "Integrator (default rk4)")
+        .def_readwrite("rotational", &T::rotational, "RotationalModel (default euler: eq. 2 as printed)")
+        .def_readwrite("has_rotors", &T::has_rotors, "rotors with limits and lag, `rotors` (default False)")
+        .def_readwrite("rotors", &T::rotors, "RotorParams, used when has_rotors")
+        .def_property("drag", vget(&T::drag), vset(&T::drag),
+                      "linear drag [N s/m], world frame: F = drag * (v_air - v) (default 0)")
+        .def_readwrite("mass", &T::mass, "true mass [kg] when it differs from the vehicle's (default 0: the same)")
+        .def_property("inertia", vget(&T::inertia), vset(&T::inertia),
+                      "true Ix, Iy, Iz [kg m^2] (default 0: the vehicle's)")
+        .def("physical", &T::physical, "Whether any physical-plant feature is set.")
+        .def("thrust_ceiling", &T::thrustCeiling, "The largest total thrust the plant can give [N] (inf if none).")
         .def("clamp_thrust", &T::clampThrust, py::arg("ft"), "ft clamped to the limits when limit_thrust [N]");
-    withFields(c, {"attitude_coupling", "limit_thrust", "thrust_min", "thrust_max", "attitude_substeps", "integrator"});
+    withFields(c, {"attitude_coupling", "limit_thrust", "thrust_min", "thrust_max", "attitude_substeps", "integrator",
+                   "rotational", "has_rotors", "rotors", "drag", "mass", "inertia"});
   }
 
   // ---- gains -------------------------------------------------------------------------------------
@@ -126,8 +184,13 @@ void bindLibrary(py::module_& m) {
         .def_readwrite("c1", &T::c1, "switching gain [rad/s^2] (default 2)")
         .def_readwrite("c2", &T::c2, "proportional reaching gain [1/s] (default 2)")
         .def_readwrite("epsilon", &T::epsilon, "boundary layer of sg [rad/s] (default 0.05)")
-        .def_readwrite("filter_frequency", &T::filter_frequency, "wn of the command filter [rad/s] (default 50)");
-    withFields(c, {"lambda_", "gamma", "c1", "c2", "epsilon", "filter_frequency"});
+        .def_readwrite("filter_frequency", &T::filter_frequency, "wn of the command filter [rad/s] (default 50)")
+        .def_readwrite("design", &T::design, "AttitudeDesign (default paper)")
+        .def_readwrite("bandwidth", &T::bandwidth,
+                       "the robust design's w_att [rad/s] (default 0: derived by derive_defaults,\n"
+                       "min(30, 0.1 / h, 0.35 / (lag + h / 2)), h the substep, lag the rotors' time constant plus\n"
+                       "the sensor delay; a step with it still 0 uses min(30, 0.1 / h), no lag)");
+    withFields(c, {"lambda_", "gamma", "c1", "c2", "epsilon", "filter_frequency", "design", "bandwidth"});
   }
   {
     using T = BsmcPositionGains<double>;
@@ -160,6 +223,57 @@ void bindLibrary(py::module_& m) {
     py::class_<T> c(m, "RbfBsmcParams", "RBF-BSMC's parameters: the BSMC position gains and the RBF network's.");
     c.def_readwrite("position", &T::position, "BsmcPositionGains").def_readwrite("rbf", &T::rbf, "RbfParams");
     withFields(c, {"position", "rbf"});
+  }
+  {
+    using T = RobustRbfParams<double>;
+    py::class_<T> c(m, "RobustRbfParams",
+                    "The robust RBF estimator of rbf_bsmc_robust (robust_rbf.hpp, `gains.rbf_robust`): the paper's\n"
+                    "network with a normalised learning rate, projection, leakage, dead zone and anti-windup. A value\n"
+                    "<= 0 for bandwidth or boundary_layer, < 0 for leakage or bound means derived (derive_defaults).");
+    c.def_readwrite("neurons", &T::neurons, "m, hidden neurons (default 50)")
+        .def_readwrite("b", &T::b, "width, eq. 11 (default 28.2842712474619, as the paper's code)")
+        .def_readwrite("center_range", &T::center_range, "r: centres linspace(-r, r, m) (default 15)")
+        .def_readwrite("bandwidth", &T::bandwidth,
+                       "[rad/s] (default 0: min(attitude bandwidth / 5, 0.1 / dt))")
+        .def_readwrite("leakage", &T::leakage, "[1/s] (default -1: bandwidth / 100; 0: none)")
+        .def_readwrite("dead_zone", &T::dead_zone, "on |s| [m/s] (default 0: none)")
+        .def_property("bound", vget(&T::bound), vset(&T::bound),
+                      "[m/s^2] per axis (default -1: the disturbance the vehicle can reject)")
+        .def_readwrite("use_bound", &T::use_bound, "project the estimate onto the bound (default True)")
+        .def_readwrite("anti_windup", &T::anti_windup, "conditional integration while U saturates (default True)")
+        .def_readwrite("initial_weights", &T::initial_weights, "RbfInitialWeights (default zero)")
+        .def_readwrite("learning", &T::learning, "RbfLearning (default prediction)")
+        .def_readwrite("boundary_layer", &T::boundary_layer,
+                       "the position loop's epsilon [m/s], replaces position.epsilon (default 0: the rule)")
+        .def_readwrite("delta", &T::delta, "keeps the normalisation finite far from every centre (default 1e-6)");
+    withFields(c, {"neurons", "b", "center_range", "bandwidth", "leakage", "dead_zone", "bound", "use_bound",
+                   "anti_windup", "initial_weights", "learning", "boundary_layer", "delta"});
+  }
+  {
+    using T = BsmcEstimatorParams<double, RobustRbfParams<double>>;
+    py::class_<T> c(m, "RbfBsmcRobustParams", "rbf_bsmc_robust's parameters: the BSMC position gains and the robust RBF's.");
+    c.def_readwrite("position", &T::position, "BsmcPositionGains").def_readwrite("estimator", &T::estimator, "RobustRbfParams");
+    withFields(c, {"position", "estimator"});
+  }
+  {
+    using T = ObserverParams<double>;
+    py::class_<T> c(m, "ObserverParams",
+                    "The extended-state observer of bsmc_dob (disturbance_observer.hpp, `gains.dob`): both poles at\n"
+                    "-bandwidth on the velocity model v_dot = a + D. A value <= 0 for bandwidth or boundary_layer,\n"
+                    "< 0 for bound means derived (derive_defaults), by the robust RBF's rules.");
+    c.def_readwrite("bandwidth", &T::bandwidth, "[rad/s] (default 0: min(attitude bandwidth / 5, 0.1 / dt))")
+        .def_property("bound", vget(&T::bound), vset(&T::bound),
+                      "[m/s^2] per axis (default -1: the disturbance the vehicle can reject)")
+        .def_readwrite("use_bound", &T::use_bound, "clamp the estimate to the bound (default True)")
+        .def_readwrite("boundary_layer", &T::boundary_layer,
+                       "the position loop's epsilon [m/s], replaces position.epsilon (default 0: the rule)");
+    withFields(c, {"bandwidth", "bound", "use_bound", "boundary_layer"});
+  }
+  {
+    using T = BsmcEstimatorParams<double, ObserverParams<double>>;
+    py::class_<T> c(m, "BsmcDobParams", "bsmc_dob's parameters: the BSMC position gains and the observer's.");
+    c.def_readwrite("position", &T::position, "BsmcPositionGains").def_readwrite("estimator", &T::estimator, "ObserverParams");
+    withFields(c, {"position", "estimator"});
   }
   {
     using T = SmcPositionController<double>::Params;
