@@ -46,12 +46,20 @@ def import_formation():
     return sys.modules["formation"]
 
 
+def opt(scenario, key):
+    """The scenario's value of `key`, or None when the key is not set."""
+    try:
+        return scenario.get(key)
+    except KeyError:
+        return None
+
+
 def wind_force_fn(fm, scenario):
     """F(t) [N] of the scenario's mean wind (see the module comment)."""
     force = []
     drag_velocity = [0.0, 0.0, 0.0]
-    drag = scenario.get("plant.drag") if scenario.get("plant.drag") is not None else None
-    for i, w in enumerate(scenario.get("wind") or []):
+    drag = opt(scenario, "plant.drag")
+    for i, w in enumerate(opt(scenario, "wind") or []):
         if w["type"] == "dryden":
             continue
         if w.get("kind", "force") == "velocity":
@@ -124,11 +132,11 @@ def main(argv):
             scenario = fm.load_scenario(args.scenario)
         except fm.ScenarioError as e:
             raise InputError(str(e))
-        max_tilt = scenario.get("vehicle.max_tilt")
+        max_tilt = opt(scenario, "vehicle.max_tilt")
         if not max_tilt:
             raise InputError(f"{args.scenario}: vehicle.max_tilt is not set: no envelope to split by")
         gravity = scenario.get("vehicle.gravity")
-        default_mass = scenario.get("plant.mass") or scenario.get("vehicle.mass")
+        default_mass = opt(scenario, "plant.mass") or scenario.get("vehicle.mass")
         dt = scenario.get("dt")
         steps = int(round(scenario.get("duration") / dt))
         times = [k * dt for k in range(steps + 1)]
