@@ -5,6 +5,7 @@
 #   fuzz/run_fuzz.sh [--seconds N] [--build DIR] [--jobs J] [TARGET...]
 #
 #   --seconds N   per target (default 60)
+#   --jobs J      build jobs; with J >= the number of targets they also run at once
 #   --build DIR   the fuzzing build folder (default build-fuzz/ at the repository root)
 #   TARGET        scenario and/or batch (default: both)
 #
@@ -27,6 +28,7 @@ while [ $# -gt 0 ]; do
 done
 [ ${#targets[@]} -gt 0 ] || targets=(scenario batch)
 case "$seconds" in '' | *[!0-9]*) echo "run_fuzz.sh: --seconds: expected a whole number, got '$seconds'" >&2; exit 2 ;; esac
+case "$jobs" in '' | 0 | *[!0-9]*) echo "run_fuzz.sh: --jobs: expected a positive whole number, got '$jobs'" >&2; exit 2 ;; esac
 clang=$(command -v clang++-14 || command -v clang++ || true)
 [ -n "$clang" ] || { echo "run_fuzz.sh: clang++ not found (scripts/install_deps.sh installs clang-14)" >&2; exit 2; }
 launcher=()
@@ -39,11 +41,11 @@ cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}" > "$build/fuzz
 
 mkdir -p "$build/artifacts" "$build/batch_dir"
 cp "$root/tests/batch/tiny_scenario.yaml" "$build/batch_dir/"
-status=0
-for t in "${targets[@]}"; do
-  work="$build/corpus/$t"
+# The targets run at once when there are --jobs cores for them (each libFuzzer process is one
+# thread), else one after the other.
+run_target() {
+  local t="$1" work="$build/corpus/$1" log="$build/fuzz_$1.log" rc
   mkdir -p "$work"
-  log="$build/fuzz_$t.log"
   set +e
   FUZZ_BATCH_DIR="$build/batch_dir" UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     "$build/fuzz/fuzz_$t" "$work" "$root/fuzz/corpus/$t" -dict="$root/fuzz/formation.dict" \
@@ -51,9 +53,22 @@ for t in "${targets[@]}"; do
     -artifact_prefix="$build/artifacts/${t}-" > "$log" 2>&1
   rc=$?
   set -e
+  echo "$rc" > "$build/fuzz_$t.rc"
+}
+if [ "$jobs" -ge "${#targets[@]}" ]; then
+  pids=()
+  for t in "${targets[@]}"; do run_target "$t" & pids+=($!); done
+  wait "${pids[@]}"
+else
+  for t in "${targets[@]}"; do run_target "$t"; done
+fi
+status=0
+for t in "${targets[@]}"; do
+  log="$build/fuzz_$t.log"
+  rc=$(cat "$build/fuzz_$t.rc" 2> /dev/null || echo 1)
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
-  if [ $rc -ne 0 ]; then
+  if [ "$rc" -ne 0 ]; then
     echo "run_fuzz.sh: fuzz_$t FAILED (exit $rc): see $log and $build/artifacts/" >&2
     grep -E "^==[0-9]+==ERROR|runtime error|ALARM|out-of-memory|Test unit written" "$log" | head -5 >&2 || true
     status=1
