@@ -26,7 +26,6 @@ interpolation). Needs the formation Python module (PYTHONPATH=build/python) unde
 """
 
 import argparse
-import csv
 import math
 import os
 import sys
@@ -143,25 +142,28 @@ def main(argv):
         force_at = wind_force_fn(fm, scenario)
         limit = max_tilt - math.radians(args.margin)
 
-        with open(runs_csv, newline="", encoding="utf-8") as f:
-            rows = list(csv.DictReader(f))
+        rows = list(formation_py.read_csv(runs_csv, ["run_id", "controller", "rmse_settled", "diverged_at"],
+                                          optional=["plant.mass", "wind_scale"]))
         if not rows:
             raise InputError(f"{runs_csv}: no runs")
         tilt_of_run = {}
         stats = {}
-        for r in rows:
+        for line, r in rows:
             run = r["run_id"]
-            if run not in tilt_of_run:
-                mass = float(r["plant.mass"]) if r.get("plant.mass") else default_mass
-                scale = float(r["wind_scale"]) if r.get("wind_scale") else 1.0
-                tilt_of_run[run] = required_tilt(force_at, times, mass, gravity, scale)
+            try:
+                if run not in tilt_of_run:
+                    mass = float(r["plant.mass"]) if r.get("plant.mass") else default_mass
+                    scale = float(r["wind_scale"]) if r.get("wind_scale") else 1.0
+                    tilt_of_run[run] = required_tilt(force_at, times, mass, gravity, scale)
+                e = float(r["rmse_settled"]) if r["rmse_settled"] else float("inf")
+            except ValueError:
+                raise InputError(f"{runs_csv}:{line}: plant.mass, wind_scale or rmse_settled is not a number")
             side = "inside" if tilt_of_run[run] <= limit else "outside"
             s = stats.setdefault((r["controller"], side), {"pairs": 0, "diverged": 0, "lost": 0, "rmse": []})
             s["pairs"] += 1
             if r["diverged_at"]:
                 s["diverged"] += 1
                 continue
-            e = float(r["rmse_settled"]) if r["rmse_settled"] else float("inf")
             s["rmse"].append(e)
             if e > 1.0:
                 s["lost"] += 1
@@ -176,7 +178,7 @@ def main(argv):
           f"{args.margin:g} deg), {len(tilt_of_run) - inside_runs} outside; needed tilt over the runs "
           f"{math.degrees(min(tilt_of_run.values())):.1f} to {math.degrees(max(tilt_of_run.values())):.1f} deg")
     controllers = []
-    for r in rows:
+    for _, r in rows:
         if r["controller"] not in controllers:
             controllers.append(r["controller"])
     header = ["controller", "envelope", "pairs", "diverged", "pairs > 1 m", "mean", "median", "p95", "max"]

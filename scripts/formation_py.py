@@ -1,5 +1,5 @@
 """Shared pieces of the project's Python scripts (plot_results.py, metrics_table.py,
-analyze_reproduction.py, phases_table.py): one-line errors, reading formation_sim's CSV files,
+analyze_reproduction.py, phases_table.py, envelope_split.py): one-line errors, reading formation_sim's CSV files,
 finding an interpreter that has the needed Debian modules, atomic writes. Standard library
 only."""
 
@@ -42,10 +42,11 @@ def csv_header(path, reader, columns):
     return {c: header.index(c) for c in header}
 
 
-def read_csv(path, columns):
+def read_csv(path, columns, optional=()):
     """The data rows of the CSV file `path` whose header names `columns` (in any order, among
     others): yields (line, fields) for each row, `line` its line number (the header is line 1),
-    `fields` {column: its text, stripped} for `columns`. Blank lines are skipped. Every problem
+    `fields` {column: its text, stripped} for `columns` and for those of `optional` the header
+    has (the others are absent from `fields`). Blank lines are skipped. Every problem
     raises InputError with one line naming the file (and the line): the file cannot be read or
     is not text, it is empty, a column is missing, a row has fewer fields than the header, or
     the CSV is malformed. The caller converts the values (and reports a bad one with `line`)."""
@@ -54,7 +55,7 @@ def read_csv(path, columns):
         with open(path, newline="", encoding="utf-8") as f:
             reader = csv.reader(f)
             idx = csv_header(path, reader, columns)
-            sel = [(c, idx[c]) for c in columns]
+            sel = [(c, idx[c]) for c in list(columns) + [c for c in optional if c in idx]]
             for line, row in enumerate(reader, start=2):
                 if len(row) < len(idx):
                     if not row or (len(row) == 1 and not row[0].strip()):
