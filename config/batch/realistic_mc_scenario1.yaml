@@ -11,7 +11,7 @@
 name: realistic_mc_scenario1
 scenario: ../realistic/scenario1.yaml
 seed: 10
-controllers: [rbf_bsmc, bsmc, rbf_bsmc_robust, bsmc_dob]
+controllers: [rbf_bsmc, bsmc, smc, mpc, rbf_bsmc_robust, bsmc_dob]
 monte_carlo:
   runs: 1000
   draws:
