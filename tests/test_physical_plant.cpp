@@ -283,8 +283,8 @@ Stats drydenStats(const DrydenParams<double>& p, double h, long n, std::uint64_t
     double s2 = 0, c = 0;
     for (long k = 0; k < n; ++k) s2 += y[k][a] * y[k][a];
     for (long k = 0; k + lag < n; ++k) c += y[k][a] * y[k + lag][a];
-    s.sd[a] = std::sqrt(s2 / n);
-    s.rho[a] = (c / (n - lag)) / (s2 / n);
+    s.sd[a] = std::sqrt(s2 / static_cast<double>(n));
+    s.rho[a] = (c / static_cast<double>(n - lag)) / (s2 / static_cast<double>(n));
   }
   return s;
 }
