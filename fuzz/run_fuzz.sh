@@ -34,7 +34,10 @@ clang=$(command -v clang++-14 || command -v clang++ || true)
 launcher=()
 command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 mkdir -p "$build"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$clang" "${launcher[@]}" \
+# -O1 -g1 instead of RelWithDebInfo's -O2 -g: 70 s against 89 s to build both targets here (no
+# ccache), line tables kept for the reports.
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_CXX_COMPILER="$clang" "${launcher[@]}" \
   -DFORMATION_BUILD_FUZZERS=ON -DFORMATION_BUILD_TESTS=OFF -DFORMATION_BUILD_BENCHMARKS=OFF -DFORMATION_INSTALL=OFF > "$build/fuzz.configure.log" 2>&1 ||
   { cat "$build/fuzz.configure.log" >&2; exit 1; }
 cmake --build "$build" -j"$jobs" --target "${targets[@]/#/fuzz_}" > "$build/fuzz.build.log" 2>&1 || { tail -30 "$build/fuzz.build.log" >&2; exit 1; }
