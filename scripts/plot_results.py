@@ -3,9 +3,9 @@
 
 usage: plot_results.py RESULTS_DIR [--out FIG_DIR] [--dpi N]
 
-Reads errors.csv, disturbance.csv, states.csv and summary.csv (columns as in
-INTERFACES.md; extra columns are ignored) and, if present, scenario.yaml (for the
-scenario's name), for any number of UAVs and controllers, and writes into FIG_DIR
+Reads errors.csv, disturbance.csv, states.csv (or errors.npy, disturbance.npy, states.npy
+of `formation_sim --format npy`) and summary.csv (columns as in INTERFACES.md; extra
+columns are ignored) and, if present, scenario.yaml (for the scenario's name), for any number of UAVs and controllers, and writes into FIG_DIR
 (default RESULTS_DIR/figures):
 
   trajectories_3d.png  3D paths, one subplot per controller: each UAV's reference
@@ -102,7 +102,9 @@ def check_inputs(results_dir):
         raise InputError(f"{results_dir}: no such folder")
     if not os.path.isdir(results_dir):
         raise InputError(f"{results_dir}: not a folder")
-    missing = [f for f in COLUMNS if not os.path.isfile(os.path.join(results_dir, f))]
+    missing = [f for f in COLUMNS
+               if not os.path.isfile(os.path.join(results_dir, f))
+               and not (f in USED and os.path.isfile(os.path.join(results_dir, npy_name(f))))]
     if missing:
         raise InputError(f"{results_dir}: missing {', '.join(missing)} "
                          f"(is it a formation_sim output folder?)")
@@ -118,11 +120,51 @@ def parse_uav(path, line, text):
     return u
 
 
+def npy_name(csv_name):
+    """The binary trace written instead of csv_name by `formation_sim --format npy`."""
+    return csv_name[:-len(".csv")] + ".npy"
+
+
+def read_trace_npy(path, name):
+    """read_trace for a `--format npy` trace (INTERFACES.md "Binary traces"): the same groups."""
+    import numpy as np
+    try:
+        table = np.load(path, allow_pickle=False)
+    except (OSError, ValueError) as e:
+        raise InputError(f"{path}: not a readable .npy file ({' '.join(str(e).split())})")
+    names = table.dtype.names or ()
+    absent = [c for c in COLUMNS[name] if c not in names]
+    if table.ndim != 1 or absent:
+        raise InputError(f"{path}: expected a 1-D structured array with the fields of {name}"
+                         + (f" (missing {', '.join(absent)})" if absent else ""))
+    if len(table) == 0:
+        raise InputError(f"{path}: no data rows")
+    cols = USED[name]
+    controllers = [c.decode("utf-8").strip() for c in table["controller"]]
+    uavs = table["uav"].astype(int)
+    if (uavs < 1).any():
+        raise InputError(f"{path}: uav {int(uavs.min())} (uav counts from 1)")
+    out, order, rows = {}, [], {}
+    for i, key in enumerate(zip(controllers, uavs.tolist())):
+        rows.setdefault(key, []).append(i)
+        if key[0] not in order:
+            order.append(key[0])
+    for key, idx in rows.items():
+        a = np.column_stack([table[c][idx].astype(float) for c in cols])
+        a = a[np.argsort(a[:, 0], kind="stable")]
+        a[~np.isfinite(a)] = np.nan
+        out[key] = {c: a[:, j] for j, c in enumerate(cols)}
+    return out, order
+
+
 def read_trace(results_dir, name):
-    """{(controller, uav): {column: float array}}, and the controllers in order of appearance."""
+    """{(controller, uav): {column: float array}}, and the controllers in order of appearance.
+    Reads NAME.csv, or NAME.npy when only the binary trace is there (`--format npy`)."""
     import numpy as np
     from array import array
     path = os.path.join(results_dir, name)
+    if not os.path.isfile(path) and os.path.isfile(os.path.join(results_dir, npy_name(name))):
+        return read_trace_npy(os.path.join(results_dir, npy_name(name)), name)
     cols = USED[name]
     groups, order = {}, []
     line = 1

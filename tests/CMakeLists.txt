@@ -67,6 +67,19 @@ if(TARGET formation_sim)
   set_tests_properties(plot_results_unseen PROPERTIES FIXTURES_REQUIRED plot_unseen_input SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
 if(TARGET formation_sim)
+  # ... and from the binary traces of the same run (--format npy): the same figures, byte for byte.
+  add_test(NAME plot_results_npy_input
+    COMMAND $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_SOURCE_DIR}/scripts/five_uavs.yaml
+            --out ${CMAKE_CURRENT_BINARY_DIR}/plot_npy_input --quiet --format npy)
+  set_tests_properties(plot_results_npy_input PROPERTIES FIXTURES_SETUP plot_npy_input)
+  add_test(NAME plot_results_npy
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_npy.sh
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_unseen_input ${CMAKE_CURRENT_BINARY_DIR}/plot_npy_input
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_npy_scratch)
+  set_tests_properties(plot_results_npy PROPERTIES FIXTURES_REQUIRED "plot_unseen_input;plot_npy_input"
+                       SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
+if(TARGET formation_sim)
   # ... and on a mission (take-off, formation changes, a scene): the two mission figures too.
   add_test(NAME plot_results_mission_input
     COMMAND $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenarios/schedule_takeoff.yaml
