@@ -118,6 +118,14 @@ BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n
   return g;
 }
 
+/// A number > 0, or `auto` (kept as `automatic`: derived later).
+double autoNumber(const Reader& r, const YAML::Node& n, const std::string& path, const char* key, double automatic) {
+  const YAML::Node v = n[key];
+  if (!v) return automatic;
+  if (v.IsScalar() && v.Scalar() == "auto") return automatic;
+  return r.number(n, path, key, automatic, "> 0 or 'auto'", positive);
+}
+
 AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon", "filter_frequency", "design", "bandwidth"});
   AttitudeGains<double> g;
@@ -130,21 +138,10 @@ AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, co
   if (n["design"])
     g.design = r.choice(n["design"], path + ".design", {"paper", "robust"}) == "robust" ? AttitudeDesign::robust
                                                                                      : AttitudeDesign::paper;
-  if (const YAML::Node b = n["bandwidth"]) {
-    if (g.design != AttitudeDesign::robust)
-      r.fail(b, path + ".bandwidth: only the robust inner loop has a bandwidth (set design: robust)");
-    if (!(b.IsScalar() && b.Scalar() == "auto"))
-      g.bandwidth = r.number(n, path, "bandwidth", 0.0, "> 0 or 'auto'", positive);
-  }
+  if (n["bandwidth"] && g.design != AttitudeDesign::robust)
+    r.fail(n["bandwidth"], path + ".bandwidth: only the robust inner loop has a bandwidth (set design: robust)");
+  g.bandwidth = autoNumber(r, n, path, "bandwidth", 0.0);  // 0: derived (deriveDefaults)
   return g;
-}
-
-/// A number > 0, or `auto` (kept as `automatic`: derived later).
-double autoNumber(const Reader& r, const YAML::Node& n, const std::string& path, const char* key, double automatic) {
-  const YAML::Node v = n[key];
-  if (!v) return automatic;
-  if (v.IsScalar() && v.Scalar() == "auto") return automatic;
-  return r.number(n, path, key, automatic, "> 0 or 'auto'", positive);
 }
 
 /// A per-axis bound: `auto`, one number > 0 (every axis) or [x, y, z] (each > 0).
