@@ -5,7 +5,8 @@ include(Catch)
 file(GLOB FORMATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(formation_tests test_main.cpp ${FORMATION_TEST_SOURCES})
 target_link_libraries(formation_tests PRIVATE formation::formation formation_warnings)
-# Header-only helpers shared with bench/ (support/*.hpp: the Scenario 1 wind, every plant feature on).
+# Header-only helpers (support/*.hpp): shared with bench/ (the Scenario 1 wind, every plant feature
+# on), and the tests' file helpers (sim_test_files.hpp).
 target_include_directories(formation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # Lets a test forbid Eigen heap allocation (Eigen::internal::set_is_malloc_allowed(false)).
 target_compile_definitions(formation_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC

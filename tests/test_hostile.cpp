@@ -13,26 +13,15 @@
 #include "scenario.hpp"
 #include "simulation.hpp"
 #include "yaml_reader.hpp"
+#include "sim_test_files.hpp"
 
 using namespace formation::sim;
 namespace fs = std::filesystem;
 
 namespace {
-Scenario load(const std::string& relative) {
-  std::vector<Warning> warnings;
-  return loadScenario(std::string(FORMATION_SOURCE_DIR) + "/" + relative, warnings);
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("formation_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+using formation::testing::scratch;
+using formation::testing::slurp;
+Scenario load(const std::string& relative) { return formation::testing::loadSourceScenario(relative); }
 }  // namespace
 
 // Row 4: an exception inside a worker thread reached the thread's edge: std::terminate.

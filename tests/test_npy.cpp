@@ -18,6 +18,7 @@
 #include "npy.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
+#include "sim_test_files.hpp"
 #include "simulation.hpp"
 
 using namespace formation::sim;
@@ -25,21 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("formation_test_npy_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
-Scenario load(const std::string& relative) {
-  std::vector<Warning> warnings;
-  return loadScenario(std::string(FORMATION_SOURCE_DIR) + "/" + relative, warnings);
-}
+using formation::testing::slurp;
+fs::path scratch(const std::string& name) { return formation::testing::scratch("npy_" + name); }
+Scenario load(const std::string& relative) { return formation::testing::loadSourceScenario(relative); }
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
   std::size_t start = 0;

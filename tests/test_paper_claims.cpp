@@ -6,15 +6,13 @@
 
 #include "scenario.hpp"
 #include "simulation.hpp"
+#include "sim_test_files.hpp"
 
 using namespace formation;
 using namespace formation::sim;
 
 namespace {
-Scenario load(const std::string& relative) {
-  std::vector<Warning> warnings;
-  return loadScenario(std::string(FORMATION_SOURCE_DIR) + "/" + relative, warnings);
-}
+Scenario load(const std::string& relative) { return formation::testing::loadSourceScenario(relative); }
 }  // namespace
 
 TEST_CASE("published setup: RBF-BSMC's settled RMS error is below every baseline's", "[paper]") {
