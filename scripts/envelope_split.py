@@ -89,13 +89,11 @@ def wind_force_fn(fm, scenario):
     return at
 
 
-def required_tilt(force_at, times, mass, gravity, scale):
+def required_tilt(forces, mass, gravity, scale):
+    """The worst tilt over `forces` [(|F_h|, F_z) at every step] for one run's mass and scale."""
     worst = 0.0
-    for t in times:
-        f = force_at(t)
-        horizontal = scale * math.hypot(f[0], f[1])
-        vertical = mass * gravity - scale * f[2]
-        worst = max(worst, math.atan2(horizontal, vertical))
+    for horizontal, up in forces:
+        worst = max(worst, math.atan2(scale * horizontal, mass * gravity - scale * up))
     return worst
 
 
@@ -140,6 +138,10 @@ def main(argv):
         steps = int(round(scenario.get("duration") / dt))
         times = [k * dt for k in range(steps + 1)]
         force_at = wind_force_fn(fm, scenario)
+        forces = []  # the same for every run: only the mass and the scale differ
+        for t in times:
+            f = force_at(t)
+            forces.append((math.hypot(f[0], f[1]), f[2]))
         limit = max_tilt - math.radians(args.margin)
 
         rows = list(formation_py.read_csv(runs_csv, ["run_id", "controller", "rmse_settled", "diverged_at"],
@@ -154,7 +156,7 @@ def main(argv):
                 if run not in tilt_of_run:
                     mass = float(r["plant.mass"]) if r.get("plant.mass") else default_mass
                     scale = float(r["wind_scale"]) if r.get("wind_scale") else 1.0
-                    tilt_of_run[run] = required_tilt(force_at, times, mass, gravity, scale)
+                    tilt_of_run[run] = required_tilt(forces, mass, gravity, scale)
                 e = float(r["rmse_settled"]) if r["rmse_settled"] else float("inf")
             except ValueError:
                 raise InputError(f"{runs_csv}:{line}: plant.mass, wind_scale or rmse_settled is not a number")
