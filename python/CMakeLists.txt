@@ -3,16 +3,6 @@
 #   PYTHONPATH=build/python /usr/bin/python3 -c "import formation"
 # works after `cmake --build build --target formation_python`.
 
-# The program's code again, compiled position-independent for the shared module (the
-# formation_sim executable keeps its non-PIC copy).
-find_package(yaml-cpp REQUIRED)
-find_package(Threads REQUIRED)
-file(GLOB FORMATION_PY_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-add_library(formation_sim_core_pic STATIC ${FORMATION_PY_CORE_SOURCES})
-set_target_properties(formation_sim_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(formation_sim_core_pic PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(formation_sim_core_pic PUBLIC formation::formation yaml-cpp Threads::Threads)
-
 set(FORMATION_PY_DIR ${CMAKE_BINARY_DIR}/python/formation)
 # NO_EXTRAS: no LTO (a serial link of minutes on a shared 2-core machine, and nothing to gain:
 # the hot loops are inlined within each translation unit).
@@ -21,7 +11,8 @@ pybind11_add_module(formation_python_core MODULE NO_EXTRAS
 set_target_properties(formation_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${FORMATION_PY_DIR})
-target_link_libraries(formation_python_core PRIVATE formation_sim_core_pic formation_warnings)
+# The program's code: src/'s formation_sim_core, compiled position-independent for this module too.
+target_link_libraries(formation_python_core PRIVATE formation_sim_core formation_warnings)
 # formation.__version__: the project's version, the one source (setup.py reads it here too).
 target_compile_definitions(formation_python_core PRIVATE FORMATION_PYTHON_VERSION="${PROJECT_VERSION}")
 

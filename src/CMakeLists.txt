@@ -11,3 +11,9 @@ file(GLOB FORMATION_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 add_library(formation_sim_core STATIC ${FORMATION_SIM_SOURCES})
 target_include_directories(formation_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(formation_sim_core PUBLIC formation::formation yaml-cpp Threads::Threads PRIVATE formation_warnings)
+# Position-independent, so that the Python module links this same library into its shared object
+# (one compile of the program's code for the program and the module). -fno-semantic-interposition:
+# no function here is meant to be interposed, so the compiler inlines and optimises as it does
+# without -fPIC (formation_sim's outputs are byte-identical either way).
+set_target_properties(formation_sim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(formation_sim_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
