@@ -578,6 +578,16 @@ RunBuilder::RunBuilder(const BatchSpec& spec) : spec_(spec), impl_(nullptr) {
 
 RunBuilder::~RunBuilder() { delete impl_; }
 
+void checkDrawnRuns(const BatchSpec& spec, long first, long step, const std::function<void(std::size_t)>& checked) {
+  if (!spec.drawsEachRun()) return;
+  const RunBuilder builder(spec);
+  std::size_t k = 0;
+  for (long id = first; id < spec.totalRuns(); id += step) {
+    builder.build(id);
+    if (checked) checked(++k);
+  }
+}
+
 RunInstance RunBuilder::build(long run_id) const {
   const BatchSpec& s = spec_;
   RunInstance run;

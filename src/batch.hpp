@@ -10,6 +10,7 @@
 // the sharding. See the report/README section "Batch runs" for the file format.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,9 @@ struct BatchSpec {
 
   long gridPoints() const { return static_cast<long>(grid_scenarios.size()); }
   long totalRuns() const { return gridPoints() * runs_per_point; }
+  /// Whether a run can be refused by what it draws (key draws, a wind scale, a jitter): every
+  /// run is then built and checked, in run-id order, before any runs (the CLI and run_batch).
+  bool drawsEachRun() const { return !draws.empty() || wind_scale.has_value() || jitter.has_value(); }
   /// Index of each axis's value at grid point `g` (the last axis varies fastest).
   std::vector<std::size_t> gridIndex(long g) const;
   std::size_t uavCount() const { return grid_scenarios.empty() ? 0 : grid_scenarios.front().uavCount(); }
@@ -124,6 +128,13 @@ class RunBuilder {
   const BatchSpec& spec_;
   Impl* impl_;
 };
+
+/// Every run first, first + step, ... below spec.totalRuns() built and checked in run-id order,
+/// when a run can be refused by what it draws (spec.drawsEachRun()); nothing otherwise. Throws
+/// the first refusal (InputError): the lowest bad run, whatever runs them afterwards and on how
+/// many threads. `checked(k)` is called after the k-th run checked (progress). The CLI and
+/// formation.run_batch call it before anything runs.
+void checkDrawnRuns(const BatchSpec& spec, long first, long step, const std::function<void(std::size_t)>& checked = {});
 
 /// runs.csv's header and the rows of one run (the UAV rows of every controller, in order).
 std::string runsHeader(const BatchSpec& spec);

@@ -686,23 +686,18 @@ int runBatchCommand(const std::vector<std::string>& args) {
     // Every run with key draws, a wind scale or a jitter is built and checked before anything
     // runs or is written (its draws within what the scenario accepts); a check that takes more
     // than 2 s says so on stderr, every 10 s.
-    if (!spec.draws.empty() || spec.wind_scale || spec.jitter) {
-      RunBuilder builder(spec);
-      const auto start = std::chrono::steady_clock::now();
-      auto last = start;
-      bool said = false;
-      std::size_t k = 0;
-      for (long id : shard_ids) {
-        builder.build(id);
-        if (quiet || (++k & 255) != 0) continue;
-        const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - start).count() < 2 || (said && std::chrono::duration<double>(now - last).count() < 10))
-          continue;
-        std::cerr << "formation_sim: batch: checked the draws of " << k << " of " << shard_ids.size() << " runs\n";
-        said = true;
-        last = now;
-      }
-    }
+    const auto start = std::chrono::steady_clock::now();
+    auto last = start;
+    bool said = false;
+    checkDrawnRuns(spec, shard.index - 1, shard.count, [&](std::size_t k) {
+      if (quiet || (k & 255) != 0) return;
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - start).count() < 2 || (said && std::chrono::duration<double>(now - last).count() < 10))
+        return;
+      std::cerr << "formation_sim: batch: checked the draws of " << k << " of " << shard_ids.size() << " runs\n";
+      said = true;
+      last = now;
+    });
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;

@@ -137,4 +137,56 @@ TEST_CASE("batch files: a dotted key outside the scenario schema is reported at 
   }
 }
 
+TEST_CASE("batch runs: a wind scale alone makes every run checked before any runs, the lowest bad one named", "[batch]") {
+  std::vector<Warning> warnings;
+  const std::string file = std::string(FORMATION_SOURCE_DIR) + "/tests/batch/bad/wind_scale_draw_negative.yaml";
+  const BatchSpec spec = loadBatch(file, warnings);
+  REQUIRE(spec.draws.empty());  // no key draws: the wind scale alone calls for the check
+  REQUIRE(spec.wind_scale.has_value());
+  CHECK(spec.drawsEachRun());
+  // The runs that draw a negative scale, found one by one.
+  const RunBuilder builder(spec);
+  std::vector<long> bad;
+  for (long id = 0; id < spec.totalRuns(); ++id) {
+    try {
+      builder.build(id);
+    } catch (const InputError&) {
+      bad.push_back(id);
+    }
+  }
+  REQUIRE(bad.size() >= 3);  // several bad runs: which one is named matters
+  const auto named = [&](long first, long step) {
+    std::size_t checked = 0;
+    try {
+      checkDrawnRuns(spec, first, step, [&](std::size_t k) { checked = k; });
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      const std::size_t at = m.find("run ");
+      REQUIRE(at != std::string::npos);
+      CHECK(checked == static_cast<std::size_t>((std::stol(m.substr(at + 4)) - first) / step));  // stopped there
+      return std::stol(m.substr(at + 4));
+    }
+    return -1L;
+  };
+  CHECK(named(0, 1) == bad[0]);
+  // A shard checks its own runs only: the lowest bad one among them.
+  for (long step : {2L, 3L}) {
+    for (long first = 0; first < step; ++first) {
+      long expected = -1;
+      for (long id : bad)
+        if (id % step == first) {
+          expected = id;
+          break;
+        }
+      CHECK(named(first, step) == expected);
+    }
+  }
+  // A grid alone draws nothing: no run is built (the grid scenarios were checked at load).
+  const BatchSpec grid = loadBatch(std::string(FORMATION_SOURCE_DIR) + "/config/batch/rbf_grid.yaml", warnings);
+  CHECK_FALSE(grid.drawsEachRun());
+  std::size_t calls = 0;
+  checkDrawnRuns(grid, 0, 1, [&](std::size_t) { ++calls; });
+  CHECK(calls == 0);
+}
+
 #endif

@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstring>
 #include <set>
 #include <string>
 
@@ -12,19 +11,12 @@
 
 #include "all_features.hpp"
 #include "canonical_loop.hpp"
+#include "same_bits.hpp"
 #include "step_before_split.hpp"
 
 using namespace formation;
 using V3 = Vec3<double>;
-
-namespace {
-bool sameBits(const QuadrotorState<double>& a, const QuadrotorState<double>& b) {
-  return std::memcmp(a.position.data(), b.position.data(), 3 * sizeof(double)) == 0 &&
-         std::memcmp(a.velocity.data(), b.velocity.data(), 3 * sizeof(double)) == 0 &&
-         std::memcmp(a.euler.data(), b.euler.data(), 3 * sizeof(double)) == 0 &&
-         std::memcmp(a.euler_rate.data(), b.euler_rate.data(), 3 * sizeof(double)) == 0;
-}
-}  // namespace
+using formation::testing::sameBits;
 
 // ---- the vehicle ------------------------------------------------------------------------------
 

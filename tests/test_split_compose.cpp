@@ -6,7 +6,6 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstring>
 #include <set>
 #include <string>
 
@@ -14,21 +13,12 @@
 
 #include "all_features.hpp"
 #include "canonical_loop.hpp"
+#include "same_bits.hpp"
 #include "step_before_split.hpp"
 
 using namespace formation;
 using V3 = Vec3<double>;
-
-namespace {
-bool sameBits(const QuadrotorState<double>& a, const QuadrotorState<double>& b) {
-  return std::memcmp(a.position.data(), b.position.data(), 3 * sizeof(double)) == 0 &&
-         std::memcmp(a.velocity.data(), b.velocity.data(), 3 * sizeof(double)) == 0 &&
-         std::memcmp(a.euler.data(), b.euler.data(), 3 * sizeof(double)) == 0 &&
-         std::memcmp(a.euler_rate.data(), b.euler_rate.data(), 3 * sizeof(double)) == 0;
-}
-bool sameBits(const V3& a, const V3& b) { return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0; }
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-}  // namespace
+using formation::testing::sameBits;
 
 // ---- the composition ---------------------------------------------------------------------------
 

@@ -271,7 +271,9 @@ template <class Body> void runWatched(const Body& body) {
 }
 
 /// job(j, worker) for j in [0, n) on `threads` threads, watched as runWatched: on Ctrl-C no
-/// further job starts. The first exception of a job stops the others and is rethrown.
+/// further job starts. A job's exception stops the others from starting; the one rethrown is the
+/// lowest failed job's (every lower job has started, so it is what one thread would have met),
+/// whatever the threads' timing.
 template <class Job> void runJobs(std::size_t n, unsigned threads, const Job& job) {
   threads = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, n)));
   if (n == 0) return;
@@ -279,6 +281,7 @@ template <class Job> void runJobs(std::size_t n, unsigned threads, const Job& jo
     std::atomic<std::size_t> next{0};
     std::atomic<bool> failed{false};
     std::exception_ptr error;
+    std::size_t error_job = n;  // the lowest failed job: the one a single thread would have met
     std::mutex mutex;
     auto worker = [&](unsigned w) {
       for (std::size_t j; !stop && !failed && (j = next.fetch_add(1)) < n;) {
@@ -286,7 +289,10 @@ template <class Job> void runJobs(std::size_t n, unsigned threads, const Job& jo
           job(j, w);
         } catch (...) {
           std::lock_guard<std::mutex> lock(mutex);
-          if (!error) error = std::current_exception();
+          if (j < error_job) {
+            error = std::current_exception();
+            error_job = j;
+          }
           failed = true;
         }
       }
@@ -1025,10 +1031,7 @@ py::dict runBatch(const py::object& path_object, const py::object& jobs, const p
       raiseFileError(path, e);
     }
     for (long id = shard_index - 1; id < spec.totalRuns(); id += shard_count) ids.push_back(id);
-    if (!spec.draws.empty()) {  // every drawn run is checked before anything runs, as the CLI does
-      sim::RunBuilder builder(spec);
-      for (long id : ids) builder.build(id);
-    }
+    sim::checkDrawnRuns(spec, shard_index - 1, shard_count);  // before anything runs, as the CLI does
   } catch (const sim::InputError& e) {
     raiseInputError(e);
   }

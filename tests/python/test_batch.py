@@ -48,3 +48,17 @@ def test_bad_batch_files_raise_the_cli_error(sim, work, path):
     m = re.match(r"# expect: (\d+):(\d+)", path.read_text())
     if m:
         assert (info.value.line, info.value.column) == (int(m.group(1)), int(m.group(2)))
+
+
+@pytest.mark.parametrize("name", ["wind_scale_draw_negative", "draw_out_of_range"])
+def test_a_refused_draw_names_the_same_run_at_any_thread_count(sim, work, name):
+    # Every run that draws is built and checked in run-id order before any runs, as the CLI does:
+    # the run named is the first bad one, whatever the jobs and the threads' timing (several runs
+    # of these files draw out of range).
+    path = BATCH / "bad" / (name + ".yaml")
+    expected = run_sim(sim, "batch", path, "--out", work / "never", "--quiet", expect=(2,)).stderr.strip().splitlines()[0]
+    for jobs in (1, 2, 8, 16):
+        for _ in range(5):
+            with pytest.raises(formation.ScenarioError) as info:
+                formation.run_batch(str(path), jobs=jobs)
+            assert str(info.value) == expected, "jobs=%d" % jobs
