@@ -13,7 +13,11 @@ add_executable(formation_tests test_main.cpp ${FORMATION_TEST_SOURCES})
 # test_main.cpp is Catch2's own implementation (CATCH_CONFIG_MAIN): not under test, so compiled at
 # -O1 and, in a sanitizer build, not instrumented (measured alone: 27.6 s under ASan+UBSan at -Og,
 # 12.9 s at -O1, 18.6 s at -O3).
-set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "-O1;$<$<BOOL:${FORMATION_SANITIZE}>:-fno-sanitize=all>")
+set(FORMATION_TEST_MAIN_OPTIONS -O1)
+if(FORMATION_SANITIZE)
+  list(APPEND FORMATION_TEST_MAIN_OPTIONS -fno-sanitize=all)
+endif()
+set_source_files_properties(test_main.cpp PROPERTIES COMPILE_OPTIONS "${FORMATION_TEST_MAIN_OPTIONS}")
 target_link_libraries(formation_tests PRIVATE formation::formation formation_warnings)
 # Header-only helpers (support/*.hpp): shared with bench/ (the Scenario 1 wind, every plant feature
 # on), and the tests' file helpers (sim_test_files.hpp).
