@@ -2,7 +2,7 @@
 // What a run costs, estimated before it runs, and the budget it must fit (INTERFACES.md
 // "Limits"): the steps weighted by their cost, the bytes of every output file. Above the runner
 // and the writers (it flies pilot runs and sizes the files they write); the command line, the
-// batch and the Python module check it before anything is flown.
+// batch command and the Python module's run and fly check it before anything is flown.
 
 #include <string>
 

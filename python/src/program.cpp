@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <chrono>
 #include <condition_variable>
@@ -19,6 +20,7 @@
 #include <thread>
 
 #include "batch.hpp"
+#include "budget.hpp"
 #include "common.hpp"
 #include "output.hpp"
 #include "scenario.hpp"
@@ -987,6 +989,26 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
     }
   }
   res.traces_kept = traces;
+  // formation_sim's default budget (--max-steps) on the steps, and fly's on the traces held in
+  // memory (traces=True), before anything is flown: npy's estimate, exact and without pilot flights.
+  const sim::ResourceBudget budget;
+  const sim::ResourceEstimate e = sim::estimateResources(res.scenario, sim::TraceFormat::npy);
+  const std::string shape = std::to_string(e.runs) + " runs x " + std::to_string(e.runs ? e.steps / e.runs : 0);
+  if (e.steps > budget.max_steps)
+    throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), above the budget of " +
+                          std::to_string(budget.max_steps) + " steps (give a shorter duration or fewer controllers)");
+  if (e.work > static_cast<long double>(budget.max_steps)) {
+    char work[64];
+    std::snprintf(work, sizeof work, "about %.3Lg with each mpc step counted as %.3Lg", e.work, e.mpc_weight);
+    throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), " + work +
+                          " (its QP's worst case), above the budget of " + std::to_string(budget.max_steps) +
+                          " steps (lower gains.mpc.horizon or max_iterations, or give a shorter duration)");
+  }
+  if (traces && e.trace_memory > budget.max_output_bytes)
+    throw py::value_error("run: the traces would take " + sim::byteText(e.trace_memory) + " of memory (" +
+                          std::to_string(e.runs) + " runs x " + std::to_string(e.runs ? e.samples / e.runs : 0) +
+                          " samples), above the budget of " + sim::byteText(budget.max_output_bytes) +
+                          " (give a larger output_dt or a shorter duration, or run with traces=False)");
   auto runs = std::make_shared<std::vector<sim::UavRun>>();
   sim::RunOptions options;
   options.keep_traces = traces;

@@ -156,6 +156,24 @@ def test_edited_scenario_runs_as_the_same_edit_in_a_file(sim, work):
         formation.run(sc, controllers=["smcc"])
 
 
+def test_run_checks_the_budget_before_it_flies():
+    # formation_sim's default budget: refused at once, before anything is flown.
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    longer = sc.copy()
+    longer.duration, longer.output_dt = 1e5, longer.dt  # 1e7 samples of 12 runs: about 25 GiB of traces
+    with pytest.raises(ValueError, match=r"^run: the traces would take [0-9.]+ GiB of memory \(12 runs x 10000000 samples\), "
+                       r"above the budget of 2 GiB \(.*traces=False\)$"):
+        formation.run(longer)
+    with pytest.raises(ValueError, match="budget"):
+        formation.run(longer, controllers="smc")  # 3 runs: still about 6 GiB
+    # The mpc's steps at their worst-case cost: 1e8 steps of 3 UAVs, each counted as 321.
+    longest = sc.copy()
+    longest.duration = 1e6
+    with pytest.raises(ValueError, match=r"^run: the runs take 300000000 steps \(3 runs x 100000000\), about [0-9.e+]+ with "
+                       r"each mpc step counted as 321 .*above the budget of 10000000000 steps"):
+        formation.run(longest, controllers="mpc", traces=False)
+
+
 def test_result_does_not_depend_on_threads():
     sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
     sc.duration = 5.0
