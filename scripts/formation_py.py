@@ -94,7 +94,7 @@ def ensure_modules(prog, script, try_import, what, guard):
         except OSError:
             pass
     fail(prog, f"{what} is not available to {sys.executable or 'this python'}; "
-               f"install it with: sudo bash scripts/install_deps.sh")
+               f"install it with: sudo bash scripts/install_deps.sh --plots")
 
 
 def write_atomically(path, data):

@@ -50,7 +50,7 @@ fi
 # Figures need matplotlib somewhere; say so now rather than after the simulations.
 if [ "$plots" = 1 ] && ! { "$py" -c 'import matplotlib' 2>/dev/null || \
                             { [ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; }; }; then
-  die 2 "matplotlib is not available; install it with: sudo bash scripts/install_deps.sh (or pass --no-plots)"
+  die 2 "matplotlib is not available; install it with: sudo bash scripts/install_deps.sh --plots (or pass --no-plots)"
 fi
 
 shopt -s nullglob

@@ -61,6 +61,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET formation_si
   add_subdirectory(cli)
 endif()
 
+# ---- scripts/install_deps.sh: one install line per purpose (its --list: nothing installed) ----
+add_test(NAME install_deps_sets
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_install_deps.sh)
+set_tests_properties(install_deps_sets PROPERTIES TIMEOUT 60)
+
 # ---- the plotting script on a real output folder (skipped when matplotlib is missing) ----
 if(TARGET formation_sim)
   add_test(NAME plot_results_input

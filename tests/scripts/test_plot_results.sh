@@ -36,7 +36,7 @@ for py in /usr/bin/python3 python3; do
 done
 if [ "$have_mpl" = 0 ]; then
   echo "$prog: SKIP: matplotlib is not importable by /usr/bin/python3 nor python3" \
-       "(install it with: sudo bash scripts/install_deps.sh)"
+       "(install it with: sudo bash scripts/install_deps.sh --plots)"
   exit 77
 fi
 
