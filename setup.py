@@ -68,6 +68,40 @@ class CMakeBuild(build_ext):
         shutil.copyfile(built / "_core.pyi", target.parent / "_core.pyi")  # the stubs of this build
 
 
+def bdist_wheel_available():
+    """setuptools builds wheels with its own bdist_wheel from 70.1, with the package `wheel`'s
+    before."""
+    import importlib.util
+    try:
+        if importlib.util.find_spec("setuptools.command.bdist_wheel") is not None:
+            return True
+    except ImportError:
+        pass
+    return importlib.util.find_spec("wheel") is not None
+
+
+def require_bdist_wheel():
+    """pip builds the wheel with `setup.py bdist_wheel`. Without a bdist_wheel (an interpreter
+    with an older setuptools and no `wheel`, under `pip install --no-build-isolation`, which
+    builds with what the interpreter has), setuptools' error is `invalid command 'bdist_wheel'`:
+    name the cause and the fix instead, in one line."""
+    if "bdist_wheel" not in sys.argv[1:] or bdist_wheel_available():
+        return
+    try:
+        import setuptools
+        version = setuptools.__version__
+    except (ImportError, AttributeError):
+        version = "?"
+    exe = sys.executable or "python3"
+    print("setup.py: error: bdist_wheel: the package `wheel` is not installed for %s, and its setuptools %s "
+          "has no bdist_wheel of its own (from setuptools 70.1 it has): `pip install --no-build-isolation` "
+          "builds with what this interpreter has, so install it first (%s -m pip install wheel), or let pip "
+          "fetch it (pip install . without --no-build-isolation); on Debian, /usr/bin/python3 has it with "
+          "python3-wheel (bash scripts/install_deps.sh)" % (exe, version, exe), file=sys.stderr)
+    sys.exit(2)
+
+
+require_bdist_wheel()
 Path(ROOT, BUILD_BASE).mkdir(parents=True, exist_ok=True)  # egg_info's folder must exist
 setup(
     version=project_version(),

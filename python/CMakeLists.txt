@@ -108,3 +108,11 @@ if(FORMATION_BUILD_TESTS)
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip_install_test $<TARGET_FILE:formation_sim>)
   set_tests_properties(python_pip_install PROPERTIES LABELS "python;pip" TIMEOUT 1800 SKIP_RETURN_CODE 77)
 endif()
+
+# ---- setup.py under an interpreter without `wheel`: the cause and the fix in one line -----------
+if(FORMATION_BUILD_TESTS)
+  add_test(NAME python_setup_without_wheel
+    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/setup_without_wheel_test.py
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/setup_without_wheel_test)
+  set_tests_properties(python_setup_without_wheel PROPERTIES LABELS "python;pip" TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()
