@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Figures like the paper's from one formation_sim output folder.
+"""Figures like the paper's from one formation_sim output folder, or several runs overlaid.
 
-usage: plot_results.py RESULTS_DIR [--out FIG_DIR] [--dpi N]
+usage: plot_results.py RESULTS_DIR [--out FIG_DIR] [--dpi N] [--manifest FILE]
+       plot_results.py RUN_A RUN_B [RUN_C ...] --overlay [--out FIG_DIR] [--dpi N] [--manifest FILE]
 
 Reads errors.csv, disturbance.csv, states.csv (or errors.npy, disturbance.npy, states.npy
 of `formation_sim --format npy`) and summary.csv (columns as in INTERFACES.md; extra
@@ -19,8 +20,8 @@ columns are ignored) and, if present, scenario.yaml (for the scenario's name), f
   wind.png             the wind profile: the true disturbance on UAV 1 per axis
   errors_norm.png      |e| of every UAV and controller on one log-scale axis
 
-and, when the folder has phases.csv with more than one phase (a mission: take-off,
-formation changes; INTERFACES.md "Missions"):
+and, for a mission (phases.csv has a take-off or a formation change, or scenario.yaml a
+scene; INTERFACES.md "Missions"; not for the approach phase every run has):
 
   mission_3d.png       3D view per controller: the scene's boxes (scenario.yaml
                        scene.boxes, e.g. a bridge's columns and deck), each UAV's flown
@@ -30,9 +31,21 @@ formation changes; INTERFACES.md "Missions"):
                        phases shaded and named, with each phase's mean |e| over its
                        UAVs written in its band
 
-A run that diverged (summary.csv diverged_at non-empty) is marked in the titles and
-legends; its traces end early, and the axis limits are set by the runs that did not
-diverge so that the others stay readable.
+With --overlay, the runs of two or more folders (e.g. one scenario and the same with another
+gain) in one figure, written into FIG_DIR (default RUN_A/figures):
+
+  overlay_errors_norm.png  |e| over time, one row per controller, every UAV (line style) of
+                           every run (colour and marker), the legend naming each run by its
+                           folder (and its scenario's name when that differs)
+
+Controllers are told apart by colour and by a marker each; a controller drawn earlier has a
+wider line beneath the later ones, so that coinciding traces (BSMC and SMC in Scenario 1)
+all stay visible. A run that diverged (summary.csv diverged_at non-empty) is marked in the
+titles and legends, all giving the time of its first UAV to diverge (and how many others
+did); its traces end early, and the axis limits are set by the runs that did not diverge so
+that the others stay readable. --manifest FILE also writes a JSON description of what each
+figure draws (its title, legend entries, axes' titles and texts, and every trace with its
+run, controller, UAV, style, number of points, last time and largest value).
 
 Exit status: 0 done; 2 bad input (missing folder or file, wrong columns, unreadable
 values) or matplotlib missing; 1 anything else. Every error is one line on stderr.
@@ -66,6 +79,17 @@ USED = {
 DISPLAY = {"rbf_bsmc": "RBF-BSMC", "bsmc": "BSMC", "smc": "SMC", "mpc": "MPC"}
 CONTROLLER_COLORS = {"rbf_bsmc": "tab:blue", "bsmc": "tab:orange", "smc": "tab:green", "mpc": "tab:purple"}
 SPARE_COLORS = ["tab:red", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+# A marker per controller (placed sparsely, staggered between controllers) and a line that is
+# wider the earlier the controller is drawn: two controllers whose traces coincide (BSMC and
+# SMC after the transient of Scenario 1) both stay visible.
+CONTROLLER_MARKERS = {"rbf_bsmc": "o", "bsmc": "s", "smc": "^", "mpc": "D"}
+SPARE_MARKERS = ["v", "P", "X", "*", "<", ">", "h", "p"]
+MARKER_SPACING = 0.12  # between two markers of one line, as a fraction of the axes' diagonal
+# Runs of an overlay (--overlay): one colour each (not the controllers' colours: within an
+# overlay the controller is given by the subplot, the UAV by the line style).
+RUN_COLORS = ["tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown",
+              "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+RUN_MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*", "<", ">"]
 UAV_LINESTYLES = ["-", "--", ":", "-.", (0, (6, 1.5, 1, 1.5, 1, 1.5)), (0, (9, 3)), (0, (1, 1)),
                   (0, (4, 1, 1, 1, 1, 1, 1, 1)), (0, (6, 3, 1, 3)), (0, (2, 4))]
 
@@ -346,15 +370,39 @@ class Run:
         self.phases, self.phase_means = phases if phases else ([], {})
         self.scene = read_scene(results_dir)
         spare = iter(SPARE_COLORS * 4)
-        self.color = {}
+        spare_marker = iter(SPARE_MARKERS * 4)
+        self.color, self.marker = {}, {}
         for c in self.controllers:
             self.color[c] = CONTROLLER_COLORS.get(c) or next(spare)
+            self.marker[c] = CONTROLLER_MARKERS.get(c) or next(spare_marker)
+        # a mission: a take-off or a formation change (phases.csv), or a scene to fly through
+        self.is_mission = (any(kind in ("takeoff", "transition") for _, kind, _, _ in self.phases)
+                           or bool(self.scene))
+
+    def style(self, c, ctrls, lw=1.0):
+        """plot() keywords of controller c among ctrls (the controllers drawn on one axis):
+        its colour and marker, markers staggered between controllers, and the line wider and
+        lower the earlier c is drawn, so that coinciding traces all show."""
+        k, n = ctrls.index(c), len(ctrls)
+        return dict(color=self.color[c], marker=self.marker[c], ms=4.5, mew=1.0, mfc="none",
+                    markevery=(MARKER_SPACING * (k + 0.5) / n, MARKER_SPACING),
+                    lw=lw * (1.0 + 0.6 * (n - 1 - k) / max(1, n - 1)), zorder=2 + 0.01 * k)
 
     def div_uavs(self, c):
-        return [(u, t) for (cc, u), t in sorted(self.diverged.items()) if cc == c and t is not None]
+        """[(uav, diverged_at)] of controller c, the first to diverge first (summary.csv): the
+        one source of every title's, legend's and note's divergence times."""
+        d = [(u, t) for (cc, u), t in self.diverged.items() if cc == c and t is not None]
+        return sorted(d, key=lambda ut: (ut[1], ut[0]))
 
     def is_diverged(self, c):
         return bool(self.div_uavs(c))
+
+    def first_divergence(self, c, others=True):
+        """'UAV u at t s' of the first of c's UAVs to diverge (and how many others did), or ''."""
+        d = self.div_uavs(c)
+        if not d:
+            return ""
+        return f"UAV {d[0][0]} at {d[0][1]:.3g} s" + (f" (+{len(d) - 1} UAVs)" if others and len(d) > 1 else "")
 
     def label(self, c, long=False):
         name = DISPLAY.get(c, c)
@@ -364,15 +412,11 @@ class Run:
         if long:  # two lines: a subplot title
             what = ", ".join(f"UAV {u} at {t:.3g} s" for u, t in d[:3]) + (" ..." if len(d) > 3 else "")
             return f"{name}\ndiverged: {what}"
-        return f"{name} (diverged at {min(t for _, t in d):.3g} s)"
+        return f"{name} (diverged: {self.first_divergence(c, others=False)})"
 
     def divergence_note(self):
-        parts = []
-        for c in self.controllers:
-            d = self.div_uavs(c)
-            if d:
-                parts.append(f"{DISPLAY.get(c, c)} UAV {d[0][0]} at {d[0][1]:.3g} s"
-                             + (f" (+{len(d) - 1} UAVs)" if len(d) > 1 else ""))
+        parts = [f"{DISPLAY.get(c, c)} {self.first_divergence(c)}" for c in self.controllers
+                 if self.is_diverged(c)]
         return ("diverged: " + "; ".join(parts)) if parts else ""
 
     def title(self, what):
@@ -392,6 +436,8 @@ def finish(fig, path, dpi, top_in, bottom_in=0.0, right_in=0.0, tight=True):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             fig.tight_layout(rect=rect, pad=0.5, h_pad=0.6, w_pad=0.8)
+    if MANIFEST is not None:
+        MANIFEST.append(describe(fig, path))
     buf = io.BytesIO()
     fig.savefig(buf, dpi=dpi, format="png")
     plt.close(fig)
@@ -409,6 +455,53 @@ def finish(fig, path, dpi, top_in, bottom_in=0.0, right_in=0.0, tight=True):
     except Exception:  # no Pillow, or an old one: keep matplotlib's PNG
         pass
     write_atomically(path, data)
+
+
+MANIFEST = None  # with --manifest FILE: a list, one description per figure written
+
+
+def gid(**meta):
+    """A line's identity in the manifest (matplotlib keeps it as the line's gid)."""
+    import json
+    return json.dumps(meta, sort_keys=True)
+
+
+def describe(fig, path):
+    """What a figure draws, read back from its artists: the title, every legend's entries,
+    each axis's title and texts, and each identified line (gid) with its style and data range."""
+    import json
+    import numpy as np
+    from matplotlib.colors import to_hex
+
+    def texts(artists):
+        return [t.get_text() for t in artists if t is not None and t.get_text()]
+    legends = list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    d = {"file": os.path.basename(path),
+         "title": fig._suptitle.get_text() if getattr(fig, "_suptitle", None) else "",
+         "legend": [t for leg in legends for t in texts([leg.get_title()] + list(leg.get_texts()))],
+         "axes": [], "texts": texts(fig.texts), "lines": []}
+    for k, ax in enumerate(fig.axes):
+        d["axes"].append({"title": " ".join(texts([ax.title, getattr(ax, "_left_title", None),
+                                                   getattr(ax, "_right_title", None)])),
+                          "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(), "yscale": ax.get_yscale(),
+                          "texts": texts(ax.texts)})
+        for line in ax.get_lines():
+            g = line.get_gid()
+            if not g:
+                continue
+            meta = json.loads(g)
+            x = np.asarray(line.get_xdata(), dtype=float)
+            y = np.asarray(line.get_ydata(), dtype=float)
+            ok = np.isfinite(x) & np.isfinite(y)
+            meta.update(axes=k, points=int(ok.sum()),
+                        t_end=float(x[ok][-1]) if ok.any() else None,
+                        y_max=float(y[ok].max()) if ok.any() else None,
+                        y_mean=float(y[ok].mean()) if ok.any() else None,
+                        color=to_hex(line.get_color()), linestyle=str(line.get_linestyle()),
+                        linewidth=float(line.get_linewidth()), marker=str(line.get_marker()),
+                        zorder=float(line.get_zorder()))
+            d["lines"].append(meta)
+    return d
 
 
 def head_in(run, lines=1):
@@ -453,7 +546,7 @@ def clip_to_truth(ax, truth, estimates, min_span=2.0):
     if r_all[0] < r_true[0] - 0.5 * span or r_all[1] > r_true[1] + 0.5 * span:
         ax.set_ylim(r_true[0] - 0.35 * span, r_true[1] + 0.35 * span)
         r_est = finite_range(estimates)
-        ax.text(0.99, 0.03, f"d̂ off scale: {r_est[0]:.3g} to {r_est[1]:.3g} N",
+        ax.text(0.99, 0.03, rf"$\hat d$ off scale: {r_est[0]:.3g} to {r_est[1]:.3g} N",
                 transform=ax.transAxes, ha="right", va="bottom", fontsize=7, color="0.35",
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="0.8", alpha=0.85))
 
@@ -465,6 +558,11 @@ def mark_end(ax, t, y, color):
     if ok.any():
         i = np.nonzero(ok)[0][-1]
         ax.plot([t[i]], [y[i]], marker="x", color=color, ms=6, mew=1.5, clip_on=True)
+
+
+def settle_words(t):
+    """The settle marker's label: what the line at settle_time means, in words."""
+    return f" settled from {t:g} s"
 
 
 def nice_interval(duration, max_count=10):
@@ -575,7 +673,7 @@ def plot_trajectories(run, path, dpi):
         ax.set_zlabel("z [m]")
         ax.set_title(run.label(c, long=True), fontsize=10,
                      color="firebrick" if run.is_diverged(c) else "black")
-        ax.tick_params(labelsize=7, pad=0)
+        ax.tick_params(labelsize=8, pad=0)
 
     # two legend rows: the UAVs' colours, then what the line styles mean
     uav_handles = [Line2D([], [], color=uav_color[u], lw=2, label=f"UAV {u}") for u in run.uavs]
@@ -593,9 +691,9 @@ def plot_trajectories(run, path, dpi):
     style_rows = 1 if ncols > 1 else 2
     leg_rows = uav_rows + style_rows
     h = fig.get_figheight()
-    fig.legend(handles=style_handles, loc="lower center", fontsize=8, frameon=False,
+    fig.legend(handles=style_handles, loc="lower center", fontsize=9, frameon=False,
                ncol=int(math.ceil(len(style_handles) / style_rows)), bbox_to_anchor=(0.5, 0.0))
-    fig.legend(handles=uav_handles, loc="lower center", fontsize=8, frameon=False,
+    fig.legend(handles=uav_handles, loc="lower center", fontsize=9, frameon=False,
                ncol=min(len(uav_handles), per_row),
                bbox_to_anchor=(0.5, (0.05 + LEGEND_ROW_IN * style_rows) / h))
     suptitle(fig, run.title("Formation trajectories"))
@@ -608,8 +706,8 @@ def plot_trajectories(run, path, dpi):
 
 def controller_legend(fig, run, ctrls, extra=(), top_in=0.0):
     from matplotlib.lines import Line2D
-    handles = list(extra) + [Line2D([], [], color=run.color[c], lw=1.6, label=run.label(c))
-                             for c in ctrls]
+    handles = list(extra) + [Line2D([], [], color=run.color[c], lw=1.6, marker=run.marker[c], ms=4.5,
+                                    mfc="none", label=run.label(c)) for c in ctrls]
     h = fig.get_figheight()
     fig.legend(handles=handles, loc="upper center", ncol=min(len(handles), 5), fontsize=9,
                frameon=False, bbox_to_anchor=(0.5, 1 - top_in / h))
@@ -633,7 +731,7 @@ def plot_errors(run, path, dpi):
                 e = run.errors.get((c, u))
                 if e is None:
                     continue
-                ax.plot(e["t"], e[col], color=run.color[c], lw=1.0)
+                ax.plot(e["t"], e[col], gid=gid(controller=c, uav=u, quantity=col), **run.style(c, ctrls))
                 every.append(e[col])
                 if run.diverged.get((c, u)) is not None:
                     mark_end(ax, e["t"], e[col], run.color[c])
@@ -643,7 +741,7 @@ def plot_errors(run, path, dpi):
             readable_limits(ax, kept, every)
             ax.axhline(0, color="0.6", lw=0.5, zorder=0)
             ax.grid(True, lw=0.3, alpha=0.6)
-            ax.tick_params(labelsize=8)
+            ax.tick_params(labelsize=9)
             div = [c for c in ctrls if run.diverged.get((c, u)) is not None]
             title = f"UAV {u}: {lab.split(' [')[0]}"
             if div:
@@ -653,7 +751,7 @@ def plot_errors(run, path, dpi):
             ax.set_ylabel(lab, fontsize=9)
             if r == nu - 1:
                 ax.set_xlabel("t [s]", fontsize=9)
-    suptitle(fig, run.title("Tracking errors e = ξ − ξ_d"))
+    suptitle(fig, run.title(r"Tracking errors $e = \xi - \xi_d$"))
     controller_legend(fig, run, ctrls, top_in=head)
     finish(fig, path, dpi, top_in=top_in)
 
@@ -690,9 +788,11 @@ def plot_disturbance(run, path, dpi):
     est = [c for c in run.controllers if is_estimating(run, c)]
     nu = len(run.uavs)
     head = head_in(run)
-    true_handle = Line2D([], [], color="k", lw=1.8, label="true d")
-    est_handles = [Line2D([], [], color=run.color[c], lw=1.2, ls="--",
-                          label=f"{run.label(c)} estimate d̂") for c in est]
+    true_handle = Line2D([], [], color="k", lw=1.8, label="true $d$")
+    # markers only to tell several estimates apart (one estimate: the dashed line alone)
+    est_marker = {c: run.marker[c] if len(est) > 1 else "" for c in est}
+    est_handles = [Line2D([], [], color=run.color[c], lw=1.2, ls="--", marker=est_marker[c], ms=4.5,
+                          mfc="none", label=rf"{run.label(c)} estimate $\hat d$") for c in est]
     other_true = []
     rows_leg = int(math.ceil((1 + len(est)) / 5))
     top_in = head + LEGEND_ROW_IN * rows_leg
@@ -704,7 +804,8 @@ def plot_disturbance(run, path, dpi):
             truth, estimates = [], []
             if ref is not None:
                 d = run.dist[(ref, u)]
-                ax.plot(d["t"], d["d" + ax_name], color="k", lw=1.8, zorder=2)
+                ax.plot(d["t"], d["d" + ax_name], color="k", lw=1.8, zorder=2,
+                        gid=gid(controller=ref, uav=u, quantity="d" + ax_name))
                 truth.append(d["d" + ax_name])
                 # a disturbance that depends on the flight differs between controllers: show it
                 for c in run.controllers:
@@ -723,26 +824,29 @@ def plot_disturbance(run, path, dpi):
                 if o is None:
                     continue
                 v = o["dhat_" + ax_name]
-                ax.plot(o["t"], v, color=run.color[c], lw=1.2, ls="--", zorder=3)
+                st = run.style(c, est, lw=1.2)
+                st["zorder"] += 1
+                st["marker"] = est_marker[c]
+                ax.plot(o["t"], v, ls="--", gid=gid(controller=c, uav=u, quantity="dhat_" + ax_name), **st)
                 estimates.append(v)
                 if run.diverged.get((c, u)) is not None:
                     mark_end(ax, o["t"], v, run.color[c])
                     ax.axvline(run.diverged[(c, u)], color=run.color[c], ls=":", lw=1.0)
             clip_to_truth(ax, truth, estimates)
             ax.grid(True, lw=0.3, alpha=0.6)
-            ax.tick_params(labelsize=8)
+            ax.tick_params(labelsize=9)
             ax.set_title(f"UAV {u}: $d_{ax_name}$" + (f" and $\\hat d_{ax_name}$" if est else ""),
                          fontsize=9)
             ax.set_ylabel(f"force {ax_name} [N]", fontsize=9)
             if r == nu - 1:
                 ax.set_xlabel("t [s]", fontsize=9)
     extra = [true_handle] + est_handles + [
-        Line2D([], [], color=run.color[c], lw=0.9, ls=":", label=f"true d in the {run.label(c)} run")
+        Line2D([], [], color=run.color[c], lw=0.9, ls=":", label=f"true $d$ in the {run.label(c)} run")
         for c in other_true]
     h = fig.get_figheight()
     fig.legend(handles=extra, loc="upper center", ncol=min(len(extra), 5), fontsize=9, frameon=False,
                bbox_to_anchor=(0.5, 1 - head / h))
-    what = "Disturbance d and its estimates d̂ (force, N)" if est else \
+    what = r"Disturbance $d$ and its estimates $\hat d$ (force, N)" if est else \
         "Disturbance d (force, N) — no controller estimates it"
     suptitle(fig, run.title(what))
     finish(fig, path, dpi, top_in=top_in)
@@ -777,7 +881,9 @@ def plot_errors_norm(run, path, dpi):
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     ctrls = [c for c in run.controllers if any((c, u) in run.errors for u in run.uavs)]
-    fig, ax = plt.subplots(figsize=(10, 6.2))
+    # the legend's width (right of the axes) from its longest label: 9 pt, about 0.075 in a character
+    right_in = max(2.3, 0.5 + 0.075 * max([len(run.label(c)) for c in ctrls] + [16]))
+    fig, ax = plt.subplots(figsize=(10 + right_in - 2.3, 6.2))
     ls = {u: UAV_LINESTYLES[k % len(UAV_LINESTYLES)] for k, u in enumerate(run.uavs)}
     drawn = False
     for c in ctrls:
@@ -788,30 +894,32 @@ def plot_errors_norm(run, path, dpi):
             v = np.where(e["norm"] > 0, e["norm"], np.nan)
             if np.isfinite(v).any():
                 drawn = True
-            ax.plot(e["t"], v, color=run.color[c], ls=ls[u], lw=1.0)
+            ax.plot(e["t"], v, ls=ls[u], gid=gid(controller=c, uav=u, quantity="norm"),
+                    **run.style(c, ctrls))
             if run.diverged.get((c, u)) is not None:
                 mark_end(ax, e["t"], v, run.color[c])
     if drawn:
         ax.set_yscale("log")
     if run.settle_time is not None and run.settle_time > 0:
         ax.axvline(run.settle_time, color="0.5", lw=0.8, ls="--")
-        ax.text(run.settle_time, 1.0, " settle_time", transform=ax.get_xaxis_transform(),
-                fontsize=8, color="0.4", va="top", ha="left")
+        ax.text(run.settle_time, 1.0, settle_words(run.settle_time), transform=ax.get_xaxis_transform(),
+                fontsize=9, color="0.35", va="top", ha="left")
     ax.grid(True, which="major", lw=0.4, alpha=0.7)
     ax.grid(True, which="minor", lw=0.2, alpha=0.4)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(r"$\|e\|$ [m] (log scale)")
     # one legend outside the axes, right: it never hides a trace, whatever the data
-    handles = [Line2D([], [], color=run.color[c], lw=1.6, label=run.label(c)) for c in ctrls]
+    handles = [Line2D([], [], color=run.color[c], lw=1.6, marker=run.marker[c], ms=4.5, mfc="none",
+                      label=run.label(c)) for c in ctrls]
     if len(run.uavs) > 1:
         handles += [Line2D([], [], ls="", label=" "), Line2D([], [], ls="", label="UAV (line style)")]
         handles += [Line2D([], [], color="0.2", ls=ls[u], lw=1.2, label=f"UAV {u}") for u in run.uavs]
-    fig.legend(handles=handles, loc="upper left", fontsize=8, frameon=False,
+    fig.legend(handles=handles, loc="upper left", fontsize=9, frameon=False,
                title="controller (colour)" if len(run.uavs) > 1 else f"controller (UAV {run.uavs[0]})",
-               title_fontsize=8, bbox_to_anchor=(1 - 2.3 / fig.get_figwidth() + 0.01,
+               title_fontsize=9, bbox_to_anchor=(1 - right_in / fig.get_figwidth() + 0.01,
                                                  1 - (head_in(run) + 0.2) / fig.get_figheight()))
     suptitle(fig, run.title("Tracking error norm |e|, every UAV and controller"))
-    finish(fig, path, dpi, top_in=head_in(run), right_in=2.3)
+    finish(fig, path, dpi, top_in=head_in(run), right_in=right_in)
 
 
 PHASE_KIND_COLORS = {"takeoff": "0.85", "approach": "0.85", "transition": "#f6c89f"}
@@ -943,7 +1051,7 @@ def plot_mission_3d(run, path, dpi):
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_zlabel("z [m]")
-        ax.tick_params(labelsize=7, pad=0)
+        ax.tick_params(labelsize=8, pad=0)
         ax.set_title(run.label(c, long=True), fontsize=10, color="firebrick" if run.is_diverged(c) else "black")
     handles = [Line2D([], [], color=uav_color[u], lw=2, label=f"UAV {u}") for u in run.uavs]
     seen = []
@@ -955,7 +1063,7 @@ def plot_mission_3d(run, path, dpi):
         handles.append(Patch(facecolor="0.6", edgecolor="0.35", alpha=0.5, label="scene (scene.boxes)"))
     h = fig.get_figheight()
     rows = int(math.ceil(len(handles) / 6))
-    fig.legend(handles=handles, loc="lower center", ncol=min(6, len(handles)), fontsize=8, frameon=False)
+    fig.legend(handles=handles, loc="lower center", ncol=min(6, len(handles)), fontsize=9, frameon=False)
     suptitle(fig, run.title("Mission: paths and formation snapshots per phase"))
     fig.subplots_adjust(left=0.02, right=0.98, bottom=(0.2 + LEGEND_ROW_IN * rows) / h,
                         top=1 - (head + 0.35) / h, wspace=0.05, hspace=0.12)
@@ -984,7 +1092,8 @@ def plot_phases_errors(run, path, dpi):
                 continue
             v = np.where(e["norm"] > 0, e["norm"], np.nan)
             drawn = drawn or bool(np.isfinite(v).any())
-            ax.plot(e["t"], v, color=uav_color[u], ls=ls[u], lw=0.8, zorder=2)
+            ax.plot(e["t"], v, color=uav_color[u], ls=ls[u], lw=0.8, zorder=2,
+                    gid=gid(controller=c, uav=u, quantity="norm"))
             if run.diverged.get((c, u)) is not None:
                 mark_end(ax, e["t"], v, uav_color[u])
         if drawn:
@@ -1005,46 +1114,158 @@ def plot_phases_errors(run, path, dpi):
         ax.set_title(run.label(c), fontsize=9, loc="left", color="firebrick" if run.is_diverged(c) else "black")
     axes[-1][0].set_xlabel("t [s]")
     handles = [Line2D([], [], color=uav_color[u], ls=ls[u], lw=1.2, label=f"UAV {u}") for u in run.uavs]
-    fig.legend(handles=handles, loc="lower center", ncol=min(10, len(handles)), fontsize=8, frameon=False)
+    fig.legend(handles=handles, loc="lower center", ncol=min(10, len(handles)), fontsize=9, frameon=False)
     suptitle(fig, run.title("Tracking error |e| per phase (band text: mean |e| over the UAVs)"))
     finish(fig, path, dpi, top_in=head, bottom_in=0.35)
 
 
+def run_labels(runs):
+    """A legend name per run: its folder's name, with the scenario's name when that differs;
+    the folder's path when two runs would otherwise share a name."""
+    labels = []
+    for run in runs:
+        base = os.path.basename(os.path.normpath(run.dir))
+        labels.append(base if run.name in ("", base) else f"{base} ({run.name})")
+    if len(set(labels)) < len(labels):
+        labels = [os.path.normpath(run.dir) + ("" if run.name in ("", os.path.basename(os.path.normpath(run.dir)))
+                                               else f" ({run.name})") for run in runs]
+    return labels
+
+
+def plot_overlay(runs, path, dpi):
+    """|e| of several runs in one figure: one row per controller, every UAV; the run is told by
+    colour and marker, the UAV by line style; the legend names each run."""
+    import numpy as np
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    labels = run_labels(runs)
+    ctrls, uavs = [], []
+    for run in runs:
+        ctrls += [c for c in run.controllers if c not in ctrls and any((c, u) in run.errors for u in run.uavs)]
+        uavs += [u for u in run.uavs if u not in uavs]
+    uavs.sort()
+    if not ctrls:
+        raise InputError(f"{runs[0].dir}/errors.csv: no tracking errors to overlay")
+    nr, n = len(runs), len(ctrls)
+    ls = {u: UAV_LINESTYLES[k % len(UAV_LINESTYLES)] for k, u in enumerate(uavs)}
+    color = [RUN_COLORS[j % len(RUN_COLORS)] for j in range(nr)]
+    marker = [RUN_MARKERS[j % len(RUN_MARKERS)] for j in range(nr)]
+    right_in = 3.2
+    head = 0.12 + 0.24 * 2
+    fig, axes = plt.subplots(n, 1, figsize=(11 + right_in - 2.3, 2.5 * n + head + 0.6), sharex=True, squeeze=False)
+    settles = sorted({r.settle_time for r in runs if r.settle_time is not None and r.settle_time > 0})
+    for k, c in enumerate(ctrls):
+        ax = axes[k][0]
+        drawn, div = False, []
+        for j, run in enumerate(runs):
+            for u in uavs:
+                e = run.errors.get((c, u))
+                if e is None:
+                    continue
+                v = np.where(e["norm"] > 0, e["norm"], np.nan)
+                drawn = drawn or bool(np.isfinite(v).any())
+                ax.plot(e["t"], v, color=color[j], ls=ls[u], marker=marker[j], ms=4.5, mew=1.0, mfc="none",
+                        markevery=(MARKER_SPACING * (j + 0.5) / nr, MARKER_SPACING),
+                        lw=1.0 + 0.6 * (nr - 1 - j) / max(1, nr - 1), zorder=2 + 0.01 * j,
+                        gid=gid(run=labels[j], folder=run.dir, controller=c, uav=u, quantity="norm"))
+                if run.diverged.get((c, u)) is not None:
+                    mark_end(ax, e["t"], v, color[j])
+            if run.is_diverged(c):
+                div.append(f"{labels[j]} diverged: {run.first_divergence(c)}")
+        if drawn:
+            ax.set_yscale("log")
+        for t in settles:
+            ax.axvline(t, color="0.5", lw=0.8, ls="--")
+            if k == 0:
+                ax.text(t, 1.0, settle_words(t), transform=ax.get_xaxis_transform(),
+                        fontsize=9, color="0.35", va="top", ha="left")
+        ax.grid(True, which="major", lw=0.4, alpha=0.7)
+        ax.grid(True, which="minor", lw=0.2, alpha=0.4)
+        ax.set_ylabel(r"$\|e\|$ [m]")
+        ax.set_title(DISPLAY.get(c, c) + (" — " + "; ".join(div) if div else ""), loc="left",
+                     color="firebrick" if div else "black")
+    axes[-1][0].set_xlabel("t [s]")
+    handles = [Line2D([], [], color=color[j], lw=1.6, marker=marker[j], ms=4.5, mfc="none", label=labels[j])
+               for j in range(nr)]
+    if len(uavs) > 1:
+        handles += [Line2D([], [], ls="", label=" "), Line2D([], [], ls="", label="UAV (line style)")]
+        handles += [Line2D([], [], color="0.2", ls=ls[u], lw=1.2, label=f"UAV {u}") for u in uavs]
+    fig.legend(handles=handles, loc="upper left", frameon=False, title="run (colour, marker)",
+               bbox_to_anchor=(1 - right_in / fig.get_figwidth() + 0.01, 1 - (head + 0.2) / fig.get_figheight()))
+    suptitle(fig, f"Tracking error norm |e| of {nr} runs overlaid\n"
+                  + " vs ".join(labels if sum(map(len, labels)) < 110 else [f"{nr} runs (legend)"]))
+    finish(fig, path, dpi, top_in=head, right_in=right_in)
+
+
 # ----------------------------------------------------------------------------------------
+USAGE = f"{PROG} RESULTS_DIR [--out FIG_DIR] [--dpi N] | {PROG} RUN_A RUN_B [...] --overlay [--out FIG_DIR]"
+
+
 class Parser(argparse.ArgumentParser):
     def error(self, message):
-        fail(f"{message} (usage: {PROG} RESULTS_DIR [--out FIG_DIR] [--dpi N])")
+        fail(f"{message} (usage: {USAGE} [--manifest FILE])")
 
 
 def main():
     ap = Parser(prog=PROG, description="Figures like the paper's from one formation_sim output folder.")
-    ap.add_argument("results_dir", metavar="RESULTS_DIR", help="a formation_sim output folder")
-    ap.add_argument("--out", metavar="FIG_DIR", help="where the PNGs go (default RESULTS_DIR/figures)")
+    ap.add_argument("results_dirs", nargs="+", metavar="RESULTS_DIR",
+                    help="a formation_sim output folder (several with --overlay)")
+    ap.add_argument("--out", metavar="FIG_DIR",
+                    help="where the PNGs go (default RESULTS_DIR/figures; with --overlay the first's)")
     ap.add_argument("--dpi", type=int, default=100, help="resolution of the PNGs (default 100)")
+    ap.add_argument("--overlay", action="store_true",
+                    help="draw the runs of two or more folders in one figure (overlay_errors_norm.png)")
+    ap.add_argument("--manifest", metavar="FILE",
+                    help="also write FILE: JSON, what each figure draws (titles, legends, lines)")
     args = ap.parse_args()
     if not 20 <= args.dpi <= 600:
         fail(f"--dpi {args.dpi}: expected 20 to 600")
+    if args.overlay and len(args.results_dirs) < 2:
+        fail(f"--overlay needs two or more RESULTS_DIR, got {len(args.results_dirs)} (usage: {USAGE})")
+    if not args.overlay and len(args.results_dirs) > 1:
+        fail(f"{len(args.results_dirs)} RESULTS_DIR given: several folders are drawn together with --overlay "
+             f"(usage: {USAGE})")
     try:
-        check_inputs(args.results_dir)  # before anything slow: bad input is reported at once
+        for d in args.results_dirs:
+            check_inputs(d)  # before anything slow: bad input is reported at once
     except InputError as e:
         fail(e)
     ensure_matplotlib()
+    global MANIFEST
+    if args.manifest:
+        MANIFEST = []
     import matplotlib.pyplot as plt
-    plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "savefig.facecolor": "white"})
+    # sizes read at the default 100 dpi (tick labels 9 pt, not matplotlib's 8.1)
+    plt.rcParams.update({"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10,
+                         "xtick.labelsize": 9, "ytick.labelsize": 9, "legend.fontsize": 9,
+                         "savefig.facecolor": "white"})
 
     try:
-        run = Run(args.results_dir)
+        runs = [Run(d) for d in args.results_dirs]
     except InputError as e:
         fail(e)
-    out = args.out or os.path.join(args.results_dir, "figures")
+    run = runs[0]
+    out = args.out or os.path.join(args.results_dirs[0], "figures")
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as e:
         fail(f"{out}: cannot create the folder: {e.strerror}", 1)
+    if args.overlay:
+        name = os.path.join(out, "overlay_errors_norm.png")
+        try:
+            plot_overlay(runs, name, args.dpi)
+        except InputError as e:
+            fail(e)
+        except OSError as e:
+            fail(f"{name}: cannot write: {e.strerror}", 1)
+        write_manifest(args.manifest)
+        print(f"{PROG}: wrote overlay_errors_norm.png to {out}/ ({len(runs)} runs: "
+              f"{', '.join(run_labels(runs))})")
+        return
     plots = [(plot_trajectories, "trajectories_3d.png"), (plot_errors, "errors.png"),
              (plot_disturbance, "disturbance.png"), (plot_wind, "wind.png"),
              (plot_errors_norm, "errors_norm.png")]
-    if len(run.phases) > 1:  # a mission
+    if run.is_mission:  # a take-off, a formation change or a scene (not every run's approach phase)
         plots += [(plot_mission_3d, "mission_3d.png"), (plot_phases_errors, "phases_errors.png")]
     for fn, name in plots:
         try:
@@ -1053,8 +1274,19 @@ def main():
             fail(e)
         except OSError as e:
             fail(f"{os.path.join(out, name)}: cannot write: {e.strerror}", 1)
+    write_manifest(args.manifest)
     print(f"{PROG}: wrote {len(plots)} figures to {out}/ "
           f"({len(run.controllers)} controller(s), {len(run.uavs)} UAV(s))")
+
+
+def write_manifest(path):
+    import json
+    if path is None:
+        return
+    try:
+        write_atomically(path, json.dumps({"figures": MANIFEST}, indent=1, sort_keys=True) + "\n")
+    except OSError as e:
+        fail(f"{path}: cannot write: {e.strerror}", 1)
 
 
 if __name__ == "__main__":

@@ -118,6 +118,14 @@ if(TARGET formation_sim)
   set_tests_properties(plot_results_mission PROPERTIES FIXTURES_REQUIRED plot_mission_input SKIP_RETURN_CODE 77 TIMEOUT 180)
 endif()
 if(TARGET formation_sim)
+  # ... two and three runs in one figure (--overlay: Scenario 1, the same with another gain, the
+  # physical Scenario 1 that diverges), and what every figure says, read from --manifest.
+  add_test(NAME plot_results_overlay
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_overlay.sh $<TARGET_FILE:formation_sim>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/plot_overlay_scratch)
+  set_tests_properties(plot_results_overlay PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+if(TARGET formation_sim)
   # The per-phase table of that mission output: one row per controller, one column per phase.
   add_test(NAME phases_table_mission
     COMMAND bash -c "out=$(python3 \"$0\" \"$1\" --claim 0.05) || exit 1; rows=$(printf '%s\\n' \"$out\" | grep -Ec '^\\| (rbf_bsmc|bsmc|smc|mpc) \\|'); cols=$(printf '%s\\n' \"$out\" | grep -m1 '^| controller' | tr -cd '|' | wc -c); echo \"$out\"; [ \"$rows\" -eq 4 ] && [ \"$cols\" -eq 9 ]"

@@ -4,7 +4,8 @@
 #   tests/scripts/test_plot_results.sh RESULTS_DIR SCRATCH_DIR
 #
 # RESULTS_DIR: a formation_sim output folder; SCRATCH_DIR: a folder the test may fill.
-# Checks that plot_results.py writes every figure, each a real PNG of non-trivial size, and
+# Checks that plot_results.py writes every figure, each a real PNG of non-trivial size (and the
+# mission figures only when EXTRA_FIGURE names them), and
 # that bad input (a missing folder, a missing file, a wrong header) gives exit status 2 with
 # one line on stderr. Exits 77 (ctest's SKIP, set SKIP_RETURN_CODE 77) when neither
 # /usr/bin/python3 nor python3 can import matplotlib.
@@ -65,6 +66,10 @@ else
     if [ "$size" -lt "$min_bytes" ]; then fail "$f is only $size bytes"; fi
     if [ "$size" -gt "$soft_max" ]; then echo "$prog: warning: $f is $size bytes (> $soft_max)"; fi
     echo "$prog: ok: $f ($size bytes)"
+  done
+  # the mission figures only for a mission (a take-off, a formation change or a scene)
+  for f in mission_3d.png phases_errors.png; do
+    if [[ " ${figures[*]} " != *" $f "* ]] && [ -e "$out/$f" ]; then fail "$f drawn for a scenario that is not a mission"; fi
   done
 fi
 
