@@ -11,7 +11,11 @@ discrete filter, not the gusts' deviation, which the script measures and prints;
 the range RotorPy's own wind_filter_example draws). Both meet the same gusts: the wind is drawn
 once (numpy seeded) and replayed. Ours is formation.rotorpy.Controller:
 its nominal model from the same quad_params, the position loop at 100 Hz, the saturation-aware
-attitude loop at every call (500 Hz). Prints each controller's mean and maximum tracking error.
+attitude loop at every call (500 Hz). Prints each controller's mean and maximum tracking error,
+the time flown and RotorPy's exit status (its ExitStatus: with terminate=False a flight that
+lasts the whole duration ends in TIMEOUT, "Simulation end time reached"; any other status is a
+failure RotorPy detected, such as OVER_SPEED, and the flight stopped there). What each status
+seen means is printed, in RotorPy's words, above the table.
 
 RotorPy is not part of this project: point at a checkout (github.com/spencerfolk/rotorpy) with
 FORMATION_ROTORPY=<checkout> (or PYTHONPATH). It needs numpy, scipy and, for DrydenGust, torch
@@ -71,6 +75,19 @@ def fly(controller, qp, args, wind_series):
     return t, error, status, wall
 
 
+def exit_meaning(status, t_flown, duration):
+    """What RotorPy's exit status of a flight means, from the status itself (its name and
+    RotorPy's own text): TIMEOUT is the whole duration flown, anything else a failure."""
+    if status is None:
+        return "none: RotorPy returned no exit status (flown %.3g s)" % t_flown
+    words = getattr(status, "value", str(status))
+    if status.name == "TIMEOUT":
+        return "RotorPy's \"%s\": the whole %g s flown (terminate=False: no early stop)" % (words, duration)
+    if status.name == "COMPLETE":
+        return "RotorPy's \"%s\": stopped at the trajectory's end, t = %.3g s" % (words, t_flown)
+    return "RotorPy's \"%s\": a failure, the flight stopped at t = %.3g s" % (words, t_flown)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=20.0, help="[s] (default %(default)s)")
@@ -107,13 +124,20 @@ def main():
          frp.Controller(qp, "rbf_bsmc_robust", position_rate=args.position_rate, sim_rate=args.rate)),
         ("SE3Control (RotorPy)", SE3Control(qp)),
     ]
-    print("%-58s %10s %10s %14s %10s  %s" % ("controller", "mean [m]", "max [m]", "mean t>=%gs" % args.settle,
-                                            "wall [s]", "exit"))
-    for label, controller in controllers:
-        t, error, status, wall = fly(controller, qp, args, wind)
+    flights = [(label,) + fly(controller, qp, args, wind) for label, controller in controllers]
+    seen = []
+    for _, t, _, status, _ in flights:
+        name = status.name if status is not None else "none"
+        if name not in seen:
+            seen.append(name)
+            print("exit %s: %s" % (name, exit_meaning(status, float(t[-1]), args.duration)))
+    print("%-58s %10s %10s %14s %10s %10s  %s" % ("controller", "mean [m]", "max [m]", "mean t>=%gs" % args.settle,
+                                                 "wall [s]", "flown [s]", "exit"))
+    for label, t, error, status, wall in flights:
         settled = t >= args.settle
-        print("%-58s %10.4f %10.4f %14.4f %10.1f  %s" % (label, error.mean(), error.max(), error[settled].mean(), wall,
-                                                          status.name if status else ""))
+        print("%-58s %10.4f %10.4f %14.4f %10.1f %10.3f  %s" % (
+            label, error.mean(), error.max(), error[settled].mean() if settled.any() else float("nan"), wall,
+            float(t[-1]), status.name if status is not None else "none"))
 
 
 if __name__ == "__main__":
