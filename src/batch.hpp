@@ -7,7 +7,7 @@
 //   monte_carlo:  runs per grid point, plus random draws (per dotted key, wind scale, jitter)
 // Run ids count from 0: run_id = grid_point * runs_per_point + draw. Every random choice of a
 // run comes from deriveSeed(batch seed, run_id), so results depend neither on --jobs nor on
-// the sharding. See the report/README section "Batch runs" for the file format.
+// the sharding. docs/batch.md "The batch file" gives the file format.
 
 #include <cstdint>
 #include <functional>

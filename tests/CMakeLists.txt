@@ -151,3 +151,10 @@ endif()
 
 # ---- src/ one way: no file includes a header of a layer above its own -------------------------
 add_test(NAME src_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_layers.sh ${PROJECT_SOURCE_DIR}/src)
+
+# ---- the documentation's links: every relative link, #anchor and section reference resolves ----
+# No build needed, no network. docs_links_self_test plants broken links in a scratch tree and
+# checks that the checker finds each of them (and nothing else).
+add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_links.py ${PROJECT_SOURCE_DIR})
+add_test(NAME docs_links_self_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_links.py --self-test)
+set_tests_properties(docs_links docs_links_self_test PROPERTIES LABELS docs TIMEOUT 60)
