@@ -1,6 +1,6 @@
 name: scenario1
 description: >-
-  Paper Scenario 1 as the published figures were made (REFERENCE_NOTES.md): the authors'
+  Paper Scenario 1 as the published figures were made (docs/authors_code.md): the authors'
   code values (m = 1.0 kg, Ix = Iy = 0.01, Iz = 0.02 kg m^2; RBF a = 0.2, b = 20*sqrt(2) in the
   paper's form, beta = 0.3), the ideal inner loop of their Simulink model (commanded
   attitude coupling), the spiral leader of eq. 30 and the wind their model builds: steps of

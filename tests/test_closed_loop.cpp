@@ -11,7 +11,7 @@ using V3 = Vec3<double>;
 
 namespace {
 
-// The authors' vehicle (REFERENCE_NOTES: m = 1.0, Ix = Iy = 0.01, Iz = 0.02).
+// The authors' vehicle (docs/authors_code.md "Vehicle and plant": m = 1.0, Ix = Iy = 0.01, Iz = 0.02).
 template <class C> UavModel<C> authorsModel(AttitudeCoupling coupling) {
   UavModel<C> m;
   m.vehicle.mass = 1.0;

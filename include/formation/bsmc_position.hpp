@@ -12,7 +12,7 @@
 ///
 /// With D_hat = 0 and a constant disturbance D (an acceleration), the closed loop
 /// e_dd + (lambda + gamma + c2) e_dot + c2 (gamma + lambda) e = D - c1 sg(s) settles at
-/// e = (D - c1) / (c2 (gamma + lambda)) per axis when D > c1 (REFERENCE_NOTES.md).
+/// e = (D - c1) / (c2 (gamma + lambda)) per axis when D > c1 (docs/authors_code.md "What the published figures show").
 
 #include "formation/estimator.hpp"
 #include "formation/position_loop.hpp"

@@ -83,7 +83,7 @@ void headingFromMotion(const Vec3<Scalar>& v, const Vec3<Scalar>& a, const Vec3<
 }  // namespace detail
 
 /// Each axis is offset + a sum of sines; the authors' Scenario 2 inspection path is one
-/// (REFERENCE_NOTES.md). Terms are set up once; evaluation does not allocate.
+/// (docs/authors_code.md "Scenario 2"). Terms are set up once; evaluation does not allocate.
 template <class Scalar> struct HarmonicTrajectory {
   Vec3<Scalar> offset = Vec3<Scalar>::Zero();  ///< [m]
   std::vector<HarmonicTerm<Scalar>> axis[3];   ///< terms of x, y, z
@@ -122,7 +122,7 @@ template <class Scalar> struct HarmonicTrajectory {
     return out;
   }
 
-  /// The authors' Scenario 2 inspection path, in their frame (REFERENCE_NOTES.md):
+  /// The authors' Scenario 2 inspection path, in their frame (docs/authors_code.md "Scenario 2"):
   /// x = 10 sin(t/20) + 2 cos(t/40), y = 15 cos(t/15) - 5 sin(t/5) - 15,
   /// z = 0.5 sin(t/2) - sin(t/2)^2 + 2 = 0.5 sin(t/2) + 0.5 cos(t) + 1.5, yaw = heading.
   static HarmonicTrajectory inspectionPath() {

@@ -378,7 +378,7 @@ void bindLibrary(py::module_& m) {
         .def_property("y", [](const T& h) { return h.axis[1]; }, [](T& h, std::vector<HarmonicTerm<double>> v) { h.axis[1] = std::move(v); }, "terms of y")
         .def_property("z", [](const T& h) { return h.axis[2]; }, [](T& h, std::vector<HarmonicTerm<double>> v) { h.axis[2] = std::move(v); }, "terms of z")
         .def_readwrite("yaw", &T::yaw, "YawMode")
-        .def_static("inspection_path", &T::inspectionPath, "The authors' Scenario 2 inspection path (REFERENCE_NOTES.md).")
+        .def_static("inspection_path", &T::inspectionPath, "The authors' Scenario 2 inspection path (docs/authors_code.md, section Scenario 2).")
         .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
     withFields(c, {"offset", "x", "y", "z", "yaw"});
   }

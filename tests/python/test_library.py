@@ -107,7 +107,7 @@ def test_python_loop_reproduces_formation_sim_on_scenario1(controller, variant):
 
 def test_bsmc_steady_state_under_constant_wind():
     # eq. 13 without estimate, xi_dd = U + D exactly (commanded coupling): a constant D > c1 per axis
-    # leaves e = (D - c1) / (c2 (gamma + lambda)) (bsmc_position.hpp, REFERENCE_NOTES.md).
+    # leaves e = (D - c1) / (c2 (gamma + lambda)) (bsmc_position.hpp; docs/authors_code.md "What the published figures show").
     model = formation.UavModel("bsmc")
     model.plant.attitude_coupling = formation.AttitudeCoupling.commanded
     mass = model.vehicle.mass

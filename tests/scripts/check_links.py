@@ -16,6 +16,11 @@ fuzz/README.md, ...):
     "Output files")`: the page exists and has a section of that name: a heading whose title is
     the name or begins with its words (`"Binary traces"` for `### Binary traces (--format npy)`),
     or a list item labelled with it (`- Limits: ...`), compared by slug.
+  - every mention of a Markdown or LaTeX file by name (`docs/cli.md`, `INTERFACES.md`,
+    `notes.tex`) in those files: it names a file of the repository (by its path, its path from the
+    mentioning file, or a name only one file has), so that nothing points at a document the
+    project does not hold. Files that programs write (under `results/`, `out/`, `build/`, `DIR/`,
+    and `metrics.md`) and placeholders in capitals (`FILE.md`) are not checked.
 Links to web pages (http:, https:, mailto:) are not fetched. Code spans and fenced code blocks
 are skipped in Markdown. Each problem is one line `FILE:LINE:COLUMN: error: link: ...`; the exit
 status is 1 when there is any, 0 otherwise, 2 on a usage error.
@@ -253,6 +258,34 @@ class Checker:
                 if not names_section(sections, name):
                     self.error(source, line, column, "%s \"%s\": %s has no such section" % (page, name, rel))
 
+    MENTION = re.compile(r"(?<![\w./-])(?:\.\./|/)?(?:[\w.-]+/)*[\w-]+(?:\.[\w-]+)*\.(?:md|tex)\b(?![\w/-])")
+    OUTPUT_PREFIXES = ("results/", "out/", "build/", "DIR/")
+    GENERATED = {"metrics.md"}
+    PLACEHOLDERS = {"FILE", "NAME"}
+
+    def check_mentions(self, source, text):
+        """Every Markdown or LaTeX file named in text is one of the repository's."""
+        for m in self.MENTION.finditer(text):
+            name = m.group(0)
+            if name.startswith(self.OUTPUT_PREFIXES) or os.path.basename(name) in self.GENERATED:
+                continue
+            stem = os.path.basename(name).rsplit(".", 1)[0]
+            if stem in self.PLACEHOLDERS:
+                continue
+            rel = self.resolve(source, name)
+            if rel is not None and rel in self.file_set:
+                continue
+            if name.lstrip("/") in self.file_set:
+                continue
+            if "/" not in name.lstrip("/") and self.find_page(source, name) is not None:
+                continue
+            line = text.count("\n", 0, m.start()) + 1
+            column = m.start() - (text.rfind("\n", 0, m.start()) + 1) + 1
+            here = "%s:%d:" % (source, line)
+            if any(p.startswith(here) and name in p for p in self.problems):
+                continue  # already reported as a broken link or reference
+            self.error(source, line, column, "%s: no such file in the repository" % name)
+
     def run(self):
         for rel in sorted(self.files):
             if not rel.endswith(SOURCE_SUFFIXES) and os.path.basename(rel) != "CMakeLists.txt":
@@ -279,14 +312,15 @@ class Checker:
                         self.check_link(rel, number, m.start(1) + 1, m.group(1))
                     previous = line
             self.check_references(rel, text, markdown)
+            self.check_mentions(rel, text)
         return self.problems
 
 
 SELF_TEST_FILES = {
     "README.md": "# Demo\n\n## Batch runs\n\nSee [the page](docs/page.md#a-b_c---d), [cli](docs/cli.md),\n"
                  "[gone](docs/gone.md) and [a section](#batch-runs), [no section](#python).\n"
-                 "![fig](docs/fig.png) [outside](../shared/notes.md) [web](https://example.org/x#y)\n"
-                 "`[in code](nowhere.md)`\n\n```\n[in a fence](nowhere.md)\n```\n",
+                 "![fig](docs/fig.png) [outside](../outside/notes.md) [web](https://example.org/x#y)\n"
+                 "`[in code](docs/page.md#nope)`\n\n```\n[in a fence](docs/page.md#nope)\n```\n",
     "docs/page.md": "# Page\n\n## A `b_c` -> d\n\n## Twice\n\n## Twice\n\n"
                     "[first](#twice) [second](#twice-1) [third](#twice-2) [up](../README.md#demo)\n"
                     "README \"Batch runs\" and README section \"Python\"; cli.md \"Usage\".\n"
@@ -295,6 +329,8 @@ SELF_TEST_FILES = {
                    "- Limits: at most 4 MiB.\n\nSee \"Binary traces\", cli.md \"Binary\", cli.md \"Limits\", "
                    "cli.md \"Binary trace\".\n",
     "docs/fig.png": "",
+    "scripts/y.py": "# from the notes (FILE.md is a placeholder; notes/REFERENCE.md, paper/p.tex)\n"
+                    "# docs/page.md, page.md, ../README.md and results/metrics.md are fine\n",
     "src/x.hpp": "// The limits (cli.md \"Usage\"); the files (page.md \"A b_c ->\n// d\"), page.md \"Gone\".\n"
                  "# the format (docs/cli.md \"Limits\", \"Binary traces\"), nowhere.md \"X\"\n",
 }
@@ -302,11 +338,13 @@ SELF_TEST_FILES = {
 SELF_TEST_EXPECTED = [
     "README.md:6:8: error: link: 'docs/gone.md': no committed file or folder docs/gone.md",
     "README.md:6:65: error: link: '#python': README.md has no heading with anchor #python",
-    "README.md:7:32: error: link: '../shared/notes.md' points outside the repository",
+    "README.md:7:32: error: link: '../outside/notes.md' points outside the repository",
     "docs/cli.md:6:14: error: link: 'page.md#nope': docs/page.md has no heading with anchor #nope",
     "docs/page.md:9:44: error: link: '#twice-2': docs/page.md has no heading with anchor #twice-2",
     "docs/page.md:10:25: error: link: README \"Python\": README.md has no such section",
     "docs/page.md:11:1: error: link: page.md \"Thrice\": docs/page.md has no such section",
+    "scripts/y.py:1:45: error: link: notes/REFERENCE.md: no such file in the repository",
+    "scripts/y.py:1:65: error: link: paper/p.tex: no such file in the repository",
     "src/x.hpp:2:9: error: link: page.md \"Gone\": docs/page.md has no such section",
     "src/x.hpp:3:55: error: link: nowhere.md: no such page in the repository",
     "docs/cli.md:12:56: error: link: cli.md \"Binary trace\": docs/cli.md has no such section",

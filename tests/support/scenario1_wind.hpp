@@ -1,5 +1,5 @@
 #pragma once
-// The Scenario 1 wind as the authors' model builds it (REFERENCE_NOTES.md), for tests and
+// The Scenario 1 wind as the authors' model builds it (docs/authors_code.md "Scenario 1"), for tests and
 // benchmarks that use the library without the scenario loader (config/scenario1.yaml has the
 // same components): steps of [10,15,5] N at 5 s, [5,-5,6] N at 10 s, [-4,-9,-5] N at 15 s,
 // plus [4,-3,3] sin(pi t/3) and [-3,2,1] sin(2 pi t/3).

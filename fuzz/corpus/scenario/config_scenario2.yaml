@@ -1,6 +1,6 @@
 name: scenario2
 description: >-
-  Paper Scenario 2 as the published figures were made (REFERENCE_NOTES.md): the authors'
+  Paper Scenario 2 as the published figures were made (docs/authors_code.md): the authors'
   code values (m = 1.0 kg, their inertia, default RBF values), commanded attitude coupling,
   the authors' harmonic inspection path (in their frame, 3 m below the plotted one) with
   heading yaw, the initial positions that reproduce their error figure, and the rectangle
