@@ -158,3 +158,10 @@ add_test(NAME src_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_l
 add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_links.py ${PROJECT_SOURCE_DIR})
 add_test(NAME docs_links_self_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_links.py --self-test)
 set_tests_properties(docs_links docs_links_self_test PROPERTIES LABELS docs TIMEOUT 60)
+
+# ---- docs/cli.md's table of every output column and its unit, against what formation_sim writes ----
+if(TARGET formation_sim)
+  add_test(NAME docs_output_units
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_units.py $<TARGET_FILE:formation_sim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_output_units PROPERTIES LABELS docs TIMEOUT 120)
+endif()
