@@ -165,3 +165,9 @@ if(TARGET formation_sim)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_units.py $<TARGET_FILE:formation_sim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(docs_output_units PROPERTIES LABELS docs TIMEOUT 120)
 endif()
+
+# ---- docs/start_cpp.md as a reader runs it: the library installed, the page's project built, its output ----
+add_test(NAME docs_start_cpp
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_start_cpp.py ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/docs_start_cpp)
+set_tests_properties(docs_start_cpp PROPERTIES LABELS docs TIMEOUT 900)
