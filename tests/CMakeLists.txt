@@ -164,3 +164,23 @@ endif()
 
 # ---- src/ one way: no file includes a header of a layer above its own -------------------------
 add_test(NAME src_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_layers.sh ${PROJECT_SOURCE_DIR}/src)
+
+# ---- the documentation's links: every relative link, #anchor and section reference resolves ----
+# No build needed, no network. docs_links_self_test plants broken links in a scratch tree and
+# checks that the checker finds each of them (and nothing else).
+add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_links.py ${PROJECT_SOURCE_DIR})
+add_test(NAME docs_links_self_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_links.py --self-test)
+set_tests_properties(docs_links docs_links_self_test PROPERTIES LABELS docs TIMEOUT 60)
+
+# ---- docs/cli.md's table of every output column and its unit, against what formation_sim writes ----
+if(TARGET formation_sim)
+  add_test(NAME docs_output_units
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_units.py $<TARGET_FILE:formation_sim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_output_units PROPERTIES LABELS docs TIMEOUT 120)
+endif()
+
+# ---- docs/start_cpp.md as a reader runs it: the library installed, the page's project built, its output ----
+add_test(NAME docs_start_cpp
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_start_cpp.py ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/docs_start_cpp)
+set_tests_properties(docs_start_cpp PROPERTIES LABELS docs TIMEOUT 900)
