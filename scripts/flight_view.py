@@ -49,6 +49,10 @@ def _here_or_repo(name):
 def _read_scenario(folder):
     path = os.path.join(folder, "scenario.yaml")
     if not os.path.isfile(path):
+        if os.path.isdir(os.path.join(folder, "runs")):
+            runs = sorted(os.listdir(os.path.join(folder, "runs")))
+            raise InputError("%s: a batch folder: give one run's folder, e.g. %s" % (
+                folder, os.path.join(folder, "runs", runs[0] if runs else "0")))
         raise InputError("%s: no scenario.yaml: not an output folder of formation_sim" % folder)
     try:
         import yaml

@@ -3,13 +3,33 @@
 #   text, diagnostics (InputError, Warning), npy, yaml_reader, series_file,
 #   scenario (the in-memory scenario, its loader and echo, the models it describes),
 #   clearance, run (a run's samples and metrics), separation, run_recorder,
-#   simulation (the runner), output (the writers), budget (the estimate and the budget),
+#   simulation (the runner), output (the writers), flight_view (--view's page), budget (the estimate and the budget),
 #   options (what the commands share), batch (batch.cpp, batch_run.cpp), cli. tests/scripts/test_layers.sh checks it.
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 file(GLOB FORMATION_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(formation_sim_core STATIC ${FORMATION_SIM_SOURCES})
 target_include_directories(formation_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# formation_sim --view: the viewer's template and three.js as byte arrays in a generated source
+# (cmake/embed_viewer.cmake, src/flight_view.cpp). Without three.js the program builds and
+# --view refuses with one line.
+set(FORMATION_THREE_JS /usr/share/javascript/three/three.min.js CACHE FILEPATH
+  "three.js, its classic-script build, that formation_sim --view inlines (Debian: libjs-three)")
+set(_formation_viewer ${CMAKE_CURRENT_SOURCE_DIR}/../share/formation/viewer)
+if(EXISTS "${FORMATION_THREE_JS}")
+  set(_formation_three ${FORMATION_THREE_JS})
+else()
+  set(_formation_three "")
+  message(STATUS "formation: no three.js at ${FORMATION_THREE_JS} (Debian: libjs-three): formation_sim --view will refuse")
+endif()
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DTEMPLATE=${_formation_viewer}/viewer.html -DLICENSE=${_formation_viewer}/three-license.js
+          -DTHREE=${_formation_three} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_viewer.cmake
+  DEPENDS ${_formation_viewer}/viewer.html ${_formation_viewer}/three-license.js ${_formation_three}
+          ${CMAKE_CURRENT_SOURCE_DIR}/../cmake/embed_viewer.cmake
+  COMMENT "Embedding the viewer and three.js (formation_sim --view)" VERBATIM)
+target_sources(formation_sim_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp)
 target_link_libraries(formation_sim_core PUBLIC formation::formation yaml-cpp Threads::Threads PRIVATE formation_warnings)
 # Position-independent, so that the Python module links this same library into its shared object
 # (one compile of the program's code for the program and the module). -fno-semantic-interposition:

@@ -12,6 +12,7 @@
 #include "output.hpp"
 #include "scenario.hpp"
 #include "separation.hpp"
+#include "flight_view.hpp"
 #include "budget.hpp"
 #include "simulation.hpp"
 #include "text.hpp"
@@ -33,7 +34,7 @@ void printHelp(std::ostream& out) {
          "\n"
          "usage:\n"
          "  formation_sim SCENARIO.yaml [--out DIR] [--controllers LIST] [--separation] [--quiet]\n"
-         "                [--format csv|npy] [--max-output SIZE] [--max-steps N]\n"
+         "                [--format csv|npy] [--max-output SIZE] [--max-steps N] [--view]\n"
          "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces [--format csv|npy]] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim --help | --version\n"
@@ -53,6 +54,7 @@ void printHelp(std::ostream& out) {
          "                       them; summary.csv, phases.csv, scenario.yaml are the same)\n"
          "  --max-output SIZE    refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)\n"
          "  --max-steps N        refuse runs of more than N position-loop steps in all (default 1e10)\n"
+         "  --view               also write flight.html: the run's 3-D replay, one offline HTML file\n"
          "\n"
          "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all cores\n"
          "(runs.csv, aggregate.csv; resumable, shardable); merge combines shard folders.\n"
@@ -70,7 +72,7 @@ int runMain(int argc, char** argv) {
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
   }
   std::string scenario_path, out_dir, controllers;
-  bool quiet = false, have_controllers = false, separation = false;
+  bool quiet = false, have_controllers = false, separation = false, view = false;
   unsigned threads = 0;
   TraceFormat format = TraceFormat::csv;
   ResourceBudget budget;
@@ -104,6 +106,8 @@ int runMain(int argc, char** argv) {
         have_controllers = true;
       } else if (a == "--separation") {
         separation = true;
+      } else if (a == "--view") {
+        view = true;
       } else if (a == "--quiet" || a == "-q") {
         quiet = true;
       } else if (a == "--threads") {
@@ -119,6 +123,9 @@ int runMain(int argc, char** argv) {
       }
     }
     if (scenario_path.empty()) throw UsageError{"no scenario file given (see --help)"};
+    if (view && !flightViewAvailable())
+      throw UsageError{"--view: this formation_sim was built without three.js (Debian's libjs-three); install it and "
+                       "rebuild, or run scripts/flight_view.py on the output folder"};
   } catch (const UsageError& e) {
     std::cerr << "formation_sim: error: " << printable(shortened(e.message, 360)) << "\n";
     return exit_input;
@@ -142,6 +149,7 @@ int runMain(int argc, char** argv) {
     RunOptions options;
     options.threads = threads;
     const std::vector<UavRun> runs = runIntoOutputs(set, s, options, separation, format);  // traces streamed to files
+    if (view) set.write("flight.html", flightViewHtml(set.staging()));  // read back from the staged files
     set.commit();
     for (const auto& v : separationViolations(s, runs))  // safety.min_separation
       std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
@@ -179,10 +187,11 @@ int runMain(int argc, char** argv) {
     if (!quiet && format == TraceFormat::npy)
       std::cout << "wrote " << out.string() << "/{errors,disturbance,states}.npy, {summary,phases"
                 << (separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "") << clearance
-                << "}.csv, scenario.yaml\n";
+                << "}.csv, scenario.yaml" << (view ? ", flight.html" : "") << "\n";
     else if (!quiet)
       std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
-                << (s.has_downwash ? ",downwash" : "") << clearance << "}.csv, scenario.yaml\n";
+                << (s.has_downwash ? ",downwash" : "") << clearance << "}.csv, scenario.yaml"
+                << (view ? ", flight.html" : "") << "\n";
     return diverged ? exit_diverged : exit_ok;
   } catch (const std::bad_alloc&) {
     std::cerr << "formation_sim: error: out of memory\n";

@@ -211,7 +211,8 @@ bool processGone(const std::string& pid_text) {
 const std::vector<std::string>& outputFileNames() {
   static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",    "summary.csv",
                                                  "phases.csv",  "scenario.yaml",   "separation.csv", "errors.npy",
-                                                 "disturbance.npy", "states.npy", "downwash.csv", "clearance.csv"};
+                                                 "disturbance.npy", "states.npy", "downwash.csv", "clearance.csv",
+                                                 "flight.html"};
   return names;
 }
 

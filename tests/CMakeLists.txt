@@ -77,6 +77,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch/CMakeLists.txt AND TARGET formation_
   add_subdirectory(batch)
 endif()
 if(TARGET formation_sim)
+  add_subdirectory(viewer)
+endif()
+if(TARGET formation_sim)
   # ... and on a scenario it has never seen: five UAVs, two controllers, another wind.
   add_test(NAME plot_results_unseen_input
     COMMAND $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_SOURCE_DIR}/scripts/five_uavs.yaml
