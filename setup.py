@@ -66,6 +66,9 @@ class CMakeBuild(build_ext):
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(source, target)
         shutil.copyfile(built / "_core.pyi", target.parent / "_core.pyi")  # the stubs of this build
+        # the flight viewer (formation.view): its generator, template and three.js
+        shutil.copyfile(built / "_flight_view.py", target.parent / "_flight_view.py")
+        shutil.copytree(built / "viewer_files", target.parent / "viewer_files", dirs_exist_ok=True)
 
 
 Path(ROOT, BUILD_BASE).mkdir(parents=True, exist_ok=True)  # egg_info's folder must exist

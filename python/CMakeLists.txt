@@ -36,8 +36,28 @@ add_custom_command(OUTPUT ${FORMATION_PY_DIR}/_core.pyi
           ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py ${FORMATION_PY_DIR}/_core.pyi
   DEPENDS formation_python_core ${FORMATION_PY_COPIES} ${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py
   COMMENT "Type stubs of the Python module (formation/_core.pyi)" VERBATIM)
+# The flight viewer of formation.view and Result.show: scripts/flight_view.py as
+# formation/_flight_view.py, the template and licence comment of share/formation/viewer/ and
+# three.js (when found: FORMATION_THREE_JS, src/CMakeLists.txt) in formation/viewer_files/.
+set(_formation_viewer_src ${PROJECT_SOURCE_DIR}/share/formation/viewer)
+set(FORMATION_VIEWER_COPIES ${FORMATION_PY_DIR}/_flight_view.py)
+add_custom_command(OUTPUT ${FORMATION_PY_DIR}/_flight_view.py
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/scripts/flight_view.py ${FORMATION_PY_DIR}/_flight_view.py
+  DEPENDS ${PROJECT_SOURCE_DIR}/scripts/flight_view.py VERBATIM)
+set(FORMATION_VIEWER_FILES ${_formation_viewer_src}/viewer.html ${_formation_viewer_src}/three-license.js)
+if(EXISTS "${FORMATION_THREE_JS}")
+  list(APPEND FORMATION_VIEWER_FILES ${FORMATION_THREE_JS})
+endif()
+foreach(f ${FORMATION_VIEWER_FILES})
+  get_filename_component(n ${f} NAME)
+  add_custom_command(OUTPUT ${FORMATION_PY_DIR}/viewer_files/${n}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${f} ${FORMATION_PY_DIR}/viewer_files/${n}
+    DEPENDS ${f} VERBATIM)
+  list(APPEND FORMATION_VIEWER_COPIES ${FORMATION_PY_DIR}/viewer_files/${n})
+endforeach()
 add_custom_target(formation_python ALL
-  DEPENDS formation_python_core ${FORMATION_PY_COPIES} ${FORMATION_PY_DIR}/py.typed ${FORMATION_PY_DIR}/_core.pyi)
+  DEPENDS formation_python_core ${FORMATION_PY_COPIES} ${FORMATION_PY_DIR}/py.typed ${FORMATION_PY_DIR}/_core.pyi
+          ${FORMATION_VIEWER_COPIES})
 
 # Install: <prefix>/lib/pythonX.Y/dist-packages/formation for a Debian interpreter (on its
 # sys.path for the prefixes /usr/local and /usr), site-packages otherwise.
@@ -62,6 +82,11 @@ foreach(f ${FORMATION_PY_FILES})
   string(APPEND _formation_record "formation/${n},,\n")
 endforeach()
 string(APPEND _formation_record "formation/$<TARGET_FILE_NAME:formation_python_core>,,\nformation/_core.pyi,,\nformation/py.typed,,\n")
+string(APPEND _formation_record "formation/_flight_view.py,,\n")
+foreach(f ${FORMATION_VIEWER_FILES})
+  get_filename_component(n ${f} NAME)
+  string(APPEND _formation_record "formation/viewer_files/${n},,\n")
+endforeach()
 foreach(n METADATA INSTALLER top_level.txt RECORD)
   string(APPEND _formation_record "${FORMATION_DIST_INFO}/${n},,\n")
 endforeach()
@@ -70,6 +95,8 @@ if(FORMATION_INSTALL)
   install(TARGETS formation_python_core LIBRARY DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation)
   install(FILES ${FORMATION_PY_FILES} ${FORMATION_PY_DIR}/py.typed ${FORMATION_PY_DIR}/_core.pyi
     DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation)
+  install(FILES ${FORMATION_PY_DIR}/_flight_view.py DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation)
+  install(FILES ${FORMATION_VIEWER_FILES} DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation/viewer_files)
   install(FILES ${FORMATION_DIST_INFO_DIR}/METADATA ${FORMATION_DIST_INFO_DIR}/INSTALLER
                 ${FORMATION_DIST_INFO_DIR}/top_level.txt ${FORMATION_DIST_INFO_DIR}/RECORD
     DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/${FORMATION_DIST_INFO})

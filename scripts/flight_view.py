@@ -236,7 +236,13 @@ def load(folder):
 
 def three_js(path=None):
     """three.js with its licence comment, ready to inline."""
-    path = path or os.environ.get("FORMATION_THREE_JS") or THREE_JS
+    if not path:
+        path = os.environ.get("FORMATION_THREE_JS")
+    if not path:  # the copy in the Python package (formation/viewer_files), else Debian's
+        try:
+            path = _here_or_repo("three.min.js")
+        except FileNotFoundError:
+            path = THREE_JS
     if not os.path.isfile(path):
         raise RuntimeError("three.js not found at %s: install Debian's libjs-three (or set FORMATION_THREE_JS)" % path)
     with open(path, encoding="utf-8") as f:

@@ -449,3 +449,62 @@ _add_text_signatures()
 del _name, _cls
 
 from . import rotorpy  # noqa: E402  (the RotorPy adapters; RotorPy itself is imported only when used)
+
+
+# ---- the flight viewer: the run's 3-D replay inline in Jupyter (docs/viewer.md) ----------
+class FlightView:
+    """The 3-D replay of a run (scripts/flight_view.py's page): shown inline by Jupyter (an
+    iframe), `html` the self-contained page, `save(path)` writes it."""
+
+    def __init__(self, html, height=640):
+        self.html = html
+        self.height = int(height)
+
+    def _repr_html_(self):
+        import html as _html
+        return ('<iframe srcdoc="%s" style="width:100%%;height:%dpx;border:1px solid #ccc" '
+                'sandbox="allow-scripts"></iframe>' % (_html.escape(self.html, quote=True), self.height))
+
+    def save(self, path):
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.html)
+
+    def __repr__(self):
+        return "<formation.FlightView: %.2f MB of HTML; save(path) writes it>" % (len(self.html) / 1e6)
+
+
+def view(result_or_folder, height=640):
+    """The flight viewer of a formation.run Result or of an output folder of formation_sim
+    (a path): a FlightView, which Jupyter shows inline. The same page as
+    `scripts/flight_view.py RESULTS_DIR` and `formation_sim --view` (docs/viewer.md)."""
+    import os
+    import tempfile
+    from . import _flight_view
+    if isinstance(result_or_folder, (str, bytes, os.PathLike)):
+        folder = os.fsdecode(result_or_folder)
+        if not os.path.isdir(folder):
+            raise FileNotFoundError("formation.view: no such folder: %s" % folder)
+        try:
+            return FlightView(_flight_view.html(_flight_view.load(folder)), height)
+        except _flight_view.InputError as e:
+            raise ValueError("formation.view: %s" % e) from None
+    if not hasattr(result_or_folder, "write"):
+        raise TypeError("formation.view: expected a formation.Result or an output folder, got %s"
+                        % type(result_or_folder).__name__)
+    with tempfile.TemporaryDirectory(prefix="formation-view-") as tmp:
+        result_or_folder.write(tmp)
+        return FlightView(_flight_view.html(_flight_view.load(tmp)), height)
+
+
+def _result_show(self, height=640):
+    """Shows the run's 3-D replay inline in Jupyter (formation.view(self)); returns None."""
+    try:
+        from IPython.display import display
+    except ImportError:
+        raise RuntimeError("Result.show() needs IPython (a Jupyter notebook); "
+                           "formation.view(result).save('flight.html') writes the page") from None
+    display(view(self, height))
+
+
+Result.show = _result_show  # noqa: F405  (Result is the compiled part's)
+__all__ += ["FlightView", "view"]
