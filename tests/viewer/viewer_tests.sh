@@ -13,6 +13,9 @@
 #                           folder itself is refused with a hint
 #   bad                     bad input: one line `flight_view.py: error: ...`, exit 2 (exit 1 when
 #                           three.js is missing), and no file written
+#   animate SCENARIO        scripts/animate.py writes an MP4 (ffmpeg) and a GIF (Pillow) of the
+#                           frames asked for, at the size asked for (ffprobe, Pillow); bad
+#                           options give one line and exit 2 (skipped without matplotlib)
 #   browser SCENARIO        formation_sim --view, then browser_check.py in headless Chromium
 #                           (exit 77, ctest's SKIP, without Chromium)
 set -uo pipefail
@@ -116,6 +119,43 @@ print('batch run 3:', want, d['uavs'], 'UAVs', n, 'samples')
     head -3 "$work/run/states.csv" > "$work/badcsv/states.csv" && echo "rbf_bsmc,1,x,1" >> "$work/badcsv/states.csv"
     check 2 "states.csv:4:1: not a row of numbers" "$work/badcsv"
     check 1 "three.js not found at $work/no-three.js" "$work/run" --three "$work/no-three.js"
+    ;;
+  animate)
+    need_python
+    "$py" -c "import matplotlib, PIL" 2>/dev/null || { echo "SKIP: $py cannot import matplotlib and PIL"; exit 77; }
+    anim="$here/../../scripts/animate.py"
+    "$sim" "$1" --out "$work/run" --quiet || fail "formation_sim: exit $?"
+    # 1.5 s of flight at 10 frames per second: frames at 0, 0.1, ..., 1.5 s = 16
+    "$py" "$anim" "$work/run" --out "$work/f.gif" --fps 10 --end 1.5 --size 320x240 --controller smc --camera side \
+      || fail "animate.py gif: exit $?"
+    "$py" -c "
+import sys
+from PIL import Image
+im = Image.open(sys.argv[1])
+assert im.format == 'GIF' and im.size == (320, 240), (im.format, im.size)
+assert im.n_frames == 16, im.n_frames
+im.seek(8)
+colours = len(set(im.convert('RGB').getdata()))
+assert colours > 4, colours  # a drawn frame, not a blank one
+print('gif:', im.n_frames, 'frames', im.size, colours, 'colours')
+" "$work/f.gif" || fail "the GIF is not 16 frames of 320x240"
+    if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
+      "$py" "$anim" "$work/run" --out "$work/f.mp4" --fps 20 --start 1 --end 2 --size 400x300 --camera top \
+        || fail "animate.py mp4: exit $?"
+      probe=$(ffprobe -v error -count_frames -select_streams v:0 \
+              -show_entries stream=codec_name,width,height,nb_read_frames -of csv=p=0 "$work/f.mp4")
+      [ "$probe" = "h264,400,300,21" ] || fail "the MP4 is '$probe', not h264,400,300,21 (1 s at 20 fps: 21 frames)"
+    else
+      echo "note: no ffmpeg/ffprobe: the MP4 was not written"
+    fi
+    for bad in "--out $work/x.avi" "--out $work/x.gif --fps 0" "--out $work/x.gif --controller nope" \
+               "--out $work/x.gif --start 5 --end 1" "--out $work/x.gif --size big"; do
+      err=$("$py" "$anim" "$work/run" $bad 2>&1 >/dev/null); rc=$?
+      [ $rc -eq 2 ] || fail "animate.py $bad: exit $rc, not 2"
+      [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] && case "$err" in "animate.py: error: "*) true ;; *) false ;; esac \
+        || fail "animate.py $bad: not one error line: $err"
+    done
+    [ -z "$(ls "$work" | grep '^x\.')" ] || fail "a bad call wrote a file"
     ;;
   browser)
     command -v chromium >/dev/null || command -v chromium-browser >/dev/null || {
