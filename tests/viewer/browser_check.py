@@ -26,6 +26,13 @@ import time
 SKIP = 77
 
 
+def load_average():
+    try:
+        return "%.1f" % os.getloadavg()[0]
+    except OSError:
+        return "?"
+
+
 class Browser:
     def __init__(self, exe, timeout):
         self.timeout = timeout
@@ -138,6 +145,35 @@ class Browser:
         return out
 
 
+def tree_cpu_seconds(root):
+    """CPU time (user + system, s) of the process `root` and its descendants (Linux /proc; 0
+    elsewhere): what the page cost the browser, whatever else the machine was running."""
+    stats = {}
+    try:
+        names = os.listdir("/proc")
+    except OSError:
+        return 0.0
+    for name in names:
+        if not name.isdigit():
+            continue
+        try:
+            with open("/proc/%s/stat" % name) as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        stats[int(name)] = (int(fields[1]), int(fields[11]) + int(fields[12]))  # ppid, utime + stime
+    keep, total, grown = {root}, 0, True
+    while grown:
+        grown = False
+        for pid, (ppid, _) in stats.items():
+            if ppid in keep and pid not in keep:
+                keep.add(pid)
+                grown = True
+    for pid in keep:
+        total += stats.get(pid, (0, 0))[1]
+    return total / os.sysconf("SC_CLK_TCK")
+
+
 def states_at(results):
     """{controller: {t_text: {uav: (x, y, z)}}} from states.csv, and the controllers in order."""
     rows, order = {}, []
@@ -174,6 +210,7 @@ def main():
     try:
         b.attach()
         url = "file://" + os.path.abspath(a.html)
+        cpu0 = tree_cpu_seconds(b.proc.pid)
         t0 = time.monotonic()
         b.send("Page.navigate", url=url)
         b.wait_event("Page.loadEventFired")
@@ -182,10 +219,12 @@ def main():
                 raise TimeoutError("window.formationView never appeared")
             time.sleep(0.05)
         ready = b.js("performance.getEntriesByName('formation-view-ready')[0].startTime")
+        cpu = tree_cpu_seconds(b.proc.pid) - cpu0
         marks = b.js("performance.getEntriesByType('mark').map(function (m) { return m.name + ' ' + m.startTime.toFixed(0); }).join(', ')")
         print("marks: " + marks)
-        print("load: %.0f ms from navigation start to formation-view-ready (%.2f s wall, %.2f MB)"
-              % (ready, time.monotonic() - t0, os.path.getsize(a.html) / 1e6))
+        print("load: %.0f ms from navigation start to formation-view-ready (%.2f s wall, %.2f s CPU of the "
+              "browser's processes, %.2f MB; load average %s)" % (ready, time.monotonic() - t0, cpu,
+                                                                  os.path.getsize(a.html) / 1e6, load_average()))
         keys = b.js("Object.keys(window.formationView).sort()")
         want = sorted(["controllers", "uavs", "duration", "time", "seek", "show", "positions"])
         if keys != want:
@@ -240,7 +279,9 @@ def main():
         if a.screenshot:
             with open(a.screenshot, "wb") as f:
                 f.write(base64.b64decode(shot))
-        if a.fps > 0:
+        if a.fps > 0:  # one controller shown (the first, or --show), the follow camera
+            b.js("window.formationView.show(%s)" % json.dumps(a.show or order[0]))
+            cpu0, w0 = tree_cpu_seconds(b.proc.pid), time.monotonic()
             fps = b.js("""new Promise(function (done) {
                 var view = window.formationView; view.seek(0);
                 document.getElementById('play').click();
@@ -248,7 +289,9 @@ def main():
                 function f(now) { n++; if (now - t0 < %f) requestAnimationFrame(f);
                     else { document.getElementById('play').click(); done(n * 1000 / (now - t0)); } }
                 requestAnimationFrame(f); })""" % (a.fps * 1000), await_promise=True)
-            print("playing: %.1f frames per second over %.0f s" % (fps, a.fps))
+            cpu = tree_cpu_seconds(b.proc.pid) - cpu0
+            print("playing %s: %.1f frames per second over %.0f s (%.2f s CPU of the browser's processes in %.2f s; "
+                  "load average %s)" % (a.show or order[0], fps, a.fps, cpu, time.monotonic() - w0, load_average()))
         time.sleep(0.2)
         b.js("1")  # collect the events sent meanwhile
         errs = b.errors()
