@@ -137,7 +137,14 @@ int runMain(int argc, char** argv) {
     s = loadScenario(scenario_path, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
     if (have_controllers) s.controllers = parseControllerList(controllers, "--controllers");
-    checkBudget(s, estimateResources(s, format, separation), budget);
+    const ResourceEstimate estimate = estimateResources(s, format, separation);
+    checkBudget(s, estimate, budget);
+    if (view && estimate.samples > kFlightViewMaxSamples) {  // the page reads every sample into memory
+      std::cerr << "formation_sim: error: --view: " << estimate.samples << " output samples (controllers x UAVs x "
+                << "samples); the page holds at most " << kFlightViewMaxSamples
+                << ": raise output_dt or run fewer controllers\n";
+      return exit_input;
+    }
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;

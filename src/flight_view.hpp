@@ -8,6 +8,10 @@
 
 namespace formation::sim {
 
+/// The most output samples (controllers x UAVs x samples) --view takes: flightViewHtml reads
+/// them all into memory, and a browser opens a page of about 45 bytes a sample (90 MB here).
+constexpr long long kFlightViewMaxSamples = 2000000;
+
 /// This program was built with three.js (libjs-three found at configure time): --view works.
 bool flightViewAvailable();
 

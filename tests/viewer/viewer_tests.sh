@@ -11,8 +11,9 @@
 #   unchanged SCENARIO      --view adds flight.html and changes no other file (byte for byte)
 #   batch BATCH             flight_view.py on one run of a batch's traces (runs/<id>/); the batch
 #                           folder itself is refused with a hint
-#   bad                     bad input: one line `flight_view.py: error: ...`, exit 2 (exit 1 when
-#                           three.js is missing), and no file written
+#   bad SCENARIO            bad input: one line `flight_view.py: error: ...`, exit 2 (exit 1 when
+#                           three.js is missing), and no file written; formation_sim --view of a
+#                           run past the page's samples: one line, exit 2, before running
 #   animate SCENARIO        scripts/animate.py writes an MP4 (ffmpeg) and a GIF (Pillow) of the
 #                           frames asked for, at the size asked for (ffprobe, Pillow); bad
 #                           options give one line and exit 2 (skipped without matplotlib)
@@ -119,6 +120,13 @@ print('batch run 3:', want, d['uavs'], 'UAVs', n, 'samples')
     head -3 "$work/run/states.csv" > "$work/badcsv/states.csv" && echo "rbf_bsmc,1,x,1" >> "$work/badcsv/states.csv"
     check 2 "states.csv:4:1: not a row of numbers" "$work/badcsv"
     check 1 "three.js not found at $work/no-three.js" "$work/run" --three "$work/no-three.js"
+    # formation_sim --view refuses, before running, a run too large for a page (5e6 samples)
+    sed 's/^duration: .*/duration: 5000.0/; s/^output_dt: .*/output_dt: 0.01/' "$1" > "$work/long.yaml"
+    err=$("$sim" "$work/long.yaml" --out "$work/long" --quiet --view --max-output 100G 2>&1 >/dev/null); rc=$?
+    [ $rc -eq 2 ] || fail "formation_sim --view of 5e6 samples: exit $rc, not 2 ($err)"
+    case "$err" in "formation_sim: error: --view: 5000000 output samples"*"at most 2000000"*) ;;
+      *) fail "formation_sim --view of 5e6 samples: '$err'" ;; esac
+    [ ! -e "$work/long" ] || fail "formation_sim --view of 5e6 samples wrote $work/long"
     ;;
   animate)
     need_python
