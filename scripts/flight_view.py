@@ -9,7 +9,7 @@ page is share/formation/viewer/viewer.html with three.js (Debian's libjs-three) 
 data inlined: it opens from file:// with no network. Positions are kept at every output sample
 (integer micrometres), so the page shows the exact sample where its cursor stops.
 
-Needs numpy, and PyYAML to read scenario.yaml. Exit status: 0 written, 2 bad input (one line
+Needs numpy, and PyYAML to read scenario.yaml (or else the Python module formation). Exit status: 0 written, 2 bad input (one line
 `flight_view.py: error: ...`), 1 anything else.
 """
 import argparse
@@ -56,8 +56,8 @@ def _read_scenario(folder):
         raise InputError("%s: no scenario.yaml: not an output folder of formation_sim" % folder)
     try:
         import yaml
-    except ImportError as e:
-        raise RuntimeError("PyYAML is needed to read scenario.yaml (Debian: python3-yaml)") from e
+    except ImportError:
+        return _read_scenario_with_formation(path)
     with open(path, encoding="utf-8") as f:
         try:
             sc = yaml.safe_load(f)
@@ -66,6 +66,31 @@ def _read_scenario(folder):
     if not isinstance(sc, dict):
         raise InputError("%s: not a scenario (a mapping)" % path)
     return sc
+
+
+SCENARIO_KEYS = ("name", "description", "duration", "output_dt", "scene", "wind", "safety", "plant")
+
+
+def _read_scenario_with_formation(path):
+    """Without PyYAML: the keys the page needs through the Python module's loader."""
+    try:
+        import warnings
+        import formation
+    except ImportError:
+        raise RuntimeError("reading scenario.yaml needs PyYAML (Debian: python3-yaml) or the Python module formation")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            sc = formation.load_scenario(path)
+    except formation.ScenarioError as e:
+        raise InputError(str(e).splitlines()[0])
+    out = {}
+    for key in SCENARIO_KEYS:
+        try:
+            out[key] = sc.get(key)
+        except (KeyError, ValueError, AttributeError):
+            pass
+    return out
 
 
 STATE_FIELDS = ("x", "y", "z", "phi", "theta", "psi", "x_ref", "y_ref", "z_ref")

@@ -94,3 +94,15 @@ def test_result_show_in_a_notebook(sim, work):
     assert not [o for c in nb.cells for o in c.outputs if o.get("output_type") == "error"]
     nbformat.write(nb, str(work / "executed.ipynb"))
     assert os.path.getsize(work / "executed.ipynb") > 1e5
+
+
+@needs_three
+def test_view_without_pyyaml(sim, work, monkeypatch):
+    # without PyYAML the generator reads scenario.yaml through formation.load_scenario: the same page
+    run_sim(sim, SOURCE_DIR / "config" / "missions" / "bridge_inspection.yaml", "--out", work / "cli", "--quiet",
+            "--view", "--controllers", "bsmc")
+    with open(work / "cli" / "flight.html", encoding="utf-8") as f:
+        want = split(f.read())[1]
+    monkeypatch.setitem(__import__("sys").modules, "yaml", None)  # import yaml raises ImportError
+    got = split(formation.view(work / "cli").html)[1]
+    assert got == want and len(got["boxes"]) == 6 and got["wind"] == [0.5, 0.3, 0.0]
