@@ -7,7 +7,8 @@ Talks to the browser over the DevTools protocol on a pipe (--remote-debugging-pi
 no websocket library). Checks: window.formationView has exactly its documented members; its
 controllers and uavs are those of RESULTS_DIR/states.csv; after seek(t) at several sample
 times and show(controller) for every controller, positions(controller) equals the states.csv
-rows at t to 1e-6 m; no console error or uncaught exception; the 3-D canvas is not blank (more
+rows at t to 1e-6 m; no console error or uncaught exception; no request but file://, data:
+and blob: URLs (the page opens offline); the 3-D canvas is not blank (more
 than a few colours). Prints the load time (navigation start to the page's
 "formation-view-ready" mark) and, with --fps, the frames per second while playing.
 Exit status: 0 passed, 1 failed, 77 skipped (no Chromium).
@@ -121,7 +122,7 @@ class Browser:
         page = [t for t in targets if t["type"] == "page"][0]
         self.session = self.send("Target.attachToTarget", browser=True, targetId=page["targetId"],
                                  flatten=True)["sessionId"]
-        for domain in ("Page", "Runtime", "Log"):
+        for domain in ("Page", "Runtime", "Log", "Network"):
             self.send(domain + ".enable")
 
     def js(self, expr, await_promise=False):
@@ -142,6 +143,10 @@ class Browser:
                 out.append("console.error: " + " ".join(str(a.get("value", a.get("description"))) for a in p["args"]))
             elif m == "Log.entryAdded" and p["entry"].get("level") == "error":
                 out.append("log: " + p["entry"].get("text", ""))
+            elif m == "Network.requestWillBeSent":
+                url = p.get("request", {}).get("url", "")
+                if not url.startswith(("file://", "data:", "blob:", "about:")):
+                    out.append("a network request (the page must open offline): " + url)
         return out
 
 
