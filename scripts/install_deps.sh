@@ -23,7 +23,8 @@
 # suite's memory cap; parallel (GNU parallel): scripts/parallel_batch.sh and its test.
 set -euo pipefail
 
-program=(cmake g++ make libeigen3-dev libyaml-cpp-dev)
+# libjs-three: Debian's three.js, embedded at build time for formation_sim --view (the flight viewer).
+program=(cmake g++ make libeigen3-dev libyaml-cpp-dev libjs-three)
 packages=("${program[@]}" catch2 libbenchmark-dev clang-14 libclang-rt-14-dev strace
           util-linux ccache hyperfine parallel)
 plot=(python3 python3-matplotlib python3-numpy)
@@ -37,8 +38,8 @@ python=(python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-
 cortex_m7=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev qemu-system-arm)
 # The 3-D viewer: a headless browser that renders the page (chromium) with Debian's three.js
 # (libjs-three), ffmpeg for the video, Pillow for the frames, and Jupyter's nbconvert and a
-# Python kernel to run the notebook.
-viewer=(chromium libjs-three ffmpeg python3-pil jupyter-nbconvert python3-nbconvert python3-ipykernel)
+# Python kernel to run the notebook; PyYAML for scripts/flight_view.py without the module.
+viewer=(chromium libjs-three ffmpeg python3-pil python3-yaml jupyter-nbconvert python3-nbconvert python3-ipykernel)
 known="--program, --plots, --no-plot, --no-python, --no-cortex-m7, --no-viewer, --plot, --list"
 only_program=0
 only_plots=0

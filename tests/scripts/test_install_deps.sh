@@ -28,9 +28,9 @@ expect_set() {  # WHAT EXPECTED -- OPTIONS...
 }
 has() { [[ " $1 " == *" $2 "* ]]; }
 
-program="cmake g++ make libeigen3-dev libyaml-cpp-dev"
+program="cmake g++ make libeigen3-dev libyaml-cpp-dev libjs-three"
 plots="python3 python3-matplotlib python3-numpy"
-viewer="chromium libjs-three ffmpeg python3-pil jupyter-nbconvert python3-nbconvert python3-ipykernel"
+viewer="chromium libjs-three ffmpeg python3-pil python3-yaml jupyter-nbconvert python3-nbconvert python3-ipykernel"
 expect_set "--program" "$program" --program
 expect_set "--plots" "$plots" --plots
 expect_set "--program --plots" "$program $plots" --program --plots
@@ -45,7 +45,7 @@ dups="$(tr ' ' '\n' <<<"$all" | sort | uniq -d | tr '\n' ' ')"
 [ "$(list --plot)" = "$all" ] || fail "--plot (the default, for older instructions) changes the set"
 
 no_viewer="$(list --no-viewer)"
-for p in $viewer; do has "$no_viewer" "$p" && fail "--no-viewer keeps $p"; done
+for p in $viewer; do has "$program" "$p" && continue; has "$no_viewer" "$p" && fail "--no-viewer keeps $p"; done
 has "$no_viewer" python3-matplotlib || fail "--no-viewer drops the plotting packages"
 no_plot="$(list --no-plot)"
 has "$no_plot" python3-matplotlib && fail "--no-plot keeps python3-matplotlib"
