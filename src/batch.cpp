@@ -40,6 +40,15 @@ constexpr long double kRunSetupSteps = 500;
 // A run with key draws loads its scenario again from the base (once when the runs are checked
 // before anything runs, once when it runs): per YAML node of the base, each time.
 constexpr long double kRunStepsPerBaseNode = 60;
+// And per row of its series files (the leader's, each wind component's), each time.
+constexpr long double kRunStepsPerSeriesRow = 0.5;
+
+/// "3.5e+05": a figure of a message.
+std::string shortNumber(long double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3Lg", x);
+  return b;
+}
 
 /// The nodes of a YAML tree (aliases counted at each use, as the loader walks them).
 long long countNodes(const YAML::Node& n, int depth = 0) {
@@ -536,7 +545,7 @@ void checkBatchBudget(const BatchSpec& spec, long long max_steps) {
   steps *= static_cast<long double>(spec.runs_per_point);
   work *= static_cast<long double>(spec.runs_per_point);
   const char* where = spec.monte_carlo ? "monte_carlo.runs" : "grid";
-  char what[600];
+  char what[1000];
   if (steps > static_cast<long double>(max_steps)) {
     std::snprintf(what, sizeof what,
                   "%s: the batch takes %.3Lg steps (%ld runs of %zu controller(s) x %zu UAV(s)), above the budget of "
@@ -546,16 +555,26 @@ void checkBatchBudget(const BatchSpec& spec, long long max_steps) {
   }
   // Each run's own cost beyond its steps (measured on tests' one-step scenario, 30 YAML nodes:
   // 0.2 ms per run to set up and record, 2 ms with a key draw; a position-loop step 0.4 us).
+  // A key draw loads the run's scenario twice, its series files' rows included.
+  long double series_rows = 0;  // over the runs
+  for (const auto& sc : spec.grid_scenarios) series_rows += static_cast<long double>(seriesRows(sc));
+  series_rows *= static_cast<long double>(spec.runs_per_point);
   const long double per_run =
       kRunSetupSteps + (spec.draws.empty() ? 0 : 2 * kRunStepsPerBaseNode * static_cast<long double>(spec.base_nodes));
-  const long double total = work + per_run * static_cast<long double>(spec.totalRuns());
+  const long double series_load = spec.draws.empty() ? 0 : 2 * kRunStepsPerSeriesRow * series_rows;
+  const long double total = work + per_run * static_cast<long double>(spec.totalRuns()) + series_load;
   if (total <= static_cast<long double>(max_steps)) return;
   std::snprintf(what, sizeof what,
                 "%s: the batch takes %.3Lg steps and %ld runs, each costing about %.3Lg steps more to set up and "
-                "record%s (%.3Lg in all%s), above the budget of %lld steps (--max-steps); use fewer runs, or raise it "
+                "record%s%s (%.3Lg in all%s), above the budget of %lld steps (--max-steps); use fewer runs, or raise it "
                 "with --max-steps N",
                 where, steps, spec.totalRuns(), per_run, spec.draws.empty() ? "" : " (its key draws reload the base scenario)",
-                total, work > steps ? ", the mpc's steps at their worst-case cost" : "", max_steps);
+                series_load > 0 ? (", and " + shortNumber(series_load / static_cast<long double>(spec.totalRuns())) +
+                                   " to parse its series files' " +
+                                   shortNumber(series_rows / static_cast<long double>(spec.totalRuns())) + " rows twice")
+                                      .c_str()
+                                : "",
+                total, work > steps ? ", the weighted steps: the mpc's at their worst-case cost, the scene's boxes, the downwash's pairs" : "", max_steps);
   throw InputError(spec.file, spec.runs_place.line, spec.runs_place.column, what);
 }
 

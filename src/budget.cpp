@@ -192,11 +192,57 @@ long double mpcStepWeight(const MpcPositionController<double>::Params& p) {
   return 1 + 3.0L * static_cast<long double>(p.max_iterations) * (n * n * n / 3 + 4 * n * n) / 2000;
 }
 
+long double boxWork(const Scenario& s) {
+  if (s.scene.empty()) return 0;
+  return static_cast<long double>(s.controllers.size()) * static_cast<long double>(s.uavCount()) *
+         static_cast<long double>(s.steps()) * static_cast<long double>(s.plant.attitude_substeps) *
+         static_cast<long double>(s.scene.size()) * kBoxSubstepSteps;
+}
+
+long double pairWork(const Scenario& s) {
+  if (!s.has_downwash) return 0;
+  const long double n = static_cast<long double>(s.uavCount());
+  return static_cast<long double>(s.controllers.size()) * static_cast<long double>(s.steps()) *
+         static_cast<long double>(s.plant.attitude_substeps) * (n * (n - 1) / 2) * kPairSubstepSteps;
+}
+
 long double scenarioWork(const Scenario& s) {
   long double work = 0;
   const long double per_controller = static_cast<long double>(s.steps()) * static_cast<long double>(s.uavCount());
   for (const auto& c : s.controllers) work += per_controller * (c == "mpc" ? mpcStepWeight(s.mpc) : 1.0L);
-  return work;
+  return work + boxWork(s) + pairWork(s);
+}
+
+std::string workParts(const Scenario& s, const ResourceEstimate& e) {
+  std::string parts;
+  char b[300];
+  auto add = [&parts](const char* part) { parts += (parts.empty() ? "" : "; ") + std::string(part); };
+  if (e.mpc_weight > 1) {
+    std::snprintf(b, sizeof b, "each mpc step counted as %.3Lg (gains.mpc: horizon %d, max_iterations %d, the QP's worst case)",
+                  e.mpc_weight, s.mpc.horizon, s.mpc.max_iterations);
+    add(b);
+  }
+  if (e.box_work > 0) {
+    std::snprintf(b, sizeof b, "%.3Lg for scene.boxes: %zu boxes checked at every substep of every UAV (attitude_substeps %d)",
+                  e.box_work, s.scene.size(), s.plant.attitude_substeps);
+    add(b);
+  }
+  if (e.pair_work > 0) {
+    std::snprintf(b, sizeof b, "%.3Lg for plant.downwash: %.3Lg pairs of UAVs evaluated at every substep (attitude_substeps %d)",
+                  e.pair_work, static_cast<long double>(s.uavCount()) * static_cast<long double>(s.uavCount() - 1) / 2,
+                  s.plant.attitude_substeps);
+    add(b);
+  }
+  return parts;
+}
+
+long long seriesRows(const Scenario& s) {
+  long long rows = 0;
+  if (s.leader.type == LeaderType::series && s.leader.series.spline)
+    rows += static_cast<long long>(s.leader.series.spline->t.size());
+  for (const auto& w : s.wind)
+    if (w.type == WindType::series && w.series) rows += static_cast<long long>(w.series->t.size());
+  return rows;
 }
 
 ResourceEstimate estimateResources(const Scenario& s, TraceFormat format, bool separation, double pilot_substeps) {
@@ -207,6 +253,8 @@ ResourceEstimate estimateResources(const Scenario& s, TraceFormat format, bool s
   e.steps = e.runs * steps;
   e.work = scenarioWork(s);
   if (std::find(s.controllers.begin(), s.controllers.end(), "mpc") != s.controllers.end()) e.mpc_weight = mpcStepWeight(s.mpc);
+  e.box_work = boxWork(s);
+  e.pair_work = pairWork(s);
   e.samples = e.runs * ((steps + stride - 1) / stride);
   e.trace_memory = e.samples * static_cast<long long>(sizeof(Sample));
   e.separation = separation;
@@ -264,7 +312,7 @@ bool parseByteSize(const std::string& text, long long& bytes) {
 }
 
 void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBudget& b) {
-  char what[400];
+  char what[1000];
   if (e.output_bytes > b.max_output_bytes) {
     std::snprintf(what, sizeof what,
                   "duration: the run would write %s %s of %s traces%s (%lld runs x %lld samples%s), above the budget of "
@@ -283,13 +331,16 @@ void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBud
                   e.steps, e.runs, e.runs ? e.steps / e.runs : 0, b.max_steps);
     throw InputError(s.file, s.duration_line, s.duration_column, what);
   }
-  if (e.work > static_cast<long double>(b.max_steps)) {  // the mpc's worst-case steps
+  if (e.work > static_cast<long double>(b.max_steps)) {  // the mpc's worst-case steps, the boxes, the pairs
+    std::string advice;
+    if (e.mpc_weight > 1) advice += "lower gains.mpc.horizon or max_iterations, ";
+    if (e.box_work > 0) advice += "use fewer scene.boxes or attitude_substeps, ";
+    if (e.pair_work > 0) advice += "fly fewer UAVs with plant.downwash, ";
     std::snprintf(what, sizeof what,
-                  "duration: the run takes %lld steps (%lld runs x %lld), about %.3Lg with each mpc step counted as "
-                  "%.3Lg (gains.mpc: horizon %d, max_iterations %d, the QP's worst case), above the budget of %lld "
-                  "steps (--max-steps); lower gains.mpc.horizon or max_iterations, or raise it with --max-steps N",
-                  e.steps, e.runs, e.runs ? e.steps / e.runs : 0, e.work, e.mpc_weight, s.mpc.horizon,
-                  s.mpc.max_iterations, b.max_steps);
+                  "duration: the run takes %lld steps (%lld runs x %lld), about %.3Lg weighted (%s), above the budget of "
+                  "%lld steps (--max-steps); %sor raise it with --max-steps N",
+                  e.steps, e.runs, e.runs ? e.steps / e.runs : 0, e.work, workParts(s, e).c_str(), b.max_steps,
+                  advice.c_str());
     throw InputError(s.file, s.duration_line, s.duration_column, what);
   }
 }

@@ -30,9 +30,12 @@ struct ResourceEstimate {
   long long clearance_bytes = 0;  ///< at most the bytes of clearance.csv (0 without scene.boxes)
   TraceFormat format = TraceFormat::csv;  ///< of the trace files counted in output_bytes
   /// Position-loop steps weighted by their worst-case cost (the budget --max-steps counts these):
-  /// 1 per step, an mpc step mpcStepWeight(gains.mpc) (its QP's iteration cap x horizon^3).
+  /// 1 per step, an mpc step mpcStepWeight(gains.mpc) (its QP's iteration cap x horizon^3),
+  /// plus box_work and pair_work.
   long double work = 0;
   long double mpc_weight = 1;   ///< mpcStepWeight of the scenario's mpc (when it runs mpc)
+  long double box_work = 0;     ///< scene.boxes: boxWork(s), in steps (part of work)
+  long double pair_work = 0;    ///< plant.downwash: pairWork(s), in steps (part of work)
   bool separation = false;      ///< separation.csv counted in output_bytes
   long long separation_bytes = 0;  ///< its estimate (part of output_bytes)
 };
@@ -58,8 +61,34 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
 /// about 2000 such operations). 321 for the defaults (horizon 20, 50 iterations).
 long double mpcStepWeight(const MpcPositionController<double>::Params& p);
 
-/// The weighted position-loop steps of one run of `s` (every controller of s.controllers and UAV).
+/// What a box of scene.boxes costs, in position-loop steps, at each substep of each UAV (its
+/// clearance is measured there: clearance.hpp): measured with scripts of 3 UAVs and 10,000
+/// boxes (docs/cli.md "What the step budget counts").
+constexpr long double kBoxSubstepSteps = 0.01L;
+/// What a pair of UAVs of a controller costs with plant.downwash, in position-loop steps, at each
+/// substep (the wake of each on the other: downwash.hpp's DownwashField), measured alike.
+constexpr long double kPairSubstepSteps = 0.05L;
+
+/// The boxes' work of one run of `s` in steps: controllers x UAVs x steps x attitude_substeps x
+/// boxes x kBoxSubstepSteps (0 without scene.boxes).
+long double boxWork(const Scenario& s);
+
+/// The downwash's work of one run of `s` in steps: controllers x steps x attitude_substeps x
+/// UAVs (UAVs - 1) / 2 pairs x kPairSubstepSteps (0 without plant.downwash).
+long double pairWork(const Scenario& s);
+
+/// The weighted position-loop steps of one run of `s` (every controller of s.controllers and UAV):
+/// the steps (an mpc step at mpcStepWeight), boxWork and pairWork.
 long double scenarioWork(const Scenario& s);
+
+/// The parts of `e.work` beyond one per step, for a message: "each mpc step counted as 321
+/// (gains.mpc: ...)", "scene.boxes: ...", "plant.downwash: ..." joined by "; " (empty when the
+/// work is the steps).
+std::string workParts(const Scenario& s, const ResourceEstimate& e);
+
+/// The rows of every series file of `s` (the leader's and each wind component's): what loading
+/// its scenario parses again (a batch with key draws loads each run's scenario twice).
+long long seriesRows(const Scenario& s);
 
 /// The budget a run must fit unless the user raises it (formation_sim --max-output, --max-steps).
 struct ResourceBudget {

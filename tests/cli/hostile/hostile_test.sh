@@ -179,6 +179,27 @@ for line in sys.stdin:
     printf 'name: one\nduration: 0.01\ndt: 0.01\nsettle_time: 0.0\nleader: {type: hover, position: [0, 0, 5], yaw: 0.0}\nformation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 5]]}\ncontrollers: [bsmc]\n' >"$WORK/in/one.yaml"
     printf 'scenario: one.yaml\nseed: 1\nmonte_carlo:\n  runs: 100000000\n  draws:\n    vehicle.mass: {uniform: [0.6, 0.8]}\n' >"$WORK/in/b.yaml"
     refused "$WORK/in/b.yaml" 4:9 "monte_carlo.runs: the batch takes 1e+08 steps and 100000000 runs, each costing about" batch "$WORK/in/b.yaml" ;;
+  boxes_substeps)  # 10,000 boxes checked at each of 10,000 substeps of 3 UAVs: 15,000 steps, 1.5e10 box checks (hours)
+    { echo "name: boxes"; echo "duration: 50.0"; echo "dt: 0.01"; echo "attitude_substeps: 10000"; echo "settle_time: 0.5"
+      echo "output_dt: 10.0"; echo "leader: {type: hover, position: [0, 0, 0], yaw: 0}"
+      echo "formation: {offsets: [[0, 0, 0], [1, 0, 0], [0, 1, 0]], initial_positions: [[0, 0, 5], [1, 0, 5], [0, 1, 5]]}"
+      echo "controllers: [bsmc]"; echo "scene:"; echo "  boxes:"
+      awk 'BEGIN { for (b = 0; b < 10000; ++b) printf "    - {min: [%d, %d, 0], max: [%d, %d, 1]}\n", 1000 + (b % 100) * 3, 1000 + int(b / 100) * 3, 1001 + (b % 100) * 3, 1001 + int(b / 100) * 3 }'
+    } >"$WORK/in/s.yaml"
+    refused "$WORK/in/s.yaml" 2:11 "duration: the run takes 15000 steps (3 runs x 5000), about 1.5e+10 weighted (1.5e+10 for scene.boxes: 10000 boxes checked at every substep of every UAV (attitude_substeps 10000))" "$WORK/in/s.yaml" ;;
+  downwash_pairs)  # 1000 UAVs in each other's wakes over 10,000 s: 1e9 steps (within 1e10), 5e11 pair evaluations (hours)
+    { echo "name: dw"; echo "duration: 10000.0"; echo "dt: 0.01"; echo "settle_time: 0.5"; echo "output_dt: 5000.0"
+      echo "plant: {downwash: {range: 1e6, wake_radius: 100}}"; echo "leader: {type: hover, position: [0, 0, 0], yaw: 0}"
+      awk 'BEGIN { printf "formation:\n  offsets: ["; for (i = 0; i < 1000; ++i) printf "%s[%g, %g, %g]", i ? ", " : "", (i % 10) * 0.5, (int(i / 10) % 10) * 0.5, int(i / 100) * 0.5
+                   printf "]\n  initial_positions: ["; for (i = 0; i < 1000; ++i) printf "%s[%g, %g, %g]", i ? ", " : "", (i % 10) * 0.5, (int(i / 10) % 10) * 0.5, 5 + int(i / 100) * 0.5
+                   printf "]\n" }'
+      echo "controllers: [bsmc]"; } >"$WORK/in/s.yaml"
+    refused "$WORK/in/s.yaml" 2:11 "(2.5e+10 for plant.downwash: 5e+05 pairs of UAVs evaluated at every substep (attitude_substeps 1)), above the budget of 10000000000 steps" "$WORK/in/s.yaml" ;;
+  batch_series_rows)  # 100,000 runs with a key draw over a base with a 200,000-row series file: each run parses it twice (hours before the first run)
+    awk 'BEGIN { print "t,x,y,z"; for (i = 0; i < 200000; ++i) printf "%d.%03d,0,0,0\n", int(i / 1000), i % 1000 }' >"$WORK/in/w.csv"
+    printf 'name: base_big\nduration: 0.02\nsettle_time: 0.01\ndt: 0.01\nleader: {type: hover, position: [0, 0, 5], yaw: 0}\nformation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 5]]}\ncontrollers: [bsmc]\nwind:\n  - {type: series, file: w.csv, kind: force}\n' >"$WORK/in/base.yaml"
+    printf 'name: b1e5\nscenario: base.yaml\nmonte_carlo:\n  runs: 100000\n  draws:\n    gains.position.lambda: {uniform: [2, 4]}\n' >"$WORK/in/b.yaml"
+    refused "$WORK/in/b.yaml" 4:9 "and 2e+05 to parse its series files' 2e+05 rows twice (2.06e+10 in all)" batch "$WORK/in/b.yaml" ;;
   *) echo "unknown case '$CASE'" >&2; exit 1 ;;
 esac
 if [[ $FAILURES -gt 0 ]]; then
