@@ -716,6 +716,13 @@ int runBatchCommand(const std::vector<std::string>& args) {
   const std::size_t rows_per_run = spec.controllers.size() * spec.uavCount();
 
   try {
+    // One batch at a time in a folder: the set is swapped in at the end, which would take a
+    // second batch's .partial/ away from under it. The second waits, then finds the runs done.
+    FileLock writer;
+    lockOutputFolder(out, writer, [&](const fs::path& lock) {
+      std::cerr << "formation_sim: another batch is writing into " << printable(out.string()) << " (it holds "
+                << printable(lock.string()) << "): waiting for it to finish\n";
+    });
     // A folder that holds another batch's records is not touched.
     const fs::path hash_file = partial / "batch.hash";
     std::error_code ec;
@@ -1043,6 +1050,11 @@ int runMergeCommand(const std::vector<std::string>& args) {
     const std::string aggregate = aggregateCsv(header, rows, layout);
     // Swapped in together; the shard folders and anything else in the folder are carried over.
     const std::vector<std::string> names = {"runs.csv", "aggregate.csv"};
+    FileLock writer;  // not while a batch writes into the folder
+    lockOutputFolder(out, writer, [&](const fs::path& lock) {
+      std::cerr << "formation_sim: merge: another writer is writing into " << printable(out.string()) << " (it holds "
+                << printable(lock.string()) << "): waiting for it to finish\n";
+    });
     OutputSet set(out, names);
     stageKept(out, set.staging(), names);
     set.write("runs.csv", runsCsv(header, rows));

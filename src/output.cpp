@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 
@@ -170,20 +172,29 @@ std::filesystem::path temporaryName(const std::filesystem::path& path) {
   return path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
 }
 
-void writeFile(const std::filesystem::path& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.close();
-  if (!out) throw std::runtime_error("error while writing " + path.string());
+/// Throws OutputError: `what`, ": " and the reason of errno (captured first).
+[[noreturn]] void throwErrno(const std::string& what) {
+  const int err = errno;
+  throw OutputError(what + ": " + std::strerror(err), err);
 }
 
-std::string errnoText() { return std::strerror(errno); }
+void writeFile(const std::filesystem::path& path, const std::string& content) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throwErrno("cannot write " + path.string());
+  const bool written = content.empty() || std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  const int err = errno;
+  if (!written) {
+    std::fclose(f);
+    errno = err;
+    throwErrno("error while writing " + path.string());
+  }
+  if (std::fclose(f) != 0) throwErrno("error while writing " + path.string());  // the buffer's last write
+}
 
 /// Renames `from` to `to` (throws with both names on failure).
 void renameOrThrow(const fs::path& from, const fs::path& to) {
   if (::rename(from.c_str(), to.c_str()) != 0)
-    throw std::runtime_error("cannot rename " + from.string() + " to " + to.string() + ": " + errnoText());
+    throwErrno("cannot rename " + from.string() + " to " + to.string());
 }
 
 /// Moves the entries of `from` that are not the set's (`names`: a figures/ folder, the user's
@@ -206,7 +217,71 @@ bool processGone(const std::string& pid_text) {
   return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
+/// The host's name, for the lock file's text.
+std::string hostName() {
+  char b[256] = {};
+  if (::gethostname(b, sizeof b - 1) != 0) return "unknown-host";
+  return b;
+}
+
 }  // namespace
+
+bool FileLock::acquire(const fs::path& path, bool wait) {
+  release();
+  // A lock taken on a file that another owner removed in between (its release, or its clean-up
+  // of a leftover) is a lock on nothing: the path must still name the locked file.
+  for (int round = 0; round < 1000; ++round) {
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) throwErrno("cannot create the lock file " + path.string());
+    int r;
+    while ((r = ::flock(fd, wait ? LOCK_EX : LOCK_EX | LOCK_NB)) != 0 && errno == EINTR) {
+    }
+    if (r != 0) {
+      const int err = errno;
+      ::close(fd);
+      if (err == EWOULDBLOCK) return false;
+      ::unlink(path.c_str());  // no locks on this file system: no file, liveness by the PID as before
+      return true;
+    }
+    struct stat held {}, named {};
+    if (::fstat(fd, &held) == 0 && ::stat(path.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+        held.st_ino == named.st_ino) {
+      fd_ = fd;
+      path_ = path;
+      const std::string owner = hostName() + " " + std::to_string(::getpid()) + "\n";
+      if (::ftruncate(fd, 0) == 0 && ::write(fd, owner.data(), owner.size()) < 0) {
+      }
+      return true;
+    }
+    ::close(fd);
+  }
+  throw OutputError("cannot take the lock file " + path.string() + ": it is removed and created again by another writer", 0);
+}
+
+void FileLock::release() {
+  if (!path_.empty()) ::unlink(path_.c_str());  // before the lock goes: no one takes a lock on a removed file
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  path_.clear();
+}
+
+bool lockHeld(const fs::path& path, FileLock& claim) {
+  claim.release();
+  const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) return true;  // gone: its owner released it (or it is not ours to judge)
+  int r;
+  while ((r = ::flock(fd, LOCK_EX | LOCK_NB)) != 0 && errno == EINTR) {
+  }
+  struct stat held {}, named {};
+  if (r != 0 || ::fstat(fd, &held) != 0 || ::stat(path.c_str(), &named) != 0 || held.st_dev != named.st_dev ||
+      held.st_ino != named.st_ino) {
+    ::close(fd);  // held (EWOULDBLOCK), no locks here, or removed in between: not a leftover
+    return true;
+  }
+  claim.fd_ = fd;
+  claim.path_ = path;
+  return false;
+}
 
 const std::vector<std::string>& outputFileNames() {
   static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",    "summary.csv",
@@ -231,34 +306,66 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
 
 OutputSet::OutputSet(const std::filesystem::path& dir) : OutputSet(dir, outputFileNames()) {}
 
-OutputSet::OutputSet(const std::filesystem::path& dir, std::vector<std::string> names)
-    : dir_(dir), names_(std::move(names)) {
+namespace {
+/// The output folder `dir` as OutputSet names it ("out/" -> "out"); throws for an empty path,
+/// "." or "..".
+fs::path outputFolder(const fs::path& dir) {
   if (dir.empty()) throw std::runtime_error("the output folder is an empty path");
   fs::path d = dir.lexically_normal();
   if (d.filename().empty()) d = d.parent_path();  // "out/" -> "out"
   if (d.empty() || d.filename() == "." || d.filename() == "..")
     throw std::runtime_error("cannot use " + dir.string() + " as the output folder: name a folder (e.g. results/run1)");
+  return d;
+}
+}  // namespace
+
+void lockOutputFolder(const fs::path& dir, FileLock& lock, const std::function<void(const fs::path&)>& waiting) {
+  const fs::path d = outputFolder(dir);
+  const fs::path parent = d.has_parent_path() ? d.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw OutputError("cannot create the output folder " + dir.string() + ": " + ec.message(), ec.value());
+  const fs::path path = parent / ("." + d.filename().string() + ".lock");
+  if (lock.acquire(path)) return;
+  if (waiting) waiting(path);
+  lock.acquire(path, true);
+}
+
+OutputSet::OutputSet(const std::filesystem::path& dir, std::vector<std::string> names)
+    : dir_(dir), names_(std::move(names)) {
+  const fs::path d = outputFolder(dir);
   dir_ = d;
   const fs::path parent = d.has_parent_path() ? d.parent_path() : fs::path(".");
   const std::string name = d.filename().string();
   std::error_code ec;
   fs::create_directories(parent, ec);
-  if (ec) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
+  if (ec) throw OutputError("cannot create the output folder " + dir.string() + ": " + ec.message(), ec.value());
   const auto st = fs::symlink_status(d, ec);
   if (fs::exists(st) && !fs::is_directory(fs::status(d, ec)))
     throw std::runtime_error("cannot create the output folder " + dir.string() + ": it exists and is not a folder");
   recover(parent, name);
-  staging_ = parent / ("." + name + ".staging-" + std::to_string(::getpid()));
-  fs::remove_all(staging_, ec);
+  // The staging folder's lock first (so that a folder of ours is never without it): PID, or
+  // PID.1, PID.2, ... where a writer of another PID namespace or host holds PID's (or another
+  // set of this process writes the same folder).
+  const std::string pid = std::to_string(::getpid());
+  for (int k = 0;; ++k) {
+    token_ = k == 0 ? pid : pid + "." + std::to_string(k);
+    const fs::path lock = parent / ("." + name + ".staging-" + token_ + ".lock");
+    if (lock_.acquire(lock)) break;
+    if (k >= 1000) throw OutputError("cannot create the output folder " + dir.string() + ": " + lock.string() +
+                                         " and 1000 more are held by other writers", 0);
+  }
+  staging_ = parent / ("." + name + ".staging-" + token_);
+  fs::remove_all(staging_, ec);  // a leftover of a writer that had our name (its lock is free)
   if (::mkdir(staging_.c_str(), 0777) != 0)
-    throw std::runtime_error("cannot create the output folder " + dir.string() + ": cannot create " +
-                             staging_.string() + ": " + errnoText());
+    throwErrno("cannot create the output folder " + dir.string() + ": cannot create " + staging_.string());
 }
 
 OutputSet::~OutputSet() {
   if (committed_) return;
   std::error_code ec;
   fs::remove_all(staging_, ec);
+  lock_.release();  // after the folder: while it exists, it is marked live
 }
 
 void OutputSet::recover(const fs::path& parent, const std::string& name) {
@@ -268,11 +375,28 @@ void OutputSet::recover(const fs::path& parent, const std::string& name) {
   // an old set whose folder is missing is put back; the rest is removed.
   std::error_code ec;
   const std::string staging_prefix = "." + name + ".staging-", old_prefix = "." + name + ".old-";
+  // A folder's writer is alive while it holds the lock file .NAME.staging-TOKEN.lock (any host,
+  // any PID namespace); a folder without one (an earlier version's) while its PID exists here.
+  // The lock of a leftover is taken (claims) until the leftover is gone.
   std::vector<fs::path> stale;
+  std::vector<std::unique_ptr<FileLock>> claims;
   for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string f = it->path().filename().string();
-    for (const auto& prefix : {staging_prefix, old_prefix})
-      if (f.rfind(prefix, 0) == 0 && processGone(f.substr(prefix.size()))) stale.push_back(it->path());
+    for (const auto& prefix : {staging_prefix, old_prefix}) {
+      if (f.rfind(prefix, 0) != 0) continue;
+      const std::string token = f.substr(prefix.size());
+      if (token.size() >= 5 && token.compare(token.size() - 5, 5, ".lock") == 0) continue;  // a lock, not a folder
+      const fs::path lock = parent / (staging_prefix + token + ".lock");
+      struct stat st {};
+      if (::stat(lock.c_str(), &st) == 0) {
+        auto claim = std::make_unique<FileLock>();
+        if (lockHeld(lock, *claim)) continue;  // its writer is alive
+        claims.push_back(std::move(claim));
+      } else if (!processGone(token)) {
+        continue;
+      }
+      stale.push_back(it->path());
+    }
   }
   for (const auto& p : stale) {
     const bool old = p.filename().string().rfind(old_prefix, 0) == 0;
@@ -283,6 +407,7 @@ void OutputSet::recover(const fs::path& parent, const std::string& name) {
     if (fs::is_directory(dir_, ec)) carryOver(p, dir_, names_);
     fs::remove_all(p, ec);
   }
+  // claims released here: each leftover's lock file goes with it
 }
 
 void OutputSet::write(const std::string& name, const std::string& content) {
@@ -292,6 +417,11 @@ void OutputSet::write(const std::string& name, const std::string& content) {
 
 void OutputSet::commit() {
   if (committed_) return;
+  swapIn();
+  lock_.release();  // the staging folder is gone (swapped in, or the old set removed)
+}
+
+void OutputSet::swapIn() {
   // Two writers may commit into the same folder at once (two runs started together into an
   // --out that does not exist yet): each step below can find the folder in the state the other
   // left, so it is retried with what it finds, and the later set wins (never a failure, never a
@@ -306,7 +436,7 @@ void OutputSet::commit() {
       }
       // ENOTEMPTY / EEXIST: another writer's complete set appeared in between; replace it below.
       if ((errno != ENOTEMPTY && errno != EEXIST) || round >= 16)
-        throw std::runtime_error("cannot rename " + staging_.string() + " to " + dir_.string() + ": " + errnoText());
+        throwErrno("cannot rename " + staging_.string() + " to " + dir_.string());
       continue;
     }
     // One atomic step where the file system allows it: the folder and the staging folder trade
@@ -319,13 +449,13 @@ void OutputSet::commit() {
     }
     if (errno == ENOENT && round < 16) continue;  // the folder went away in between (another writer's two renames)
     if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
-      throw std::runtime_error("cannot replace the output folder " + dir_.string() + ": " + errnoText());
+      throwErrno("cannot replace the output folder " + dir_.string());
     // Two renames: for an instant there is no DIR (never a mix); a later run restores the old
     // set if the writer is killed in between (see recover()).
-    const fs::path old = parent / ("." + dir_.filename().string() + ".old-" + std::to_string(::getpid()));
+    const fs::path old = parent / ("." + dir_.filename().string() + ".old-" + token_);
     if (::rename(dir_.c_str(), old.c_str()) != 0) {
       if (errno == ENOENT && round < 16) continue;
-      throw std::runtime_error("cannot rename " + dir_.string() + " to " + old.string() + ": " + errnoText());
+      throwErrno("cannot rename " + dir_.string() + " to " + old.string());
     }
     if (::rename(staging_.c_str(), dir_.c_str()) != 0) {
       const int err = errno;
@@ -336,7 +466,7 @@ void OutputSet::commit() {
       }
       ::rename(old.c_str(), dir_.c_str());  // put the old set back
       errno = err;
-      throw std::runtime_error("cannot rename " + staging_.string() + " to " + dir_.string() + ": " + errnoText());
+      throwErrno("cannot rename " + staging_.string() + " to " + dir_.string());
     }
     committed_ = true;
     carryOver(old, dir_, names_);
@@ -361,7 +491,7 @@ fs::path chunkPath(const fs::path& staging, std::size_t job, const std::string& 
 /// Appends `size` bytes to the open file `out` (throws naming `path`).
 void put(std::FILE* out, const char* data, std::size_t size, const fs::path& path) {
   if (size && std::fwrite(data, 1, size, out) != size)
-    throw std::runtime_error("error while writing " + path.string() + ": " + errnoText());
+    throwErrno("error while writing " + path.string());
 }
 void put(std::FILE* out, const std::string& content, const fs::path& path) {
   put(out, content.data(), content.size(), path);
@@ -372,12 +502,12 @@ struct File {
   fs::path path;
   explicit File(fs::path p, const char* mode) : path(std::move(p)) {
     f = std::fopen(path.c_str(), mode);
-    if (!f) throw std::runtime_error("cannot write " + path.string() + ": " + errnoText());
+    if (!f) throwErrno("cannot write " + path.string());
   }
   void close() {
     std::FILE* g = f;
     f = nullptr;
-    if (g && std::fclose(g) != 0) throw std::runtime_error("error while writing " + path.string() + ": " + errnoText());
+    if (g && std::fclose(g) != 0) throwErrno("error while writing " + path.string());
   }
   ~File() {
     if (f) std::fclose(f);
@@ -589,8 +719,8 @@ std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions
         File in(chunk, "rb");
         for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), in.f)) > 0;)
           if (std::fwrite(buf.data(), 1, n, out.f) != n)
-            throw std::runtime_error("error while writing " + out.path.string() + ": " + errnoText());
-        if (std::ferror(in.f)) throw std::runtime_error("error while reading " + chunk.string());
+            throwErrno("error while writing " + out.path.string());
+        if (std::ferror(in.f)) throwErrno("error while reading " + chunk.string());
       }
       std::error_code ec;
       fs::remove(chunk, ec);
@@ -611,7 +741,11 @@ void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>
     out.close();
   }
   if (s.has_downwash) set.write("downwash.csv", downwashCsv(runs));
-  if (!s.scene.empty()) set.write("clearance.csv", clearanceCsv(s, runs));
+  if (!s.scene.empty()) {  // streamed as separation.csv is (1000 UAVs x 10,000 boxes give 388 MB)
+    File out(set.staging() / "clearance.csv", "wb");
+    clearanceCsv(s, runs, [&out](const std::string& part) { put(out.f, part, out.path); });
+    out.close();
+  }
 }
 
 void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
@@ -652,8 +786,10 @@ const char* const kClearanceHeader = "controller,uav,box,min_clearance,t_min\n";
 constexpr long long kMaxNumberChars = 24;
 }  // namespace
 
-std::string clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs) {
+void clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs, const std::function<void(const std::string&)>& emit,
+                  std::size_t chunk) {
   std::string o = kClearanceHeader;
+  o.reserve(chunk + 256);
   for (const auto& r : runs) {
     const std::string prefix = r.controller + "," + std::to_string(r.uav) + ",";
     for (std::size_t k = 0; k < s.scene.size(); ++k) {
@@ -663,9 +799,19 @@ std::string clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs) {
       o += ',';
       appendNumber(o, c.t_min, true);
       o += '\n';
+      if (o.size() >= chunk) {
+        emit(o);
+        o.clear();
+      }
     }
   }
-  return o;
+  if (!o.empty()) emit(o);
+}
+
+std::string clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs) {
+  std::string all;
+  clearanceCsv(s, runs, [&all](const std::string& part) { all += part; });
+  return all;
 }
 
 long long clearanceCsvBytes(const Scenario& s) {

@@ -4,6 +4,7 @@
 // when asked for), written as a set.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -15,13 +16,65 @@
 
 namespace formation::sim {
 
+/// A failure to write an output (a folder or a file): the message names the path and the
+/// reason (strerror); `error_number` is the errno (0 where there is none), for Python's OSError.
+struct OutputError : std::runtime_error {
+  int error_number = 0;
+  OutputError(const std::string& what, int err) : std::runtime_error(what), error_number(err) {}
+};
+
+/// A lock file held with flock(2) while its owner lives: the kernel (or, on NFS, the server)
+/// releases it when the owner ends, however it ends, so that whether a writer is alive is known
+/// on every host that shares the file system and in every PID namespace (a PID is not: another
+/// host's writer has a PID that does not exist here, or the same PID as a writer of ours). The
+/// file holds "HOST PID" for a person looking at it; it is removed when the lock is released.
+class FileLock {
+ public:
+  FileLock() = default;
+  ~FileLock() { release(); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  /// Takes the lock of `path` (created if missing): true when taken, false when another owner
+  /// holds it. With `wait`, waits for it instead (always true). A file system without locks
+  /// (flock fails otherwise) gives true with held() false and no file (liveness is then the
+  /// PID's, as for a folder of an earlier version).
+  /// Throws OutputError when the file cannot be created.
+  bool acquire(const std::filesystem::path& path, bool wait = false);
+  /// Removes the file and releases the lock (nothing when not held).
+  void release();
+  bool held() const { return fd_ >= 0; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  friend bool lockHeld(const std::filesystem::path& path, FileLock& claim);
+  int fd_ = -1;
+  std::filesystem::path path_;
+};
+
+/// Whether the lock file `path` is held by a live owner (another process, or another FileLock
+/// of this one). Where it is free, the lock is taken and kept in `claim` (so that what it
+/// guarded can be removed before anyone else claims it), and false returned. A missing file or
+/// a file system without locks gives true: never taken for a leftover.
+bool lockHeld(const std::filesystem::path& path, FileLock& claim);
+
+/// Takes the writer's lock of the output folder `dir`, the file `.NAME.lock` beside it (FileLock:
+/// held until `lock` is released or destroyed, across hosts and PID namespaces): for a writer
+/// that works inside its folder before the set is swapped in (a batch's .partial/), so that a
+/// second writer into the same folder waits for the first instead of swapping the folder under
+/// it. Calls `waiting` with the lock file's path before it waits (when another writer holds it).
+void lockOutputFolder(const std::filesystem::path& dir, FileLock& lock,
+                      const std::function<void(const std::filesystem::path&)>& waiting);
+
 /// An output folder written as a set: a run into an existing folder leaves it holding either
 /// the complete old set or the complete new set, never a mix. The files go into a sibling
 /// staging folder `.NAME.staging-PID`, which commit() swaps in for the folder in one step
 /// (renameat2 RENAME_EXCHANGE; two renames where the file system cannot, with no folder for an
 /// instant, never a mix). Entries of the old folder that are not output files (outputFileNames(),
 /// e.g. a figures/ folder) are carried over. A writer killed part way leaves the staging folder,
-/// which the next OutputSet on the same folder cleans up (and puts carried entries back).
+/// which the next OutputSet on the same folder cleans up (and puts carried entries back). A
+/// writer holds the lock file `.NAME.staging-PID.lock` (FileLock) while its staging folder
+/// lives: a staging folder is a leftover only when its lock is free, which holds across hosts
+/// and PID namespaces (a folder of an earlier version, without a lock file: when its PID is gone).
 /// The constructor checks and prepares everything that can fail before a long run: an
 /// unwritable or invalid folder is reported before the simulation.
 /// `names` are the entries the set replaces (default outputFileNames(): a run's folder; a
@@ -42,7 +95,10 @@ class OutputSet {
 
  private:
   void recover(const std::filesystem::path& parent, const std::string& name);
+  void swapIn();
   std::filesystem::path dir_, staging_;
+  std::string token_;  ///< PID, or PID.N when another writer holds PID's lock (another namespace)
+  FileLock lock_;      ///< .NAME.staging-TOKEN.lock: held while the staging folder is ours
   std::vector<std::string> names_;
   bool committed_ = false;
 };
@@ -124,6 +180,11 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& c
 /// one row per controller, UAV and box (in the runs' order, then the scene's), over every
 /// substep of the run (up to its end when it diverged).
 std::string clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs);
+
+/// The same text in pieces of about `chunk` bytes, each passed to `emit` in order (the file is
+/// streamed: memory does not grow with the number of rows).
+void clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs, const std::function<void(const std::string&)>& emit,
+                  std::size_t chunk = 1 << 20);
 
 /// At most the bytes clearanceCsv writes for `s` (0 without boxes): every number at its longest.
 long long clearanceCsvBytes(const Scenario& s);

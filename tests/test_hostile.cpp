@@ -3,15 +3,20 @@
 #ifdef FORMATION_HAVE_SIM_CORE
 #include <catch2/catch.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <limits>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "batch.hpp"
 #include "output.hpp"
 #include "separation.hpp"
 #include "scenario.hpp"
@@ -362,3 +367,240 @@ TEST_CASE("writers committing at once into a new folder all succeed, one complet
   CHECK(failures == 0);
   fs::remove_all(root);
 }
+
+#ifdef FORMATION_HAVE_SIM_CORE
+// The boxes of scene.boxes are checked at every substep of every UAV: 10,000 boxes, 3 UAVs and
+// 10,000 substeps over 1 s (300 steps) are 3e10 box checks, 78 s.
+TEST_CASE("the step budget weighs scene.boxes at every substep of every UAV", "[hostile][budget]") {
+  Scenario s = load("tests/batch/tiny_scenario.yaml");  // 200 steps, 3 controllers x 2 UAVs
+  const ResourceEstimate bare = estimateResources(s, TraceFormat::npy);
+  CHECK(bare.box_work == 0);
+  CHECK(bare.work == 1200);
+  for (int b = 0; b < 10000; ++b)
+    s.scene.push_back(SceneBox{"b" + std::to_string(b), V3(1000.0 + 3 * (b % 100), 1000.0 + 3 * (b / 100), 0),
+                               V3(1001.0 + 3 * (b % 100), 1001.0 + 3 * (b / 100), 1)});
+  s.plant.attitude_substeps = 10000;
+  const ResourceEstimate e = estimateResources(s, TraceFormat::npy);
+  CHECK(e.steps == 1200);  // the steps themselves do not change
+  CHECK(e.box_work == Approx(6.0L * 200 * 10000 * 10000 * kBoxSubstepSteps));
+  CHECK(e.work == Approx(1200 + e.box_work));
+  ResourceBudget b;
+  b.max_output_bytes = 1LL << 50;
+  b.max_steps = 1000000;  // the steps fit; the boxes' 1.2e9 do not
+  try {
+    checkBudget(s, e, b);
+    FAIL("not refused");
+  } catch (const InputError& err) {
+    const std::string m = err.what();
+    CHECK(m.find("for scene.boxes: 10000 boxes") != std::string::npos);
+    CHECK(m.find("attitude_substeps 10000") != std::string::npos);
+    CHECK(m.find("--max-steps") != std::string::npos);
+    CHECK(err.line == s.duration_line);
+  }
+  b.max_steps = static_cast<long long>(e.work) + 1;
+  CHECK_NOTHROW(checkBudget(s, e, b));
+  CHECK(boxWork(s) == e.box_work);
+}
+
+// plant.downwash evaluates every pair of a controller's UAVs at every substep: 1000 UAVs over
+// 10,000 s (1e9 steps, within 1e10) would take about 4 hours.
+TEST_CASE("the step budget weighs the downwash's pairs of UAVs at every substep", "[hostile][budget][downwash]") {
+  Scenario s = load("tests/batch/tiny_scenario.yaml");
+  s.controllers = {"bsmc"};
+  s.offsets.clear();
+  s.initial_positions.clear();
+  for (int i = 0; i < 1000; ++i) {
+    s.offsets.push_back(V3(0.5 * (i % 10), 0.5 * ((i / 10) % 10), 0.5 * (i / 100)));
+    s.initial_positions.push_back(s.offsets.back() + V3(0, 0, 5));
+  }
+  s.initial_yaws.assign(1000, 0.0);
+  s.duration = 10000;
+  s.output_dt = 5000;
+  CHECK(estimateResources(s, TraceFormat::npy).pair_work == 0);  // without downwash
+  s.has_downwash = true;
+  const ResourceEstimate e = estimateResources(s, TraceFormat::npy);
+  CHECK(e.steps == 1000000000LL);  // 1e9: within the default budget of 1e10
+  CHECK(e.pair_work == Approx(1e6L * 1 * 999 * 1000 / 2 * kPairSubstepSteps));
+  CHECK(e.work == Approx(1e9L + e.pair_work));
+  ResourceBudget b;
+  b.max_output_bytes = 1LL << 50;
+  try {
+    checkBudget(s, e, b);
+    FAIL("not refused");
+  } catch (const InputError& err) {
+    const std::string m = err.what();
+    CHECK(m.find("for plant.downwash: 5e+05 pairs of UAVs") != std::string::npos);
+    CHECK(m.find("fly fewer UAVs with plant.downwash") != std::string::npos);
+  }
+  // The pairs grow with the square of the UAVs: 10 UAVs over 10 s are 45 pairs x 1000 steps.
+  s.offsets.resize(10);
+  s.initial_positions.resize(10);
+  s.initial_yaws.resize(10);
+  s.duration = 10;
+  CHECK(pairWork(s) == Approx(45.0L * 1000 * kPairSubstepSteps));
+  CHECK_NOTHROW(checkBudget(s, estimateResources(s, TraceFormat::npy), ResourceBudget{}));
+}
+
+// A batch with key draws loads each run's scenario twice, its series files included: 100,000
+// runs of a 1,000,000-row series were accepted and parsed for hours before the first run.
+TEST_CASE("the batch budget counts each run's series rows where key draws reload the scenario", "[hostile][budget][batch]") {
+  const fs::path dir = scratch("series_budget");
+  fs::create_directories(dir);
+  {
+    std::ofstream w(dir / "w.csv");
+    w << "t,x,y,z\n";
+    for (int i = 0; i < 1000; ++i) w << i * 0.001 << ",0,0,0\n";
+    std::ofstream(dir / "base.yaml") << "name: base\nduration: 0.02\nsettle_time: 0.01\ndt: 0.01\n"
+                                        "leader: {type: hover, position: [0, 0, 5], yaw: 0}\n"
+                                        "formation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 5]]}\n"
+                                        "controllers: [bsmc]\nwind:\n  - {type: series, file: w.csv, kind: force}\n";
+  }
+  auto batch = [&](const std::string& draws) {
+    std::vector<Warning> warnings;
+    return loadBatchFromText("name: b\nscenario: base.yaml\nmonte_carlo:\n  runs: 100\n" + draws,
+                             (dir / "b.yaml").string(), warnings);
+  };
+  const BatchSpec drawn = batch("  draws:\n    gains.position.lambda: {uniform: [2, 4]}\n");
+  REQUIRE(drawn.grid_scenarios.size() == 1);
+  CHECK(seriesRows(drawn.grid_scenarios[0]) == 1000);
+  // Without the series: 100 runs x (2 steps + 500 + 120 per YAML node); with it 2 x 1000 rows
+  // x 0.5 steps more per run.
+  const long long without = 100 * (2 + 500 + 120 * drawn.base_nodes);
+  CHECK_NOTHROW(checkBatchBudget(drawn, without + 100 * 1000));
+  try {
+    checkBatchBudget(drawn, without + 100 * 1000 - 1);
+    FAIL("not refused");
+  } catch (const InputError& err) {
+    const std::string m = err.what();
+    CHECK(m.find("to parse its series files' 1e+03 rows twice") != std::string::npos);
+    CHECK(m.find("monte_carlo.runs") == 0);
+  }
+  // Without key draws the runs start from the scenario loaded once: the rows are not counted again.
+  const BatchSpec jittered = batch("  initial_position_jitter: {normal: 0.1}\n");
+  CHECK_NOTHROW(checkBatchBudget(jittered, 100 * (2 + 500)));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("clearance.csv in pieces is the whole file, and the file written is that text", "[hostile]") {
+  Scenario s = load("tests/cli/scenarios/schedule_takeoff.yaml");
+  for (int b = 0; b < 40; ++b) s.scene.push_back(SceneBox{"far" + std::to_string(b), V3(100.0 + b, 0, 0), V3(100.5 + b, 1, 1)});
+  RunOptions options;
+  options.keep_traces = false;
+  const std::vector<UavRun> runs = runScenario(s, options);
+  const std::string whole = clearanceCsv(s, runs);
+  std::string joined;
+  std::size_t pieces = 0, largest = 0;
+  clearanceCsv(s, runs, [&](const std::string& part) {
+    joined += part;
+    largest = std::max(largest, part.size());
+    ++pieces;
+  }, 256);
+  CHECK(joined == whole);
+  CHECK(whole.size() > 4000);
+  CHECK(pieces >= whole.size() / 400);
+  CHECK(largest < 256 + 100);  // a piece is the chunk and at most one row more
+  const fs::path out = scratch("clearance_streamed");
+  writeOutputs(out, s, runs);
+  CHECK(slurp(out / "clearance.csv") == whole);
+  fs::remove_all(out);
+}
+
+// The output set's staging folder is alive while its writer holds its lock file, whatever the
+// writer's PID says here (a writer on another host sharing the file system, or in another PID
+// namespace, has a PID that does not exist here, or the same PID as one of ours).
+TEST_CASE("a staging folder whose lock is held is never taken for a leftover, whatever its PID", "[hostile]") {
+  const fs::path out = scratch("locked_staging");
+  fs::remove_all(out);
+  const fs::path parent = out.parent_path();
+  const std::string name = out.filename().string();
+  // Another host's live writer: PID 4194305 does not exist here (above pid_max's default).
+  const fs::path live = parent / ("." + name + ".staging-4194305");
+  fs::create_directories(live);
+  std::ofstream(live / "summary.csv") << "live\n";
+  const fs::path live_lock = parent / ("." + name + ".staging-4194305.lock");
+  const int held = ::open(live_lock.c_str(), O_RDWR | O_CREAT, 0666);
+  REQUIRE(held >= 0);
+  REQUIRE(::flock(held, LOCK_EX) == 0);
+  // And a writer with our own PID's name (another namespace's): our set takes another name.
+  const std::string pid = std::to_string(::getpid());
+  const fs::path same = parent / ("." + name + ".staging-" + pid);
+  fs::create_directories(same);
+  std::ofstream(same / "summary.csv") << "same pid\n";
+  const int held2 = ::open((parent / ("." + name + ".staging-" + pid + ".lock")).c_str(), O_RDWR | O_CREAT, 0666);
+  REQUIRE(held2 >= 0);
+  REQUIRE(::flock(held2, LOCK_EX) == 0);
+  {
+    OutputSet set(out);
+    CHECK(set.staging().filename().string() == "." + name + ".staging-" + pid + ".1");
+    CHECK(fs::exists(parent / ("." + name + ".staging-" + pid + ".1.lock")));
+    set.write("summary.csv", "ours\n");
+    set.commit();
+  }
+  CHECK(slurp(out / "summary.csv") == "ours\n");
+  CHECK(slurp(live / "summary.csv") == "live\n");  // untouched
+  CHECK(slurp(same / "summary.csv") == "same pid\n");
+  CHECK_FALSE(fs::exists(parent / ("." + name + ".staging-" + pid + ".1.lock")));  // ours released
+  // The writers end (their locks released, as when a process dies): the next set cleans up.
+  ::close(held);
+  ::close(held2);
+  {
+    OutputSet set(out);
+    CHECK(set.staging().filename().string() == "." + name + ".staging-" + pid);
+    set.write("summary.csv", "next\n");
+    set.commit();
+  }
+  CHECK_FALSE(fs::exists(live));
+  CHECK_FALSE(fs::exists(live_lock));
+  CHECK_FALSE(fs::exists(parent / ("." + name + ".staging-" + pid + ".lock")));
+  CHECK(slurp(out / "summary.csv") == "next\n");
+  fs::remove_all(out);
+}
+
+// A writer that works inside its folder before the set is swapped in (a batch's .partial/)
+// holds the folder's lock: a second one waits for it.
+TEST_CASE("lockOutputFolder: a second writer waits for the first", "[hostile]") {
+  const fs::path out = scratch("folder_lock");
+  fs::remove_all(out);
+  FileLock first;
+  lockOutputFolder(out, first, nullptr);
+  REQUIRE(first.held());
+  CHECK(first.path() == out.parent_path() / ("." + out.filename().string() + ".lock"));
+  int waited = 0;
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {  // the second writer: told that it waits, then takes the lock once the first is gone
+    FileLock second;
+    lockOutputFolder(out, second, [&](const fs::path&) { waited = 1; });
+    ::_exit(waited == 1 && second.held() ? 0 : 1);
+  }
+  ::usleep(200000);
+  int status = 0;
+  CHECK(::waitpid(child, &status, WNOHANG) == 0);  // still waiting
+  first.release();
+  CHECK_FALSE(fs::exists(out.parent_path() / ("." + out.filename().string() + ".lock")));
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+  CHECK_FALSE(fs::exists(out.parent_path() / ("." + out.filename().string() + ".lock")));  // the second's released
+}
+
+// A full disk: every write error says why (the files written in one piece said nothing).
+TEST_CASE("a write that fails says why, with its errno", "[hostile]") {
+  if (!fs::exists("/dev/full")) return;  // nowhere to be full
+  const fs::path dir = scratch("full_disk");
+  fs::create_directories(dir);
+  Scenario s = load("tests/cli/clearance_pass.yaml");
+  const std::vector<UavRun> runs = runScenario(s);
+  // A file of the set written in one piece, into /dev/full (every write: ENOSPC).
+  OutputSet set(dir / "out");
+  fs::create_symlink("/dev/full", set.staging() / "clearance.csv");
+  try {
+    set.write("clearance.csv", clearanceCsv(s, runs));
+    FAIL("no error");
+  } catch (const OutputError& e) {
+    CHECK(std::string(e.what()).find("error while writing") != std::string::npos);
+    CHECK(std::string(e.what()).find(std::strerror(ENOSPC)) != std::string::npos);
+    CHECK(e.error_number == ENOSPC);
+  }
+  fs::remove_all(dir);
+}
+#endif

@@ -997,12 +997,16 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
   if (e.steps > budget.max_steps)
     throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), above the budget of " +
                           std::to_string(budget.max_steps) + " steps (give a shorter duration or fewer controllers)");
-  if (e.work > static_cast<long double>(budget.max_steps)) {
+  if (e.work > static_cast<long double>(budget.max_steps)) {  // the mpc's worst case, the boxes, the pairs
     char work[64];
-    std::snprintf(work, sizeof work, "about %.3Lg with each mpc step counted as %.3Lg", e.work, e.mpc_weight);
-    throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), " + work +
-                          " (its QP's worst case), above the budget of " + std::to_string(budget.max_steps) +
-                          " steps (lower gains.mpc.horizon or max_iterations, or give a shorter duration)");
+    std::snprintf(work, sizeof work, "about %.3Lg weighted", e.work);
+    std::string advice;
+    if (e.mpc_weight > 1) advice += "lower gains.mpc.horizon or max_iterations, ";
+    if (e.box_work > 0) advice += "use fewer scene.boxes or attitude_substeps, ";
+    if (e.pair_work > 0) advice += "fly fewer UAVs with plant.downwash, ";
+    throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), " + work + " (" +
+                          sim::workParts(res.scenario, e) + "), above the budget of " +
+                          std::to_string(budget.max_steps) + " steps (" + advice + "or give a shorter duration)");
   }
   if (traces && e.trace_memory > budget.max_output_bytes)
     throw py::value_error("run: the traces would take " + sim::byteText(e.trace_memory) + " of memory (" +
@@ -1264,6 +1268,14 @@ void bindProgram(py::module_& m) {
         const std::string path = fsPath(dir, "write: dir");
         try {
           sim::writeOutputs(path, r.scenario, *r.runs, separation);
+        } catch (const sim::OutputError& e) {  // with its errno: OSError's subclass for it (ENOSPC: OSError)
+          if (e.error_number != 0) {
+            py::object error = py::reinterpret_borrow<py::object>(PyExc_OSError)(e.error_number, std::string(e.what()));
+            PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(error.ptr())), error.ptr());
+            throw py::error_already_set();
+          }
+          PyErr_SetString(PyExc_OSError, e.what());
+          throw py::error_already_set();
         } catch (const std::runtime_error& e) {  // the folder cannot be made or written
           PyErr_SetString(PyExc_OSError, e.what());
           throw py::error_already_set();

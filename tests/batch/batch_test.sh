@@ -52,6 +52,10 @@
 #               and the field's column, nothing written; the unchanged shards merge
 #   jitter_ground  initial-position jitter on a plant.ground base: a warning says starts below
 #               the ground are put on it; every run's scenario.yaml loads, no start below z = 0
+#   concurrent_traces  two identical `batch --traces` started together into an --out that does
+#               not exist yet, in 8 rounds: both succeed every time (the second waits for the first,
+#               holding the folder's lock .NAME.lock, then finds every run done), the folder is the
+#               single writer's (runs.csv byte for byte, every run folder), nothing left beside it
 set -euo pipefail
 
 prog=batch_test.sh
@@ -530,6 +534,28 @@ case "$case_name" in
     [ $status -eq 2 ] || fail "SLURM_ARRAY_TASK_ID=9 of 3: exit $status, expected 2"
     one_error_line "$work/err.txt" "^SLURM_ARRAY_TASK_ID:1:1: error: "
     [ ! -e "$work/out" ] || fail "an output folder was written"
+    ;;
+
+  concurrent_traces)
+    cp "$here/tiny_scenario.yaml" "$work/"
+    printf 'name: cb\nscenario: tiny_scenario.yaml\ncontrollers: [bsmc]\nmonte_carlo:\n  runs: 12\n  initial_position_jitter: {normal: 0.1}\n' > "$work/cb.yaml"
+    "$bin" batch "$work/cb.yaml" --out "$work/single" --traces --quiet || fail "the single writer failed"
+    for round in 1 2 3 4 5 6 7 8; do
+      rm -rf "$work/both"
+      set +e
+      "$bin" batch "$work/cb.yaml" --out "$work/both" --traces --quiet 2> "$work/e1.txt" & p1=$!
+      "$bin" batch "$work/cb.yaml" --out "$work/both" --traces --quiet 2> "$work/e2.txt" & p2=$!
+      wait $p1; r1=$?
+      wait $p2; r2=$?
+      set -e
+      [ "$r1$r2" = 00 ] || { cat "$work/e1.txt" "$work/e2.txt" >&2; fail "round $round: exits $r1 and $r2, expected 0 and 0"; }
+      same "$work/both/runs.csv" "$work/single/runs.csv"
+      [ "$(find "$work/both/runs" -mindepth 1 -maxdepth 1 -type d | wc -l)" -eq 12 ] || fail "round $round: expected 12 run folders"
+      for id in 0 5 11; do same "$work/both/runs/$id/summary.csv" "$work/single/runs/$id/summary.csv"; done
+      left=$(find "$work" -maxdepth 1 -name '.both*' | wc -l)
+      [ "$left" -eq 0 ] || { find "$work" -maxdepth 1 -name '.both*' >&2; fail "round $round: $left entries left beside the folder"; }
+      [ "$(find "$work/both/.partial" -mindepth 1 -name '.*' | wc -l)" -eq 0 ] || fail "round $round: temporaries left in .partial"
+    done
     ;;
 
   *)

@@ -52,6 +52,8 @@ cli_test(echo_names echo_names)
 cli_test(metrics_finite metrics_finite ${CLI_DIR}/metrics_far_start.yaml)
 cli_test(separation_budget separation_budget)
 cli_test(downwash downwash ${CLI_DIR}/physical/downwash_stack.yaml)
+cli_test(staging_namespaces staging_namespaces ${CLI_DIR}/scenarios/harmonic_sine.yaml)
+cli_test(write_errors write_errors)
 
 # ---- end to end and the echo round trip, per small scenario ---------------------------------
 file(GLOB CLI_SCENARIOS CONFIGURE_DEPENDS ${CLI_DIR}/scenarios/*.yaml)
@@ -127,6 +129,7 @@ foreach(f ${CLI_HOSTILE})
   hostile_test(${n} file ${f})
 endforeach()
 foreach(kind long_name long_batch_name long_grid_key dev_zero fifo huge_file base_dev_zero base_fifo base_huge
-             batch_file_fifo grid_1e6 long_name_no_out long_out integer_keys grid_large_base batch_1e8_draws)
+             batch_file_fifo grid_1e6 long_name_no_out long_out integer_keys grid_large_base batch_1e8_draws
+             boxes_substeps downwash_pairs batch_series_rows)
   hostile_test(${kind} ${kind})
 endforeach()

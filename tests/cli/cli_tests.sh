@@ -911,10 +911,62 @@ case_compare() {
   [[ $? -eq 2 ]] || fail "compare_summary: an unreadable file does not give exit status 2"
 }
 
+# staging_namespaces SCENARIO: two writers into one --out whose PIDs live in different PID
+# namespaces (as two hosts sharing a file system do): a long writer A here and a short writer B in
+# a new PID namespace (`unshare --pid`, root), where A's PID does not exist. B must not take A's
+# live staging folder for a killed writer's leftover: both succeed, the later set (A's) wins.
+# Skipped where unshare cannot make a PID namespace.
+case_staging_namespaces() {
+  unshare --pid --fork --mount-proc true 2>/dev/null || skip "unshare --pid is not allowed here"
+  sed 's/^duration: .*/duration: 60.0/; s/^output_dt: .*//' "$1" >"$WORK/slow.yaml"
+  sed 's/^name: .*/name: fast/; s/^duration: .*/duration: 2.0/' "$1" >"$WORK/fast.yaml"
+  mkdir -p "$WORK/cwd/nsout"
+  (cd "$WORK/cwd" && "$SIM" "$WORK/slow.yaml" --out nsout --quiet --threads 1) 2>"$WORK/a.err" &
+  local a=$! n=0
+  while [[ -z $(cd "$WORK/cwd" && ls -A | grep 'staging-[0-9]*$') && $n -lt 200 ]]; do sleep 0.05; n=$((n + 1)); done
+  [[ -n $(cd "$WORK/cwd" && ls -A | grep 'staging-[0-9]*$') ]] || fail "writer A made no staging folder"
+  (cd "$WORK/cwd" && unshare --pid --fork --mount-proc "$SIM" "$WORK/fast.yaml" --out nsout --quiet) 2>"$WORK/b.err"
+  local rb=$?
+  [[ $rb -eq 0 ]] || fail "writer B (another PID namespace): exit $rb: $(head -c 300 "$WORK/b.err")"
+  [[ $(yaml_value "$WORK/cwd/nsout/scenario.yaml" name) == fast ]] || fail "B's set is not in nsout after B"
+  wait $a
+  local ra=$?
+  [[ $ra -eq 0 ]] || fail "writer A: exit $ra (its staging folder was taken for a leftover): $(head -c 300 "$WORK/a.err")"
+  [[ $(yaml_value "$WORK/cwd/nsout/scenario.yaml" name) == $(yaml_value "$1" name) ]] || fail "A's set is not in nsout after A"
+  local left
+  left=$(cd "$WORK/cwd" && ls -A | grep -v '^nsout$')
+  [[ -z $left ]] || fail "left beside the folder: $left"
+}
+
+# write_errors: on a full file system (a 1 MiB tmpfs, root) a failed write names the file and
+# the reason: 5 UAVs and 1000 boxes, whose clearance.csv (5000 rows, 200 KB) does not fit in the
+# 256 KiB left (the traces of 3 samples and the echo, 130 KiB, do): exit 1, nothing of the set left.
+# Skipped where a tmpfs cannot be mounted.
+case_write_errors() {
+  mkdir -p "$WORK/full"
+  mount -t tmpfs -o size=1m tmpfs "$WORK/full" 2>/dev/null || skip "cannot mount a tmpfs here (not root)"
+  {
+    printf 'name: boxes\nduration: 1.0\ndt: 0.01\nsettle_time: 0.5\noutput_dt: 0.5\n'
+    printf 'leader: {type: hover, position: [0, 0, 5], yaw: 0}\n'
+    awk 'BEGIN { printf "formation:\n  offsets: ["; for (i = 0; i < 5; ++i) printf "%s[%d, 0, 0]", i ? ", " : "", i
+                 printf "]\n  initial_positions: ["; for (i = 0; i < 5; ++i) printf "%s[%d, 0, 5]", i ? ", " : "", i; printf "]\n" }'
+    printf 'controllers: [bsmc]\nscene:\n  boxes:\n'
+    awk 'BEGIN { for (b = 0; b < 1000; ++b) printf "    - {min: [%d, 0, 0], max: [%d, 1, 1]}\n", 1000 + 3 * b, 1001 + 3 * b }'
+  } >"$WORK/boxes.yaml"
+  head -c $(($(df --output=avail -B1 "$WORK/full" | tail -n 1) - 262144)) /dev/zero >"$WORK/full/filler" 2>/dev/null
+  run "$WORK/boxes.yaml" --out "$WORK/full/out" --quiet
+  expect_status 1
+  expect_one_stderr_line "formation_sim: error: " "clearance.csv: No space left on device"
+  local left
+  left=$(ls -A "$WORK/full" | grep -v '^filler$')
+  [[ -z $left ]] || fail "left on the full file system: $left"
+  umount "$WORK/full"
+}
+
 case "$CASE" in
   bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
     kill_at_rename | bad_out | budget | streaming | golden | compare | separation | npy | npy_diverge | echo_names | \
-    metrics_finite | separation_budget | downwash | clearance)
+    metrics_finite | separation_budget | downwash | clearance | staging_namespaces | write_errors)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
