@@ -249,7 +249,9 @@ bool FileLock::acquire(const fs::path& path, bool wait) {
       fd_ = fd;
       path_ = path;
       const std::string owner = hostName() + " " + std::to_string(::getpid()) + "\n";
-      if (::ftruncate(fd, 0) == 0 && ::write(fd, owner.data(), owner.size()) < 0) {
+      if (::ftruncate(fd, 0) == 0) {
+        const ssize_t written = ::write(fd, owner.data(), owner.size());
+        (void)written;  // the text is for a person; the lock is what counts
       }
       return true;
     }
@@ -385,7 +387,17 @@ void OutputSet::recover(const fs::path& parent, const std::string& name) {
     for (const auto& prefix : {staging_prefix, old_prefix}) {
       if (f.rfind(prefix, 0) != 0) continue;
       const std::string token = f.substr(prefix.size());
-      if (token.size() >= 5 && token.compare(token.size() - 5, 5, ".lock") == 0) continue;  // a lock, not a folder
+      if (token.size() >= 5 && token.compare(token.size() - 5, 5, ".lock") == 0) {
+        // A lock without its folders (a writer killed after its set was swapped in): removed
+        // when free (the next writer of that name would take it over anyway).
+        const std::string owner = token.substr(0, token.size() - 5);
+        if (prefix == staging_prefix && !fs::exists(fs::symlink_status(parent / (staging_prefix + owner), ec)) &&
+            !fs::exists(fs::symlink_status(parent / (old_prefix + owner), ec))) {
+          auto claim = std::make_unique<FileLock>();
+          if (!lockHeld(it->path(), *claim)) claims.push_back(std::move(claim));
+        }
+        continue;
+      }
       const fs::path lock = parent / (staging_prefix + token + ".lock");
       struct stat st {};
       if (::stat(lock.c_str(), &st) == 0) {

@@ -553,6 +553,14 @@ TEST_CASE("a staging folder whose lock is held is never taken for a leftover, wh
   CHECK_FALSE(fs::exists(live_lock));
   CHECK_FALSE(fs::exists(parent / ("." + name + ".staging-" + pid + ".lock")));
   CHECK(slurp(out / "summary.csv") == "next\n");
+  // A lock file whose writer was killed after its swap (no folder left): removed when free.
+  const fs::path lone = parent / ("." + name + ".staging-4194306.lock");
+  std::ofstream(lone) << "host 4194306\n";
+  {
+    OutputSet set(out);
+    set.commit();
+  }
+  CHECK_FALSE(fs::exists(lone));
   fs::remove_all(out);
 }
 
@@ -561,26 +569,35 @@ TEST_CASE("a staging folder whose lock is held is never taken for a leftover, wh
 TEST_CASE("lockOutputFolder: a second writer waits for the first", "[hostile]") {
   const fs::path out = scratch("folder_lock");
   fs::remove_all(out);
+  int go[2];
+  REQUIRE(::pipe(go) == 0);
+  const pid_t child = ::fork();  // before the lock is taken: the child holds no copy of it
+  REQUIRE(child >= 0);
+  if (child == 0) {  // the second writer: told that it waits, then takes the lock once the first is gone
+    ::close(go[1]);
+    char c;
+    if (::read(go[0], &c, 1) != 1) ::_exit(3);
+    int waited = 0;
+    FileLock second;
+    lockOutputFolder(out, second, [&](const fs::path&) { waited = 1; });
+    const bool taken = second.held();
+    second.release();  // _exit runs no destructor
+    ::_exit(waited == 1 && taken ? 0 : 1);
+  }
+  ::close(go[0]);
   FileLock first;
   lockOutputFolder(out, first, nullptr);
   REQUIRE(first.held());
   CHECK(first.path() == out.parent_path() / ("." + out.filename().string() + ".lock"));
-  int waited = 0;
-  const pid_t child = ::fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {  // the second writer: told that it waits, then takes the lock once the first is gone
-    FileLock second;
-    lockOutputFolder(out, second, [&](const fs::path&) { waited = 1; });
-    ::_exit(waited == 1 && second.held() ? 0 : 1);
-  }
-  ::usleep(200000);
+  REQUIRE(::write(go[1], "x", 1) == 1);
+  ::close(go[1]);
+  ::usleep(300000);
   int status = 0;
   CHECK(::waitpid(child, &status, WNOHANG) == 0);  // still waiting
   first.release();
-  CHECK_FALSE(fs::exists(out.parent_path() / ("." + out.filename().string() + ".lock")));
   REQUIRE(::waitpid(child, &status, 0) == child);
   CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 0));
-  CHECK_FALSE(fs::exists(out.parent_path() / ("." + out.filename().string() + ".lock")));  // the second's released
+  CHECK_FALSE(fs::exists(out.parent_path() / ("." + out.filename().string() + ".lock")));  // both released
 }
 
 // A full disk: every write error says why (the files written in one piece said nothing).

@@ -999,13 +999,13 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
                           std::to_string(budget.max_steps) + " steps (give a shorter duration or fewer controllers)");
   if (e.work > static_cast<long double>(budget.max_steps)) {  // the mpc's worst case, the boxes, the pairs
     char work[64];
-    std::snprintf(work, sizeof work, "about %.3Lg weighted", e.work);
+    std::snprintf(work, sizeof work, "about %.3Lg with", e.work);
     std::string advice;
     if (e.mpc_weight > 1) advice += "lower gains.mpc.horizon or max_iterations, ";
     if (e.box_work > 0) advice += "use fewer scene.boxes or attitude_substeps, ";
     if (e.pair_work > 0) advice += "fly fewer UAVs with plant.downwash, ";
-    throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), " + work + " (" +
-                          sim::workParts(res.scenario, e) + "), above the budget of " +
+    throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), " + work + " " +
+                          sim::workParts(res.scenario, e) + ", above the budget of " +
                           std::to_string(budget.max_steps) + " steps (" + advice + "or give a shorter duration)");
   }
   if (traces && e.trace_memory > budget.max_output_bytes)

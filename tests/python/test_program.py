@@ -1,4 +1,5 @@
 """The program level: formation.load_scenario / Scenario / run against formation_sim itself."""
+import errno
 import os
 import pathlib
 import pickle
@@ -156,7 +157,7 @@ def test_edited_scenario_runs_as_the_same_edit_in_a_file(sim, work):
         formation.run(sc, controllers=["smcc"])
 
 
-def test_run_checks_the_budget_before_it_flies():
+def test_run_checks_the_budget_before_it_flies(tmp_path):
     # formation_sim's default budget: refused at once, before anything is flown.
     sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
     longer = sc.copy()
@@ -172,6 +173,29 @@ def test_run_checks_the_budget_before_it_flies():
     with pytest.raises(ValueError, match=r"^run: the runs take 300000000 steps \(3 runs x 100000000\), about [0-9.e+]+ with "
                        r"each mpc step counted as 321 .*above the budget of 10000000000 steps"):
         formation.run(longest, controllers="mpc", traces=False)
+    # Every pair of UAVs of a controller at every substep with plant.downwash: 1000 UAVs over
+    # 10,000 s are 1e9 steps (within 1e10) but 2.5e10 pair evaluations (hours).
+    offsets = [[0.5 * (i % 10), 0.5 * (i // 10 % 10), 0.5 * (i // 100)] for i in range(1000)]
+    (tmp_path / "flock.yaml").write_text(
+        "name: flock\nduration: 10000.0\ndt: 0.01\nsettle_time: 0.5\noutput_dt: 5000.0\nplant: {downwash: true}\n"
+        "leader: {type: hover, position: [0, 0, 0], yaw: 0}\ncontrollers: [bsmc]\n"
+        f"formation:\n  offsets: {offsets}\n  initial_positions: {[[x, y, z + 5] for x, y, z in offsets]}\n")
+    flock = formation.load_scenario(str(tmp_path / "flock.yaml"))
+    with pytest.raises(ValueError, match=r"^run: the runs take 1000000000 steps \(1000 runs x 1000000\), about 2.6e\+10 with "
+                       r"2.5e\+10 for plant.downwash: 5e\+05 pairs of UAVs evaluated at every substep .*fly fewer UAVs"):
+        formation.run(flock, traces=False)
+
+
+def test_result_write_raises_oserror_with_errno(tmp_path):
+    # The folder cannot be made (its parent is a file): OSError's subclass for the errno, with it.
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    sc.duration = 0.5
+    result = formation.run(sc, controllers="smc")
+    (tmp_path / "file").write_text("not a folder\n")
+    with pytest.raises(NotADirectoryError) as raised:
+        result.write(tmp_path / "file" / "sub" / "out")
+    assert raised.value.errno == errno.ENOTDIR
+    assert "cannot create the output folder" in str(raised.value)
 
 
 def test_result_does_not_depend_on_threads():
