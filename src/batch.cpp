@@ -568,9 +568,10 @@ void checkBatchBudget(const BatchSpec& spec, long long max_steps) {
                 "%s: the batch takes %.3Lg steps and %ld runs, each costing about %.3Lg steps more to set up and "
                 "record%s%s (%.3Lg in all%s), above the budget of %lld steps (--max-steps); use fewer runs, or raise it "
                 "with --max-steps N",
-                where, steps, spec.totalRuns(), per_run, spec.draws.empty() ? "" : " (its key draws reload the base scenario)",
+                where, steps, spec.totalRuns(), per_run,
+                spec.draws.empty() || series_load > 0 ? "" : " (its key draws reload the base scenario)",
                 series_load > 0 ? (", and " + shortNumber(series_load / static_cast<long double>(spec.totalRuns())) +
-                                   " to parse its series files' " +
+                                   " to parse its series' " +
                                    shortNumber(series_rows / static_cast<long double>(spec.totalRuns())) + " rows twice")
                                       .c_str()
                                 : "",

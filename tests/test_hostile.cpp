@@ -472,7 +472,7 @@ TEST_CASE("the batch budget counts each run's series rows where key draws reload
     FAIL("not refused");
   } catch (const InputError& err) {
     const std::string m = err.what();
-    CHECK(m.find("to parse its series files' 1e+03 rows twice") != std::string::npos);
+    CHECK(m.find("record, and 1e+03 to parse its series' 1e+03 rows twice") != std::string::npos);
     CHECK(m.find("monte_carlo.runs") == 0);
   }
   // Without key draws the runs start from the scenario loaded once: the rows are not counted again.

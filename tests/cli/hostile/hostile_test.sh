@@ -199,7 +199,7 @@ for line in sys.stdin:
     awk 'BEGIN { print "t,x,y,z"; for (i = 0; i < 200000; ++i) printf "%d.%03d,0,0,0\n", int(i / 1000), i % 1000 }' >"$WORK/in/w.csv"
     printf 'name: base_big\nduration: 0.02\nsettle_time: 0.01\ndt: 0.01\nleader: {type: hover, position: [0, 0, 5], yaw: 0}\nformation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 5]]}\ncontrollers: [bsmc]\nwind:\n  - {type: series, file: w.csv, kind: force}\n' >"$WORK/in/base.yaml"
     printf 'name: b1e5\nscenario: base.yaml\nmonte_carlo:\n  runs: 100000\n  draws:\n    gains.position.lambda: {uniform: [2, 4]}\n' >"$WORK/in/b.yaml"
-    refused "$WORK/in/b.yaml" 4:9 "and 2e+05 to parse its series files' 2e+05 rows twice (2.06e+10 in all)" batch "$WORK/in/b.yaml" ;;
+    refused "$WORK/in/b.yaml" 4:9 "record, and 2e+05 to parse its series' 2e+05 rows twice (2.06e+10 in all)" batch "$WORK/in/b.yaml" ;;
   *) echo "unknown case '$CASE'" >&2; exit 1 ;;
 esac
 if [[ $FAILURES -gt 0 ]]; then
