@@ -189,7 +189,7 @@ def test_run_checks_the_budget_before_it_flies(tmp_path):
 def test_result_write_raises_oserror_with_errno(tmp_path):
     # The folder cannot be made (its parent is a file): OSError's subclass for the errno, with it.
     sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
-    sc.duration = 0.5
+    sc.duration = sc.settle_time + 0.5
     result = formation.run(sc, controllers="smc")
     (tmp_path / "file").write_text("not a folder\n")
     with pytest.raises(NotADirectoryError) as raised:
