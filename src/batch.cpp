@@ -40,7 +40,8 @@ constexpr long double kRunSetupSteps = 500;
 // A run with key draws loads its scenario again from the base (once when the runs are checked
 // before anything runs, once when it runs): per YAML node of the base, each time.
 constexpr long double kRunStepsPerBaseNode = 60;
-// And per row of its series files (the leader's, each wind component's), each time.
+// And per row of its series files (the leader's, each wind component's), each time: 170 ns of
+// CPU to parse a row against 0.32 us for a step (docs/cli.md "What the step budget counts").
 constexpr long double kRunStepsPerSeriesRow = 0.5;
 
 /// "3.5e+05": a figure of a message.

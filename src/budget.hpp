@@ -62,11 +62,12 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
 long double mpcStepWeight(const MpcPositionController<double>::Params& p);
 
 /// What a box of scene.boxes costs, in position-loop steps, at each substep of each UAV (its
-/// clearance is measured there: clearance.hpp): measured with scripts of 3 UAVs and 10,000
-/// boxes (docs/cli.md "What the step budget counts").
+/// clearance is measured there: clearance.hpp): 3.0 ns of CPU against 0.32 us for a step, rounded
+/// up (docs/cli.md "What the step budget counts" says how it was measured).
 constexpr long double kBoxSubstepSteps = 0.01L;
 /// What a pair of UAVs of a controller costs with plant.downwash, in position-loop steps, at each
-/// substep (the wake of each on the other: downwash.hpp's DownwashField), measured alike.
+/// substep (the wake of each on the other: downwash.hpp's DownwashField): 11 ns (100 UAVs) to
+/// 14 ns (1000 UAVs) against 0.32 us, rounded up.
 constexpr long double kPairSubstepSteps = 0.05L;
 
 /// The boxes' work of one run of `s` in steps: controllers x UAVs x steps x attitude_substeps x
