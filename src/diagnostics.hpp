@@ -11,8 +11,9 @@ namespace formation::sim {
 
 /// An input error with its place: printed as `FILE:LINE:COLUMN: error: WHAT`.
 struct InputError : std::runtime_error {
-  InputError(std::string file_, int line_, int column_, const std::string& what_)
-      : std::runtime_error(what_), file(std::move(file_)), line(line_), column(column_) {}
+  /// The message is kept escaped (printable(), text.hpp): what() is a C string, and a NUL byte
+  /// quoted from a user's value would otherwise end it there (the rest of the message lost).
+  InputError(std::string file_, int line_, int column_, const std::string& what_);
   std::string file;
   int line, column;  // 1-based
   /// False when the offending node has no place in the text (none at all, or a node built in
