@@ -26,9 +26,15 @@ struct SeriesTable {
   std::vector<double> t;             ///< the first column [s], strictly increasing
   std::vector<double> values;        ///< the other columns, row by row: rows x (columns - 1)
   std::vector<int> lines;            ///< the CSV line of each row (1-based; the header is line 1)
+  std::string digest;                ///< FNV-1a 64 of the file's bytes as read (fnv1a64Hex)
   std::size_t rows() const { return t.size(); }
   std::size_t width() const { return columns.size() - 1; }
 };
+
+/// The content of a series file, `text`, read as readSeriesFile reads the file `path` (which
+/// names it in messages; nothing is opened): at most SeriesLimits::max_bytes. The fuzzer's entry.
+SeriesTable parseSeriesText(const std::string& text, const std::string& path, const std::string& key,
+                            const std::vector<std::vector<std::string>>& headers);
 
 /// Reads the CSV file `path`. Its header must be one of `headers` (each a list of column
 /// names, the first `t`); the data rows hold as many finite numbers, `t` strictly increasing,

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 
 namespace formation::sim {
 
@@ -71,6 +74,30 @@ std::string shortened(const std::string& text, std::size_t max) {
   return text.substr(0, head) + "..." + text.substr(text.size() - tail);
 }
 
+NumberText parseNumber(const std::string& text, double& v) {
+  // YAML's spellings of the infinities and NaN (yaml-cpp reads them as numbers).
+  static const char* const yaml_special[] = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf",
+                                             "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
+  for (const char* w : yaml_special)
+    if (text == w) return NumberText::not_finite;
+  const char* first = text.data();
+  const char* const end = first + text.size();
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-') ++first;  // "+1.5" (from_chars takes no '+')
+  double x = 0;
+  const auto r = std::from_chars(first, end, x);
+  if (text.empty() || r.ec == std::errc::invalid_argument || r.ptr != end) return NumberText::not_a_number;
+  if (r.ec == std::errc::result_out_of_range) {
+    // Beyond the range (1e400) or below the smallest subnormal (1e-400): strtod tells which,
+    // and rounds an underflow to its double (the text is a valid number: from_chars read it all).
+    const std::string copy(first, end);
+    x = std::strtod(copy.c_str(), nullptr);
+    if (std::isinf(x)) return NumberText::not_finite;
+  }
+  if (!std::isfinite(x)) return NumberText::not_finite;
+  v = x;
+  return NumberText::ok;
+}
+
 bool parseLong(const std::string& s, long& v) {
   auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
@@ -95,6 +122,17 @@ bool isDottedKey(const std::string& s) {
     }
   }
   return word_started;
+}
+
+std::string fnv1a64Hex(const std::string& data) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : data) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 std::string join(const std::vector<std::string>& items, const char* sep) {

@@ -12,6 +12,18 @@ std::size_t editDistance(const std::string& a, const std::string& b);
 /// " (did you mean 'X'?)" for the closest candidate within a few edits, or "".
 std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates);
 
+/// How the text of a number reads (parseNumber).
+enum class NumberText { ok, not_a_number, not_finite };
+
+/// The one reader of a decimal number's text, shared by the YAML reader (every number key) and
+/// the series files (every CSV field): the whole of `text` as a decimal floating-point number
+/// (an optional sign, '+' too; digits with an optional point; an optional exponent), correctly
+/// rounded. A value beyond the range of a double (1e400) and an infinity or NaN spelt in any
+/// way (inf, nan, .inf, .nan) are not_finite; a finite decimal that underflows (1e-400, below
+/// the smallest subnormal double) is read as the double it rounds to (0, or a subnormal), as
+/// IEEE 754 arithmetic does. Anything else (empty, spaces, hex, trailing text) is not_a_number.
+NumberText parseNumber(const std::string& text, double& v);
+
 /// Parses the whole of `s` as a decimal integer; false if it is not one.
 bool parseLong(const std::string& s, long& v);
 
@@ -41,6 +53,9 @@ void appendNumber(std::string& out, double x, bool nan_empty = false);
 /// Shortest decimal string that reads back to exactly `x`, as a YAML float (1 -> "1.0",
 /// NaN -> ".nan", infinities ".inf" and "-.inf").
 std::string formatDouble(double x);
+
+/// FNV-1a 64 as 16 hex digits (the batch's identity, the digest of an input file's bytes).
+std::string fnv1a64Hex(const std::string& data);
 
 /// The items joined with `sep`.
 std::string join(const std::vector<std::string>& items, const char* sep = ", ");

@@ -123,15 +123,13 @@ class YamlReader {
     return n;
   }
 
+  /// A number key: parseNumber's rule (text.hpp), the one the series files' fields follow.
   double number(const YAML::Node& n, const std::string& key) const {
     if (!n.IsScalar()) fail(n, key + ": expected a number");
     double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key + ": expected a number, got '" + shortText(n.Scalar()) + "'");
-    }
-    if (!std::isfinite(v)) fail(n, key + ": expected a finite number, got '" + shortText(n.Scalar()) + "'");
+    const NumberText read = parseNumber(n.Scalar(), v);
+    if (read == NumberText::not_a_number) fail(n, key + ": expected a number, got '" + shortText(n.Scalar()) + "'");
+    if (read == NumberText::not_finite) fail(n, key + ": expected a finite number, got '" + shortText(n.Scalar()) + "'");
     return v;
   }
 
