@@ -278,16 +278,6 @@ std::vector<std::size_t> BatchSpec::gridIndex(long g) const {
   return index;
 }
 
-std::string fnv1a64Hex(const std::string& data) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : data) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 // ---- the loader ---------------------------------------------------------------------------
 
@@ -520,6 +510,16 @@ BatchSpec loadBatchFromText(const std::string& text, const std::string& path, st
         }
       spec.grid_scenarios.back().controllers = spec.controllers;
     }
+    // The identity covers every file a scenario reads (series files), by the digest of its
+    // bytes (not its path: shards may run from other folders): a file changed between shards,
+    // or before a resume, is another batch. Each content once, in the order first read; a batch
+    // that reads none keeps the hash of its two files.
+    std::string inputs;
+    std::set<std::string> hashed;
+    for (const auto& point : spec.grid_scenarios)
+      for (const auto& f : point.input_files)
+        if (hashed.insert(f.digest).second) inputs += '\0' + f.digest;
+    if (!inputs.empty()) spec.hash = fnv1a64Hex(text + '\0' + spec.base_text + inputs);
   } catch (const YAML::Exception& e) {  // anything the schema did not foresee
     r.fail(placeOf(e.mark), e.msg);
   }
@@ -629,8 +629,9 @@ RunInstance RunBuilder::build(long run_id) const {
       w.amplitude *= run.wind_scale;
       w.scale *= run.wind_scale;  // a series component's samples
     }
-    // The scaled wind is checked as the loader checks a wind (finite amplitudes, validate.hpp).
-    const ParamError e = validateWind(Wind<double>{sc.wind}, sc.substep());
+    // The scaled wind is checked as the loader checks a scenario: every library check of it
+    // (validateScenarioParams: finite amplitudes, scaled series samples, their drag force, ...).
+    const ParamError e = validateScenarioParams(sc);
     if (!e.ok())
       throw InputError(s.file, p.line, p.column,
                        "monte_carlo.wind_scale: run " + std::to_string(run_id) + " draws " + formatDouble(run.wind_scale) +
@@ -648,6 +649,12 @@ RunInstance RunBuilder::build(long run_id) const {
                          "monte_carlo.initial_position_jitter: run " + std::to_string(run_id) +
                              " gives a start that is not finite (narrow the distribution)");
     }
+    // With scene.solid a start touching a box is refused, as the loader refuses it (the run
+    // would crash at t = 0 and count as a divergence): the same check, startTouchingBox.
+    if (const auto c = startTouchingBox(sc))
+      throw InputError(s.file, s.jitter->place.line, s.jitter->place.column,
+                       "monte_carlo.initial_position_jitter: run " + std::to_string(run_id) + " gives a start where " +
+                           startContactMessage(sc, *c) + " (narrow the distribution, or move the formation clear of it)");
   }
   // 63 bits, so that the run's scenario.yaml (with --traces) loads again as a scenario file.
   sc.seed = s.scenario_seed ? *s.scenario_seed : (run_seed >> 1);

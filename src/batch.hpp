@@ -71,7 +71,7 @@ struct BatchSpec {
   long long base_nodes = 0;   ///< its YAML nodes (the cost of loading it, for the limits)
   std::uint64_t seed = 1;     ///< batch seed
   std::optional<std::uint64_t> scenario_seed;  ///< fixed scenario seed; absent: derived per run
-  std::string hash;           ///< 16 hex digits: FNV-1a 64 of the batch file and the base scenario file
+  std::string hash;           ///< 16 hex digits: FNV-1a 64 of the batch file, the base scenario file and the bytes of every file a scenario reads (series files)
   std::vector<GridAxis> grid;
   bool monte_carlo = false;
   long runs_per_point = 1;  ///< monte_carlo.runs, or 1
@@ -177,9 +177,6 @@ std::vector<RunRow> parseRunRows(const std::string& text, std::size_t columns, c
 /// controller with runs, pairs, diverged, rmse_settled_{mean,std,median,p95,max}, divergence_rate.
 /// Diverged (run, UAV) pairs count in divergence_rate only; their rmse_settled is left out.
 std::string aggregateCsv(const std::string& header, const std::vector<RunRow>& rows, const BatchLayout& layout);
-
-/// FNV-1a 64 as 16 hex digits.
-std::string fnv1a64Hex(const std::string& data);
 
 /// What `formation_sim merge` reads of one shard folder, checked: shard.yaml's text and its
 /// runs.csv's (the header, the rows of exactly the listed runs, every field: controller, UAV,

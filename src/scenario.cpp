@@ -256,12 +256,10 @@ YawMode<double> readYaw(const Reader& r, const YAML::Node& n, const std::string&
   if (!n) return y;
   if (n.IsScalar() && n.Scalar() == "heading") return y;
   if (!n.IsScalar()) r.fail(n, key + ": expected 'heading' or a number in rad");
-  try {
-    y.fixed = n.as<double>();
-  } catch (const YAML::Exception&) {
-    r.fail(n, key + ": expected 'heading' or a number in rad, got '" + n.Scalar() + "'");
-  }
-  if (!std::isfinite(y.fixed)) r.fail(n, key + ": expected a finite number");
+  const NumberText read = parseNumber(n.Scalar(), y.fixed);  // the rule of every number key (text.hpp)
+  if (read == NumberText::not_a_number)
+    r.fail(n, key + ": expected 'heading' or a number in rad, got '" + YamlReader::shortText(n.Scalar()) + "'");
+  if (read == NumberText::not_finite) r.fail(n, key + ": expected a finite number");
   y.heading = false;
   return y;
 }
@@ -289,21 +287,25 @@ SeriesPath resolveSeriesPath(const Reader& r, const YAML::Node& n, const std::st
 }
 
 /// Reads the series file of `key` (its `file:` node is `file`); file-level errors at `file`.
+/// The file's path and digest are added to `files` (Scenario::input_files).
 SeriesTable readSeriesTable(const Reader& r, const YAML::Node& file, const std::string& key,
-                            const std::vector<std::vector<std::string>>& headers, SeriesPath& where) {
+                            const std::vector<std::vector<std::string>>& headers, SeriesPath& where,
+                            std::vector<Scenario::InputFile>& files) {
   where = resolveSeriesPath(r, file, key + ".file");
-  return readSeriesFile(where.shown, key, headers, [&](const std::string& m) { r.fail(file, key + ".file: " + m); });
+  SeriesTable tab = readSeriesFile(where.shown, key, headers, [&](const std::string& m) { r.fail(file, key + ".file: " + m); });
+  files.push_back({where.absolute, tab.digest});
+  return tab;
 }
 
 /// leader: {type: series, file: PATH[, yaw: heading | number]}: the not-a-knot cubic spline
 /// through t,x,y,z[,yaw] (series.hpp); a yaw column is unwrapped (each step the short way round).
-void readSeriesLeader(const Reader& r, const YAML::Node& n, LeaderSpec& spec) {
+void readSeriesLeader(const Reader& r, const YAML::Node& n, LeaderSpec& spec, std::vector<Scenario::InputFile>& files) {
   const std::string path = "leader";
   r.checkMap(n, path, {"type", "file", "yaw"});
   spec.type = LeaderType::series;
   const YAML::Node file = r.required(n, path, "file");
   SeriesPath where;
-  SeriesTable tab = readSeriesTable(r, file, path, {{"t", "x", "y", "z"}, {"t", "x", "y", "z", "yaw"}}, where);
+  SeriesTable tab = readSeriesTable(r, file, path, {{"t", "x", "y", "z"}, {"t", "x", "y", "z", "yaw"}}, where, files);
   const int dims = static_cast<int>(tab.width());
   spec.series_yaw = dims == 4;
   if (spec.series_yaw && n["yaw"])
@@ -326,14 +328,65 @@ void readSeriesLeader(const Reader& r, const YAML::Node& n, LeaderSpec& spec) {
   spec.series_file = where.absolute;
 }
 
-LeaderSpec readLeader(const Reader& r, const YAML::Node& n) {
+/// The harmonic path's value and first three derivatives (the reference position, velocity,
+/// acceleration and jerk: sums of amplitude x angular_frequency^k), and with a heading yaw the
+/// products its rate and acceleration take of them, must be finite numbers: bounded on each axis
+/// by the sum of |amplitude| |angular_frequency|^k, with a factor 4 of room. A finite frequency
+/// such as 1e308 would otherwise give a non-finite reference at t = 0 (a "divergence", exit 3).
+/// Reported at the term whose |amplitude| |angular_frequency|^3 is the largest.
+void checkHarmonicDerivatives(const Reader& r, const YAML::Node& n, const HarmonicTrajectory<double>& h) {
+  const char* axes[3] = {"x", "y", "z"};
+  double bound[4] = {0, 0, 0, 0}, horizontal[4] = {0, 0, 0, 0};
+  double worst = -1;
+  int worst_axis = -1;
+  std::size_t worst_term = 0;
+  for (int k = 0; k < 3; ++k) {
+    double axis_bound[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < h.axis[k].size(); ++i) {
+      const HarmonicTerm<double>& t = h.axis[k][i];
+      const double a = std::abs(t.amplitude), w = std::abs(t.angular_frequency);
+      const double d[4] = {a, a * w, a * w * w, a * w * w * w};
+      for (int j = 0; j < 4; ++j) axis_bound[j] += d[j];
+      const double size = std::isfinite(d[3]) ? d[3] : std::numeric_limits<double>::infinity();
+      if (size > worst || worst_axis < 0) {
+        worst = size;
+        worst_axis = k;
+        worst_term = i;
+      }
+    }
+    for (int j = 0; j < 4; ++j) {
+      bound[j] = std::max(bound[j], axis_bound[j]);
+      if (k < 2) horizontal[j] = std::max(horizontal[j], axis_bound[j]);
+    }
+  }
+  if (worst_axis < 0) return;
+  bool finite = true;
+  for (int j = 0; j < 4; ++j) finite = finite && std::isfinite(4 * bound[j]);
+  if (finite && h.yaw.heading) {  // detail::headingFromMotion: q = |v|^2, n = v x a, n' = v x j, q' = 2 v.a, psi'' = (n' q - n q') / q^2
+    const double v = 2 * horizontal[1], a = 2 * horizontal[2], j = 2 * horizontal[3];
+    const double q = v * v;
+    finite = std::isfinite(q * q) && std::isfinite((v * j) * q) && std::isfinite((v * a) * (2 * v * a));
+  }
+  if (finite) return;
+  const std::string key = std::string("leader.") + axes[worst_axis] + "[" + std::to_string(worst_term) + "]";
+  const YAML::Node term = n[axes[worst_axis]][worst_term];
+  const HarmonicTerm<double>& t = h.axis[worst_axis][worst_term];
+  const bool frequency = std::abs(t.angular_frequency) > 1;
+  const YAML::Node at = frequency ? term["angular_frequency"] : term["amplitude"];
+  r.fail(at, key + (frequency ? ".angular_frequency" : ".amplitude") +
+                 ": expected a term whose path derivatives (amplitude x angular_frequency^k up to the jerk" +
+                 (h.yaw.heading ? ", and the heading yaw's rate and acceleration of them" : "") + ") are finite, got " +
+                 YamlReader::shortText(at.Scalar()));
+}
+
+LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario::InputFile>& files) {
   const std::string path = "leader";
   if (!n.IsMap()) r.fail(n, "leader: expected a mapping with a 'type'");
   LeaderSpec spec;
   const std::string type =
       r.choice(r.required(n, path, "type"), "leader.type", {"spiral", "harmonic", "waypoints", "hover", "series"});
   if (type == "series") {
-    readSeriesLeader(r, n, spec);
+    readSeriesLeader(r, n, spec, files);
   } else if (type == "spiral") {
     r.checkMap(n, path, {"type", "center", "radius", "period", "climb_rate", "phase", "yaw_offset"});
     spec.type = LeaderType::spiral;
@@ -367,6 +420,7 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n) {
     }
     h.yaw = readYaw(r, n["yaw"], "leader.yaw");
     spec.yaw = h.yaw;
+    checkHarmonicDerivatives(r, n, h);
   } else if (type == "waypoints") {
     r.checkMap(n, path, {"type", "points", "speed", "yaw", "turn_rate"});
     spec.type = LeaderType::waypoints;
@@ -449,7 +503,8 @@ std::vector<std::size_t> readUavs(const Reader& r, const YAML::Node& n, const st
 }
 
 /// `type: series` (series.hpp): the samples of `file` (t,x,y,z), their unit given by `kind`.
-WindComponent<double> readSeriesWind(const Reader& r, const YAML::Node& n, const std::string& path) {
+WindComponent<double> readSeriesWind(const Reader& r, const YAML::Node& n, const std::string& path,
+                                     std::vector<Scenario::InputFile>& files) {
   r.checkMap(n, path, {"type", "file", "kind", "scale", "time_offset", "interpolation", "outside", "uavs"});
   WindComponent<double> w;
   w.type = WindType::series;
@@ -469,7 +524,7 @@ WindComponent<double> readSeriesWind(const Reader& r, const YAML::Node& n, const
   }
   const YAML::Node file = r.required(n, path, "file");
   SeriesPath where;
-  const SeriesTable tab = readSeriesTable(r, file, path, {{"t", "x", "y", "z"}}, where);
+  const SeriesTable tab = readSeriesTable(r, file, path, {{"t", "x", "y", "z"}}, where, files);
   auto series = std::make_shared<Series3<double>>();
   series->t = tab.t;
   series->value.resize(tab.rows());
@@ -486,7 +541,8 @@ WindComponent<double> readSeriesWind(const Reader& r, const YAML::Node& n, const
   return w;
 }
 
-WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::string& path, const Scenario& s) {
+WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::string& path, const Scenario& s,
+                               std::vector<Scenario::InputFile>& files) {
   if (!n.IsMap()) r.fail(n, path + ": expected a mapping with a 'type'");
   const std::string type = r.choice(r.required(n, path, "type"), path + ".type",
                                     {"constant", "step", "rectangle", "one_minus_cosine", "sine", "dryden", "series"});
@@ -494,7 +550,7 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
   if (type == "dryden") {
     w = readDryden(r, n, path);
   } else if (type == "series") {
-    w = readSeriesWind(r, n, path);
+    w = readSeriesWind(r, n, path, files);
   } else {
     if (n["kind"]) w.kind = readKind(r, n["kind"], path + ".kind");
     if (type == "constant") {
@@ -774,8 +830,7 @@ void readDownwash(const Reader& r, const YAML::Node& n, Scenario& s) {
   if (!(p.wake_radius > 0 && p.wake_radius <= 100))  // the default, from vehicle.arm_length
     r.fail(n, path + ".wake_radius: its default vehicle.arm_length + rotor_radius = " + approx(p.wake_radius) +
                   " m is not in (0, 100] m; give plant.downwash.wake_radius");
-  if (!std::isfinite(p.diskArea()) || !std::isfinite(p.jetScale()) || !(p.jetScale() > 0))
-    r.fail(n, path + ": the disk area and the jet's scale are not finite positive numbers");
+  // What the model derives (disk area, jet scale) is checked by validateDownwash, at the key.
   s.has_downwash = true;
   s.downwash = p;
 }
@@ -819,6 +874,54 @@ YAML::Node nodeOf(const YAML::Node& root, const ParamError& e, bool& own) {
 /// command filter, the rotors' collective and yaw ratio, the Dryden filters, the drag's
 /// stability, the sensor delay, each controller's derived defaults): the functions a C++ or
 /// Python user's structs go through (formation/validate.hpp), reported at the key.
+}  // namespace
+
+ParamError validateScenarioParams(const Scenario& s) {
+  const double h = s.substep();
+  ParamError e;
+  if (!(e = validateStep(s.dt, s.plant.attitude_substeps)).ok()) return e;
+  if (!(e = validateVehicle(s.vehicle)).ok()) return e;
+  if (!(e = validatePlant(s.plant)).ok()) return e;
+  if (!(e = validateGround(s.ground)).ok()) return e;
+  if (!(e = validateWind(Wind<double>{s.wind}, h)).ok()) return e;
+  if (!(e = validateAirDrag(Wind<double>{s.wind}, s.plant)).ok()) return e;
+  if (!(e = validateSensors(s.sensors, h)).ok()) return e;
+  if (!(e = validateAttitudeGains(s.attitude_gains, h)).ok()) return e;
+  if (!(e = validateDragStability(s.vehicle, s.plant, h)).ok()) return e;
+  if (s.has_downwash && !(e = validateDownwash(s.downwash)).ok()) return e;
+  if (!(e = validatePositionGains(s.position_gains)).ok()) return e;
+  if (!(e = validateRbf(s.rbf)).ok()) return e;
+  if (!(e = validateRbfRobust(s.rbf_robust)).ok()) return e;
+  if (!(e = validateObserver(s.dob)).ok()) return e;
+  if (!(e = validateSmc(s.smc)).ok()) return e;
+  if (!(e = validateMpc(s.mpc)).ok()) return e;
+  // Each controller's model as the simulation builds it, its derived defaults filled in: every
+  // controller, not only the file's (--controllers may pick another).
+  forEachController<double>([&](auto tag) {
+    if (e.ok()) e = validateModel(uavModelFor<typename decltype(tag)::type>(s));
+  });
+  return e;
+}
+
+std::optional<StartContact> startTouchingBox(const Scenario& s) {
+  if (!s.scene_solid) return std::nullopt;
+  const double radius = s.vehicleRadius();
+  for (std::size_t i = 0; i < s.initial_positions.size(); ++i)
+    for (std::size_t k = 0; k < s.scene.size(); ++k) {
+      const SceneBox& b = s.scene[k];
+      const double c = sphereClearance(AxisBox<double>{b.min, b.max}, s.initial_positions[i], radius);
+      if (c <= 0) return StartContact{i, k, c};
+    }
+  return std::nullopt;
+}
+
+std::string startContactMessage(const Scenario& s, const StartContact& c) {
+  return "UAV " + std::to_string(c.uav + 1) + " starts touching the box " + s.scene[c.box].name + " (clearance " +
+         approx(c.clearance) + " m with vehicle.radius " + approx(s.vehicleRadius()) + " m) with scene.solid: true";
+}
+
+namespace {
+
 void validateLoaded(const Reader& r, const YAML::Node& root, const Scenario& s) {
   const auto check = [&](const ParamError& e) {
     if (e.ok()) return;
@@ -832,25 +935,7 @@ void validateLoaded(const Reader& r, const YAML::Node& root, const Scenario& s) 
     else got = std::isfinite(e.value) ? formatDouble(e.value) : approx(e.value);
     r.fail(at, std::string(key) + ": expected " + e.expected + ", got " + got);
   };
-  const double h = s.substep();
-  check(validateStep(s.dt, s.plant.attitude_substeps));
-  check(validateVehicle(s.vehicle));
-  check(validatePlant(s.plant));
-  check(validateGround(s.ground));
-  check(validateWind(Wind<double>{s.wind}, h));
-  check(validateSensors(s.sensors, h));
-  check(validateAttitudeGains(s.attitude_gains, h));
-  check(validateDragStability(s.vehicle, s.plant, h));
-  if (s.has_downwash) check(validateDownwash(s.downwash));
-  check(validatePositionGains(s.position_gains));
-  check(validateRbf(s.rbf));
-  check(validateRbfRobust(s.rbf_robust));
-  check(validateObserver(s.dob));
-  check(validateSmc(s.smc));
-  check(validateMpc(s.mpc));
-  // Each controller's model as the simulation builds it, its derived defaults filled in: every
-  // controller, not only the file's (--controllers may pick another).
-  forEachController<double>([&](auto tag) { check(validateModel(uavModelFor<typename decltype(tag)::type>(s))); });
+  check(validateScenarioParams(s));
 }
 
 // What needs the scene's boxes (vehicle.radius, safety.min_clearance) and, with scene.solid,
@@ -863,17 +948,10 @@ void readClearanceChecks(const Reader& r, const YAML::Node& root, const Scenario
       r.fail(safety["min_clearance"], "safety.min_clearance: has no effect without scene.boxes");
     return;
   }
-  if (!s.scene_solid) return;
-  const double radius = s.vehicleRadius();
-  const YAML::Node starts = root["formation"]["initial_positions"];
-  for (std::size_t i = 0; i < s.initial_positions.size(); ++i)
-    for (const SceneBox& b : s.scene) {
-      const double c = sphereClearance(AxisBox<double>{b.min, b.max}, s.initial_positions[i], radius);
-      if (c <= 0)
-        r.fail(starts[i], "formation.initial_positions[" + std::to_string(i) + "]: UAV " + std::to_string(i + 1) +
-                              " starts touching the box " + b.name + " (clearance " + approx(c) +
-                              " m with vehicle.radius " + approx(radius) + " m) with scene.solid: true");
-    }
+  if (const auto c = startTouchingBox(s)) {  // the batch's jittered starts go through it too
+    const YAML::Node starts = root["formation"]["initial_positions"];
+    r.fail(starts[c->uav], "formation.initial_positions[" + std::to_string(c->uav) + "]: " + startContactMessage(s, *c));
+  }
 }
 
 Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
@@ -961,7 +1039,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     }
   }
 
-  s.leader = readLeader(r, r.required(root, "", "leader"));
+  s.leader = readLeader(r, r.required(root, "", "leader"), s.input_files);
 
   const YAML::Node f = r.required(root, "", "formation");
   r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name"});
@@ -1021,8 +1099,10 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 
   if (const YAML::Node wind = root["wind"]) {
     if (!wind.IsSequence()) r.fail(wind, "wind: expected a list of components");
+    std::vector<Scenario::InputFile> files;
     for (std::size_t i = 0; i < wind.size(); ++i)
-      s.wind.push_back(readWind(r, wind[i], "wind[" + std::to_string(i) + "]", s));
+      s.wind.push_back(readWind(r, wind[i], "wind[" + std::to_string(i) + "]", s, files));
+    s.input_files.insert(s.input_files.end(), files.begin(), files.end());
     // Warn where the upward wind exceeds the weight: no positive thrust can hold the vehicle.
     const Wind<double> total{s.wind};
     const double weight = s.vehicle.mass * s.vehicle.gravity;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,14 @@ struct Scenario {
   SmcPositionController<double>::Params smc;
   MpcPositionController<double>::Params mpc;
 
+  /// Every file the scenario read besides itself (its series files), in reading order: the
+  /// absolute path and the FNV-1a 64 digest of the bytes read (fnv1a64Hex). A batch's identity
+  /// covers them, so that shards or a resume never mix runs of two versions of a file.
+  struct InputFile {
+    std::string path, digest;
+  };
+  std::vector<InputFile> input_files;
+
   int duration_line = 1, duration_column = 1;  ///< where `duration` is in the file (for budget messages)
 
   std::size_t uavCount() const { return offsets.size(); }
@@ -154,6 +163,24 @@ std::string scenarioToYaml(const Scenario& s);
 /// A library validation error (formation/validate.hpp) as `KEY: expected WHAT, got VALUE`,
 /// numbers in shortest round-trip form ("" when e.ok()).
 std::string paramErrorMessage(const ParamError& e);
+
+/// Every library check of a loaded scenario's parameters and what is derived from them
+/// (formation/validate.hpp: step, vehicle, plant, ground, wind, the wind's drag, sensors, gains,
+/// each controller's model), the first error or ok. The loader reports it at the key; whatever
+/// changes a scenario after loading (a batch's wind_scale or jitter) goes through the same list,
+/// so that a check added here holds for both.
+ParamError validateScenarioParams(const Scenario& s);
+
+/// A start touching a box (clearance <= 0) with scene.solid: UAV index, box index, clearance.
+struct StartContact {
+  std::size_t uav = 0, box = 0;
+  double clearance = 0;
+};
+/// The first such start (UAV by UAV, box by box), or none: the loader refuses it at
+/// formation.initial_positions, the batch a jittered start at monte_carlo.initial_position_jitter.
+std::optional<StartContact> startTouchingBox(const Scenario& s);
+/// "UAV 3 starts touching the box pillar (clearance -0.5 m with vehicle.radius 0.3 m) with scene.solid: true".
+std::string startContactMessage(const Scenario& s, const StartContact& c);
 
 /// Each controller's parameters from the scenario's gains (one overload per controller of the
 /// registry, include/formation/registry.hpp).

@@ -22,7 +22,14 @@ template <class Scalar> struct AxisBox {
 template <class Scalar> Scalar signedDistance(const AxisBox<Scalar>& box, const Vec3<Scalar>& p) {
   // Per axis: how far p lies beyond the box's slab on that axis (< 0: within the slab).
   const Vec3<Scalar> q = (box.min - p).cwiseMax(p - box.max);
-  const Scalar outside = q.cwiseMax(Scalar(0)).norm();
+  const Vec3<Scalar> o = q.cwiseMax(Scalar(0));
+  Scalar outside = o.norm();
+  // A distance beyond sqrt(max) ~ 1.3e154 overflows the sum of squares: scaled by its largest
+  // component instead (the same digits where the sum is finite: norm() is sqrt(squaredNorm())).
+  if (std::isinf(outside)) {
+    const Scalar m = o.maxCoeff();
+    outside = m * (o / m).norm();
+  }
   // Inside every slab (outside == 0): the least negative q is the nearest face. A distance
   // whose square underflows gives the largest q > 0 instead, so the sign is right either way.
   return outside > Scalar(0) ? outside : q.maxCoeff();

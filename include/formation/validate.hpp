@@ -145,6 +145,10 @@ template <class Scalar> ParamError validateVehicle(const QuadrotorParams<Scalar>
   FORMATION_CHECK_NUMBER("vehicle", "gravity", p.gravity, rules::positive, "a number > 0");
   FORMATION_CHECK_VEC("vehicle", "inertia", p.inertia, rules::positive, "3 numbers > 0");
   FORMATION_CHECK_NUMBER("vehicle", "arm_length", p.arm_length, rules::positive, "a number > 0");
+  // The rotors' mixer divides by 2 arm_length^2: it must not underflow to 0 (5e-324 m).
+  if (!rules::isPositive(static_cast<double>(2 * p.arm_length * p.arm_length)))
+    return detail::paramError("vehicle", "arm_length", "a number > 0 whose 2 arm_length^2 (the mixer divides by it) is > 0 and finite",
+                              static_cast<double>(p.arm_length));
   if (p.hasTiltLimit() || std::isnan(static_cast<double>(p.max_tilt)))
     FORMATION_CHECK_NUMBER("vehicle", "max_tilt", p.max_tilt, rules::tilt, "a number in (0, pi/2) rad (or infinity: none)");
   return {};
@@ -165,6 +169,9 @@ template <class Scalar> ParamError validateRotors(const RotorParams<Scalar>& r) 
                          "a number > 0 with torque_coefficient / thrust_coefficient finite and > 0");
   FORMATION_CHECK_NUMBER(s, "time_constant", r.time_constant, rules::nonnegative, "a number >= 0");
   FORMATION_CHECK_NUMBER("vehicle", "arm_length", r.arm_length, rules::positive, "a number > 0");
+  if (!rules::isPositive(static_cast<double>(2 * r.arm_length * r.arm_length)))
+    return detail::paramError("vehicle", "arm_length", "a number > 0 whose 2 arm_length^2 (the mixer divides by it) is > 0 and finite",
+                              static_cast<double>(r.arm_length));
   return {};
 }
 
@@ -413,8 +420,67 @@ template <class Scalar> ParamError validateWind(const Wind<Scalar>& w, NonDeduce
       return detail::paramError("wind", "angular_frequency", "a finite number", static_cast<double>(c.angular_frequency), false, index);
     if (!std::isfinite(static_cast<double>(c.phase)))
       return detail::paramError("wind", "phase", "a finite number", static_cast<double>(c.phase), false, index);
+    if (c.type == WindType::series && c.series) {
+      // The samples as the plant sees them, scale x value (x mass for kind acceleration), finite:
+      // the loader's rule, here so that a scale changed after loading (a batch's wind_scale, a
+      // C++ or Python user's struct) is held to it too. A gain <= 1 keeps finite samples finite.
+      const double gain = std::abs(static_cast<double>(c.scale)) *
+                          (c.kind == WindKind::acceleration ? std::abs(static_cast<double>(c.mass)) : 1.0);
+      const char* expected = "a scale whose scaled samples (scale x the largest sample, x mass for kind acceleration) are finite";
+      if (!std::isfinite(gain)) return detail::paramError("wind", "scale", expected, static_cast<double>(c.scale), false, index);
+      if (gain > 1) {
+        const double limit = std::numeric_limits<double>::max() / gain;
+        for (const auto& v : c.series->value)
+          for (int k = 0; k < 3; ++k)
+            if (!(std::abs(static_cast<double>(v[k])) <= limit))
+              return detail::paramError("wind", "scale", expected, static_cast<double>(c.scale), false, index);
+      }
+    }
   }
   return {};
+}
+
+/// The drag force of the air-velocity components (`kind: velocity`), plant.drag x the largest air
+/// speed they can sum to (each component's largest |amplitude| or scale x its largest sample),
+/// finite with a factor 2 of room for the vehicle's own speed: a finite 1e308 m/s series through a
+/// drag of 2 N s/m is an infinite force at t = 0. Reported at the component that adds the most.
+template <class Scalar> ParamError validateAirDrag(const Wind<Scalar>& w, const PlantOptions<Scalar>& p) {
+  if (!p.drag.any()) return {};
+  double air = 0, most = -1;
+  int worst = -1;
+  bool worst_series = false;
+  for (std::size_t i = 0; i < w.components.size(); ++i) {
+    const WindComponent<Scalar>& c = w.components[i];
+    if (c.kind != WindKind::velocity || c.type == WindType::dryden) continue;
+    double speed = 0;
+    if (c.type == WindType::series) {
+      if (!c.series) continue;
+      for (const auto& v : c.series->value)
+        for (int k = 0; k < 3; ++k) speed = std::max(speed, std::abs(static_cast<double>(v[k])));
+      speed *= std::abs(static_cast<double>(c.scale));
+    } else {
+      for (int k = 0; k < 3; ++k) speed = std::max(speed, std::abs(static_cast<double>(c.amplitude[k])));
+    }
+    air += speed;
+    if (speed > most || std::isnan(speed)) {
+      most = speed;
+      worst = static_cast<int>(i);
+      worst_series = c.type == WindType::series;
+    }
+  }
+  if (worst < 0) return {};
+  double drag = 0;
+  for (int k = 0; k < 3; ++k) drag = std::max(drag, std::abs(static_cast<double>(p.drag[k])));
+  if (std::isfinite(2 * drag * air)) return {};
+  const WindComponent<Scalar>& c = w.components[static_cast<std::size_t>(worst)];
+  if (worst_series)
+    return detail::paramError("wind", "scale",
+                              "a scale whose air velocity (scale x the largest sample) times plant.drag is a finite force",
+                              static_cast<double>(c.scale), false, worst);
+  double a = 0;
+  for (int k = 0; k < 3; ++k) a = std::max(a, std::abs(static_cast<double>(c.amplitude[k])));
+  return detail::paramError("wind", "amplitude", "an air velocity whose force through plant.drag (drag x speed) is finite",
+                            a, false, worst);
 }
 
 /// The drag's decay rate drag / true mass at the substep h must stay inside the integrator's
@@ -480,6 +546,7 @@ template <class Controller> ParamError validateModel(const UavModel<Controller>&
   FORMATION_CHECK_OK(validatePlant(m.plant));
   FORMATION_CHECK_OK(validateGround(m.ground));
   FORMATION_CHECK_OK(validateWind(m.air, h));
+  FORMATION_CHECK_OK(validateAirDrag(m.air, m.plant));
   FORMATION_CHECK_OK(validateSensors(m.sensors, h));
   FORMATION_CHECK_OK(validateAttitudeGains(m.attitude, h));
   FORMATION_CHECK_OK(validateDragStability(m.vehicle, m.plant, h));
@@ -506,6 +573,27 @@ template <class Scalar> ParamError validateDownwash(const DownwashParams<Scalar>
   FORMATION_CHECK_NUMBER(s, "wake_radius", p.wake_radius, rules::isWakeRadius, "a number in (0, 100] m");
   FORMATION_CHECK_NUMBER(s, "thrust_loss", p.thrust_loss, rules::isThrustLoss, "a number in (0, 1]");
   FORMATION_CHECK_NUMBER(s, "range", p.range, rules::isWakeRange, "a number in (0, 1e6] m");
+  // What the model derives from them must not underflow to 0 (nor overflow): the disk area
+  // 4 pi R^2, 2 rho A (the induced velocity divides by it) and the jet scale B S sqrt(2 A / pi).
+  // Each is reported at the parameter that took it out of range, with its value.
+  const double R = static_cast<double>(p.rotor_radius), rho = static_cast<double>(p.air_density);
+  const double area = static_cast<double>(p.diskArea());
+  if (!rules::isPositive(area))
+    return detail::paramError(s, "rotor_radius", "a number in (0, 10] m whose disk area 4 pi rotor_radius^2 is > 0", R);
+  if (!rules::isPositive(static_cast<double>(Scalar(2) * p.air_density * p.diskArea()))) {
+    if (std::abs(std::log(rho)) >= std::abs(std::log(area)))
+      return detail::paramError(s, "air_density",
+                                "a number in (0, 100] kg/m^3 whose 2 air_density x disk area (the induced velocity divides by it) is > 0",
+                                rho);
+    return detail::paramError(s, "rotor_radius",
+                              "a number in (0, 10] m whose 2 air_density x disk area (the induced velocity divides by it) is > 0", R);
+  }
+  if (!rules::isPositive(static_cast<double>(p.jetScale()))) {
+    const double B = static_cast<double>(p.decay), S = static_cast<double>(p.spread);
+    if (B <= S)
+      return detail::paramError(s, "decay", "a number in (0, 100] whose jet scale decay x spread x sqrt(2 disk area / pi) is > 0", B);
+    return detail::paramError(s, "spread", "a number in (0, 10] whose jet scale decay x spread x sqrt(2 disk area / pi) is > 0", S);
+  }
   return {};
 }
 
