@@ -50,6 +50,9 @@
 #   merge_fields  a shard's runs.csv with a field changed (a non-number, a renamed controller, a
 #               negative RMSE, a draw that is not a number): exit 2 naming runs.csv, the row's line
 #               and the field's column, nothing written; the unchanged shards merge
+#   series_identity  the batch's identity covers a series file's bytes: shards of two versions
+#               of the file are refused by merge, a resume after it changed is refused (exit 2);
+#               the shards of one version merge into the single-machine run
 #   jitter_ground  initial-position jitter on a plant.ground base: a warning says starts below
 #               the ground are put on it; every run's scenario.yaml loads, no start below z = 0
 set -euo pipefail
@@ -470,6 +473,39 @@ case "$case_name" in
     corrupt 3 rmse -5 "s1/runs\.csv:4:$(start 3 rmse): error: row of run 0, column 'rmse': expected a number >= 0 or nothing, got '-5'"
     corrupt 5 gains.rbf.eta nan "s1/runs\.csv:6:$(start 5 gains.rbf.eta): error: row of run 2, column 'gains.rbf.eta': expected a finite number"
     corrupt 6 uav 7 "s1/runs\.csv:7:$(start 6 uav): error: row of run 2, column 'uav': expected UAV"
+    ;;
+
+  series_identity)
+    # The batch's identity covers the bytes of the series files its scenario reads: shards run
+    # on two versions of the file do not merge, and a resume after the file changed reuses none
+    # of the old records (each exit 2 naming the hash; nothing written).
+    cp "$here/series_wind_scenario.yaml" "$work/base.yaml"
+    printf 'name: mix\nscenario: base.yaml\nmonte_carlo:\n  runs: 6\n  wind_scale: {uniform: [0.005, 0.015]}\n' > "$work/b.yaml"
+    printf 't,x,y,z\n0,0.1,0.2,0.3\n1,0.2,0.1,0\n2,0,0,0\n' > "$work/series_wind.csv"
+    "$bin" batch "$work/b.yaml" --out "$work/old" --quiet
+    "$bin" batch "$work/b.yaml" --out "$work/s1" --shard 1/2 --quiet
+    printf 't,x,y,z\n0,3,2,1\n1,2,1,0\n2,0,0,0\n' > "$work/series_wind.csv"  # the file is replaced
+    "$bin" batch "$work/b.yaml" --out "$work/s2" --shard 2/2 --quiet
+    set +e
+    "$bin" merge "$work/s1" "$work/s2" --out "$work/merged" --quiet 2> "$work/err.txt"
+    status=$?
+    set -e
+    [ $status -eq 2 ] || { cat "$work/err.txt" >&2; fail "merge of shards of two versions of the series file: exit $status, expected 2"; }
+    one_error_line "$work/err.txt" "^$work/s2/shard.yaml:1:1: error: batch_hash '[0-9a-f]{16}' differs from $work/s1/shard.yaml"
+    [ ! -e "$work/merged" ] || fail "the refused merge wrote $work/merged"
+    # The same file again: the shards of one version merge into the single-machine run.
+    "$bin" batch "$work/b.yaml" --out "$work/s1_new" --shard 1/2 --quiet
+    "$bin" batch "$work/b.yaml" --out "$work/new" --quiet
+    "$bin" merge "$work/s1_new" "$work/s2" --out "$work/merged" --quiet
+    same_results "$work/merged" "$work/new"
+    # Resume: a folder of the old file's runs, one record removed, run on the new file.
+    rm "$work/old/.partial/1.csv"
+    set +e
+    "$bin" batch "$work/b.yaml" --out "$work/old" --quiet 2> "$work/err.txt"
+    status=$?
+    set -e
+    [ $status -eq 2 ] || { cat "$work/err.txt" >&2; fail "resume on a changed series file: exit $status, expected 2"; }
+    one_error_line "$work/err.txt" "^$work/old/.partial/batch.hash:1:1: error: the folder .* holds finished runs of another batch"
     ;;
 
   jitter_ground)

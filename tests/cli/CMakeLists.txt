@@ -126,6 +126,11 @@ foreach(f ${CLI_HOSTILE})
   stem(n ${f})
   hostile_test(${n} file ${f})
 endforeach()
+# The loader under hostile series files and values: a 64 MiB line of commas, memory exhausted
+# while loading (exit 1, "out of memory"), a NUL byte in a quoted value.
+foreach(kind series_comma_line load_out_of_memory nul_in_value)
+  hostile_test(${kind} ${kind})
+endforeach()
 foreach(kind long_name long_batch_name long_grid_key dev_zero fifo huge_file base_dev_zero base_fifo base_huge
              batch_file_fifo grid_1e6 long_name_no_out long_out integer_keys grid_large_base batch_1e8_draws)
   hostile_test(${kind} ${kind})

@@ -80,6 +80,30 @@ case "$CASE" in
     # An explicit key ('? KEY'): an implicit one is limited to 1024 characters by YAML itself.
     printf 'name: g\nscenario: %s\ngrid:\n  ? %s.x y\n  : [1, 2]\n' "$TINY" "$(long_word 30000 c)" >"$WORK/in/b.yaml"
     refused "$WORK/in/b.yaml" 4:5 "is not a dotted scenario key" batch "$WORK/in/b.yaml" ;;
+  series_comma_line)  # a series file of one 64 MiB line of commas: counted, not split into 67 million fields
+    printf 'name: commas\nduration: 2.0\nsettle_time: 0.5\ndt: 0.01\nleader: {type: hover, position: [0, 0, 5], yaw: 0}\nformation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 5]]}\ncontrollers: [bsmc]\nwind:\n  - {type: series, file: w.csv, kind: force}\n' >"$WORK/in/s.yaml"
+    { printf 't,x,y,z\n0,0,0,0\n'; head -c $((64 * 1024 * 1024 - 100)) /dev/zero | tr '\0' ','; echo; } >"$WORK/in/w.csv"
+    refused "$WORK/in/w.csv" 3:5 "wind[0]: expected 4 values (t,x,y,z), got 67108765" "$WORK/in/s.yaml"
+    # The header line too: at most one field more than the widest header is kept.
+    { head -c $((64 * 1024 * 1024 - 100)) /dev/zero | tr '\0' ','; echo; echo 0,0,0,0; } >"$WORK/in/w.csv"
+    refused "$WORK/in/w.csv" 1:1 "wind[0]: expected the header t,x,y,z, got ',,,,,," "$WORK/in/s.yaml" ;;
+  load_out_of_memory)  # memory exhausted while loading (a valid 1,000,000-row series under a 60 MB cap): exit 1, one line
+    printf 'name: big\nduration: 2.0\nsettle_time: 0.5\ndt: 0.01\nleader: {type: hover, position: [0, 0, 5], yaw: 0}\nformation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 5]]}\ncontrollers: [bsmc]\nwind:\n  - {type: series, file: w.csv, kind: force}\n' >"$WORK/in/s.yaml"
+    awk 'BEGIN { print "t,x,y,z"; for (i = 0; i < 1000000; ++i) printf "%d.%03d,0,0,0\n", i / 1000, i % 1000 }' >"$WORK/in/w.csv"
+    (cd "$WORK/cwd" && timeout -s KILL "$TIME_LIMIT" prlimit --as=60000000 -- "$SIM" "$WORK/in/s.yaml" --out o --quiet) \
+      >"$WORK/stdout" 2>"$WORK/stderr"
+    rc=$?
+    [[ $rc -ne 134 ]] || fail "aborted (exit 134): std::bad_alloc while loading reached std::terminate"
+    [[ $rc -eq 1 ]] || fail "exit status $rc, expected 1"
+    [[ $(cat "$WORK/stderr") == "formation_sim: error: out of memory" ]] || fail "stderr is not the one out-of-memory line: $(head -c 300 "$WORK/stderr")"
+    [[ -z $(cd "$WORK/cwd" && find . -mindepth 1 | head -n 3) ]] || fail "files were written" ;;
+  nul_in_value)  # a NUL byte in a quoted value is escaped as \x00: the message is not cut there
+    printf 'name: nul\nduration: 2.0\nsettle_time: 0.5\ndt: 0.01\nleader: {type: hover, position: [0, 0, 5], yaw: 0}\nformation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 5]]}\ncontrollers: [bsmc]\nwind:\n  - {type: series, file: w.csv, kind: force}\n' >"$WORK/in/s.yaml"
+    printf 't,x,y,z\n0,1\0,2,3\n1,2,3,4\n' >"$WORK/in/w.csv"
+    refused "$WORK/in/w.csv" 2:3 "wind[0]: column x: expected a number, got '1\\x00'" "$WORK/in/s.yaml"
+    [[ $(cat "$WORK/stderr") == *"got '1\\x00'" ]] || fail "the message does not end with the quoted value: $(cat -A "$WORK/stderr")"
+    sed '1s/.*/name: "a\\0b\\x07c"/; /^wind:/,$d' "$WORK/in/s.yaml" >"$WORK/in/n.yaml"
+    refused "$WORK/in/n.yaml" 1:7 "name: expected letters, digits, '_' or '-' only, got 'a\\x00b\\x07c'" "$WORK/in/n.yaml" ;;
   dev_zero)  # row 7: endless devices, FIFOs and huge files, as a scenario and as a base scenario
     refused /dev/zero 1:1 "not a regular file" /dev/zero ;;
   fifo)
