@@ -7,7 +7,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "FORMATION_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
 endif()
-foreach(target fuzz_scenario fuzz_batch fuzz_merge)
+foreach(target fuzz_scenario fuzz_batch fuzz_merge fuzz_series)
   add_executable(${target} ${target}.cpp)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${target} PRIVATE formation_sim_core)

@@ -7,9 +7,9 @@
 #   --seconds N   per target (default 60)
 #   --jobs J      build jobs (default 2)
 #   --one-by-one  run the targets one after the other (default: all at once, sharing the
-#                 cores: three targets on two cores take N seconds in all)
+#                 cores: four targets on two cores take N seconds in all)
 #   --build DIR   the fuzzing build folder (default build-fuzz/ at the repository root)
-#   TARGET        scenario, batch and/or merge (default: all three)
+#   TARGET        scenario, batch, merge and/or series (default: all four)
 #
 # Exit 0 when no target found anything; 1 on a crash, a sanitizer report, a timeout (an input
 # taking more than 10 s) or an input using more than 2048 MB (libFuzzer's -rss_limit_mb). The
@@ -25,11 +25,11 @@ while [ $# -gt 0 ]; do
     --build) build="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --one-by-one) together=0; shift ;;
-    scenario | batch | merge) targets+=("$1"); shift ;;
+    scenario | batch | merge | series) targets+=("$1"); shift ;;
     *) echo "run_fuzz.sh: unknown argument '$1' (see the header of fuzz/run_fuzz.sh)" >&2; exit 2 ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(scenario batch merge)
+[ ${#targets[@]} -gt 0 ] || targets=(scenario batch merge series)
 case "$seconds" in '' | *[!0-9]*) echo "run_fuzz.sh: --seconds: expected a whole number, got '$seconds'" >&2; exit 2 ;; esac
 case "$jobs" in '' | 0 | *[!0-9]*) echo "run_fuzz.sh: --jobs: expected a positive whole number, got '$jobs'" >&2; exit 2 ;; esac
 clang=$(command -v clang++-14 || command -v clang++ || true)
