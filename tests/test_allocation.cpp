@@ -2,11 +2,13 @@
 // malloc (checked with EIGEN_RUNTIME_NO_MALLOC, defined for the test program).
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
 #include <formation/formation.hpp>
+#include <formation/safety_filter.hpp>
 
 #include "all_features.hpp"
 
@@ -130,6 +132,51 @@ TEST_CASE("the allocation counter does count", "[allocation]") {
   delete p;
   delete[] q;
   CHECK(g_allocations.load() >= 3);
+}
+
+// The safety filter (safety_filter.hpp): one call per vehicle with 8 neighbours and 6 boxes
+// within the horizon, in double and float, feasible and infeasible.
+template <class S> long safetyFilterAllocations() {
+  using Vs = Vec3<S>;
+  SafetyModel<S> model;
+  model.tie_break_angle = S(0.05);
+  SafetyData<S, 32> data;
+  std::array<SafetyAgent<S>, 8> neighbours;
+  for (int j = 0; j < 8; ++j) {
+    neighbours[j].position = Vs(S(1.5) * std::cos(S(0.8) * S(j)), S(1.5) * std::sin(S(0.8) * S(j)), S(0.1) * S(j));
+    neighbours[j].velocity = Vs(S(-0.5), S(0.2), S(0));
+  }
+  std::array<AxisBox<S>, 6> boxes;
+  for (int k = 0; k < 6; ++k) {
+    boxes[k].min = Vs(S(1) + S(k), S(-2), S(-1));
+    boxes[k].max = Vs(S(1.5) + S(k), S(-1), S(3));
+  }
+  SafetyAgent<S> self;
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  long infeasible = 0;
+  for (int step = 0; step < 1000; ++step) {
+    self.velocity = Vs(S(2) * std::sin(S(0.01) * S(step)), S(1), S(0));
+    // every other step two neighbours already too close on either side: no command is safe
+    const S squeeze = step % 2 == 0 ? S(0.2) : S(1.5);
+    neighbours[0].position = Vs(squeeze, S(0), S(0));
+    neighbours[1].position = Vs(-squeeze, S(0), S(0));
+    const auto r = safetyFilter(model, data, self, ConstSpan<SafetyAgent<S>>(neighbours),
+                                ConstSpan<AxisBox<S>>(boxes), Vs(S(6), S(-3), S(1)));
+    infeasible += r.infeasible;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  g_counting = false;
+  CHECK(data.calls == 1000);
+  CHECK(data.active_calls > 0);
+  CHECK(infeasible > 100);  // the least-violating path (bisection) is exercised too
+  return g_allocations.load();
+}
+
+TEST_CASE("the safety filter allocates nothing per call, double and float", "[allocation][safety]") {
+  CHECK(safetyFilterAllocations<double>() == 0);
+  CHECK(safetyFilterAllocations<float>() == 0);
 }
 
 TEST_CASE("a formation schedule and the ground allocate nothing per step", "[allocation][schedule][ground]") {
