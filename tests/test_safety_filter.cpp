@@ -57,7 +57,8 @@ template <class S> struct Fleet {
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j)
         min_distance = std::min(min_distance, (agents[i].position - agents[j].position).norm());
-      for (const auto& b : boxes) min_box_clearance = std::min(min_box_clearance, signedDistance(b, agents[i].position));
+      for (const auto& b : boxes)
+        min_box_clearance = std::min(min_box_clearance, signedDistance(b, agents[i].position));
     }
   }
   // Runs until every vehicle is within `tol` of its goal (returns the time) or t_end (returns -1).

@@ -65,16 +65,17 @@
 /// In a head-on encounter U_nom is anti-parallel to the pairwise row's normal, the projection has
 /// no lateral component, and two (or more, symmetrically placed) vehicles brake to a standstill
 /// facing each other: a deadlock. With `tie_break_angle` = theta != 0, each pairwise row's normal
-/// a is rotated by theta about the vertical axis (z) before it enters the QP (b unchanged):
-/// a_rot = Rz(theta) a, and b is lowered by |a_rot - a| sqrt(2) max_acceleration, so that
-/// a_rot' U <= b implies a' U <= b for every U of the acceleration box ((a_rot - a) is horizontal
-/// and |U_h| <= sqrt(2) max_acceleration): the barrier's condition still holds, at the price of
-/// a slightly larger standstill distance. The rotation has the same sense for every vehicle, so the two rows of a
-/// pair stay opposite (Rz(theta)(-a) = -Rz(theta) a): each vehicle is pushed to its own side
-/// (theta > 0: counter-clockwise seen from above, so each vehicle steers to its right) and the
-/// pair passes; the rule depends on nothing but the geometry, so it is deterministic and the same
-/// on every vehicle. theta = 0 (the default) leaves the rows unrotated; small angles (a few
-/// degrees: the tests use 0.05 rad) suffice. Boxes are not rotated.
+/// a is rotated by theta about the vertical axis (z) before it enters the QP, a_rot = Rz(theta) a,
+/// and b is lowered to b_rot = b - |a_rot - a| sqrt(2) max_acceleration, so that
+/// a_rot' U <= b_rot implies a' U <= b for every U of the acceleration box ((a_rot - a) is
+/// horizontal and |U_h| <= sqrt(2) max_acceleration): the barrier's condition still holds, at the
+/// price of a slightly larger standstill distance. The rotation has the same sense for every
+/// vehicle, so the two rows of a pair stay opposite (Rz(theta)(-a) = -Rz(theta) a): each
+/// vehicle is pushed to its own side (theta > 0: counter-clockwise seen from above, so each
+/// vehicle steers to its right) and the pair passes; the rule depends on nothing but the
+/// geometry, so it is deterministic and the same on every vehicle. theta = 0 (the default)
+/// leaves the rows unrotated; small angles (a few degrees: the tests use 0.05 rad) suffice.
+/// Boxes are not rotated.
 ///
 /// ## Memory
 /// SafetyData holds the QP's fixed-size workspace; neighbours and boxes are passed as
