@@ -65,9 +65,11 @@ struct WakeWind {
 // state and realised thrust (DownwashField), then each UAV is advanced under it: the field does
 // not depend on the order of the updates. A UAV whose run stops (diverged) leaves the field.
 // UAV i's run goes to runs[i]; its samples are kept when keep[i], or sent to sinks[i] when set.
+// `stop` (RunOptions::stop), when set and true, ends the flight at the next step: one job holds
+// every UAV of a controller for the whole duration, so it is checked per step, not per job.
 template <class C>
 void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::vector<SampleSink*>& sinks,
-                 UavRun* runs) {
+                 UavRun* runs, const std::atomic<bool>* stop) {
   const UavModel<C> model = uavModelFor<C>(s);
   const ControllerModel<C> cm = controllerModel(model);  // the same for every UAV (the air is the vehicle's)
   const LeaderTrajectory<double> leader = s.leader.build();
@@ -107,6 +109,7 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
   DownwashField<double> field(n);
   const long steps = s.steps(), stride = s.outputStride();
   for (long k = 0; k < steps; ++k) {
+    if (stop && stop->load(std::memory_order_relaxed)) break;
     const double t = static_cast<double>(k) * s.dt;
     bool any = false;
     // The position loop of every UAV still flying.
@@ -195,9 +198,9 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
 namespace {
 // Every UAV of `controller` flown together (plant.downwash); see flyTogether.
 void dispatchTogether(const Scenario& s, const std::string& controller, const std::vector<char>& keep,
-                      const std::vector<SampleSink*>& sinks, UavRun* runs) {
+                      const std::vector<SampleSink*>& sinks, UavRun* runs, const std::atomic<bool>* stop = nullptr) {
   const bool known = visitController<double>(controller.c_str(), [&](auto tag) {
-    flyTogether<typename decltype(tag)::type>(s, keep, sinks, runs);
+    flyTogether<typename decltype(tag)::type>(s, keep, sinks, runs, stop);
   });
   if (!known) throw std::invalid_argument("unknown controller '" + controller + "'");
 }
@@ -250,7 +253,7 @@ void runTogether(const Scenario& s, const RunOptions& options, std::size_t c, Ua
       owned.push_back(options.sink_for(c * n_uav + i));
       sinks[i] = owned.back().get();
     }
-  dispatchTogether(s, s.controllers[c], keep, sinks, runs);
+  dispatchTogether(s, s.controllers[c], keep, sinks, runs, options.stop);
   for (std::size_t i = 0; i < n_uav && options.sink_for; ++i) sinks[i]->end(runs[i]);
 }
 }  // namespace

@@ -21,6 +21,8 @@ struct RunOptions {
   unsigned threads = 0;  ///< 0: all cores
   /// When set and it becomes true (from another thread, e.g. on Ctrl-C in the Python module),
   /// no further (controller, UAV) run starts; the runs under way finish and the result is partial.
+  /// With plant.downwash (one job flies every UAV of a controller together) the job under way
+  /// also ends at its next step.
   const std::atomic<bool>* stop = nullptr;
   /// Streaming: when set, job j (controller j / UAVs, UAV j % UAVs) sends its samples to
   /// `sink_for(j)` (called on the job's thread) instead of keeping them (keep_traces is ignored).

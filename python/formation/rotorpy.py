@@ -79,6 +79,22 @@ def hummingbird_params():
 
 # ---- quad_params -> our controller's nominal model ---------------------------------------------
 
+def _param(quad_params, key, default=None):
+    """quad_params[key] (or `default` when absent and a default is given) as a finite float;
+    ValueError naming the key otherwise (a NaN would pass every check written as a comparison)."""
+    if key not in quad_params and default is not None:
+        return float(default)
+    try:
+        x = float(quad_params[key])
+    except KeyError:
+        raise ValueError("formation.rotorpy: quad_params has no %r" % key) from None
+    except (TypeError, ValueError):
+        raise ValueError("formation.rotorpy: quad_params[%r] must be a number, got %r" % (key, quad_params[key])) from None
+    if not _math.isfinite(x):
+        raise ValueError("formation.rotorpy: quad_params[%r] must be a finite number, got %r" % (key, quad_params[key]))
+    return x
+
+
 def _rotor_geometry(quad_params):
     """(configuration, arm length [m]) of RotorPy's rotor_pos: 4 rotors at one distance, on the
     axes (plus) or at 45 degrees to them (x)."""
@@ -87,8 +103,11 @@ def _rotor_geometry(quad_params):
     pos = [_np.asarray(p, dtype=float) for p in quad_params["rotor_pos"].values()]
     if len(pos) != 4:
         raise ValueError("formation.rotorpy: quad_params['rotor_pos'] has %d rotors, not 4" % len(pos))
+    if not all(p.shape == (3,) and _np.isfinite(p).all() for p in pos):
+        raise ValueError("formation.rotorpy: quad_params['rotor_pos'] must hold 4 positions of 3 finite numbers, got %r"
+                         % (quad_params["rotor_pos"],))
     arms = [float(_np.hypot(p[0], p[1])) for p in pos]
-    arm = float(quad_params.get("arm_length", sum(arms) / 4))
+    arm = _param(quad_params, "arm_length", sum(arms) / 4)
     if not (arm > 0) or max(abs(a - arms[0]) for a in arms) > 1e-6 * arms[0]:
         raise ValueError("formation.rotorpy: the rotors of quad_params['rotor_pos'] are not at one distance "
                          "from the centre (%s m)" % arms)
@@ -114,19 +133,22 @@ def controller_scenario_yaml(quad_params, name, position_rate=100, sim_rate=None
     if not (position_rate > 0 and _math.isfinite(position_rate)):
         raise ValueError("formation.rotorpy: position_rate must be a positive number of Hz, got %r" % position_rate)
     substeps = sim_rate / position_rate
-    if not (sim_rate > 0) or abs(substeps - round(substeps)) > 1e-9 * substeps or round(substeps) < 1:
+    if not (sim_rate > 0 and _math.isfinite(sim_rate)) or abs(substeps - round(substeps)) > 1e-9 * substeps or round(substeps) < 1:
         raise ValueError("formation.rotorpy: sim_rate (%g Hz) must be a whole multiple of position_rate (%g Hz)"
                          % (sim_rate, position_rate))
     configuration, arm = _rotor_geometry(quad_params)
-    k_eta, k_m = float(quad_params["k_eta"]), float(quad_params["k_m"])
-    w_min, w_max = float(quad_params["rotor_speed_min"]), float(quad_params["rotor_speed_max"])
+    k_eta, k_m = _param(quad_params, "k_eta"), _param(quad_params, "k_m")
+    w_min, w_max = _param(quad_params, "rotor_speed_min"), _param(quad_params, "rotor_speed_max")
+    mass = _param(quad_params, "mass")
+    inertia = [_param(quad_params, k) for k in ("Ixx", "Iyy", "Izz")]
+    tau_m = _param(quad_params, "tau_m", 0.0)
     for key in ("Ixy", "Ixz", "Iyz"):
-        if abs(float(quad_params.get(key, 0.0))) > 0:
+        if _param(quad_params, key, 0.0) != 0:
             raise ValueError("formation.rotorpy: our controllers take a diagonal inertia; quad_params['%s'] is %g"
                              % (key, quad_params[key]))
     plant = {"attitude_coupling": "actual", "rotational": "rigid_body",
              "rotors": {"configuration": configuration, "thrust_coefficient": k_eta, "torque_coefficient": k_m,
-                        "max_speed": w_max, "time_constant": float(quad_params.get("tau_m", 0.0))}}
+                        "max_speed": w_max, "time_constant": tau_m}}
     if w_min > 0:
         plant["thrust_limits"] = [4 * k_eta * w_min ** 2, 4 * k_eta * w_max ** 2]
     dt = 1.0 / position_rate
@@ -136,8 +158,8 @@ def controller_scenario_yaml(quad_params, name, position_rate=100, sim_rate=None
         "duration": dt, "dt": dt, "attitude_substeps": int(round(substeps)), "seed": 1, "settle_time": 0.0,
         "controllers": [name],
         "gains": {"attitude": {"design": "robust"}},
-        "vehicle": {"mass": float(quad_params["mass"]), "gravity": 9.81,
-                    "inertia": [float(quad_params["Ixx"]), float(quad_params["Iyy"]), float(quad_params["Izz"])],
+        "vehicle": {"mass": mass, "gravity": 9.81,
+                    "inertia": inertia,
                     "arm_length": arm, "max_tilt": _math.pi / 4},
         "plant": plant,
         "leader": {"type": "hover", "position": [0.0, 0.0, 0.0], "yaw": 0.0},
@@ -165,11 +187,16 @@ class Controller:
     rotor_pos, k_eta, k_m, rotor_speed_min/max, tau_m), and `keys` ({dotted key: value}) changes
     that scenario (gains, e.g. {"gains.attitude.design": "paper"}).
 
-    update(t, state, flat_output) is called at RotorPy's sim rate, `sim_rate` Hz (None:
-    position_rate), a whole multiple of `position_rate`: the position loop (positionControl) runs
-    at every sim_rate/position_rate-th call, the attitude loop (attitudeControl) at every call.
-    Both loops are discretised for these rates, so update() refuses calls at another spacing
-    (ValueError naming sim_rate). The realised thrust k_eta * sum(rotor_speeds^2) of RotorPy's
+    update(t, state, flat_output) is called at RotorPy's sim rate, `sim_rate` Hz, a whole multiple
+    of `position_rate`: the position loop (positionControl) runs at every sim_rate/position_rate-th
+    call, the attitude loop (attitudeControl) at every call. With sim_rate None (the default) the
+    rate is inferred from the spacing of the first two calls (RotorPy's t_step): the first call is
+    answered with the attitude loop at position_rate, then the controller is built again for the
+    inferred rate and the first call replayed on it, so that from the second call on it is the
+    controller built with that sim_rate (sim_rate_inferred is True until then). Both loops are
+    discretised for these rates, so update() refuses calls at another spacing, a spacing that is
+    not 1 / (k position_rate) at the second call, and a t that is not finite (ValueError naming
+    sim_rate, or t). Every number of quad_params it uses must be finite (ValueError naming it). The realised thrust k_eta * sum(rotor_speeds^2) of RotorPy's
     state goes to the estimator (set_applied_thrust) when the state has rotor_speeds.
 
     Returns RotorPy's control dict: cmd_thrust [N] and cmd_moment [N m] (what cmd_ctbm flies),
@@ -183,56 +210,88 @@ class Controller:
         if name not in _core.known_controllers():
             raise ValueError("formation.rotorpy.Controller: unknown controller %r (known: %s)"
                              % (name, ", ".join(_core.known_controllers())))
-        text = controller_scenario_yaml(quad_params, name, position_rate, sim_rate)
-        self.scenario = _core.scenario_from_yaml(text, "<formation.rotorpy: %s>" % name)
-        for k, v in (keys or {}).items():
-            self.scenario[k] = v
-        self.formation = _core.Controller(self.scenario, name)
         self.name = name
         self.position_rate = float(position_rate)
-        self.sim_rate = self.position_rate if sim_rate is None else float(sim_rate)
-        self.h = self.formation.h
-        self._n = self.formation.attitude_substeps
-        self._k_eta = float(quad_params["k_eta"])
-        self._gravity = float(self.scenario["vehicle.gravity"])
+        self._quad_params = quad_params
+        self._keys = dict(keys or {})
+        self._k_eta = _param(quad_params, "k_eta")
         self._to_rotors = _np.linalg.inv(_allocation(quad_params))
         self._calls = 0
         self._last_t = None
         self._setpoint = None
+        self._first = None  # the first call's inputs, replayed once the rate is inferred
+        self.sim_rate_inferred = sim_rate is None
+        self._build(self.position_rate if sim_rate is None else sim_rate)
+
+    def _build(self, sim_rate):
+        text = controller_scenario_yaml(self._quad_params, self.name, self.position_rate, sim_rate)
+        self.scenario = _core.scenario_from_yaml(text, "<formation.rotorpy: %s>" % self.name)
+        for k, v in self._keys.items():
+            self.scenario[k] = v
+        self.formation = _core.Controller(self.scenario, self.name)
+        self.sim_rate = float(sim_rate)
+        self.h = self.formation.h
+        self._n = self.formation.attitude_substeps
+        self._gravity = float(self.scenario["vehicle.gravity"])
 
     def measured(self, state):
         """RotorPy's state as our measured state (position, velocity, euler, euler_rate)."""
         q = _np.asarray(state["q"], dtype=float)
         euler, rate = _core.euler_and_rates_from_attitude([q[3], q[0], q[1], q[2]], _np.asarray(state["w"], dtype=float))
-        return {"position": _np.asarray(state["x"], dtype=float), "velocity": _np.asarray(state["v"], dtype=float),
+        return {"position": _np.array(state["x"], dtype=float), "velocity": _np.array(state["v"], dtype=float),
                 "euler": euler, "euler_rate": rate}
 
     @staticmethod
     def reference(flat_output):
         """RotorPy's flat_output as our reference."""
-        return {"position": _np.asarray(flat_output["x"], dtype=float),
-                "velocity": _np.asarray(flat_output["x_dot"], dtype=float),
-                "acceleration": _np.asarray(flat_output["x_ddot"], dtype=float),
+        return {"position": _np.array(flat_output["x"], dtype=float),
+                "velocity": _np.array(flat_output["x_dot"], dtype=float),
+                "acceleration": _np.array(flat_output["x_ddot"], dtype=float),
                 "yaw": float(flat_output["yaw"]), "yaw_rate": float(flat_output["yaw_dot"]),
                 "yaw_acceleration": float(flat_output.get("yaw_ddot", 0.0))}
 
+    def _infer_rate(self, step):
+        """The second call with sim_rate=None: RotorPy's sim rate is 1 / step, a whole multiple of
+        position_rate; the controller is built again for it and the first call replayed."""
+        n = 1.0 / (step * self.position_rate) if step > 0 else float("nan")
+        if not (_math.isfinite(n) and round(n) >= 1 and abs(n - round(n)) <= 1e-6 * n):
+            raise ValueError("formation.rotorpy.Controller: update() called %.9g s after the first call: sim_rate "
+                             "(inferred as 1 / %.9g s) must be a whole multiple of position_rate (%g Hz); give "
+                             "sim_rate = 1 / t_step" % (step, step, self.position_rate))
+        self.sim_rate_inferred = False
+        if int(round(n)) != self._n:
+            self._build(round(n) * self.position_rate)
+            self._calls = 0
+            self._command(*self._first)
+        self._first = None
+
     def update(self, t, state, flat_output):
         t = float(t)
+        if not _math.isfinite(t):
+            raise ValueError("formation.rotorpy.Controller: update() at t = %r: expected a finite time [s]" % t)
         if self._last_t is not None:
             step = t - self._last_t
-            if abs(step - self.h) > 1e-6 * self.h:
+            if self.sim_rate_inferred and self._calls == 1:
+                self._infer_rate(step)
+            elif not abs(step - self.h) <= 1e-6 * self.h:
                 raise ValueError("formation.rotorpy.Controller: update() called %.9g s after the last call; it runs its "
                                  "attitude loop at sim_rate = %g Hz (every %.9g s): give sim_rate = 1 / t_step"
                                  % (step, self.sim_rate, self.h))
         self._last_t = t
         measured = self.measured(state)
         reference = self.reference(flat_output)
+        applied = (self._k_eta * float(_np.sum(_np.square(state["rotor_speeds"])))) if "rotor_speeds" in state else None
+        if self.sim_rate_inferred and self._calls == 0:
+            self._first = (t, measured, reference, applied)
+        return self._command(t, measured, reference, applied)
+
+    def _command(self, t, measured, reference, applied):
         if self._calls % self._n == 0:
             self._setpoint = self.formation.position(measured, t, reference=reference)
         self._calls += 1
         thrust, moment = self.formation.attitude(measured, t)
-        if "rotor_speeds" in state:
-            self.formation.set_applied_thrust(self._k_eta * float(_np.sum(_np.square(state["rotor_speeds"]))))
+        if applied is not None:
+            self.formation.set_applied_thrust(applied)
         sp = self._setpoint
         rotor_thrusts = self._to_rotors @ _np.concatenate(([thrust], moment))
         speeds = rotor_thrusts / self._k_eta

@@ -6,10 +6,15 @@
 // C++ (the canonical loop of tests/support/canonical_loop.hpp, which is closed_loop.hpp's
 // `step`), so it gives formation.run's traces bit for bit at formation.run's cost.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
+
+#include <pybind11/eval.h>
 
 #include "common.hpp"
 #include "run_recorder.hpp"
@@ -38,37 +43,106 @@ py::array_t<double> array(const double* p, py::ssize_t n) {
 }
 py::array_t<double> array(const V3& v) { return array(v.data(), 3); }
 
-/// 3 numbers (a float64 array, or any sequence of 3 numbers) as a vector; TypeError naming `what`.
-V3 vec3(py::handle h, const char* what) {
-  if (py::isinstance<py::array_t<double>>(h)) {
-    const auto a = py::reinterpret_borrow<py::array>(h);
-    if (a.size() == 3 && a.ndim() == 1 && a.dtype().is(py::dtype::of<double>())) {
-      const auto* p = static_cast<const char*>(a.data());
-      const py::ssize_t stride = a.strides(0);
-      V3 v;
-      for (int k = 0; k < 3; ++k) std::memcpy(&v[k], p + k * stride, sizeof(double));
-      return v;
-    }
+/// `v` as Python's repr gives it, shortened, for a message.
+std::string reprText(py::handle v) {
+  const py::object r = py::reinterpret_steal<py::object>(PyObject_Repr(v.ptr()));
+  if (!r) {
+    PyErr_Clear();
+    return "<" + typeName(v) + ">";
   }
-  if (py::isinstance<py::array>(h) || (py::isinstance<py::sequence>(h) && !py::isinstance<py::str>(h) &&
-                                       !py::isinstance<py::bytes>(h))) {
-    try {
-      const py::array_t<double, py::array::c_style | py::array::forcecast> a(py::reinterpret_borrow<py::object>(h));
-      if (a.size() == 3) return V3(a.data()[0], a.data()[1], a.data()[2]);
-    } catch (const py::error_already_set&) {  // not numbers
-    }
-  }
-  throw py::type_error(std::string(what) + ": expected 3 numbers, got a " + typeName(h));
+  return sim::shortened(sim::printable(r.cast<std::string>()), 60);
 }
 
-double number(py::handle h, const char* what) {
-  if (PyFloat_Check(h.ptr())) return PyFloat_AS_DOUBLE(h.ptr());
-  if (!py::isinstance<py::bool_>(h)) {
-    const double x = PyFloat_AsDouble(h.ptr());
-    if (!(x == -1.0 && PyErr_Occurred())) return x;
-    PyErr_Clear();
+/// numbers.Real (every numpy real scalar type registers with it), looked up once.
+bool isReal(py::handle h) {
+  static PyObject* real = py::object(py::module_::import("numbers").attr("Real")).release().ptr();  // kept for the process
+  const int r = PyObject_IsInstance(h.ptr(), real);
+  if (r < 0) throw py::error_already_set();
+  return r == 1;
+}
+
+/// A real number: a float, an int or any numbers.Real (a numpy real scalar or a 0-d array of
+/// one), not a bool, not a
+/// str, None or a complex number (TypeError naming the value). A Python error raised while
+/// converting (a KeyboardInterrupt from __float__) propagates unchanged. With `finite`, NaN and
+/// infinities are a ValueError naming the value.
+double number(py::handle h, const char* what, bool finite = false) {
+  double x = 0;
+  const auto realArray = [](py::handle a) {  // a numpy array of one real number, of no dimension
+    if (!py::isinstance<py::array>(a)) return false;
+    const auto arr = py::reinterpret_borrow<py::array>(a);
+    const char kind = arr.dtype().kind();
+    return arr.ndim() == 0 && (kind == 'f' || kind == 'i' || kind == 'u');
+  };
+  if (PyFloat_Check(h.ptr())) {
+    x = PyFloat_AS_DOUBLE(h.ptr());
+  } else if (PyBool_Check(h.ptr()) || !(PyLong_Check(h.ptr()) || isReal(h) || realArray(h))) {
+    throw py::type_error(std::string(what) + ": expected a number, got " + reprText(h) + " (a " + typeName(h) +
+                         ")");
+  } else {
+    x = PyFloat_AsDouble(h.ptr());
+    if (x == -1.0 && PyErr_Occurred()) {
+      if (!PyErr_ExceptionMatches(PyExc_OverflowError)) throw py::error_already_set();
+      PyErr_Clear();
+      throw py::value_error(std::string(what) + ": expected a finite number, got " + reprText(h) +
+                            " (too large for a float)");
+    }
   }
-  throw py::type_error(std::string(what) + ": expected a number, got a " + typeName(h));
+  if (finite && !std::isfinite(x))
+    throw py::value_error(std::string(what) + ": expected a finite number, got " + reprText(h));
+  return x;
+}
+
+/// 3 real numbers as a vector: a numpy array of 3 reals (float, int or unsigned dtype; an object
+/// array's items as `number` takes them) or a list, tuple or other sequence of 3 of `number`'s
+/// real numbers. TypeError naming `what` and what it got (how many numbers, which value);
+/// a Python error raised while converting propagates unchanged; with `finite`, a non-finite
+/// value is a ValueError.
+V3 vec3(py::handle h, const char* what, bool finite = false) {
+  V3 v;
+  if (py::isinstance<py::array>(h)) {
+    const auto a = py::reinterpret_borrow<py::array>(h);
+    const char kind = a.dtype().kind();
+    if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'O')
+      throw py::type_error(std::string(what) + ": expected 3 numbers, got an array of dtype " +
+                           py::str(a.dtype()).cast<std::string>());
+    if (a.ndim() != 1 || a.size() != 3)
+      throw py::type_error(std::string(what) + ": expected 3 numbers, got an array of shape " +
+                           py::str(py::handle(h).attr("shape")).cast<std::string>());
+    if (kind == 'f' && a.dtype().is(py::dtype::of<double>())) {
+      const auto* p = static_cast<const char*>(a.data());
+      const py::ssize_t stride = a.strides(0);
+      for (int k = 0; k < 3; ++k) std::memcpy(&v[k], p + k * stride, sizeof(double));
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        const py::object item = a[py::int_(k)];
+        if (kind == 'O') {
+          v[k] = number(item, what, false);
+        } else {
+          v[k] = PyFloat_AsDouble(item.ptr());
+          if (v[k] == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+        }
+      }
+    }
+  } else if (PySequence_Check(h.ptr()) && !PyUnicode_Check(h.ptr()) && !PyBytes_Check(h.ptr()) &&
+             !PyByteArray_Check(h.ptr()) && !PyDict_Check(h.ptr())) {
+    const py::ssize_t n = PySequence_Size(h.ptr());
+    if (n < 0) throw py::error_already_set();
+    if (n != 3)
+      throw py::type_error(std::string(what) + ": expected 3 numbers, got " + std::to_string(n) + " (a " +
+                           typeName(h) + ")");
+    for (int k = 0; k < 3; ++k) {
+      const py::object item = py::reinterpret_steal<py::object>(PySequence_GetItem(h.ptr(), k));
+      if (!item) throw py::error_already_set();
+      v[k] = number(item, what, false);
+    }
+  } else {
+    throw py::type_error(std::string(what) + ": expected 3 numbers, got " + reprText(h) + " (a " + typeName(h) + ")");
+  }
+  if (finite && !v.allFinite())
+    throw py::value_error(std::string(what) + ": expected 3 finite numbers, got [" + sim::formatDouble(v[0]) + ", " +
+                          sim::formatDouble(v[1]) + ", " + sim::formatDouble(v[2]) + "]");
+  return v;
 }
 
 /// A state dict's (or a QuadrotorState's) position, velocity, euler, euler_rate.
@@ -147,11 +221,11 @@ QuadrotorInput<double> inputFrom(py::handle result, const char* who, V3* command
                          typeName(result));
   PyObject** items = PySequence_Fast_ITEMS(result.ptr());
   QuadrotorInput<double> u;
-  u.thrust = number(items[0], (std::string(who) + ": the thrust").c_str());
-  u.torque = vec3(items[1], (std::string(who) + ": the torque").c_str());
+  u.thrust = number(items[0], (std::string(who) + ": the thrust").c_str(), true);
+  u.torque = vec3(items[1], (std::string(who) + ": the torque").c_str(), true);
   if (has_commanded) *has_commanded = n == 3 && items[2] != Py_None;
   if (commanded && n == 3 && items[2] != Py_None)
-    *commanded = vec3(items[2], (std::string(who) + ": the commanded attitude").c_str());
+    *commanded = vec3(items[2], (std::string(who) + ": the commanded attitude").c_str(), true);
   return u;
 }
 
@@ -242,9 +316,10 @@ struct PyVehicle {
 
   py::dict step(py::handle thrust, py::handle torque, py::handle commanded_euler) {
     QuadrotorInput<double> u;
-    u.thrust = number(thrust, "Vehicle.step: thrust");
-    u.torque = vec3(torque, "Vehicle.step: torque");
-    const V3 ce = commanded_euler.is_none() ? V3(v.vd.state.euler) : vec3(commanded_euler, "Vehicle.step: commanded_euler");
+    u.thrust = number(thrust, "Vehicle.step: thrust", true);
+    u.torque = vec3(torque, "Vehicle.step: torque", true);
+    const V3 ce =
+        commanded_euler.is_none() ? V3(v.vd.state.euler) : vec3(commanded_euler, "Vehicle.step: commanded_euler", true);
     const double t = v.time();
     measure(v.vm, v.vd);  // every substep is measured once before its controls, read or not
     const VehicleReport r = vehicleStep(v.vm, v.vd, u, ce, v.wind, t);
@@ -362,10 +437,20 @@ sim::UavRun flyLoop(const sim::Scenario& s, VehicleCore& v, Policy& c, sim::Samp
   const bool physical = v.vm.physical();
   std::unique_ptr<py::gil_scoped_release> unlocked;
   if (release_gil) unlocked = std::make_unique<py::gil_scoped_release>();
+  // Ctrl-C: Python's signal handlers run every 10 ms of the flight (the signal's exception is
+  // raised here), however long a step takes; a clock read per step, the GIL taken only then.
+  using Clock = std::chrono::steady_clock;
+  constexpr auto kSignalPeriod = std::chrono::milliseconds(10);
+  Clock::time_point next_check = Clock::now() + kSignalPeriod;
   for (long k = 0; k < steps; ++k) {
-    if (release_gil && k % 4096 == 4095) {  // Ctrl-C: the signal's exception, raised here
-      py::gil_scoped_acquire gil;
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (Clock::now() >= next_check) {
+      if (release_gil) {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      } else if (PyErr_CheckSignals() != 0) {
+        throw py::error_already_set();
+      }
+      next_check = Clock::now() + kSignalPeriod;
     }
     const double t = static_cast<double>(k) * s.dt;
     const FollowerReference<double> ref = v.reference(t);
@@ -420,8 +505,8 @@ struct ObjectPolicy {
       PyObject* heading = PyDict_GetItemString(sp.ptr(), "heading");
       if (!heading) heading = PyDict_GetItemString(sp.ptr(), "psi");
       if (phi && theta && heading) {
-        commanded_euler = V3(number(phi, "position(): phi"), number(theta, "position(): theta"),
-                             number(heading, "position(): heading"));
+        commanded_euler = V3(number(phi, "position(): phi", true), number(theta, "position(): theta", true),
+                             number(heading, "position(): heading", true));
         has_commanded = true;
       }
     }
@@ -477,7 +562,7 @@ struct PyController {
     c.scenario = std::make_shared<const sim::Scenario>(scenarioOf(scenario, "Controller: scenario"));
     const sim::Scenario& s = *c.scenario;
     c.uav = uavIndex(uav, s, "Controller: uav");
-    const bool known = visitController<double>(name.c_str(), [&](auto tag) {
+    const bool known = name.find('\0') == std::string::npos && visitController<double>(name.c_str(), [&](auto tag) {
       using C = typename decltype(tag)::type;
       auto impl = std::make_unique<ControllerImpl<C>>();
       impl->cm = controllerModel(sim::uavModelFor<C>(s));  // as formation_sim builds it, defaults derived
@@ -485,8 +570,8 @@ struct PyController {
       c.impl = std::move(impl);
     });
     if (!known)
-      throw py::value_error("Controller: unknown controller '" + name + "' (known: " + sim::join(sim::allControllers()) +
-                            ")");
+      throw py::value_error("Controller: unknown controller '" + sim::printable(name) +
+                            "' (known: " + sim::join(sim::allControllers()) + ")");
     c.leader = s.leader.build();
     c.schedule = s.formationSchedule();
     return c;
@@ -501,7 +586,7 @@ std::shared_ptr<const sim::Scenario> sharedScenario(py::handle scenario, const c
   return std::make_shared<const sim::Scenario>(scenarioOf(scenario, what));
 }
 
-py::dict fly(py::handle scenario, py::handle controller, const py::object& uav_arg) {
+py::object fly(py::handle scenario, py::handle controller, const py::object& uav_arg) {
   const std::shared_ptr<const sim::Scenario> s = sharedScenario(scenario, "fly: scenario");
   const std::size_t i = uavIndex(uav_arg, *s, "fly: uav");
   if (s->has_downwash)
@@ -516,34 +601,55 @@ py::dict fly(py::handle scenario, py::handle controller, const py::object& uav_a
   if (steps > budget.max_steps)
     throw py::value_error("fly: the flight takes " + std::to_string(steps) + " steps, above the budget of " +
                           std::to_string(budget.max_steps) + " (give a shorter duration)");
+  // An mpc step at its QP's worst case, counted as run and formation_sim count it (its gains:
+  // those of the scenario the controller was built from).
+  const bool native = Py_TYPE(controller.ptr()) == reinterpret_cast<PyTypeObject*>(py::type::of<PyController>().ptr());
+  if (native && std::strcmp(controller.cast<PyController&>().impl->name(), "mpc") == 0) {
+    const sim::Scenario& built = *controller.cast<PyController&>().scenario;
+    const long double weight = sim::mpcStepWeight(built.mpc);
+    const long double work = static_cast<long double>(steps) * weight;
+    if (work > static_cast<long double>(budget.max_steps)) {
+      char text[96];
+      std::snprintf(text, sizeof text, "about %.3Lg with each mpc step counted as %.3Lg", work, weight);
+      throw py::value_error("fly: the flight takes " + std::to_string(steps) + " steps, " + text +
+                            " (gains.mpc: horizon " + std::to_string(built.mpc.horizon) + ", max_iterations " +
+                            std::to_string(built.mpc.max_iterations) + ", its QP's worst case), above the budget of " +
+                            std::to_string(budget.max_steps) +
+                            " steps (lower gains.mpc.horizon or max_iterations, or give a shorter duration)");
+    }
+  }
   if (bytes > budget.max_output_bytes)
     throw py::value_error("fly: the traces would take " + sim::byteText(bytes) + " (" + std::to_string(samples) +
                           " samples), above the budget of " + sim::byteText(budget.max_output_bytes) +
                           " (give a larger output_dt or a shorter duration)");
   VehicleCore v = VehicleCore::make(s, i);
   TraceBuilder traces(static_cast<std::size_t>(samples));
-  if (Py_TYPE(controller.ptr()) == reinterpret_cast<PyTypeObject*>(py::type::of<PyController>().ptr())) {
+  sim::UavRun run;
+  if (native) {
     PyController& c = controller.cast<PyController&>();
     if (c.impl->dt() != s->dt || c.impl->substeps() != s->plant.attitude_substeps)
       throw py::value_error("fly: the controller runs at dt " + sim::formatDouble(c.impl->dt()) + " s with " +
                             std::to_string(c.impl->substeps()) + " attitude substeps, the scenario at dt " +
                             sim::formatDouble(s->dt) + " s with " + std::to_string(s->plant.attitude_substeps) +
                             " (build the controller from this scenario)");
-    c.impl->fly(*s, v, traces);
+    run = c.impl->fly(*s, v, traces);
   } else if (py::hasattr(controller, "position") && py::hasattr(controller, "attitude")) {
     ObjectPolicy p{v, typeName(controller), controller.attr("position"), controller.attr("attitude"),
                    py::hasattr(controller, "set_applied_thrust") ? py::object(controller.attr("set_applied_thrust"))
                                                                  : py::object()};
-    flyLoop(*s, v, p, traces, false);
+    run = flyLoop(*s, v, p, traces, false);
   } else if (PyCallable_Check(controller.ptr())) {
     CallablePolicy p{v, typeName(controller), py::reinterpret_borrow<py::object>(controller)};
-    flyLoop(*s, v, p, traces, false);
+    run = flyLoop(*s, v, p, traces, false);
   } else {
     throw py::type_error("fly: controller: expected a formation.Controller, an object with position and attitude "
                          "methods, or a callable (t, measured, reference) -> (thrust, torque), got a " +
                          typeName(controller));
   }
-  return traces.finish();
+  // The traces, and why the flight stopped early as formation.run's metrics say it: diverged_at
+  // (NaN: it flew the whole duration) and divergence_reason ("" then).
+  return py::module_::import("formation._core")
+      .attr("Flight")(traces.finish(), run.metrics.diverged_at, run.metrics.divergence_reason);
 }
 
 Quat<double> quaternionFrom(py::handle h) {
@@ -563,6 +669,31 @@ py::array_t<double> quaternionArray(const Quat<double>& q) {
 }  // namespace
 
 void bindFly(py::module_& m) {
+  {  // formation.Flight: fly's traces (a dict) and why the flight stopped early
+    py::dict scope;
+    scope["__builtins__"] = py::module_::import("builtins");
+    scope["__name__"] = "formation";
+    py::exec(R"(
+class Flight(dict):
+    """What formation.fly returns: the traces as Result.traces gives them (a dict: the same keys,
+    (N, 3) arrays included) and two attributes, as formation.run's metrics and summary.csv give
+    them: diverged_at, the time [s] the flight stopped early (NaN: it flew the whole duration),
+    and divergence_reason, why (the tracking error past divergence_limit, a non-finite state, a
+    crash into the ground, ...; '' when it did not)."""
+
+    diverged_at = float("nan")
+    divergence_reason = ""
+
+    def __init__(self, traces=(), diverged_at=float("nan"), divergence_reason=""):
+        super().__init__(traces)
+        self.diverged_at = diverged_at
+        self.divergence_reason = divergence_reason
+
+    def __reduce__(self):
+        return (Flight, (dict(self), self.diverged_at, self.divergence_reason))
+)", scope);
+    m.attr("Flight") = scope["Flight"];
+  }
   py::class_<PyVehicle>(m, "Vehicle",
                         "UAV `uav`'s vehicle of a scenario (1-based, as in the CSV files), with everything the scenario\n"
                         "sets: the true vehicle and plant (eq. 2 or the physical plant: rotors, drag, rigid body, model\n"
@@ -686,9 +817,15 @@ void bindFly(py::module_& m) {
 
   m.def("fly", &fly, py::arg("scenario"), py::arg("controller"), py::arg("uav") = 1,
         "Flies `controller` on UAV `uav`'s Vehicle of the scenario (1-based) at the scenario's rates for its\n"
-        "duration, recorded as formation.run records a run, and returns the traces as Result.traces does\n"
-        "(the same keys, (N, 3) arrays included). The run stops where formation.run's would: a non-finite\n"
-        "state or signal, the tracking error past divergence_limit, a crash into the ground. `controller`:\n"
+        "duration, recorded as formation.run records a run, and returns a formation.Flight: the traces as\n"
+        "Result.traces gives them (a dict: the same keys, (N, 3) arrays included) with diverged_at (the time\n"
+        "[s] the flight stopped early, NaN when it did not) and divergence_reason (why; '' when it did not).\n"
+        "The run stops where formation.run's would: a non-finite state or signal, the tracking error past\n"
+        "divergence_limit, a crash into the ground. Refused (ValueError) past formation_sim's default\n"
+        "budget, an mpc step counted at its QP's worst case as run counts it; Ctrl-C raises\n"
+        "KeyboardInterrupt within about 10 ms of the current step. A Python controller's thrust and torque\n"
+        "are real numbers (int, float, numpy real scalars or arrays; TypeError naming the value otherwise,\n"
+        "ValueError when not finite); a Python error it raises propagates unchanged. `controller`:\n"
         "- a formation.Controller: flown in C++ (no Python per step; the GIL released), the canonical loop\n"
         "  of the library, so fly(sc, Controller(sc, name, uav=u), uav=u) equals\n"
         "  run(sc, controllers=[name]).traces(name, u) bit for bit; it is left as the flight left it;\n"

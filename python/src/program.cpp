@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <charconv>
 #include <cstdio>
 #include <cstring>
@@ -458,6 +459,32 @@ void setKey(YAML::Node root, const std::string& key, const YAML::Node& value, bo
 
 // ---- the Scenario object ----------------------------------------------------------------------
 
+/// The samples a scenario read from its series files (the leader's spline, every series wind
+/// component's samples), one (file, 64-bit FNV-1a of the numbers' bytes) per file read: what a
+/// pickle compares when it is loaded again, so that a file changed in between is refused.
+std::vector<std::pair<std::string, std::uint64_t>> seriesDigests(const sim::Scenario& s) {
+  const auto fnv = [](const void* data, std::size_t bytes, std::uint64_t h) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+    return h;
+  };
+  constexpr std::uint64_t kBasis = 14695981039346656037ULL;
+  std::vector<std::pair<std::string, std::uint64_t>> out;
+  if (s.leader.type == sim::LeaderType::series && s.leader.series.spline) {
+    const auto& sp = *s.leader.series.spline;
+    std::uint64_t h = fnv(sp.t.data(), sp.t.size() * sizeof(double), kBasis);
+    h = fnv(sp.coef.data(), sp.coef.size() * sizeof(double), h);
+    out.emplace_back(s.leader.series_file, h);
+  }
+  for (const auto& w : s.wind) {
+    if (!w.series) continue;
+    std::uint64_t h = fnv(w.series->t.data(), w.series->t.size() * sizeof(double), kBasis);
+    h = fnv(w.series->value.data(), w.series->value.size() * sizeof(V3), h);
+    out.emplace_back(w.series->source, h);
+  }
+  return out;
+}
+
 /// One edit made from Python: set `key` to `value`, or remove it.
 struct Edit {
   std::string key;
@@ -475,6 +502,7 @@ bool isBelow(const std::string& key, const std::string& prefix) {
 /// the loader's messages and warnings; nodes set from Python have none (`<python>`).
 struct PyScenario {
   std::string file;    ///< names the text in messages
+  std::string origin;  ///< `file` made absolute when it was loaded: what its series files are relative to
   std::string source;  ///< the file's (or the string's) text
   std::vector<Edit> edits;
   YAML::Node tree;  ///< source + edits, as the loader last accepted it
@@ -542,6 +570,7 @@ struct PyScenario {
   static PyScenario fromText(const std::string& text, const py::object& file_name) {
     PyScenario p;
     p.file = fsPath(file_name, "scenario_from_yaml: file");
+    p.origin = absolutePath(p.file);
     p.source = text;
     try {
       p.accept(sim::parseYamlDocument(text, p.file, "a scenario file"));
@@ -555,6 +584,7 @@ struct PyScenario {
   static PyScenario fromFile(const py::object& path_object) {
     PyScenario p;
     p.file = fsPath(path_object, "load_scenario: path");
+    p.origin = absolutePath(p.file);
     try {
       sim::loadScenario(p.file, p.warnings);  // the command line's checks and messages, as they are
       p.source = sim::readInputFile(p.file, "scenario file",
@@ -613,17 +643,32 @@ struct PyScenario {
     return l;
   }
 
-  // pickle: the text and the edits, replayed on load (validated again, no warnings issued)
+  /// `f` absolute against the current folder (as the loader resolves the series files now).
+  static std::string absolutePath(const std::string& f) {
+    std::error_code ec;
+    const std::filesystem::path a = std::filesystem::absolute(f, ec);
+    return ec ? f : a.lexically_normal().string();
+  }
+
+  // pickle: the text and the edits, replayed on load (validated again, no warnings issued),
+  // with the file's absolute path (the series files are read where the pickled scenario read
+  // them, whatever the current folder when it is loaded) and the digests of the series samples
+  // it read: a series file changed since is refused (ValueError), not silently flown.
   py::tuple state() const {
     py::list e;
     for (const auto& x : edits) e.append(py::make_tuple(x.key, x.remove, x.remove ? std::string() : YAML::Dump(x.value)));
-    return py::make_tuple(1, file, py::bytes(source), e);
+    py::list digests;
+    for (const auto& [f, h] : seriesDigests(scenario)) digests.append(py::make_tuple(f, h));
+    return py::make_tuple(2, origin.empty() ? file : origin, py::bytes(source), e, digests);
   }
 
   static PyScenario fromState(const py::tuple& t) {
-    if (t.size() != 4 || t[0].cast<int>() != 1) throw py::value_error("formation.Scenario: not a pickle of this version");
+    const int version = t.size() > 0 && py::isinstance<py::int_>(t[0]) ? t[0].cast<int>() : 0;
+    if (!((version == 1 && t.size() == 4) || (version == 2 && t.size() == 5)))
+      throw py::value_error("formation.Scenario: not a pickle of this version");
     PyScenario p;
     p.file = t[1].cast<std::string>();
+    p.origin = absolutePath(p.file);
     p.source = t[2].cast<std::string>();
     for (auto item : t[3].cast<py::list>()) {
       const auto x = item.cast<py::tuple>();
@@ -637,6 +682,21 @@ struct PyScenario {
       p.accept(p.build(nullptr));
     } catch (const sim::InputError& e) {
       raiseInputError(e);
+    }
+    if (version == 2) {
+      std::vector<std::pair<std::string, std::uint64_t>> pickled;
+      for (auto item : t[4].cast<py::list>()) {
+        const auto x = item.cast<py::tuple>();
+        pickled.emplace_back(x[0].cast<std::string>(), x[1].cast<std::uint64_t>());
+      }
+      const auto now = seriesDigests(p.scenario);
+      for (std::size_t k = 0; k < std::max(now.size(), pickled.size()); ++k) {
+        if (k < now.size() && k < pickled.size() && now[k] == pickled[k]) continue;
+        const std::string& f = k < pickled.size() ? pickled[k].first : now[k].first;
+        throw py::value_error("formation.Scenario: the series file " + sim::printable(f) +
+                              " changed since the scenario was pickled (its samples differ); load the scenario "
+                              "again to fly the file as it is now");
+      }
     }
     return p;
   }
@@ -982,6 +1042,8 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
     } else {
       refuse("a " + typeName(controllers));
     }
+    if (list.find('\0') != std::string::npos)  // C strings would cut the name (and the message) there
+      throw py::value_error("controllers: a controller name holds a NUL byte: '" + sim::printable(list) + "'");
     try {
       res.scenario.controllers = sim::parseControllerList(list, "controllers");
     } catch (const sim::InputError& e) {
