@@ -319,3 +319,62 @@ def test_with_rotorpy_the_example_runs(rotorpy):
     lines = p.stdout.splitlines()
     assert lines[-2].startswith("rbf_bsmc_robust") and lines[-1].startswith("SE3Control")
     assert all(line.split()[-1] == "TIMEOUT" for line in lines[-2:])  # flown to the end
+
+
+# ---- quad_params, t and sim_rate checked -----------------------------------------------------------
+
+@pytest.mark.parametrize("key", ["mass", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", "k_eta", "k_m", "rotor_speed_min",
+                                 "rotor_speed_max", "tau_m"])
+def test_a_quad_param_that_is_not_finite_is_refused_naming_it(key):
+    """NaN passes every check written as a comparison (rotor_speed_min > 0, |Ixy| > 0): refused."""
+    for bad in (float("nan"), float("inf")):
+        qp = dict(HUMMINGBIRD, **{key: bad})
+        with pytest.raises(ValueError, match=r"quad_params\['%s'\] must be a finite number" % key):
+            frp.Controller(qp, "bsmc", position_rate=100, sim_rate=500)
+
+
+def test_a_rotor_position_that_is_not_finite_is_refused():
+    qp = dict(HUMMINGBIRD, rotor_pos=dict(HUMMINGBIRD["rotor_pos"], r1=np.array([np.nan, D, 0])))
+    with pytest.raises(ValueError, match="rotor_pos"):
+        frp.Controller(qp, "bsmc", position_rate=100, sim_rate=500)
+
+
+def test_update_at_a_time_that_is_not_finite_is_refused():
+    c = frp.Controller(HUMMINGBIRD, "bsmc", position_rate=100, sim_rate=500)
+    c.update(0.0, hover_state(), flat())
+    for t in (float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="expected a finite time"):
+            c.update(t, hover_state(), flat())
+    c.update(0.002, hover_state(), flat())  # the controller still flies at its rate
+
+
+@pytest.mark.parametrize("rate", [100, 500, 1000])
+def test_sim_rate_none_is_inferred_from_the_first_two_calls(rate):
+    """sim_rate None: the spacing of the first two calls gives the rate; from the second call on the
+    commands are those of a controller built with that sim_rate (the first call replayed on it)."""
+    told = frp.Controller(HUMMINGBIRD, "rbf_bsmc_robust", position_rate=100, sim_rate=rate)
+    inferred = frp.Controller(HUMMINGBIRD, "rbf_bsmc_robust", position_rate=100)
+    assert inferred.sim_rate_inferred and inferred.sim_rate == 100
+    body = RigidBody(HUMMINGBIRD, force=(0.3, 0.0, 0.0))
+    s = hover_state(x=(0.3, -0.2, 1.8))
+    h = 1.0 / rate
+    for k in range(3 * rate // 100 * 5):
+        want = told.update(k * h, s, flat())
+        got = inferred.update(k * h, s, flat())
+        if k >= 1:
+            assert got["cmd_thrust"] == want["cmd_thrust"] and np.array_equal(got["cmd_moment"], want["cmd_moment"]), k
+        s = body.step(s, want, h)
+    assert not inferred.sim_rate_inferred and inferred.sim_rate == rate and inferred.h == told.h
+    with pytest.raises(ValueError, match="sim_rate"):
+        inferred.update(100.0, s, flat())  # the rate, once inferred, is held as a given one
+
+
+def test_an_inferred_rate_that_is_not_a_whole_multiple_is_refused():
+    c = frp.Controller(HUMMINGBIRD, "bsmc", position_rate=100)
+    c.update(0.0, hover_state(), flat())
+    with pytest.raises(ValueError, match="whole multiple of position_rate"):
+        c.update(0.003, hover_state(), flat())  # 333 Hz
+    c = frp.Controller(HUMMINGBIRD, "bsmc", position_rate=100)
+    c.update(1.0, hover_state(), flat())
+    with pytest.raises(ValueError, match="whole multiple of position_rate"):
+        c.update(0.998, hover_state(), flat())  # backwards
