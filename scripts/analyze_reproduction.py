@@ -955,14 +955,10 @@ def comparison(results):
     return L + [""]
 
 
-class Parser(argparse.ArgumentParser):
-    def error(self, message):
-        fail(f"{message} (usage: {PROG} RESULTS_DIR... [--out FILE.md] [--tol LIST] [--window S] [--skip S] "
-             f"[--dhat-rel F] [--dhat-abs N])")
 
 
 def main():
-    ap = Parser(prog=PROG, description=__doc__.split("\n\n", 2)[2], formatter_class=argparse.RawDescriptionHelpFormatter,
+    ap = formation_py.ArgumentParser(prog=PROG, description=__doc__.split("\n\n", 2)[2], formatter_class=argparse.RawDescriptionHelpFormatter,
                 usage="%(prog)s RESULTS_DIR... [--out FILE.md] [--tol LIST] [--window S] [--skip S] "
                       "[--dhat-rel F] [--dhat-abs N]")
     ap.add_argument("folders", nargs="+", metavar="RESULTS_DIR")

@@ -30,7 +30,6 @@ depend on the machine and on what else runs on it).
    `--only-fly` runs this part alone.
 """
 import math
-import argparse
 import os
 import pathlib
 import resource
@@ -39,15 +38,19 @@ import statistics
 import subprocess
 import tempfile
 import time
+import sys
 import warnings
 
 import formation
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import formation_py  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = formation_py.ArgumentParser(prog="bench_python.py", description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default=str(ROOT / "config" / "scenario1.yaml"))
     ap.add_argument("--bin", default=str(ROOT / "build" / "apps" / "formation_sim"))
     ap.add_argument("--rounds", type=int, default=11)

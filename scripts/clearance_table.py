@@ -13,7 +13,6 @@ deepest point of each pass through a box.
 Standard library only. Exit 0 done, 2 bad input (one line on stderr), 1 a write error.
 """
 
-import argparse
 import os
 import sys
 
@@ -26,7 +25,9 @@ COLUMNS = ["controller", "uav", "box", "min_clearance", "t_min"]
 
 
 def read(path):
-    rows = []
+    """The rows of clearance.csv, one at a time (none kept): dicts of controller, uav (int), box,
+    min_clearance and t_min (floats, or both None for a box no sample reached)."""
+    seen = False
     for line, r in formation_py.read_csv(path, COLUMNS):
         try:
             r["uav"] = int(r["uav"])
@@ -34,49 +35,67 @@ def read(path):
                 r[c] = float(r[c]) if r[c] else None
         except ValueError:
             raise InputError(f"{path}:{line}: a number is not a number")
-        rows.append(r)
-    if not rows:
+        if (r["min_clearance"] is None) != (r["t_min"] is None):
+            raise InputError(f"{path}:{line}: min_clearance and t_min must be both given or both empty")
+        seen = True
+        yield r
+    if not seen:
         raise InputError(f"{path}: no rows")
-    return rows
+
+
+def table(rows):
+    """The Markdown table of the clearance rows `rows` (an iterable, read once, in one pass; what
+    is kept is one cell per controller and box and the boxes each UAV touched) and the counts
+    (controllers, boxes)."""
+    boxes, ctrls = {}, {}  # first appearance order (dicts keep it)
+    best = {}  # (controller, box) -> (min_clearance, t_min, uav)
+    touched = {}  # controller -> uav -> [(t_min, order, box)]
+    order = 0
+    for r in rows:
+        boxes.setdefault(r["box"], None)
+        ctrls.setdefault(r["controller"], None)
+        if r["min_clearance"] is None:
+            continue
+        c, b, u = r["controller"], r["box"], r["uav"]
+        key = (r["min_clearance"], r["t_min"])
+        if (c, b) not in best or key < best[(c, b)][:2]:
+            best[(c, b)] = (r["min_clearance"], r["t_min"], u)
+        touched.setdefault(c, {}).setdefault(u, [])
+        if r["min_clearance"] <= 0:
+            touched[c][u].append((r["t_min"], order, b))
+        order += 1
+    head = ["controller"] + list(boxes) + ["clearance <= 0 (UAV: box t_min)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for c in ctrls:
+        cells = [c]
+        for b in boxes:
+            if (c, b) not in best:
+                cells.append("-")
+                continue
+            m, t, u = best[(c, b)]
+            cells.append(f"{m:.3f} (UAV {u}, {t:.1f} s)")
+        hits = []
+        for u in sorted(touched.get(c, {})):
+            hit = sorted(touched[c][u])
+            if hit:
+                hits.append(f"{u}: " + ", ".join(f"{b} {t:.2f} s" for t, _, b in hit))
+        cells.append("; ".join(hits) if hits else "none")
+        lines.append("| " + " | ".join(cells) + " |")
+    text = ("smallest clearance to each box over the UAVs, m (the UAV, the time it was reached); "
+            "negative = penetration\n\n" + "\n".join(lines) + "\n")
+    return text, len(ctrls), len(boxes)
 
 
 def main():
-    ap = argparse.ArgumentParser(prog=PROG)
+    ap = formation_py.ArgumentParser(prog=PROG)
     ap.add_argument("results_dir")
     ap.add_argument("--out")
     a = ap.parse_args()
     try:
-        rows = read(os.path.join(a.results_dir, "clearance.csv"))
+        text, n_ctrls, n_boxes = table(read(os.path.join(a.results_dir, "clearance.csv")))
     except InputError as e:
         formation_py.fail(PROG, e)
-    boxes, ctrls = [], []
-    for r in rows:
-        if r["box"] not in boxes:
-            boxes.append(r["box"])
-        if r["controller"] not in ctrls:
-            ctrls.append(r["controller"])
-    head = ["controller"] + boxes + ["clearance <= 0 (UAV: box t_min)"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for c in ctrls:
-        mine = [r for r in rows if r["controller"] == c and r["min_clearance"] is not None]
-        cells = [c]
-        for b in boxes:
-            sel = [r for r in mine if r["box"] == b]
-            if not sel:
-                cells.append("-")
-                continue
-            m = min(sel, key=lambda r: (r["min_clearance"], r["t_min"]))
-            cells.append(f"{m['min_clearance']:.3f} (UAV {m['uav']}, {m['t_min']:.1f} s)")
-        touched = []
-        for u in sorted({r["uav"] for r in mine}):
-            hit = sorted((r for r in mine if r["uav"] == u and r["min_clearance"] <= 0), key=lambda r: r["t_min"])
-            if hit:
-                touched.append(f"{u}: " + ", ".join(f"{r['box']} {r['t_min']:.2f} s" for r in hit))
-        cells.append("; ".join(touched) if touched else "none")
-        lines.append("| " + " | ".join(cells) + " |")
-    text = ("smallest clearance to each box over the UAVs, m (the UAV, the time it was reached); "
-            "negative = penetration\n\n" + "\n".join(lines) + "\n")
-    formation_py.emit_text(PROG, text, a.out, f"{len(ctrls)} controllers x {len(boxes)} boxes")
+    formation_py.emit_text(PROG, text, a.out, f"{n_ctrls} controllers x {n_boxes} boxes")
 
 
 if __name__ == "__main__":

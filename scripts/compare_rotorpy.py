@@ -21,13 +21,15 @@ Run with Debian's python (numpy and scipy from python3-numpy, python3-scipy):
       [--rotorpy-src DIR] [--duration 20] [--rate 500] [--vehicles 1] [--wind constant|dryden]
       [--reps 5] [--rotorpy-reps 3] [--markdown]
 """
-import argparse
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import formation_py  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 WIND = [1.0, -0.5, 0.2]  # constant wind [m/s for RotorPy, N for formation_sim: comparable work, not equal physics]
@@ -123,7 +125,7 @@ def time_rotorpy(m, duration, rate, vehicles, wind, reps):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = formation_py.ArgumentParser(prog="compare_rotorpy.py", description=__doc__.splitlines()[0])
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "apps", "formation_sim"))
     ap.add_argument("--rotorpy-src", help="RotorPy's source folder (the one holding rotorpy/)")
     ap.add_argument("--duration", type=float, default=20.0)

@@ -25,7 +25,6 @@ interpolation). Needs the formation Python module (PYTHONPATH=build/python) unde
 /usr/bin/python3. Exit status: 0 done; 2 bad input; 1 anything else.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -114,7 +113,7 @@ def metres(x):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog=PROG, description="Split a Monte Carlo campaign by the physical envelope.")
+    ap = formation_py.ArgumentParser(prog=PROG, description="Split a Monte Carlo campaign by the physical envelope.")
     ap.add_argument("batch_dir")
     ap.add_argument("--scenario", required=True)
     ap.add_argument("--margin", type=float, default=5.0, help="degrees below vehicle.max_tilt (default 5)")

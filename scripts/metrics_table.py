@@ -15,7 +15,6 @@ unreadable values); 1 anything else. Every error is one line on stderr.
 Only the standard library: any python3 runs it.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -131,13 +130,10 @@ def table(folders, label):
     return "\n".join(out) + "\n", len(body)
 
 
-class Parser(argparse.ArgumentParser):
-    def error(self, message):
-        fail(f"{message} (usage: {PROG} RESULTS_DIR... [--out FILE.md] [--label folder|name])")
 
 
 def main():
-    ap = Parser(prog=PROG, description="Markdown table of formation_sim summary.csv files.")
+    ap = formation_py.ArgumentParser(usage="%(prog)s RESULTS_DIR... [--out FILE.md] [--label folder|name]", prog=PROG, description="Markdown table of formation_sim summary.csv files.")
     ap.add_argument("folders", nargs="+", metavar="RESULTS_DIR", help="formation_sim output folders")
     ap.add_argument("--out", metavar="FILE.md", help="write the table here (default: standard output)")
     ap.add_argument("--label", choices=["folder", "name"], default="folder",

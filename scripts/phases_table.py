@@ -13,7 +13,6 @@ With --claim M (m), a last column says whether every formation phase's mean is b
 Standard library only. Exit 0 done, 2 bad input (one line on stderr), 1 a write error.
 """
 
-import argparse
 import os
 import sys
 
@@ -40,7 +39,7 @@ def read(path):
 
 
 def main():
-    ap = argparse.ArgumentParser(prog=PROG)
+    ap = formation_py.ArgumentParser(prog=PROG)
     ap.add_argument("results_dir")
     ap.add_argument("--out")
     ap.add_argument("--claim", type=float)

@@ -40,7 +40,6 @@ Needs matplotlib and numpy; when the interpreter running it lacks them, it re-ru
 itself under /usr/bin/python3 (Debian's, where python3-matplotlib installs).
 """
 
-import argparse
 import csv
 import math
 import os
@@ -1011,13 +1010,10 @@ def plot_phases_errors(run, path, dpi):
 
 
 # ----------------------------------------------------------------------------------------
-class Parser(argparse.ArgumentParser):
-    def error(self, message):
-        fail(f"{message} (usage: {PROG} RESULTS_DIR [--out FIG_DIR] [--dpi N])")
 
 
 def main():
-    ap = Parser(prog=PROG, description="Figures like the paper's from one formation_sim output folder.")
+    ap = formation_py.ArgumentParser(usage="%(prog)s RESULTS_DIR [--out FIG_DIR] [--dpi N]", prog=PROG, description="Figures like the paper's from one formation_sim output folder.")
     ap.add_argument("results_dir", metavar="RESULTS_DIR", help="a formation_sim output folder")
     ap.add_argument("--out", metavar="FIG_DIR", help="where the PNGs go (default RESULTS_DIR/figures)")
     ap.add_argument("--dpi", type=int, default=100, help="resolution of the PNGs (default 100)")

@@ -17,7 +17,6 @@ Exit status: 0 done; 2 bad input (missing folder or runs.csv, not a two-key camp
 /usr/bin/python3; the script re-runs itself there when the python3 on PATH lacks them).
 """
 
-import argparse
 import csv
 import math
 import os
@@ -88,7 +87,7 @@ def median(v):
 
 
 def main():
-    ap = argparse.ArgumentParser(prog=PROG, description="Heatmaps of a stability campaign.")
+    ap = formation_py.ArgumentParser(prog=PROG, description="Heatmaps of a stability campaign.")
     ap.add_argument("folders", metavar="BATCH_DIR", nargs="+")
     ap.add_argument("--out", metavar="FIG_DIR", default=None, help="default: each BATCH_DIR/figures")
     ap.add_argument("--dt", type=float, default=0.01, help="position-loop step of the campaign [s]")

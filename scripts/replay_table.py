@@ -16,7 +16,6 @@ flight result (the header says so). Standard library only. Exit 0 done, 2 bad in
 on stderr), 1 a write error.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -83,7 +82,7 @@ def mm(x):
 
 
 def main():
-    ap = argparse.ArgumentParser(prog=PROG)
+    ap = formation_py.ArgumentParser(prog=PROG)
     ap.add_argument("folders", nargs="+", metavar="REPLAY_DIR")
     ap.add_argument("--results", default="results")
     ap.add_argument("--out")

@@ -193,8 +193,13 @@ def test_mass_fit_and_force(work):
     fitted = float(p.stdout.split("fitted mass ")[1].split(" kg")[0])
     assert abs(fitted - MASS) < 1e-3 * MASS  # printed to 4 digits
     np.testing.assert_allclose(numbers(work / "fit" / "disturbance.csv")["y"], -0.05, rtol=1e-9)
-    # Without --mass: the measured force itself.
-    p = importer(log, "--out", work / "force", "--settle-time", "0.5")
+    # Without --mass: the fit, the default.
+    p = importer(log, "--out", work / "default", "--settle-time", "0.5")
+    assert p.returncode == 0 and "fitted mass" in p.stdout, p.stderr
+    for f in ("disturbance.csv", "reference.csv", "recorded.csv", "scenario.yaml"):
+        assert (work / "default" / f).read_bytes() == (work / "fit" / f).read_bytes(), f
+    # --mass force: the measured force itself.
+    p = importer(log, "--out", work / "force", "--settle-time", "0.5", "--mass", "force")
     assert p.returncode == 0, p.stderr
     np.testing.assert_allclose(numbers(work / "force" / "disturbance.csv")["x"], 0.1 * MASS, rtol=1e-14)
     assert "kind: force" in (work / "force" / "scenario.yaml").read_text()
