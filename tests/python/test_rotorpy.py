@@ -335,7 +335,7 @@ def test_a_quad_param_that_is_not_finite_is_refused_naming_it(key):
 
 def test_a_rotor_position_that_is_not_finite_is_refused():
     qp = dict(HUMMINGBIRD, rotor_pos=dict(HUMMINGBIRD["rotor_pos"], r1=np.array([np.nan, D, 0])))
-    with pytest.raises(ValueError, match="rotor_pos"):
+    with pytest.raises(ValueError, match=r"rotor_pos'\] must hold 4 positions of 3 finite numbers"):
         frp.Controller(qp, "bsmc", position_rate=100, sim_rate=500)
 
 
