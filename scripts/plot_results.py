@@ -53,7 +53,6 @@ Needs matplotlib and numpy; when the interpreter running it lacks them, it re-ru
 itself under /usr/bin/python3 (Debian's, where python3-matplotlib installs).
 """
 
-import argparse
 import csv
 import math
 import os
@@ -1201,13 +1200,9 @@ def plot_overlay(runs, path, dpi):
 USAGE = f"{PROG} RESULTS_DIR [--out FIG_DIR] [--dpi N] | {PROG} RUN_A RUN_B [...] --overlay [--out FIG_DIR]"
 
 
-class Parser(argparse.ArgumentParser):
-    def error(self, message):
-        fail(f"{message} (usage: {USAGE} [--manifest FILE])")
-
-
 def main():
-    ap = Parser(prog=PROG, description="Figures like the paper's from one formation_sim output folder.")
+    ap = formation_py.ArgumentParser(usage=USAGE.replace(PROG, "%(prog)s") + " [--manifest FILE]", prog=PROG,
+                                     description="Figures like the paper's from one formation_sim output folder.")
     ap.add_argument("results_dirs", nargs="+", metavar="RESULTS_DIR",
                     help="a formation_sim output folder (several with --overlay)")
     ap.add_argument("--out", metavar="FIG_DIR",
