@@ -32,6 +32,18 @@ if(TARGET formation_sim_core)
   target_link_libraries(formation_tests PRIVATE formation_sim_core)
   target_compile_definitions(formation_tests PRIVATE FORMATION_HAVE_SIM_CORE=1)
 endif()
+# README.md's C++ blocks as include files (tests/test_readme_loop.cpp flies them as printed),
+# written again at build time whenever README.md changes.
+set(FORMATION_README_INC ${CMAKE_CURRENT_BINARY_DIR}/readme)
+file(MAKE_DIRECTORY ${FORMATION_README_INC})
+add_custom_command(OUTPUT ${FORMATION_README_INC}/readme_loops.inc ${FORMATION_README_INC}/readme_loops_underived.inc
+  COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DOUT_DIR=${FORMATION_README_INC}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/readme/extract_cpp.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_SOURCE_DIR}/readme/extract_cpp.cmake
+  COMMENT "README.md's C++ blocks for test_readme_loop.cpp")
+add_custom_target(formation_readme_loops DEPENDS ${FORMATION_README_INC}/readme_loops.inc)
+add_dependencies(formation_tests formation_readme_loops)
+target_include_directories(formation_tests PRIVATE ${FORMATION_README_INC})
 catch_discover_tests(formation_tests)
 
 # ---- the parameter checks as a microcontroller build compiles them: no exceptions, no RTTI ----
@@ -56,6 +68,20 @@ add_test(NAME consumer_find_package
     -DCXX=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES TIMEOUT 600)
+# README.md's C++ commands from a fresh build folder: the program-only build, the install, a
+# find_package() consumer. The compiler cache, when there is one, through the environment (the
+# commands stay the README's).
+add_test(NAME consumer_readme_commands
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_readme
+    -DMODE=readme
+    -DCXX=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_readme_commands PROPERTIES TIMEOUT 900)
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set_tests_properties(consumer_readme_commands PROPERTIES ENVIRONMENT "CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt AND TARGET formation_sim)
   add_subdirectory(cli)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <formation/formation.hpp>
@@ -35,13 +36,66 @@ TEST_CASE("every controller's default model passes the checks", "[validate]") {
   CHECK(validateModel(UavModel<Smcd>{}).ok());
   CHECK(validateModel(UavModel<Mpcd>{}).ok());
   UavModel<RbfBsmcRobustd> robust;
-  CHECK(validateModel(robust).ok());  // the "derive" defaults are valid before deriveDefaults
+  CHECK(validateParameters(robust).ok());  // the "derive" values are what a scenario file may hold
   deriveDefaults(robust);
   CHECK(validateModel(robust).ok());
   UavModel<BsmcDobd> dob;
   deriveDefaults(dob);
   CHECK(validateModel(dob).ok());
   CHECK(validateModel(UavModel<RbfBsmcf>{}).ok());
+}
+
+// A model flown without deriveDefaults flies another law silently (the robust estimator with
+// its bandwidth left at 0 never learns): validateModel refuses it, naming deriveDefaults.
+TEST_CASE("validateModel refuses a model whose derived values were never filled", "[validate]") {
+  const std::string derive = "the value deriveDefaults(model) fills in (call it after filling the model, before making its data)";
+  UavModel<RbfBsmcRobustd> robust;
+  CHECK(message(validateModel(robust)) == "gains.rbf_robust.bandwidth: expected " + derive + ", got 0");
+  CHECK(message(validateDerived(controllerModel(robust))) == message(validateModel(robust)));
+  robust.position.estimator.bandwidth = 0.4;  // given: the next derived value is reported
+  CHECK(message(validateModel(robust)) == "gains.rbf_robust.leakage: expected " + derive + ", got -1");
+  robust.position.estimator.leakage = 0;
+  CHECK(key(validateModel(robust)) == "gains.rbf_robust.boundary_layer");
+  robust.position.estimator.boundary_layer = 0.05;
+  CHECK(key(validateModel(robust)) == "gains.rbf_robust.bound");
+  robust.position.estimator.bound = Vec3<double>(1, 1, 1);
+  CHECK(message(validateModel(robust)).rfind("gains.position.epsilon: expected the estimator's boundary_layer, which "
+                                             "deriveDefaults(model) copies to it", 0) == 0);
+  deriveDefaults(robust);  // keeps what was given, copies the boundary layer
+  CHECK(robust.position.estimator.bandwidth == 0.4);
+  CHECK(validateModel(robust).ok());
+  CHECK(validateDerived(controllerModel(robust)).ok());
+
+  UavModel<BsmcDobd> dob;
+  CHECK(key(validateModel(dob)) == "gains.dob.bandwidth");
+  CHECK(validateParameters(dob).ok());
+  deriveDefaults(dob);
+  CHECK(validateModel(dob).ok());
+
+  // The robust attitude design's bandwidth, for any controller; the paper's design derives nothing.
+  UavModel<Bsmcd> bsmc;
+  CHECK(validateModel(bsmc).ok());
+  bsmc.attitude.design = AttitudeDesign::robust;
+  CHECK(message(validateModel(bsmc)) == "gains.attitude.bandwidth: expected " + derive + ", got 0");
+  ControllerModel<Bsmcd> cm;
+  cm.attitude.design = AttitudeDesign::robust;
+  CHECK(key(validateDerived(cm)) == "gains.attitude.bandwidth");
+  deriveDefaults(cm);
+  CHECK(validateDerived(cm).ok());
+  deriveDefaults(bsmc);
+  CHECK(validateModel(bsmc).ok());
+}
+
+TEST_CASE("a ParamError reads as true in a condition when it is an error", "[validate]") {
+  UavModel<Bsmcd> m;
+  if (const ParamError e = validateModel(m)) FAIL("a default model is valid: " << message(e));
+  m.dt = -1;
+  bool refused = false;
+  if (const ParamError e = validateModel(m)) refused = key(e) == "dt";
+  CHECK(refused);
+  CHECK(static_cast<bool>(validateModel(m)) == !validateModel(m).ok());
+  CHECK_FALSE(static_cast<bool>(ParamError{}));
+  static_assert(!std::is_convertible_v<ParamError, bool>, "explicit: no silent conversion to an integer");
 }
 
 // The fields a user set by hand that the step took silently (finite = true, a hang, a crash).

@@ -249,9 +249,17 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   bool check_heap_trap = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--seed") == 0 && i + 1 < argc && parseSeed(argv[i + 1], seed)) {
-      ++i;
-      continue;
+    if (std::strcmp(argv[i], "--seed") == 0) {  // the value named in the error, not the option
+      if (i + 1 < argc && parseSeed(argv[i + 1], seed)) {
+        ++i;
+        continue;
+      }
+      Line().str("flight_stack: error: --seed: expected an integer in [0, 2^64 - 1], got ")
+          .str(i + 1 < argc ? "'" : "nothing")
+          .str(i + 1 < argc ? argv[i + 1] : "")
+          .str(i + 1 < argc ? "'" : "")
+          .print();
+      board::exit(2);
     }
     if (std::strcmp(argv[i], "--check-heap-trap") == 0) {
       check_heap_trap = true;

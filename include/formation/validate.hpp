@@ -13,7 +13,8 @@
 /// `wind[2].airspeed`), what was expected ("a number > 0", "an integer from 1 to 10000") and
 /// the value found. formatParamError() writes the message `KEY: expected WHAT, got VALUE`.
 /// step() itself checks nothing (its behaviour for valid input is unchanged): call
-/// validateModel(model) once after filling a model, before makeUavData and step.
+/// deriveDefaults(model), then validateModel(model) once after filling a model, before
+/// makeUavData and step; validateModel refuses a model whose derived values were never filled.
 
 #include <cmath>
 #include <cstddef>
@@ -46,6 +47,8 @@ struct ParamError {
   double value = 0;                ///< the value found
   bool integer = false;            ///< the value is an integer (printed without a fraction)
   bool ok() const { return key == nullptr; }
+  /// True when there is an error, as std::error_code: `if (const ParamError e = validateModel(m)) ...`.
+  explicit operator bool() const { return key != nullptr; }
 };
 
 /// A rule for one number: the range for messages ("> 0") and the test.
@@ -471,8 +474,10 @@ template <class P> auto validatePositionParams(const P& p) -> decltype(p.max_ite
 /// Every parameter of a closed-loop model and what is derived from it (file comment), in the
 /// order of the scenario file: dt and the substep, vehicle, plant, ground, the air wind, the
 /// sensors, the attitude gains and their filter, the drag's stability, the position
-/// controller. Call it after filling the model (deriveDefaults may run before or after).
-template <class Controller> ParamError validateModel(const UavModel<Controller>& m) {
+/// controller. The values left to be derived ("0: derived", "< 0: derived") pass: this is
+/// the scenario loader's check of what a file may hold. validateModel checks the model is
+/// also derived.
+template <class Controller> ParamError validateParameters(const UavModel<Controller>& m) {
   using Scalar = typename Controller::Scalar;
   FORMATION_CHECK_OK(validateStep(m.dt, m.plant.attitude_substeps));
   const Scalar h = substepOf(m.dt, m.plant.attitude_substeps);
@@ -484,6 +489,71 @@ template <class Controller> ParamError validateModel(const UavModel<Controller>&
   FORMATION_CHECK_OK(validateAttitudeGains(m.attitude, h));
   FORMATION_CHECK_OK(validateDragStability(m.vehicle, m.plant, h));
   return validatePositionParams(m.position);
+}
+
+namespace detail {
+/// What a value left to be derived is refused with: the call that fills it.
+inline constexpr const char* kUnderived =
+    "the value deriveDefaults(model) fills in (call it after filling the model, before making its data)";
+
+template <class Scalar> ParamError underivedBound(const char* s, const Vec3<Scalar>& b) {
+  for (int k = 0; k < 3; ++k)
+    if (b[k] < 0) return paramError(s, "bound", kUnderived, static_cast<double>(b[k]));
+  return {};
+}
+template <class Scalar, class E>
+ParamError underivedEpsilon(const BsmcEstimatorParams<Scalar, E>& p) {
+  if (p.position.epsilon != p.estimator.boundary_layer)
+    return paramError("gains.position", "epsilon",
+                      "the estimator's boundary_layer, which deriveDefaults(model) copies to it (call it after "
+                      "filling the model, before making its data)",
+                      static_cast<double>(p.position.epsilon));
+  return {};
+}
+template <class Scalar> ParamError underivedPosition(const BsmcEstimatorParams<Scalar, RobustRbfParams<Scalar>>& p) {
+  const char* s = "gains.rbf_robust";
+  const RobustRbfParams<Scalar>& e = p.estimator;
+  if (!(e.bandwidth > 0)) return paramError(s, "bandwidth", kUnderived, static_cast<double>(e.bandwidth));
+  if (e.leakage < 0) return paramError(s, "leakage", kUnderived, static_cast<double>(e.leakage));
+  if (!(e.boundary_layer > 0)) return paramError(s, "boundary_layer", kUnderived, static_cast<double>(e.boundary_layer));
+  FORMATION_CHECK_OK(underivedBound(s, e.bound));
+  return underivedEpsilon(p);
+}
+template <class Scalar> ParamError underivedPosition(const BsmcEstimatorParams<Scalar, ObserverParams<Scalar>>& p) {
+  const char* s = "gains.dob";
+  const ObserverParams<Scalar>& e = p.estimator;
+  if (!(e.bandwidth > 0)) return paramError(s, "bandwidth", kUnderived, static_cast<double>(e.bandwidth));
+  if (!(e.boundary_layer > 0)) return paramError(s, "boundary_layer", kUnderived, static_cast<double>(e.boundary_layer));
+  FORMATION_CHECK_OK(underivedBound(s, e.bound));
+  return underivedEpsilon(p);
+}
+template <class P> ParamError underivedPosition(const P&) { return {}; }  // derives nothing
+
+/// The values deriveDefaults fills, of a UavModel or a ControllerModel.
+template <class M> ParamError validateDerivedOf(const M& m) {
+  if (m.attitude.design == AttitudeDesign::robust && !(m.attitude.bandwidth > 0))
+    return paramError("gains.attitude", "bandwidth", kUnderived, static_cast<double>(m.attitude.bandwidth));
+  return underivedPosition(m.position);
+}
+}  // namespace detail
+
+/// Whether every value left to be derived has been (deriveDefaults): the robust attitude
+/// design's bandwidth, the robust RBF's and the observer's bandwidth, leakage, boundary layer
+/// and bound, and the position loop's epsilon equal to the estimator's boundary layer. A
+/// model flown without them flies the wrong law silently (a robust estimator with its
+/// bandwidth left at 0 never learns); the error names deriveDefaults.
+template <class Controller> ParamError validateDerived(const UavModel<Controller>& m) {
+  return detail::validateDerivedOf(m);
+}
+template <class Controller> ParamError validateDerived(const ControllerModel<Controller>& m) {
+  return detail::validateDerivedOf(m);
+}
+
+/// validateParameters, then validateDerived: the model is valid and ready to fly. Call it
+/// after filling the model and deriveDefaults(model), before makeUavData and step.
+template <class Controller> ParamError validateModel(const UavModel<Controller>& m) {
+  FORMATION_CHECK_OK(validateParameters(m));
+  return validateDerived(m);
 }
 
 namespace rules {

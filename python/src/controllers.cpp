@@ -32,8 +32,10 @@ struct PyWind {
 /// One step with the wind given as a Wind, None (no wind) or a Python callable t -> force.
 /// The library's checks (formation/validate.hpp, the scenario loader's rules): ValueError
 /// naming the scenario key, before anything could hang (10**9 substeps) or crash (neurons -1).
+/// The values left to be derived pass (validateParameters): make_data derives them unless the
+/// model's auto_derive is off, which flies them as they are.
 template <class C> void validateOrRaise(const UavModel<C>& model) {
-  const ParamError e = validateModel(model);
+  const ParamError e = validateParameters(model);
   if (!e.ok()) throw py::value_error(sim::paramErrorMessage(e));
 }
 

@@ -29,6 +29,8 @@ int main() {
   m.plant.rotors.max_thrust = 0;
   expect(validateModel(m), "plant.rotors.max_thrust: expected a number > 0 (N per rotor), got 0");
   UavModel<RbfBsmcRobustf> f;  // the float instantiation, as on a microcontroller
+  expect(validateModel(f), "gains.rbf_robust.bandwidth: expected the value deriveDefaults(model) fills in (call it after filling the model, before making its data), got 0");
+  deriveDefaults(f);
   expect(validateModel(f), "");
   f.position.estimator.neurons = -1;
   expect(validateModel(f), "gains.rbf_robust.neurons: expected an integer from 1 to 100000, got -1");

@@ -30,10 +30,22 @@ case "$mode" in
     [ "$rc" -eq 3 ] || fail "expected exit 3, got $rc"
     grep -q '^flight_stack: heap allocation after setup: malloc(64)$' <<< "$out" || fail "no trap message" ;;
   usage)
-    out=$("$bin" --seed -1 2>&1); rc=$?
+    # a bad --seed value is named in the error; an unknown argument gets the usage line
+    for value in -1 x 18446744073709551616; do
+      out=$("$bin" --seed "$value" 2>&1); rc=$?
+      echo "$out"
+      [ "$rc" -eq 2 ] || fail "--seed $value: expected exit 2, got $rc"
+      [ "$(wc -l <<< "$out")" -eq 1 ] && grep -qxF "flight_stack: error: --seed: expected an integer in [0, 2^64 - 1], got '$value'" <<< "$out" \
+        || fail "--seed $value: error line"
+    done
+    out=$("$bin" --seed 2>&1); rc=$?
+    echo "$out"
+    [ "$rc" -eq 2 ] && grep -qxF "flight_stack: error: --seed: expected an integer in [0, 2^64 - 1], got nothing" <<< "$out" \
+      || fail "--seed without a value"
+    out=$("$bin" --bogus 2>&1); rc=$?
     echo "$out"
     [ "$rc" -eq 2 ] || fail "expected exit 2, got $rc"
-    [ "$(wc -l <<< "$out")" -eq 1 ] && grep -q "^flight_stack: error: usage: .*got '--seed'$" <<< "$out" || fail "error line" ;;
+    [ "$(wc -l <<< "$out")" -eq 1 ] && grep -q "^flight_stack: error: usage: .*got '--bogus'$" <<< "$out" || fail "error line" ;;
   *) fail "unknown mode $mode" ;;
 esac
 echo "check_flight_stack: $mode: ok"

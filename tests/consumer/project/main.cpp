@@ -7,6 +7,13 @@ int main() {
   using namespace formation;
   UavModel<RbfBsmcController<double>> model;  // Table 1 vehicle, Table 2 gains, code RBF values
   model.plant.attitude_coupling = AttitudeCoupling::commanded;
+  deriveDefaults(model);  // a no-op for RBF-BSMC; the robust controllers derive their estimator's values
+  if (const ParamError e = validateModel(model)) {
+    char text[256];
+    formatParamError(e, text, sizeof text);
+    std::printf("error: %s\n", text);
+    return 2;
+  }
   QuadrotorState<double> start;
   start.position = {1, 0, 4};
   auto data = makeUavData(model, start, /*seed=*/1);
