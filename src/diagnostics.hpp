@@ -1,5 +1,5 @@
 #pragma once
-// What the loaders report: an input error with its place in the file, and a warning. The
+// What the loaders report: an input error with its place in the file, a usage error, and a warning. The
 // bottom of src/ with text.hpp: the YAML reader, the scenario and batch loaders and the
 // runner's budget checks throw and collect these.
 
@@ -20,6 +20,12 @@ struct InputError : std::runtime_error {
   /// Python module looks at it (markPlaced in yaml_reader.hpp).
   bool placed = true;
   std::string format() const;
+};
+
+/// A command-line usage error (an option's value, a `--controllers` list, a `--set`): printed
+/// as `formation_sim: error: MESSAGE`, exit 2; no place in a file.
+struct UsageError {
+  std::string message;
 };
 
 /// A warning: a valid but physically questionable scenario.

@@ -1105,23 +1105,21 @@ Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings) {
   return loadScenarioFromString(text, path, warnings);
 }
 
-std::vector<std::string> parseControllerList(const std::string& list, const std::string& origin) {
+std::vector<std::string> parseControllerList(const std::string& list, const std::string& option) {
   std::vector<std::string> out;
-  std::size_t pos = 0, column = 1;
+  std::size_t pos = 0;
   while (pos <= list.size()) {
     const std::size_t comma = list.find(',', pos);
     const std::string item = list.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     const auto& known = allControllers();
-    if (item.empty()) throw InputError(origin, 1, static_cast<int>(column), "--controllers: empty controller name");
+    if (item.empty()) throw UsageError{option + ": empty controller name"};
     if (std::find(known.begin(), known.end(), item) == known.end())
-      throw InputError(origin, 1, static_cast<int>(column),
-                       "--controllers: unknown controller '" + item + "'" + didYouMean(item, known) +
-                           "; expected one of: " + join(known));
+      throw UsageError{option + ": unknown controller '" + item + "'" + didYouMean(item, known) +
+                       "; expected one of: " + join(known)};
     if (std::find(out.begin(), out.end(), item) != out.end())
-      throw InputError(origin, 1, static_cast<int>(column), "--controllers: '" + item + "' is listed twice");
+      throw UsageError{option + ": '" + item + "' is listed twice"};
     out.push_back(item);
     if (comma == std::string::npos) break;
-    column += comma - pos + 1;
     pos = comma + 1;
   }
   return out;

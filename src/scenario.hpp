@@ -145,8 +145,9 @@ Scenario loadScenarioFromString(const std::string& text, const std::string& file
 /// scenario's tree, then validates it with the same strict rules). `file` names it in messages.
 Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings);
 
-/// Validates a `--controllers` list; throws InputError naming `origin`.
-std::vector<std::string> parseControllerList(const std::string& list, const std::string& origin);
+/// Validates a comma-separated controller list; throws UsageError `OPTION: WHAT` (`option`:
+/// "--controllers", or "controllers" for the Python module's argument).
+std::vector<std::string> parseControllerList(const std::string& list, const std::string& option);
 
 /// The scenario as YAML, every default filled in, numbers in shortest round-trip form.
 std::string scenarioToYaml(const Scenario& s);

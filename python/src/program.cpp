@@ -984,8 +984,15 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
     }
     try {
       res.scenario.controllers = sim::parseControllerList(list, "controllers");
-    } catch (const sim::InputError& e) {
-      raiseInputError(e);
+    } catch (const sim::UsageError& e) {  // an argument, not a place in a file: no line or column
+      py::object err = scenarioErrorType()(e.message);
+      err.attr("file") = py::none();
+      err.attr("line") = py::none();
+      err.attr("column") = py::none();
+      err.attr("message") = e.message;
+      err.attr("key") = std::string("controllers");
+      PyErr_SetObject(scenarioErrorType().ptr(), err.ptr());
+      throw py::error_already_set();
     }
   }
   res.traces_kept = traces;

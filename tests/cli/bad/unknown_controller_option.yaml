@@ -1,7 +1,6 @@
-# expect: 1:6 --controllers: unknown controller 'pid'
+# expect: usage --controllers: unknown controller 'pid'
 # args: --controllers bsmc,pid
-# file: --controllers
-# Unknown controller on the command line: the place is the option and the column in its value.
+# Unknown controller on the command line: the error names the option (no place in a file).
 # The file itself is valid.
 name: bad
 duration: 3.0
