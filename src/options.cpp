@@ -1,7 +1,10 @@
 #include "options.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include "npy.hpp"
 #include "text.hpp"
+#include "yaml_reader.hpp"
 
 namespace formation::sim {
 
@@ -19,6 +22,71 @@ TraceFormat parseFormatOption(const std::string& value) {
     throw UsageError{"--format npy: this host is big-endian; the npy traces are written on little-endian hosts only "
                      "(use --format csv)"};
   return format;
+}
+
+namespace {
+struct ScenarioSet {
+  std::string argument;  ///< KEY=VALUE as given
+  std::string key;
+  YAML::Node value;
+};
+
+ScenarioSet parseSet(const std::string& argument) {
+  const std::string shown = "--set " + YamlReader::shortText(argument);
+  const std::size_t eq = argument.find('=');
+  if (eq == std::string::npos)
+    throw UsageError{shown + ": expected KEY=VALUE, a dotted scenario key and its value (e.g. gains.position.c1=5)"};
+  ScenarioSet s{argument, argument.substr(0, eq), YAML::Node()};
+  if (!isDottedKey(s.key))
+    throw UsageError{shown + ": '" + YamlReader::shortText(s.key) +
+                     "' is not a dotted scenario key (words joined by '.', e.g. gains.position.c1)"};
+  const std::string text = argument.substr(eq + 1);
+  try {
+    s.value = parseYamlDocument(text, shown, "a --set value");
+  } catch (const InputError& e) {
+    throw UsageError{shown + ": the value is not YAML: " + e.what()};
+  }
+  if (!s.value || s.value.IsNull())
+    throw UsageError{shown + ": " + s.key + ": expected a value after '='"};
+  return s;
+}
+}  // namespace
+
+Scenario loadScenarioWithSets(const std::string& path, const std::vector<std::string>& sets,
+                              std::vector<Warning>& warnings) {
+  std::vector<ScenarioSet> parsed;
+  for (const std::string& a : sets) parsed.push_back(parseSet(a));  // usage errors before the file is read
+  if (parsed.empty()) return loadScenario(path, warnings);
+  {
+    std::vector<Warning> ignored;  // the file alone; its warnings are those of the final scenario's load
+    loadScenario(path, ignored);
+  }
+  const std::string text =
+      readInputFile(path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
+  // Each override on the scenario with the ones before it: the first that makes it invalid is
+  // the one the error is reported at (all of them are applied together when they load). The
+  // file is parsed again for each tree (a clone would lose the places of the warnings).
+  auto applied = [&](std::size_t n) {
+    YAML::Node doc = parseYamlDocument(text, path, "a scenario file");
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string path_error = setDotted(doc, parsed[i].key, YAML::Clone(parsed[i].value));
+      if (!path_error.empty()) throw UsageError{"--set " + YamlReader::shortText(parsed[i].argument) + ": " + path_error};
+    }
+    return doc;
+  };
+  try {
+    return loadScenarioFromNode(applied(parsed.size()), path, warnings);
+  } catch (const InputError& all) {
+    for (std::size_t n = 1; n <= parsed.size(); ++n) {
+      std::vector<Warning> ignored;
+      try {
+        loadScenarioFromNode(applied(n), path, ignored);
+      } catch (const InputError& e) {
+        throw UsageError{"--set " + YamlReader::shortText(parsed[n - 1].argument) + ": " + e.what()};
+      }
+    }
+    throw UsageError{"--set " + YamlReader::shortText(parsed.back().argument) + ": " + all.what()};
+  }
 }
 
 }  // namespace formation::sim

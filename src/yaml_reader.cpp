@@ -211,4 +211,49 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& file, c
   }
 }
 
+namespace {
+std::vector<std::string> splitDotted(const std::string& key) {
+  std::vector<std::string> parts;
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', pos);
+    parts.push_back(key.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos));
+    if (dot == std::string::npos) return parts;
+    pos = dot + 1;
+  }
+}
+bool startsWith(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+}  // namespace
+
+std::string setDotted(YAML::Node root, const std::string& key, const YAML::Node& value) {
+  const std::vector<std::string> parts = splitDotted(key);
+  YAML::Node cur;
+  cur.reset(root);
+  std::string path;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    path += (i ? "." : "") + parts[i];
+    const YAML::Node& ccur = cur;
+    const YAML::Node child = ccur[parts[i]];
+    if (!child || child.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    } else if (!child.IsMap()) {
+      return "'" + path + "' is " + (child.IsSequence() ? "a list" : "a single value") +
+             " in the scenario, not a mapping, so '" + key + "' cannot be set";
+    }
+    YAML::Node next = cur[parts[i]];
+    cur.reset(next);
+  }
+  cur[parts.back()] = value;
+  return "";
+}
+
+bool isKeyError(const std::string& message, const std::string& key) {
+  const std::string lead = "unknown key '";
+  if (!startsWith(message, lead)) return false;
+  const std::size_t end = message.find('\'', lead.size());
+  if (end == std::string::npos) return false;
+  const std::string named = message.substr(lead.size(), end - lead.size());
+  return key == named || startsWith(key, named + ".");
+}
+
 }  // namespace formation::sim

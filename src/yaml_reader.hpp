@@ -50,6 +50,16 @@ std::string readInputFile(const std::string& path, const std::string& what, std:
 /// `document` names the file's kind in the second-document message ("a scenario file").
 YAML::Node parseYamlDocument(const std::string& text, const std::string& file, const std::string& document);
 
+/// Sets `key` (dotted, e.g. gains.rbf.a) of `root` to `value`, creating mappings as needed (the
+/// batch runner's grid and draws, formation_sim's --set). Returns an error text when a part of
+/// the path exists and is not a mapping, else "".
+std::string setDotted(YAML::Node root, const std::string& key, const YAML::Node& value);
+
+/// Whether the loader's message about a scenario with `key` set names the key itself, or a part
+/// of its path, rather than its value ("unknown key 'gains.rbf.alpha'", or "unknown key 'gain'"
+/// for gain.rbf.a).
+bool isKeyError(const std::string& message, const std::string& key);
+
 /// Whether a mark is a place in the parsed text: not the null mark (no node) nor the mark of a
 /// node built in memory (yaml-cpp gives those offset 0, line 0, column 0, which in a file only the
 /// document's very first node has). InputError::placed and Warning::placed.

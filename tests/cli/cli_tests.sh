@@ -9,6 +9,8 @@
 #
 # Test files describe themselves in leading comments:
 #   # expect: LINE:COLUMN TEXT   the one stderr line is FILE:LINE:COLUMN: error: ... TEXT ...
+#   # expect: usage TEXT         the one stderr line is formation_sim: error: ... TEXT ... (bad/:
+#                                an error in an argument such as --controllers or --set)
 #                                (warn/: a FILE:LINE:COLUMN: warning: line containing TEXT)
 #   # args: ...                  extra command-line arguments
 #   # file: NAME                 the FILE part of the message, when not the scenario's path
@@ -196,7 +198,11 @@ case_bad() {
   run "$file" $args
   expect_status 2
   expect_empty_stdout
-  expect_one_stderr_line "$where:$place: error: " "$text"
+  if [[ $place == usage ]]; then  # an error in an argument: no place in a file
+    expect_one_stderr_line "formation_sim: error: " "$text"
+  else
+    expect_one_stderr_line "$where:$place: error: " "$text"
+  fi
   expect_nothing_written
 }
 
@@ -246,14 +252,137 @@ case_file() {
 }
 
 case_help() {
+  local help names opt opts=() accepted
   run --help
   expect_status 0
   expect_empty_stderr
-  grep -q "formation_sim SCENARIO.yaml" "$OUT" || fail "--help shows no usage line"
+  help=$OUT
+  grep -q "formation_sim SCENARIO.yaml" "$help" || fail "--help shows no usage line"
   for opt in --out --controllers --quiet --help --version; do
-    grep -q -- "$opt" "$OUT" || fail "--help does not mention $opt"
+    grep -q -- "$opt" "$help" || fail "--help does not mention $opt"
   done
+  # Every controller of the registry (the list the program refuses an unknown name with) is in
+  # the --controllers line.
+  run "$CLI_DIR/scenarios/spiral_step.yaml" --controllers no_such_controller
+  names=$(sed -n "s/.*expected one of: //p" "$ERR" | tr -d ',')
+  [[ $(wc -w <<<"$names") -eq 6 ]] || fail "the registry's controllers: '$names', expected 6"
+  for c in $names; do
+    grep -q -- "--controllers LIST .*[ ,]$c\(,\|$\)" "$help" || fail "--help's --controllers line does not list $c"
+  done
+  # Every option the parser compares an argument with is in the synopsis and in the option list,
+  # and every option of the list is accepted (not "unknown option").
+  accepted=$(grep -o 'a == "-[-a-z]*"' "$CLI_DIR/../../src/cli.cpp" | sed 's/a == "//; s/"$//' | sort -u)
+  [[ -n $accepted ]] || fail "no options found in src/cli.cpp"
+  for opt in $accepted; do
+    grep -Eq -- "^  $opt[ ,]|^  --[a-z-]+, $opt( |$)" "$help" || fail "--help's option list does not describe $opt"
+    [[ $opt == --help || $opt == --version || $opt == -h || $opt == -q ]] && continue
+    sed -n '/^usage:/,/^$/p' "$help" | grep -q -- "\[$opt[] ]" || fail "--help's synopsis does not show $opt"
+  done
+  mapfile -t opts < <(sed -n 's/^  \(--[a-z-]*\).*/\1/p' "$help")
+  [[ ${#opts[@]} -ge 12 ]] || fail "--help lists ${#opts[@]} options"
+  for opt in "${opts[@]}"; do
+    run "$opt"
+    ! grep -q "unknown option" "$ERR" || fail "--help lists $opt, which is refused as unknown"
+  done
+  run --no-such-option
+  expect_status 2
+  expect_one_stderr_line "formation_sim: error: " "unknown option '--no-such-option' (see --help)"
+  rm -rf "$WORK/cwd/results"
   expect_nothing_written
+}
+
+# --set KEY=VALUE: any scenario key by its dotted path, the value parsed as YAML and checked as
+# the file's own key; repeatable (the last of a key wins); the echo has the values and reloads
+# to the same run; the folder follows the name; an error names the --set argument.
+case_set() {
+  local file=$1 out=$WORK/out f
+  # The run with overrides is the run of the file edited the same way.
+  sed -e 's/^name: .*/name: c1_5/' -e 's/^duration: .*/duration: 2.0/' "$file" >"$WORK/edited.yaml"
+  printf 'gains:\n  position: {lambda: 3, gamma: 2, c1: 5, c2: 2, epsilon: 0.05}\n' >>"$WORK/edited.yaml"
+  run "$WORK/edited.yaml" --out "$WORK/edited" --quiet
+  expect_status 0
+  run "$file" --set gains.position.c1=7 --set name=c1_5 --set duration=2 --set gains.position.c1=5 --quiet
+  expect_status 0
+  expect_empty_stderr
+  out=$WORK/cwd/results/c1_5
+  expect_outputs "$out"
+  for f in $TRACES summary.csv phases.csv; do
+    cmp -s "$out/$f" "$WORK/edited/$f" || fail "--set: $f differs from the run of the edited file"
+  done
+  [[ $(yaml_value "$out/scenario.yaml" name) == c1_5 ]] || fail "the echo's name is $(yaml_value "$out/scenario.yaml" name)"
+  grep -q '^  position: {.*c1: 5\.0,' "$out/scenario.yaml" || fail "the echo does not have gains.position.c1 = 5"
+  grep -q '^duration: 2\.0$' "$out/scenario.yaml" || fail "the echo does not have duration 2"
+  run "$out/scenario.yaml" --out "$WORK/again" --quiet
+  expect_status 0
+  for f in $TRACES summary.csv phases.csv scenario.yaml; do
+    cmp -s "$out/$f" "$WORK/again/$f" || fail "the echo of the --set run reloads to another run ($f)"
+  done
+  # A list by its key, a mapping, a string: values are YAML.
+  run "$file" --set 'formation.offsets=[[2, 0, 0], [0, 0, 2], [0, 0, -2.5]]' --set 'gains.smc={lambda: 2}' \
+    --set 'description=a b' --out "$WORK/yaml" --quiet --controllers smc
+  expect_status 0
+  grep -A3 '^  offsets:$' "$WORK/yaml/scenario.yaml" | tail -n 1 | grep -qx -- '    - \[0\.0, 0\.0, -2\.5\]' ||
+    fail "the echo does not have the offsets set"
+  grep -q '^  smc: {lambda: 2\.0,' "$WORK/yaml/scenario.yaml" || fail "the echo does not have gains.smc.lambda = 2"
+  # Errors: one line naming the argument, exit 2, nothing written.
+  rm -rf "$WORK/cwd/results"
+  local -a cases=(
+    "gains.position.c1=abc|--set gains.position.c1=abc: gains.position.c1: expected a number, got 'abc'"
+    "gains.position.c1=-1|--set gains.position.c1=-1: gains.position.c1: expected a number > 0, got -1"
+    "gains.position.c9=5|--set gains.position.c9=5: unknown key 'gains.position.c9' (did you mean 'c1'?)"
+    "gains.position.c1|--set gains.position.c1: expected KEY=VALUE"
+    "gains..c1=5|--set gains..c1=5: 'gains..c1' is not a dotted scenario key"
+    "gains.position.c1=|--set gains.position.c1=: gains.position.c1: expected a value after '='"
+    "gains.position.c1=[1|--set gains.position.c1=[1: the value is not YAML: "
+    "formation.offsets.x=1|--set formation.offsets.x=1: 'formation.offsets' is a list in the scenario, not a mapping"
+    "formation.offsets=[[1, 0, 0]]|--set formation.offsets=[[1, 0, 0]]: formation.initial_positions: 3 positions for 1 offsets"
+  )
+  local c
+  for c in "${cases[@]}"; do
+    run "$file" --set "${c%%|*}"
+    expect_status 2
+    expect_empty_stdout
+    expect_one_stderr_line "formation_sim: error: " "${c#*|}"
+  done
+  run "$file" --set
+  expect_one_stderr_line "formation_sim: error: " "--set needs a value"
+  # The file's own errors stay the file's: reported at their place, before any override.
+  printf 'name: broken\nduration: -1\n' >"$WORK/broken.yaml"
+  run "$WORK/broken.yaml" --set duration=2
+  expect_status 2
+  expect_one_stderr_line "$WORK/broken.yaml:2:11: error: " "duration"
+  expect_nothing_written
+}
+
+# The notes of what the steps counted: one line per controller (the counts over its UAVs),
+# each UAV's lines with --verbose, none with --quiet.
+case_notes() {
+  local file=$1 c v
+  run "$file" --out "$WORK/out" --verbose
+  v=$ERR
+  run "$file" --out "$WORK/out"
+  c=$ERR
+  grep -q '^formation_sim: note: .* UAV [0-9]*: ' "$v" || fail "--verbose gave no note for a UAV"
+  [[ $(grep -c '^formation_sim: note: ' "$v") -gt $(grep -c '^formation_sim: note: ' "$c") ]] ||
+    fail "--verbose gave no more notes than the default"
+  local controller sum_tilt sum_rotor line
+  for controller in $(grep -o '^formation_sim: note: [a-z_]* UAV' "$v" | awk '{print $3}' | sort -u); do
+    [[ $(grep -c "^formation_sim: note: $controller, " "$c") -eq 1 ]] || fail "not one note line for $controller"
+    line=$(grep "^formation_sim: note: $controller, " "$c")
+    sum_tilt=$(sed -n "s/^formation_sim: note: $controller UAV [0-9]*: \([0-9]*\) steps with the commanded tilt.*/\1/p" "$v" | awk '{s += $1} END {print s + 0}')
+    sum_rotor=$(sed -n "s/^formation_sim: note: $controller UAV [0-9]*: .*, \([0-9]*\) with a saturated rotor.*/\1/p" "$v" | awk '{s += $1} END {print s + 0}')
+    if [[ $sum_tilt -gt 0 ]]; then
+      grep -q "[ ,]$sum_tilt\( steps (of dt)\)\? with the tilt limited (vehicle.max_tilt)" <<<"$line" ||
+        fail "$controller: the note does not give the $sum_tilt tilt-limited steps of its UAVs: $line"
+    fi
+    if [[ $sum_rotor -gt 0 ]]; then
+      grep -q "[ ,]$sum_rotor\( steps (of dt)\)\? with a rotor saturated in a substep (plant.rotors)" <<<"$line" ||
+        fail "$controller: the note does not give the $sum_rotor steps with a saturated rotor: $line"
+    fi
+  done
+  [[ $(grep -c '^formation_sim: note: ' "$c") -le 6 ]] || fail "more than one note per controller"
+  run "$file" --out "$WORK/out" --quiet
+  ! grep -q '^formation_sim: note: ' "$ERR" || fail "--quiet printed notes"
 }
 
 case_version() {
@@ -914,7 +1043,7 @@ case_compare() {
 case "$CASE" in
   bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
     kill_at_rename | bad_out | budget | streaming | golden | compare | separation | npy | npy_diverge | echo_names | \
-    metrics_finite | separation_budget | downwash | clearance)
+    metrics_finite | separation_budget | downwash | clearance | set | notes)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
