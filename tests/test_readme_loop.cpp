@@ -55,7 +55,7 @@ template <class C> bool derivesValues() {
 bool sameState(const QuadrotorState<double>& a, const QuadrotorState<double>& b) {
   using formation::testing::sameBits;
   return sameBits(a.position, b.position) && sameBits(a.velocity, b.velocity) && sameBits(a.euler, b.euler) &&
-         sameBits(a.rates, b.rates);
+         sameBits(a.euler_rate, b.euler_rate);
 }
 
 }  // namespace
@@ -69,10 +69,11 @@ TEST_CASE("README's C++ loops fly every registry controller; composed and apart 
     ReadmeRun run;
     REQUIRE(readmeLoops<C>(run) == 0);
     CHECK(sameState(run.composed, run.apart));
-    // Every controller holds the hover through the gust: within 5 cm of the leader after 10 s
-    // (the step's wind never ends; the baselines without an estimate keep an offset).
+    // Every controller holds the hover through the gust (the step's wind never ends): those with
+    // a disturbance estimate within 5 cm of the leader after 10 s, the baselines without one
+    // with an offset below 0.5 m.
     const double error = (run.composed.position - formation::Vec3<double>(0, 0, 5)).norm();
-    CHECK(error < 0.05);
+    CHECK(error < (C::has_estimator ? 0.05 : 0.5));
   });
   CHECK(controllers == 6);
 }

@@ -56,7 +56,7 @@ TEST_CASE("validateModel refuses a model whose derived values were never filled"
   CHECK(message(validateModel(robust)) == "gains.rbf_robust.leakage: expected " + derive + ", got -1");
   robust.position.estimator.leakage = 0;
   CHECK(key(validateModel(robust)) == "gains.rbf_robust.boundary_layer");
-  robust.position.estimator.boundary_layer = 0.05;
+  robust.position.estimator.boundary_layer = 0.1;  // not the position loop's epsilon (0.05)
   CHECK(key(validateModel(robust)) == "gains.rbf_robust.bound");
   robust.position.estimator.bound = Vec3<double>(1, 1, 1);
   CHECK(message(validateModel(robust)).rfind("gains.position.epsilon: expected the estimator's boundary_layer, which "
