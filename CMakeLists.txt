@@ -136,7 +136,7 @@ if(FORMATION_INSTALL)
     ${CMAKE_CURRENT_BINARY_DIR}/formationConfig.cmake
     ${CMAKE_CURRENT_BINARY_DIR}/formationConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_DATADIR}/formation/cmake)
-  if(FORMATION_BUILD_APPS)
-    install(TARGETS formation_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(FORMATION_BUILD_APPS)  # when it was built (the headers and the package above always)
+    install(TARGETS formation_sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)
   endif()
 endif()

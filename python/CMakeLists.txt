@@ -67,12 +67,26 @@ foreach(n METADATA INSTALLER top_level.txt RECORD)
 endforeach()
 file(GENERATE OUTPUT ${FORMATION_DIST_INFO_DIR}/RECORD CONTENT "${_formation_record}")
 if(FORMATION_INSTALL)
-  install(TARGETS formation_python_core LIBRARY DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation)
-  install(FILES ${FORMATION_PY_FILES} ${FORMATION_PY_DIR}/py.typed ${FORMATION_PY_DIR}/_core.pyi
-    DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/formation)
-  install(FILES ${FORMATION_DIST_INFO_DIR}/METADATA ${FORMATION_DIST_INFO_DIR}/INSTALLER
-                ${FORMATION_DIST_INFO_DIR}/top_level.txt ${FORMATION_DIST_INFO_DIR}/RECORD
-    DESTINATION ${FORMATION_PYTHON_INSTALL_DIR}/${FORMATION_DIST_INFO})
+  # Installed when it was built (target formation_python: the extension and its stubs), all of
+  # it or nothing: a build of formation_sim alone (the README's first command) installs the
+  # headers, the CMake package and the program, and says the module was left out.
+  set(_formation_py_dest "\${CMAKE_INSTALL_PREFIX}/${FORMATION_PYTHON_INSTALL_DIR}")
+  set(_formation_py_files "")
+  foreach(f ${FORMATION_PY_FILES} ${FORMATION_PY_DIR}/py.typed ${FORMATION_PY_DIR}/_core.pyi)
+    string(APPEND _formation_py_files " \"${f}\"")
+  endforeach()
+  set(_formation_dist_files "")
+  foreach(n METADATA INSTALLER top_level.txt RECORD)
+    string(APPEND _formation_dist_files " \"${FORMATION_DIST_INFO_DIR}/${n}\"")
+  endforeach()
+  install(CODE "
+if(EXISTS \"$<TARGET_FILE:formation_python_core>\" AND EXISTS \"${FORMATION_PY_DIR}/_core.pyi\")
+  file(INSTALL DESTINATION \"${_formation_py_dest}/formation\" TYPE MODULE FILES \"$<TARGET_FILE:formation_python_core>\")
+  file(INSTALL DESTINATION \"${_formation_py_dest}/formation\" TYPE FILE FILES ${_formation_py_files})
+  file(INSTALL DESTINATION \"${_formation_py_dest}/${FORMATION_DIST_INFO}\" TYPE FILE FILES ${_formation_dist_files})
+else()
+  message(STATUS \"formation: the Python module was not built, so it is not installed (cmake --build <build> --target formation_python, then install again)\")
+endif()")
 endif()
 message(STATUS "formation: Python package installs to <prefix>/${FORMATION_PYTHON_INSTALL_DIR}/formation")
 

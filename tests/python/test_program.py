@@ -152,8 +152,13 @@ def test_edited_scenario_runs_as_the_same_edit_in_a_file(sim, work):
     assert result.csv("summary.csv") == (work / "cli" / "summary.csv").read_text()
     assert result.csv("states.csv") == (work / "cli" / "states.csv").read_text()
     assert formation.run(sc, controllers="smc").runs == [("smc", 1), ("smc", 2), ("smc", 3)]
-    with pytest.raises(formation.ScenarioError):
+    # An argument, not a place in a file: no invented 'controllers:1:1:' position.
+    with pytest.raises(formation.ScenarioError,
+                       match=r"^controllers: unknown controller 'smcc' \(did you mean 'smc'\?\); expected one of: rbf_bsmc, ") as e:
         formation.run(sc, controllers=["smcc"])
+    assert (e.value.file, e.value.line, e.value.column, e.value.key) == (None, None, None, "controllers")
+    with pytest.raises(formation.ScenarioError, match=r"^controllers: 'smc' is listed twice$"):
+        formation.run(sc, controllers="smc,smc")
 
 
 def test_run_checks_the_budget_before_it_flies():
