@@ -87,14 +87,15 @@ def test_bad_files_raise_the_cli_error(sim, path):
         else:
             formation.load_scenario(str(path))
     e = info.value
+    assert isinstance(e, ValueError)
+    if args:  # an argument, no place in a file: the CLI's usage line, the keyword argument `controllers`
+        assert line == "formation_sim: error: --" + str(e), line
+        assert (e.file, e.line, e.column, e.key, e.message) == (None, None, None, "controllers", str(e))
+        return
     m = re.match(r"^(.*):(\d+):(\d+): error: (.*)$", line)
     assert m, line
     assert (e.line, e.column, e.message) == (int(m.group(2)), int(m.group(3)), m.group(4))
-    if args:  # the place is the keyword argument `controllers`, as it is the option for the CLI
-        assert e.file == "controllers" and str(e) == "controllers" + line[len("--controllers"):]
-    else:
-        assert e.file == m.group(1) and str(e) == line
-    assert isinstance(e, ValueError)
+    assert e.file == m.group(1) and str(e) == line
     # The file's "# expect: LINE:COLUMN: TEXT" says where.
     expect = path.read_text().splitlines()[0]
     em = re.match(r"# expect: (\d+):(\d+) (.*)", expect)
