@@ -88,14 +88,15 @@ def test_bad_files_raise_the_cli_error(sim, path):
         else:
             formation.load_scenario(str(path))
     e = info.value
+    assert isinstance(e, ValueError)
+    if args:  # an argument, no place in a file: the CLI's usage line, the keyword argument `controllers`
+        assert line == "formation_sim: error: --" + str(e), line
+        assert (e.file, e.line, e.column, e.key, e.message) == (None, None, None, "controllers", str(e))
+        return
     m = re.match(r"^(.*):(\d+):(\d+): error: (.*)$", line)
     assert m, line
     assert (e.line, e.column, e.message) == (int(m.group(2)), int(m.group(3)), m.group(4))
-    if args:  # the place is the keyword argument `controllers`, as it is the option for the CLI
-        assert e.file == "controllers" and str(e) == "controllers" + line[len("--controllers"):]
-    else:
-        assert e.file == m.group(1) and str(e) == line
-    assert isinstance(e, ValueError)
+    assert e.file == m.group(1) and str(e) == line
     # The file's "# expect: LINE:COLUMN: TEXT" says where.
     expect = path.read_text().splitlines()[0]
     em = re.match(r"# expect: (\d+):(\d+) (.*)", expect)
@@ -153,8 +154,13 @@ def test_edited_scenario_runs_as_the_same_edit_in_a_file(sim, work):
     assert result.csv("summary.csv") == (work / "cli" / "summary.csv").read_text()
     assert result.csv("states.csv") == (work / "cli" / "states.csv").read_text()
     assert formation.run(sc, controllers="smc").runs == [("smc", 1), ("smc", 2), ("smc", 3)]
-    with pytest.raises(formation.ScenarioError):
+    # An argument, not a place in a file: no invented 'controllers:1:1:' position.
+    with pytest.raises(formation.ScenarioError,
+                       match=r"^controllers: unknown controller 'smcc' \(did you mean 'smc'\?\); expected one of: rbf_bsmc, ") as e:
         formation.run(sc, controllers=["smcc"])
+    assert (e.value.file, e.value.line, e.value.column, e.value.key) == (None, None, None, "controllers")
+    with pytest.raises(formation.ScenarioError, match=r"^controllers: 'smc' is listed twice$"):
+        formation.run(sc, controllers="smc,smc")
 
 
 def test_run_checks_the_budget_before_it_flies(tmp_path):
