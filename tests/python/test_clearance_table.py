@@ -125,10 +125,10 @@ def test_the_script_reads_the_file_once(work, monkeypatch):
         return real(path, *a, **k)
 
     monkeypatch.setattr(ct.formation_py, "read_csv", counting)
-    monkeypatch.setattr(sys, "argv", ["clearance_table.py", str(work), "--out", str(work / "t.md")])
+    monkeypatch.setattr(sys, "argv", ["clearance_table.py", str(work), "--out", str(work / "table.out")])
     ct.main()
     assert opened == [str(work / "clearance.csv")]
-    assert "| bsmc | -0.100 (UAV 2, 2.0 s) | - | 2: a 2.00 s |" in (work / "t.md").read_text()
+    assert "| bsmc | -0.100 (UAV 2, 2.0 s) | - | 2: a 2.00 s |" in (work / "table.out").read_text()
 
 
 @pytest.mark.parametrize("row", ["bsmc,1,b,0.5,", "bsmc,1,b,,1.0"])
