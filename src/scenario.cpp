@@ -205,7 +205,7 @@ ObserverParams<double> readDob(const Reader& r, const YAML::Node& n, const std::
 }
 
 RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights"});
+  r.checkMap(n, path, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights", "update"});
   RbfParams<double> p;
   p.neurons = r.integer(n, path, "neurons", p.neurons, rules::rbf_neurons);
   p.a = r.number(n, path, "a", p.a, rules::positive);
@@ -217,6 +217,9 @@ RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::strin
     p.initial_weights = r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
                             ? RbfInitialWeights::zero
                             : RbfInitialWeights::uniform;
+  if (n["update"])
+    p.update = r.choice(n["update"], path + ".update", {"per_step", "per_stage"}) == "per_stage" ? RbfUpdate::per_stage
+                                                                                               : RbfUpdate::per_step;
   return p;
 }
 
@@ -1364,6 +1367,7 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "  rbf:\n    neurons: " << r.neurons << "\n    a: " << num(r.a) << "\n    b: " << num(r.b)
     << "\n    eta: " << num(r.eta) << "\n    beta: " << num(r.beta) << "\n    center_range: " << num(r.center_range)
     << "\n    initial_weights: " << (r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform") << "\n";
+  if (r.update == RbfUpdate::per_stage) o << "    update: per_stage\n";  // per_step, the default, is left out
   const auto autoText = [&](double x) { return x > 0 ? num(x) : std::string("auto"); };
   const auto boundText = [&](const V3& b) { return b.minCoeff() > 0 ? v3(b) : std::string("auto"); };
   const auto& rr = s.rbf_robust;

@@ -7,7 +7,9 @@
 ///   W_dot = a (h s^T - eta |s| W_hat)                                 (eq. 14)
 ///   W = W1 + W_dot + beta (W1 - W2),  W2 = W1,  W1 = W                (Algorithm 1, momentum)
 ///
-/// One update per position-loop step, no dt factor (a discrete update, as Algorithm 1).
+/// One update per position-loop step, no dt factor (a discrete update, as Algorithm 1), unless
+/// `update` is RbfUpdate::per_stage (see there): three updates a step, as the authors' Simulink
+/// model applies one at each stage of its third-order fixed-step solver.
 /// Centres: neuron j sits at (c_j, c_j, c_j) for both position and velocity, with
 /// c = linspace(-center_range, center_range, neurons) (Table 2: mu2 = mu1).
 /// D_hat is an acceleration [m/s^2]; the force estimate is m D_hat.
@@ -28,6 +30,26 @@ namespace formation {
 
 enum class RbfInitialWeights { uniform, zero };
 
+/// How often the weights are updated (`gains.rbf.update`).
+///
+/// - `per_step`: once per position-loop step, Algorithm 1 as printed.
+/// - `per_stage`: three updates per position-loop step, as the authors' Simulink model does. Its
+///   RBF block runs at every stage of the fixed-step third-order solver (ode3, Bogacki-Shampine:
+///   stages at t, t + dt/2 and t + 3 dt/4, weights 2/9, 1/3 and 4/9 in the step's increment) and
+///   each run applies the weight update; the estimate of each stage enters that stage's
+///   derivative. This project's position loop samples the state once per dt and holds its output
+///   over the step (the plant integrates underneath, with its own integrator and substeps), so the
+///   three updates all see the step's sample: the same hidden layer h and sliding variable s,
+///   the weight update and its momentum applied three times in a row. The estimate used over the
+///   step is the solver's weighted mean of the three stage estimates,
+///     D_hat = 2/9 W(1)^T h + 1/3 W(2)^T h + 4/9 W(3)^T h,
+///   which is what ode3's step applies to the velocity when U is linear in D_hat and the stage
+///   states are the step's sample (the ideal inner loop, xi_dd = U + d/m). What is reproduced: the
+///   number of updates per step, their order, their momentum and the solver's weighting of the
+///   stage estimates. What is not: the states the Simulink stages see (the half- and
+///   three-quarter-step predictions), since the controller here is not integrated with the plant.
+enum class RbfUpdate { per_step, per_stage };
+
 /// RBF parameters. Defaults: the authors' code, the values behind the published figures
 /// (Table 2 prints a = 0.1 and b = 10; see config/as_printed/).
 template <class Scalar> struct RbfParams {
@@ -38,6 +60,7 @@ template <class Scalar> struct RbfParams {
   Scalar beta = Scalar(0.3);                        ///< momentum factor (code; not given in the paper)
   Scalar center_range = 15;                         ///< r: centres linspace(-r, r, m) [m and m/s]
   RbfInitialWeights initial_weights = RbfInitialWeights::uniform;  ///< uniform in [0, 1), as the code
+  RbfUpdate update = RbfUpdate::per_step;           ///< updates per step: Algorithm 1's one, or one per solver stage
 };
 
 template <class Scalar, int Neurons = Eigen::Dynamic> struct RbfState {
@@ -125,17 +148,12 @@ template <class Scalar, int Neurons> Vec3<Scalar> rbfOutput(const RbfState<Scala
   return Vec3<Scalar>(d0, d1, d2);
 }
 
-/// One Algorithm 1 step: hidden layer at (xi, xi_dot), the weight update with the sliding
-/// variable s, then the estimate with the new weights [m/s^2].
-///
-/// The update (eq. 14 and the momentum step) is one pass over the 3m weights, which the
-/// compiler turns into packed arithmetic (no dependence between weights):
+namespace detail {
+/// Eq. 14 and the momentum step, once, on the hidden layer already in st.h. One pass over the 3m
+/// weights, which the compiler turns into packed arithmetic (no dependence between weights):
 ///   W_new = W1 + a (h s_c - eta |s| W1) + beta (W1 - W2),  W2 = W1,  W1 = W_new.
 template <class Scalar, int Neurons>
-Vec3<Scalar> rbfUpdate(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, const NonDeducedT<Vec3<Scalar>>& xi,
-                       const NonDeducedT<Vec3<Scalar>>& xi_dot, const NonDeducedT<Vec3<Scalar>>& s) {
-  rbfHiddenLayer(p, st, xi, xi_dot);
-  const Scalar leak = p.eta * s.norm();
+void rbfWeightStep(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, const Vec3<Scalar>& s, Scalar leak) {
   const Scalar a = p.a, beta = p.beta;
   const Eigen::Index m = st.h.size();
   const Scalar* h = st.h.data();
@@ -150,7 +168,28 @@ Vec3<Scalar> rbfUpdate(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st
       w2[j] = w;
     }
   }
-  return rbfOutput(st);
+}
+}  // namespace detail
+
+/// One Algorithm 1 step: hidden layer at (xi, xi_dot), the weight update with the sliding
+/// variable s, then the estimate with the new weights [m/s^2].
+///
+/// With `p.update == RbfUpdate::per_stage` the weight update runs three times on the same
+/// hidden layer and s, and the estimate is the ode3 solver's weighted mean of the estimates
+/// after each (2/9, 1/3, 4/9; RbfUpdate). Nothing is allocated in either mode.
+template <class Scalar, int Neurons>
+Vec3<Scalar> rbfUpdate(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, const NonDeducedT<Vec3<Scalar>>& xi,
+                       const NonDeducedT<Vec3<Scalar>>& xi_dot, const NonDeducedT<Vec3<Scalar>>& s) {
+  rbfHiddenLayer(p, st, xi, xi_dot);
+  const Scalar leak = p.eta * s.norm();
+  detail::rbfWeightStep(p, st, Vec3<Scalar>(s), leak);
+  if (p.update != RbfUpdate::per_stage) return rbfOutput(st);
+  const Vec3<Scalar> d1 = rbfOutput(st);
+  detail::rbfWeightStep(p, st, Vec3<Scalar>(s), leak);
+  const Vec3<Scalar> d2 = rbfOutput(st);
+  detail::rbfWeightStep(p, st, Vec3<Scalar>(s), leak);
+  const Vec3<Scalar> d3 = rbfOutput(st);
+  return (Scalar(2) / Scalar(9)) * d1 + (Scalar(1) / Scalar(3)) * d2 + (Scalar(4) / Scalar(9)) * d3;
 }
 
 }  // namespace formation

@@ -274,7 +274,8 @@ template <class Scalar> ParamError validateBound(const char* s, const Vec3<Scala
 }
 }  // namespace detail
 
-/// `gains.rbf`: neurons 1..100000, a > 0, b as validateRbfShape, eta >= 0, beta in [0, 1).
+/// `gains.rbf`: neurons 1..100000, a > 0, b as validateRbfShape, eta >= 0, beta in [0, 1),
+/// initial_weights and update one of their enumerators.
 template <class Scalar> ParamError validateRbf(const RbfParams<Scalar>& p) {
   const char* s = "gains.rbf";
   FORMATION_CHECK_INT(s, "neurons", p.neurons, rules::rbf_neurons);
@@ -284,6 +285,8 @@ template <class Scalar> ParamError validateRbf(const RbfParams<Scalar>& p) {
   FORMATION_CHECK_OK(detail::validateRbfShape(s, p.b, p.center_range));
   if (p.initial_weights != RbfInitialWeights::uniform && p.initial_weights != RbfInitialWeights::zero)
     return detail::paramError(s, "initial_weights", "uniform or zero", static_cast<double>(p.initial_weights), true);
+  if (p.update != RbfUpdate::per_step && p.update != RbfUpdate::per_stage)
+    return detail::paramError(s, "update", "per_step or per_stage", static_cast<double>(p.update), true);
   return {};
 }
 

@@ -55,6 +55,10 @@ void bindLibrary(py::module_& m) {
   py::enum_<RbfInitialWeights>(m, "RbfInitialWeights", "Initial RBF weights W0 (Algorithm 1, lines 3-4).")
       .value("uniform", RbfInitialWeights::uniform, "uniform in [0, 1), as the authors' code")
       .value("zero", RbfInitialWeights::zero);
+  py::enum_<RbfUpdate>(m, "RbfUpdate", "How often the RBF weights are updated (`gains.rbf.update`).")
+      .value("per_step", RbfUpdate::per_step, "once per position-loop step, Algorithm 1")
+      .value("per_stage", RbfUpdate::per_stage,
+             "three times a step, as the authors' Simulink model at each stage of its ode3 solver");
   py::enum_<WindType>(m, "WindType", "Shape of a wind component (see WindComponent).")
       .value("constant", WindType::constant)
       .value("step", WindType::step)
@@ -216,8 +220,9 @@ void bindLibrary(py::module_& m) {
         .def_readwrite("eta", &T::eta, "leakage (e-modification) gain, eq. 14 (default 0.2)")
         .def_readwrite("beta", &T::beta, "momentum factor, Algorithm 1 (default 0.3; code, not in the paper)")
         .def_readwrite("center_range", &T::center_range, "r: centres linspace(-r, r, m) [m and m/s] (default 15)")
-        .def_readwrite("initial_weights", &T::initial_weights, "RbfInitialWeights (default uniform)");
-    withFields(c, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights"});
+        .def_readwrite("initial_weights", &T::initial_weights, "RbfInitialWeights (default uniform)")
+        .def_readwrite("update", &T::update, "RbfUpdate (default per_step)");
+    withFields(c, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights", "update"});
   }
   {
     using T = RbfBsmcParams<double>;

@@ -573,6 +573,9 @@ struct PyScenario {
   const YAML::Node& echoTree() const {
     if (!echoed_valid) {
       echoed.reset(YAML::Load(echo()));
+      // Defaults the echo leaves out to keep older scenarios' scenario.yaml as it was.
+      YAML::Node rbf = echoed["gains"]["rbf"];
+      if (rbf.IsMap() && !rbf["update"]) rbf["update"] = "per_step";
       echoed_valid = true;
     }
     return echoed;
