@@ -61,9 +61,12 @@ using V3 = Vec3<double>;
 namespace {
 using formation::testing::setAllFeatures;
 
-template <class C> long allocationsIn1000Steps(AttitudeCoupling coupling, bool all_features = false, bool robust = false) {
+template <class C>
+long allocationsIn1000Steps(AttitudeCoupling coupling, bool all_features = false, bool robust = false,
+                            void (*edit)(UavModel<C>&) = nullptr) {
   UavModel<C> model;
   model.plant.attitude_coupling = coupling;
+  if (edit) edit(model);
   model.plant.attitude_substeps = 2;
   if (all_features) setAllFeatures(model);
   if (robust) {  // the saturation-aware inner loop, thrust limits, derived estimator values
@@ -108,6 +111,13 @@ TEST_CASE("closed-loop step allocates nothing", "[allocation]") {
     CHECK(allocationsIn1000Steps<BsmcDobController<double>>(coupling, false, true) == 0);
     CHECK(allocationsIn1000Steps<SmcPositionController<double>>(coupling, false, true) == 0);
   }
+}
+
+TEST_CASE("RBF-BSMC with the weights updated per solver stage allocates nothing", "[allocation][rbf]") {
+  for (auto coupling : {AttitudeCoupling::commanded, AttitudeCoupling::actual})
+    CHECK(allocationsIn1000Steps<RbfBsmcController<double>>(coupling, false, false, [](UavModel<RbfBsmcController<double>>& m) {
+            m.position.rbf.update = RbfUpdate::per_stage;
+          }) == 0);
 }
 
 TEST_CASE("closed-loop step with every physical-plant feature allocates nothing", "[allocation][physical]") {

@@ -70,6 +70,47 @@ TEST_CASE("RBF update (eq. 14 + momentum) matches Algorithm 1 by hand for two st
   CHECK((d2 - W_2.transpose() * h).norm() < 1e-15);
 }
 
+TEST_CASE("RBF per-stage update: three Algorithm 1 updates a step, ode3's weighted estimate", "[rbf]") {
+  RbfParams<double> p;
+  p.neurons = 3;
+  p.b = 10;
+  p.a = 0.2;
+  p.eta = 0.2;
+  p.beta = 0.3;
+  p.initial_weights = RbfInitialWeights::zero;
+  p.update = RbfUpdate::per_stage;
+  auto st = rbfInit<double>(p, 1);
+  const V3 xi(1, 2, 3), xi_dot(0.5, -0.5, 0), s(0.3, -0.1, 0.2);
+  Eigen::Vector3d h;
+  for (int j = 0; j < 3; ++j) {
+    const double c = -15.0 + 15.0 * j;
+    h[j] = std::exp(-((xi.array() - c).square().sum() + (xi_dot.array() - c).square().sum()) / 100.0);
+  }
+  // One step: three stages of W = W1 + a (h s^T - eta |s| W1) + beta (W1 - W2) from W1 = W2 = 0.
+  const auto stage = [&](const Eigen::Matrix3d& w1, const Eigen::Matrix3d& w2) -> Eigen::Matrix3d {
+    return w1 + p.a * (h * s.transpose() - p.eta * s.norm() * w1) + p.beta * (w1 - w2);
+  };
+  const Eigen::Matrix3d Z = Eigen::Matrix3d::Zero();
+  const Eigen::Matrix3d W_1 = stage(Z, Z), W_2 = stage(W_1, Z), W_3 = stage(W_2, W_1);
+  const V3 d = rbfUpdate(p, st, xi, xi_dot, s);
+  CHECK((st.W1 - W_3).norm() < 1e-15);
+  CHECK((st.W2 - W_2).norm() < 1e-15);
+  const V3 expected = (2.0 / 9) * (W_1.transpose() * h) + (1.0 / 3) * (W_2.transpose() * h) +
+                      (4.0 / 9) * (W_3.transpose() * h);
+  CHECK((d - expected).norm() < 1e-15);
+  // The second step continues from the third stage's weights (W1 = W_3, W2 = W_2).
+  rbfUpdate(p, st, xi, xi_dot, s);
+  const Eigen::Matrix3d W_4 = stage(W_3, W_2), W_5 = stage(W_4, W_3), W_6 = stage(W_5, W_4);
+  CHECK((st.W1 - W_6).norm() < 1e-14);
+  CHECK((st.W2 - W_5).norm() < 1e-14);
+  // per_step from the same start takes one of those stages per step.
+  p.update = RbfUpdate::per_step;
+  auto once = rbfInit<double>(p, 1);
+  rbfUpdate(p, once, xi, xi_dot, s);
+  CHECK((once.W1 - W_1).norm() < 1e-15);
+  CHECK((st.W1 - once.W1).norm() > 1e-3);
+}
+
 TEST_CASE("BSMC position law (eqs. 5-15) at a hand-computed point", "[bsmc]") {
   BsmcPositionGains<double> g;  // lambda 3, gamma 2, c1 2, c2 2
   PositionLoopInput<double> in;

@@ -155,6 +155,25 @@ def test_step_checks_its_arguments():
     assert data.state.position.tolist() == [0.0, 0.0, 2.0]
 
 
+def test_rbf_update_per_stage_from_python():
+    assert formation.RbfParams().update == formation.RbfUpdate.per_step
+    sc = formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1.yaml"))
+    assert sc.gains.rbf.update == "per_step"  # the default, filled in
+    assert "update:" not in sc.yaml  # per_step is not echoed: older scenario.yaml files stay as they were
+    step = formation.run(sc, controllers=["rbf_bsmc"])
+    sc.gains.rbf.update = "per_stage"
+    assert sc.gains.rbf.update == "per_stage" and "    update: per_stage\n" in sc.yaml
+    assert sc.uav_model("rbf_bsmc").position.rbf.update == formation.RbfUpdate.per_stage
+    stage = formation.run(sc, controllers=["rbf_bsmc"])
+    same = formation.run(formation.load_scenario(str(SOURCE_DIR / "config" / "scenario1_per_stage.yaml")))
+    assert stage.summary["rmse_settled"].tolist() == same.summary["rmse_settled"].tolist()
+    # Three updates a step settle closer than one, for every UAV.
+    assert all(s < p for s, p in zip(stage.summary["rmse_settled"], step.summary["rmse_settled"]))
+    with pytest.raises(formation.ScenarioError) as info:
+        sc.gains.rbf.update = "per_substep"
+    assert info.value.key == "gains.rbf.update"
+
+
 def test_scenario_from_yaml_text():
     text = (SOURCE_DIR / "config" / "scenario1.yaml").read_text()
     sc = formation.scenario_from_yaml(text, "inline.yaml")
