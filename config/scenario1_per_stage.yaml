@@ -3,8 +3,8 @@ description: >-
   config/scenario1.yaml (paper Scenario 1 as the published figures were made: the authors' code
   values, commanded attitude coupling, their wind) with one change: the RBF weights are updated
   at every stage of the solver, three times a step, as the authors' Simulink model runs its RBF
-  block at each stage of its ode3 solver (gains.rbf.update: per_stage; docs/reproduction.md "The
-  RBF update at every solver stage"). Only RBF-BSMC uses the RBF gains, so only it is flown.
+  block at each stage of its ode3 solver (gains.rbf.update: per_stage; docs/reproduction.md "9.
+  The RBF update at every solver stage"). Only RBF-BSMC uses the RBF gains, so only it is flown.
 duration: 20.0
 dt: 0.01
 seed: 1
