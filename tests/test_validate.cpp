@@ -88,6 +88,11 @@ TEST_CASE("bad fields are reported with their scenario key", "[validate]") {
   UavModel<RbfBsmcd> p;
   p.position.rbf.b = 1e-200;
   CHECK(key(validateModel(p)) == "gains.rbf.b");
+  p.position.rbf.b = 10;
+  p.position.rbf.update = RbfUpdate::per_stage;
+  CHECK(validateModel(p).ok());
+  p.position.rbf.update = static_cast<RbfUpdate>(7);  // not an enumerator (a C caller, a bad cast)
+  CHECK(key(validateModel(p)) == "gains.rbf.update");
   UavModel<Mpcd> mpc;
   mpc.position.horizon = 1001;
   CHECK(message(validateModel(mpc)) == "gains.mpc.horizon: expected an integer from 1 to 1000, got 1001");
