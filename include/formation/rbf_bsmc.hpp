@@ -2,7 +2,8 @@
 /// \file rbf_bsmc.hpp
 /// RBF-BSMC, the paper's controller: the BSMC position loop (bsmc_position.hpp) with the RBF
 /// network's disturbance estimate (rbf_estimator.hpp) fed into eq. 13. Each control step:
-/// the surface s from the current state, one Algorithm 1 update at (xi, xi_dot, s), then U.
+/// the surface s from the current state, one Algorithm 1 update at (xi, xi_dot, s) (three with
+/// `rbf.update == RbfUpdate::per_stage`, rbf_estimator.hpp), then U.
 
 #include "formation/bsmc_position.hpp"
 #include "formation/rbf_estimator.hpp"
