@@ -11,7 +11,6 @@ trail, the desired slots, the scene boxes, the time. MP4 through Debian's ffmpeg
 speed / fps seconds of flight from --start to --end (default: the whole run).
 Exit status: 0 written, 2 bad input (one line `animate.py: error: ...`), 1 anything else.
 """
-import argparse
 import base64
 import os
 import sys
@@ -20,6 +19,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import flight_view  # noqa: E402  (the one reader of the output folders)
+import formation_py  # noqa: E402  (the scripts' one-line usage errors)
 
 COLORS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
           "#bcbd22", "#17becf"]
@@ -62,7 +62,7 @@ def box_faces(b):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="animate.py", description=__doc__.splitlines()[0])
+    ap = formation_py.ArgumentParser(prog="animate.py", description=__doc__.splitlines()[0])
     ap.add_argument("results", metavar="RESULTS_DIR")
     ap.add_argument("--out", required=True, help="flight.mp4 (ffmpeg) or flight.gif (Pillow)")
     ap.add_argument("--controller", default=None, help="the controller shown (default: the run's first)")

@@ -21,6 +21,15 @@ import sys
 
 import numpy as np
 
+try:  # in scripts/: the scripts' one parser, whose usage errors are one line
+    from formation_py import ArgumentParser
+except ImportError:  # the Python package's copy (formation/_flight_view.py), without scripts/
+    class ArgumentParser(argparse.ArgumentParser):
+        def error(self, message):
+            usage = " ".join(self.format_usage().split())
+            print("%s: error: %s (%s)" % (self.prog, message, usage), file=sys.stderr)
+            sys.exit(2)
+
 # The data schema's version (the page's JSON "format"; docs/viewer.md "Data").
 FORMAT = 1
 # The arrays, each little-endian integers in base64, sample-major ([sample][uav][x, y, z]):
@@ -307,7 +316,7 @@ def write(folder, out, three=None):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="flight_view.py", description=__doc__.splitlines()[0])
+    ap = ArgumentParser(prog="flight_view.py", description=__doc__.splitlines()[0])
     ap.add_argument("results", metavar="RESULTS_DIR")
     ap.add_argument("--out", default=None, help="the HTML file (default: RESULTS_DIR/flight.html)")
     ap.add_argument("--three", default=None, help="three.min.js to inline (default: %s)" % THREE_JS)

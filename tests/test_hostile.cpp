@@ -77,6 +77,7 @@ TEST_CASE("streamed outputs are byte-identical to the in-memory writer's on ever
     }
     for (const auto& name : outputFileNames()) {
       if (name == "separation.csv") continue;  // only with --separation
+      if (name == "flight.html") continue;     // only with --view
       if (name == "downwash.csv" && !s.has_downwash) continue;  // only with plant.downwash
       if (name == "clearance.csv" && s.scene.empty()) continue;  // only with scene.boxes
       if (name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0) continue;  // only with --format npy

@@ -23,7 +23,8 @@ def test_the_scripts_with_arguments_are_found():
 @pytest.mark.parametrize("script", SCRIPTS)
 def test_a_usage_error_is_one_line_exit_2(script):
     text = (SOURCE_DIR / "scripts" / script).read_text()
-    assert "argparse.ArgumentParser(" not in text and "formation_py.ArgumentParser(" in text, script
+    assert "argparse.ArgumentParser(" not in text, script
+    assert "formation_py.ArgumentParser(" in text or "from formation_py import ArgumentParser" in text, script
     env = dict(os.environ, FORMATION_PLOT_REEXEC="1", FORMATION_ANALYZE_REEXEC="1")
     p = subprocess.run([sys.executable, str(SOURCE_DIR / "scripts" / script), "--no-such-option"],
                        capture_output=True, text=True, env=env, timeout=120)
