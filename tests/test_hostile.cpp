@@ -35,7 +35,7 @@ using formation::testing::slurp;
 Scenario load(const std::string& relative) { return formation::testing::loadSourceScenario(relative); }
 }  // namespace
 
-// Row 4: an exception inside a worker thread reached the thread's edge: std::terminate.
+// An exception inside a worker thread reached the thread's edge: std::terminate.
 TEST_CASE("an exception in a worker thread reaches the caller, whatever the thread count", "[hostile]") {
   Scenario s = load("tests/batch/tiny_scenario.yaml");
   s.controllers = {"bsmc", "no_such_controller", "smc"};  // runUav throws std::invalid_argument
@@ -55,7 +55,7 @@ TEST_CASE("an exception in a worker thread reaches the caller, whatever the thre
   CHECK_THROWS_AS(runScenario(s, options), std::bad_alloc);
 }
 
-// Row 5: the streaming writer (traces to files as they are produced) gives the bytes of the
+// The streaming writer (traces to files as they are produced) gives the bytes of the
 // in-memory one (runScenario, then writeOutputs) on every shipped scenario.
 TEST_CASE("streamed outputs are byte-identical to the in-memory writer's on every config file", "[hostile][slow]") {
   std::vector<std::string> files;
@@ -113,7 +113,7 @@ TEST_CASE("the resource estimate counts every controller and UAV; the budget ref
   for (const auto& name : {"errors.csv", "disturbance.csv", "states.csv"}) written += static_cast<long long>(fs::file_size(out / name));
   CHECK(std::abs(static_cast<double>(written - e.output_bytes)) <= 0.1 * static_cast<double>(written));
   fs::remove_all(out);
-  // Row 5 of the issue: duration 1e6 s at dt 0.01 is refused with the numbers in the message.
+  // Duration 1e6 s at dt 0.01 is refused with the numbers in the message.
   s.duration = 1e6;
   s.output_dt = s.dt;
   e = estimateResources(s);
@@ -189,7 +189,7 @@ TEST_CASE("the checked integer reader: 64-bit ends, never a wrapped value", "[ho
     CHECK_THROWS_WITH(r.checkedInteger<int>(node(bad), "k", 0, 100), Catch::Contains("k: expected an integer from 0 to 100, got '"));
 }
 
-// Row 9 (the library side): the staging folder of a set that is not committed is removed, and
+// The staging folder of a set that is not committed is removed, and
 // a stale one of a writer that is gone is cleaned up by the next set on the same folder.
 TEST_CASE("output sets: nothing of an uncommitted set remains; stale staging folders are cleaned", "[hostile]") {
   const fs::path out = scratch("set");

@@ -1,6 +1,6 @@
 # command: batch
 # expect: 10:8 more than 1000000 nodes with every alias expanded
-# Row 6: the same aliases in a batch file.
+# The same aliases in a batch file.
 lol: &a [lol,lol,lol,lol,lol,lol,lol,lol,lol]
 b: &b [*a,*a,*a,*a,*a,*a,*a,*a,*a]
 c: &c [*b,*b,*b,*b,*b,*b,*b,*b,*b]

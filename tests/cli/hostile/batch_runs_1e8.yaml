@@ -1,6 +1,6 @@
 # command: batch
 # expect: 6:9 monte_carlo.runs: the batch takes 8e+10 steps
-# Row 8: 1e8 runs: hours of silent checking before the first run.
+# 1e8 runs: hours of silent checking before the first run.
 scenario: ../../batch/tiny_scenario.yaml
 monte_carlo:
   runs: 100000000

@@ -1,5 +1,5 @@
 # expect: 26:14 gains.mpc.horizon: expected an integer from 1 to 1000, got 2147483648
-# Row 3: 2^31 horizon was cast to int.
+# 2^31 horizon was cast to int.
 name: tiny
 duration: 2.0
 dt: 0.01

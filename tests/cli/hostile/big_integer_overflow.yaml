@@ -1,5 +1,5 @@
 # expect: 24:20 attitude_substeps: expected an integer from 1 to 10000, got 99999999999999999999999
-# Row 3: beyond 64 bits.
+# Beyond 64 bits.
 name: tiny
 duration: 2.0
 dt: 0.01

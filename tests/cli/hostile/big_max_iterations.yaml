@@ -1,5 +1,5 @@
 # expect: 26:21 gains.mpc.max_iterations: expected an integer from 1 to 1000000, got 4294967297
-# Row 3: 2^32 + 1 iterations was cast to int: 1.
+# 2^32 + 1 iterations was cast to int: 1.
 name: tiny
 duration: 2.0
 dt: 0.01

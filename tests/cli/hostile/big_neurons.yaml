@@ -1,5 +1,5 @@
 # expect: 26:14 gains.rbf.neurons: expected an integer from 1 to 100000, got 4294967296
-# Row 3: 2^32 neurons was cast to int: 0 neurons, exit 0.
+# 2^32 neurons was cast to int: 0 neurons, exit 0.
 name: tiny
 duration: 2.0
 dt: 0.01

@@ -1,5 +1,5 @@
 # expect: 24:20 attitude_substeps: expected an integer from 1 to 10000, got 2147483648
-# Row 3: 2^31 substeps was cast to int: a negative count.
+# 2^31 substeps was cast to int: a negative count.
 name: tiny
 duration: 2.0
 dt: 0.01

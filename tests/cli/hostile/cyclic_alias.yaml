@@ -1,3 +1,3 @@
 # expect: 3:25 refers to a node that contains it (a cycle)
-# Row 6: an alias inside its own anchor makes a cyclic node graph.
+# An alias inside its own anchor makes a cyclic node graph.
 formation: &f {offsets: *f}

@@ -1,5 +1,5 @@
 # expect: 4:11 duration: the run would write about
-# Row 5: 1e8 steps of 0.01 s per run, 6 runs: about 24 GB of traces held in memory, then abort or the OOM killer.
+# 1e8 steps of 0.01 s per run, 6 runs: about 24 GB of traces held in memory, then abort or the OOM killer.
 name: tiny
 duration: 1000000.0
 dt: 0.01

@@ -1,5 +1,5 @@
 # expect: 9:8 more than 1000000 nodes with every alias expanded
-# Row 6: 'billion laughs' (9^9 nodes in 400 bytes): the empty-value index walked every alias (25 s, 1.3 GB).
+# 'billion laughs' (9^9 nodes in 400 bytes): the empty-value index walked every alias (25 s, 1.3 GB).
 a: &a [lol,lol,lol,lol,lol,lol,lol,lol,lol]
 b: &b [*a,*a,*a,*a,*a,*a,*a,*a,*a]
 c: &c [*b,*b,*b,*b,*b,*b,*b,*b,*b]
