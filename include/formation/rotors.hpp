@@ -25,6 +25,13 @@
 /// So roll/pitch > collective thrust > yaw at the top of the range, and the collective thrust
 /// is kept at the bottom. Any change in 1-3 marks the step as rotor-saturated.
 ///
+/// Rotor faults: `efficiency` (default 1 for each rotor) is the fraction of its thrust rotor i
+/// gives: wrench() (the forward map from the rotors' thrusts to the wrench the vehicle feels)
+/// takes e_i f_i for rotor i's thrust f_i, so a rotor at 0.6 gives 60 % of its thrust and of its
+/// reaction torque. The mixer does not know (it allocates for healthy rotors, as a flight
+/// controller that has not detected the fault); unmix() stays the inverse of the healthy map.
+/// With every efficiency 1 the products are exact (e_i f_i = f_i), every result unchanged.
+///
 /// Motor lag: each rotor's thrust follows its command through 1 / (time_constant s + 1),
 /// discretised exactly for a held command: f += (1 - exp(-h / T)) (f_cmd - f). The lag is on
 /// thrust (RotorPy and RotorS lag the rotor speed; at small signal the two agree, and on thrust
@@ -53,6 +60,8 @@ template <class Scalar> struct RotorParams {
   Scalar max_thrust = Scalar(8.54858e-6 * 838.0 * 838.0);   ///< per rotor [N] (k_f max_speed^2)
   Scalar time_constant = 0;                                 ///< first-order lag [s]; 0: none
   Scalar arm_length = Scalar(0.17);                         ///< l [m]: set it to the vehicle's
+  /// Each rotor's efficiency: the fraction of its thrust it gives, in [0, 1] (1: healthy).
+  Vec4<Scalar> efficiency = Vec4<Scalar>::Ones();
 
   /// c = k_m / k_f [m]: reaction torque per newton of thrust.
   Scalar yawCoefficient() const { return torque_coefficient / thrust_coefficient; }
@@ -89,22 +98,24 @@ template <class Scalar> struct RotorParams {
   /// Largest torque per axis over every collective (the collective at half range) [N m].
   Vec3<Scalar> maxTorque() const { return torqueAuthority(2 * max_thrust); }
 
-  /// Wrench [ft, tau_phi, tau_theta, tau_psi] of the rotor thrusts f.
+  /// Wrench [ft, tau_phi, tau_theta, tau_psi] of the rotor thrusts f, each rotor giving
+  /// efficiency[i] f[i].
   Vec4<Scalar> wrench(const Vec4<Scalar>& f) const {
     Vec4<Scalar> w = Vec4<Scalar>::Zero();
     const Scalar c = yawCoefficient();
     for (int i = 0; i < 4; ++i) {
       Scalar x, y, s;
       rotor(i, x, y, s);
-      w[0] += f[i];
-      w[1] += y * f[i];
-      w[2] -= x * f[i];
-      w[3] += s * c * f[i];
+      const Scalar fi = efficiency[i] * f[i];
+      w[0] += fi;
+      w[1] += y * fi;
+      w[2] -= x * fi;
+      w[3] += s * c * fi;
     }
     return w;
   }
 
-  /// Exact inverse of wrench() (no limits).
+  /// Exact inverse of wrench() with healthy rotors (no limits).
   Vec4<Scalar> unmix(Scalar thrust, const Vec3<Scalar>& torque) const {
     Vec4<Scalar> f;
     const Scalar l2 = 2 * arm_length * arm_length, c4 = 4 * yawCoefficient();

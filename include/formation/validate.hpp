@@ -158,7 +158,8 @@ template <class Scalar> ParamError validateVehicle(const QuadrotorParams<Scalar>
 }
 
 /// `plant.rotors`: coefficients > 0, max_thrust > 0 with a finite collective (4 max_thrust), a
-/// finite yaw ratio torque_coefficient / thrust_coefficient, time_constant >= 0, arm > 0.
+/// finite yaw ratio torque_coefficient / thrust_coefficient, time_constant >= 0, arm > 0, each
+/// rotor's efficiency in [0, 1].
 template <class Scalar> ParamError validateRotors(const RotorParams<Scalar>& r) {
   const char* s = "plant.rotors";
   if (r.configuration != RotorConfiguration::x && r.configuration != RotorConfiguration::plus)
@@ -175,6 +176,10 @@ template <class Scalar> ParamError validateRotors(const RotorParams<Scalar>& r) 
   if (!rules::isPositive(static_cast<double>(2 * r.arm_length * r.arm_length)))
     return detail::paramError("vehicle", "arm_length", "a number > 0 whose 2 arm_length^2 (the mixer divides by it) is > 0 and finite",
                               static_cast<double>(r.arm_length));
+  for (int i = 0; i < 4; ++i) {
+    const double e = static_cast<double>(r.efficiency[i]);
+    if (!(e >= 0 && e <= 1)) return detail::paramError(s, "efficiency", "4 numbers in [0, 1] (the fraction of each rotor's thrust)", e);
+  }
   return {};
 }
 
