@@ -30,10 +30,13 @@ template <class Scalar> std::vector<std::size_t> bruteSet(const std::vector<Vec3
   return s;
 }
 
+int g_dense = 0, g_hashed = 0;  // the builds of each kind mismatches() made
+
 // Every point's neighbour set from the grid against all pairs; the number of differing sets.
 template <class Scalar> int mismatches(const std::vector<Vec3<Scalar>>& p, double r, long* pairs = nullptr) {
   SpatialGrid<Scalar> g(p.size());
   REQUIRE(g.build(p.data(), p.size(), r));
+  (g.dense() ? g_dense : g_hashed) += 1;
   int bad = 0;
   long total = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -79,6 +82,16 @@ TEST_CASE("spatial grid: the same neighbour sets as all pairs on random clouds",
   CHECK(mismatches(cloud<float>(1500, 10, 6), 1.5) == 0);
   // negative and positive coordinates straddling 0 on every axis.
   CHECK(mismatches(cloud<double>(500, 3, 7, -1.0), 1.0) == 0);
+  // Both ways of finding a cell's bucket were taken: the bounding box's cells indexed directly
+  // (a compact cloud) and hashed (a spread one).
+  CHECK(g_dense >= 8);
+  CHECK(g_hashed >= 8);
+  SpatialGrid<double> g(2000);
+  const std::vector<V3> compact = cloud<double>(2000, 10, 8), spread = cloud<double>(2000, 5000, 8);
+  REQUIRE(g.build(compact.data(), compact.size(), 5.0));
+  CHECK(g.dense());
+  REQUIRE(g.build(spread.data(), spread.size(), 5.0));
+  CHECK_FALSE(g.dense());
 }
 
 TEST_CASE("spatial grid: all points in one cell: every point neighbours every other", "[spatial_grid]") {
@@ -125,7 +138,7 @@ TEST_CASE("spatial grid: points on the cells' borders and at exactly the range",
   CHECK(mismatches(borders, r) == 0);
 }
 
-TEST_CASE("spatial grid: coordinates up to 2^28 cells; beyond, a non-finite point or range: refused", "[spatial_grid]") {
+TEST_CASE("spatial grid: coordinates up to 2^28 cells, and beyond them, a non-finite point or range refused", "[spatial_grid]") {
   // 1000 points around 2e8 m with r = 1 m (cells of ~1 m: 2e8 < 2^28 = 2.68e8): still exact.
   CHECK(mismatches(cloud<double>(1000, 5, 11, 2.0e8), 1.0) == 0);
   CHECK(mismatches(cloud<double>(1000, 5, 12, -2.0e8), 1.0) == 0);
@@ -166,5 +179,10 @@ TEST_CASE("spatial grid: the points within range of any query point", "[spatial_
     bad += a != b;
   }
   CHECK(bad == 0);
+  // far outside the points' box, on every side
+  int far = 0;
+  for (const V3& q : {V3(1000, 0, 0), V3(0, -1000, 0), V3(0, 0, 1000), V3(-11.4, -11.4, -11.4)})
+    CHECK(g.forEachWithin(q, [&](std::size_t) { ++far; }));
+  CHECK(far == 0);
   CHECK_FALSE(g.forEachWithin(V3(std::nan(""), 0, 0), [](std::size_t) {}));
 }
