@@ -7,8 +7,12 @@
 #include <cstdlib>
 #include <new>
 
+#include <formation/assignment.hpp>
+#include <formation/coupling.hpp>
 #include <formation/formation.hpp>
+#include <formation/network.hpp>
 #include <formation/safety_filter.hpp>
+#include <formation/spatial_grid.hpp>
 
 #include "all_features.hpp"
 
@@ -350,3 +354,84 @@ TEST_CASE("the trace sinks allocate nothing per sample, csv and npy", "[allocati
   fs::remove_all(dir);
 }
 #endif
+
+// The network's per-step calls allocate nothing once their storage is sized: a leader link and
+// the neighbour links (send, receive, the use counted, the prediction), the coupling law on a
+// nearest graph rebuilt from the positions, the spatial grid's build and queries, and closing ranks.
+TEST_CASE("the network links, the coupling, the spatial grid and the assignment allocate nothing per step",
+          "[allocation][network]") {
+  const int n = 12;
+  LinkModel leader_link;
+  leader_link.rate = 50;
+  leader_link.latency = 0.04;
+  leader_link.jitter = 0.02;
+  leader_link.has_burst = true;
+  leader_link.burst = BurstChannel{0.05, 0.3, 0.8};
+  LinkModel neighbour_link;
+  neighbour_link.rate = 20;
+  neighbour_link.latency = 0.02;
+  neighbour_link.loss = 0.1;
+  neighbour_link.range = 6;
+  std::vector<LinkData<LeaderSample<double>>> leader;
+  std::vector<LinkData<NeighbourState<double>>> nlinks;  // n x n, [receiver * n + sender]
+  for (int i = 0; i < n; ++i) leader.push_back(makeLinkData<LeaderSample<double>>(leader_link, 0.01, linkSeed(3, LinkKind::leader, 0, i)));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      nlinks.push_back(makeLinkData<NeighbourState<double>>(neighbour_link, 0.01, linkSeed(3, LinkKind::neighbour, j, i)));
+  std::vector<V3> offsets(n), zero(n, V3::Zero()), positions(n);
+  for (int i = 0; i < n; ++i) offsets[i] = V3(2.0 * (i % 4), 2.0 * (i / 4), 0);
+  GraphSpec spec;
+  spec.kind = GraphKind::nearest;
+  spec.nearest = 3;
+  spec.by = NearestBy::positions;
+  Adjacency graph = makeAdjacency<double>(spec, n, offsets.data());
+  CouplingParams<double> coupling;
+  coupling.gain = 0.3;
+  coupling.velocity_gain = 0.1;
+  coupling.max_correction = 0.5;
+  SpatialGrid<double> grid(n);
+  AssignmentSolver solver(n);
+  std::vector<int> slot_of(n);
+  std::vector<NeighbourState<double>> state(n);
+  const LeaderTrajectory<double> path = HarmonicTrajectory<double>::inspectionPath();
+  g_allocations = 0;
+  g_counting = true;
+  Eigen::internal::set_is_malloc_allowed(false);
+  double checksum = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 0.01;
+    const LeaderSample<double> s = evaluate(path, t);
+    for (int i = 0; i < n; ++i) {
+      state[i].position = s.position + offsets[i] + V3(0.01 * std::sin(t + i), 0, 0);
+      state[i].velocity = s.velocity;
+      positions[i] = state[i].position;
+    }
+    grid.build(positions.data(), n, neighbour_link.range);
+    for (int i = 0; i < n; ++i) {
+      if (sendDue(leader_link, leader[i], t)) send(leader_link, leader[i], t, s, leaderDistance(leader_link, positions[i]));
+      receive(leader[i], t);
+      if (recordUse(leader[i], t)) checksum += heard(leader[i].rx, t, Prediction::extrapolate).position.x();
+      for (int j = 0; j < n; ++j) {
+        auto& l = nlinks[i * n + j];
+        if (j != i && sendDue(neighbour_link, l, t)) send(neighbour_link, l, t, state[j], (positions[j] - positions[i]).norm());
+        receive(l, t);
+      }
+      grid.forEachNeighbour(i, [&](std::size_t j) { checksum += static_cast<double>(j); });
+    }
+    buildNearest(graph, positions.data());
+    for (int i = 0; i < n; ++i) {
+      const auto c = couplingCorrection(coupling, graph, i, state[i], offsets.data(), zero.data(), [&](int j) {
+        const auto& l = nlinks[i * n + j];
+        return l.rx.valid ? &l.rx.msg : nullptr;
+      });
+      checksum += c.position.x();
+    }
+    if (k % 500 == 0) checksum += closeRanks(solver, positions.data(), n, offsets.data(), n, slot_of.data()).total;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  g_counting = false;
+  CHECK(g_allocations.load() == 0);
+  CHECK(std::isfinite(checksum));
+  CHECK(leader[0].counters.received > 0);
+  CHECK(nlinks[1].counters.received > 0);
+}

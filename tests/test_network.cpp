@@ -166,7 +166,7 @@ TEST_CASE("network: the Gilbert-Elliott channel loses p_enter / (p_enter + p_lea
   CHECK(after == Approx(0.72).margin(0.02));
 }
 
-TEST_CASE("network: under jitter a message older than the one held is dropped; what is held matches a replay", "[network]") {
+TEST_CASE("network: under jitter a message older than the one held is dropped, and what is held matches a replay", "[network]") {
   // 10 Hz with 0.35 s of jitter: messages overtake each other.
   const LinkModel m = link(10, 0.05, 0.35);
   const std::uint64_t seed = linkSeed(7, LinkKind::neighbour, 1, 2);
@@ -206,7 +206,7 @@ TEST_CASE("network: under jitter a message older than the one held is dropped; w
   CHECK(d.counters.sent == d.counters.received + d.counters.lost + d.inFlight());
 }
 
-TEST_CASE("network: nothing arrives beyond range; the leader link's range is from its origin", "[network]") {
+TEST_CASE("network: nothing arrives beyond range, and the leader link's range is from its origin", "[network]") {
   LinkModel m = link(100, 0);
   m.range = 10;
   LinkData<Stamp> d = makeLinkData<Stamp>(m, 0.01, 1);
@@ -271,7 +271,7 @@ TEST_CASE("network: linkSeed is stable (its values are part of the outputs)", "[
   static_assert(linkSeed(1, LinkKind::leader, 0, 3) == 0xdac35de4cd33a70full, "linkSeed changed");
 }
 
-TEST_CASE("network: the ring's capacity holds every message in flight; a ring too small is a capacity error", "[network]") {
+TEST_CASE("network: the ring's capacity holds every message in flight, and a ring too small is a capacity error", "[network]") {
   // linkCapacity: floor(rate (latency + jitter + 2 step)) + 2 = floor(10 x 0.52) + 2 = 7.
   const LinkModel m = link(10, 0.3, 0.2);
   CHECK(linkCapacity(m, 0.01) == 7);

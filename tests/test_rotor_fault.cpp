@@ -42,7 +42,7 @@ TEST_CASE("rotor fault: a rotor at 60 % gives 60 % of its thrust in the forward 
   CHECK(w[1] == Approx(0.01).epsilon(1e-12));
 }
 
-TEST_CASE("rotor fault: the plant realises the weak rotor's wrench; efficiency 1 is bit for bit the healthy plant",
+TEST_CASE("rotor fault: the plant realises the weak rotor's wrench, and efficiency 1 the healthy one's bits",
           "[rotors][faults][physical]") {
   QuadrotorParams<double> v;
   PlantOptions<double> o;

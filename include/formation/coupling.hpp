@@ -3,7 +3,7 @@
 /// Formation keeping from neighbours (docs/network.md "Coupling"): each UAV corrects the
 /// reference it tracks toward its desired offsets from what it last heard of its neighbours,
 /// the consensus-based formation control of Ren & Beard ("Distributed Consensus in
-/// Multi-vehicle Cooperative Control", Springer 2008, ch. 2 and the formation-keeping examples):
+/// Multi-vehicle Cooperative Control", Springer 2008, ch. 2, consensus for single integrators):
 ///
 ///   r_i  += clip( k   sum_j a_ij ((p_j - Delta_j) - (p_i - Delta_i)),  max_correction )
 ///   r_i' += clip( k_v sum_j a_ij ((v_j - Delta_j') - (v_i - Delta_i')), max_velocity_correction )
@@ -18,10 +18,10 @@
 /// quadrotor, which tests/test_coupling.cpp checks on single integrators): for single
 /// integrators p_i' = u_i with this u_i and no delay, the errors p_i - Delta_i reach agreement,
 /// i.e. the formation reaches its shape, exactly when the (undirected) graph is connected and the
-/// gain is positive (Ren & Beard 2008, Theorem 2.8 for undirected graphs); the convergence rate
+/// gain is positive (Ren & Beard 2008, ch. 2); the convergence rate
 /// is k lambda_2(L), L the graph's Laplacian. With the same constant delay tau on a UAV's own
 /// state and on its neighbours' (x' = -k L x(t - tau)), first-order consensus is stable iff
-/// tau < pi / (2 k lambda_max(L)) (Olfati-Saber & Murray, IEEE TAC 49(9), 2004, Theorem 10);
+/// tau < pi / (2 k lambda_max(L)) (Olfati-Saber & Murray, IEEE TAC 49(9), 2004);
 /// lambda_max(L) <= 2 max degree (Gershgorin), so tau < pi / (4 k max degree) is enough. The law
 /// above uses the UAV's own current state and delayed neighbours' states; for that variant of the
 /// single-integrator model the test shows agreement well past that margin.
