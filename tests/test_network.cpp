@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <thread>
 #include <vector>
 
 #include <formation/network.hpp>
@@ -262,6 +263,39 @@ TEST_CASE("network: each link's stream is its own: the same bits whatever the or
   CHECK(linkSeed(99, LinkKind::neighbour, 1, 2) != linkSeed(99, LinkKind::neighbour, 2, 1));
   CHECK(linkSeed(99, LinkKind::neighbour, 0, 2) != linkSeed(99, LinkKind::leader, 0, 2));
   CHECK(linkSeed(99, LinkKind::leader, 0, 2) != linkSeed(98, LinkKind::leader, 0, 2));
+}
+
+TEST_CASE("network: links advanced on two threads give the bits of one thread", "[network]") {
+  LinkModel m = link(50, 0.02, 0.05);
+  m.has_burst = true;
+  m.burst = BurstChannel{0.05, 0.3, 0.8};
+  const int links = 8, steps = 5000;
+  auto make = [&] {
+    std::vector<LinkData<Stamp>> v;
+    for (int r = 0; r < links; ++r) v.push_back(makeLinkData<Stamp>(m, 0.01, linkSeed(5, LinkKind::neighbour, r % 3, r)));
+    return v;
+  };
+  auto advance = [&](std::vector<LinkData<Stamp>>& v, std::vector<std::vector<int>>& trace, int first, int last) {
+    for (int n = 0; n < steps; ++n)
+      for (int r = first; r < last; ++r) {
+        const double t = n * 0.01;
+        if (sendDue(m, v[r], t)) send(m, v[r], t, Stamp{n}, 0);
+        receive(v[r], t);
+        trace[r].push_back(v[r].rx.valid ? v[r].rx.msg.step : -1);
+      }
+  };
+  std::vector<LinkData<Stamp>> one = make(), two = make();
+  std::vector<std::vector<int>> trace_one(links), trace_two(links);
+  advance(one, trace_one, 0, links);
+  std::thread a([&] { advance(two, trace_two, 0, links / 2); });
+  std::thread b([&] { advance(two, trace_two, links / 2, links); });
+  a.join();
+  b.join();
+  CHECK(trace_one == trace_two);
+  for (int r = 0; r < links; ++r) {
+    CHECK(one[r].counters.lost == two[r].counters.lost);
+    CHECK(one[r].counters.lost > 0);
+  }
 }
 
 TEST_CASE("network: linkSeed is stable (its values are part of the outputs)", "[network]") {
