@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 namespace formation::sim {
 
@@ -161,6 +164,24 @@ std::string formatDouble(double x) {
   // Keep it a YAML float (1 -> 1.0) unless it has an exponent or a point already.
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
+}
+
+std::vector<std::string> splitAt(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  for (std::size_t pos = 0;;) {
+    const std::size_t at = text.find(sep, pos);
+    parts.push_back(text.substr(pos, at == std::string::npos ? std::string::npos : at - pos));
+    if (at == std::string::npos) return parts;
+    pos = at + 1;
+  }
+}
+
+std::string readFileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace formation::sim

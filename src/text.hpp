@@ -57,6 +57,13 @@ std::string formatDouble(double x);
 /// FNV-1a 64 as 16 hex digits (the batch's identity, the digest of an input file's bytes).
 std::string fnv1a64Hex(const std::string& data);
 
+/// `text` cut at each `sep`: n separators give n + 1 parts, the empty ones kept
+/// (splitAt("gains..a", '.') is gains, "", a; splitAt("", '.') is one empty part).
+std::vector<std::string> splitAt(const std::string& text, char sep);
+
+/// The bytes of the file at `path`; std::runtime_error `cannot read PATH` when it cannot be opened.
+std::string readFileText(const std::string& path);
+
 /// The items joined with `sep`.
 std::string join(const std::vector<std::string>& items, const char* sep = ", ");
 

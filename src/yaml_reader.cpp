@@ -212,39 +212,82 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& file, c
 }
 
 namespace {
-std::vector<std::string> splitDotted(const std::string& key) {
-  std::vector<std::string> parts;
-  std::size_t pos = 0;
-  for (;;) {
-    const std::size_t dot = key.find('.', pos);
-    parts.push_back(key.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos));
-    if (dot == std::string::npos) return parts;
-    pos = dot + 1;
-  }
-}
 bool startsWith(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+
+/// Whether `part` is a list index (an integer >= 0), into `i`.
+bool isIndex(const std::string& part, std::size_t& i) {
+  long v = 0;
+  if (!parseLong(part, v) || v < 0) return false;
+  i = static_cast<std::size_t>(v);
+  return true;
+}
 }  // namespace
 
 std::string setDotted(YAML::Node root, const std::string& key, const YAML::Node& value) {
-  const std::vector<std::string> parts = splitDotted(key);
+  return editDotted(root, key, &value, false);
+}
+
+std::string editDotted(YAML::Node root, const std::string& key, const YAML::Node* value, bool lists) {
+  const std::vector<std::string> parts = splitAt(key, '.');
   YAML::Node cur;
   cur.reset(root);
   std::string path;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    path += (i ? "." : "") + parts[i];
-    const YAML::Node& ccur = cur;
-    const YAML::Node child = ccur[parts[i]];
-    if (!child || child.IsNull()) {
-      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    } else if (!child.IsMap()) {
-      return "'" + path + "' is " + (child.IsSequence() ? "a list" : "a single value") +
-             " in the scenario, not a mapping, so '" + key + "' cannot be set";
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    const std::string& part = parts[k];
+    path += (k ? "." : "") + part;
+    std::size_t i = 0;
+    YAML::Node next;
+    if (lists && cur.IsSequence()) {
+      if (!isIndex(part, i) || i >= cur.size())
+        return "'" + path + "': '" + path.substr(0, path.size() - part.size()) + "' is a list of " +
+               std::to_string(cur.size()) + " items; use an index from 0";
+      next.reset(cur[i]);
+    } else {
+      const YAML::Node& ccur = cur;  // const access: looking never inserts keys
+      const YAML::Node child = ccur[part];
+      if (!child || child.IsNull()) {
+        if (!value) return "";
+        cur[part] = YAML::Node(YAML::NodeType::Map);
+      } else if (lists && !child.IsMap() && !child.IsSequence()) {
+        return "'" + path + "' is a single value in the scenario, so '" + key + "' cannot be set";
+      } else if (!lists && !child.IsMap()) {
+        return "'" + path + "' is " + (child.IsSequence() ? "a list" : "a single value") +
+               " in the scenario, not a mapping, so '" + key + "' cannot be set";
+      }
+      next.reset(cur[part]);
     }
-    YAML::Node next = cur[parts[i]];
     cur.reset(next);
   }
-  cur[parts.back()] = value;
+  std::size_t i = 0;
+  if (lists && cur.IsSequence()) {
+    if (!isIndex(parts.back(), i) || i >= cur.size())
+      return "'" + key + "': a list of " + std::to_string(cur.size()) + " items; use an index from 0";
+    if (value) cur[i] = *value;
+    else cur.remove(i);
+  } else if (value) {
+    cur[parts.back()] = *value;
+  } else {
+    cur.remove(parts.back());
+  }
   return "";
+}
+
+YAML::Node findDotted(const YAML::Node& root, const std::string& key) {
+  YAML::Node cur;
+  cur.reset(root);
+  for (const auto& part : splitAt(key, '.')) {
+    const YAML::Node& ccur = cur;  // const access: reading never inserts keys
+    std::size_t i = 0;
+    if (ccur.IsSequence() && isIndex(part, i)) {
+      if (i >= ccur.size()) return YAML::Node(YAML::NodeType::Undefined);
+      cur.reset(ccur[i]);
+    } else if (ccur.IsMap() && ccur[part]) {
+      cur.reset(ccur[part]);
+    } else {
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+  }
+  return cur;
 }
 
 bool isKeyError(const std::string& message, const std::string& key) {

@@ -55,6 +55,16 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& file, c
 /// the path exists and is not a mapping, else "".
 std::string setDotted(YAML::Node root, const std::string& key, const YAML::Node& value);
 
+/// Sets `key` (dotted) of `root` to `*value`, or with `value` null deletes it, creating mappings
+/// as needed (a deletion creates nothing). With `lists`, a part that meets a list is an index
+/// into it (formation.offsets.1.0); without, a list on the way is an error as a single value is
+/// (setDotted). Returns an error text when the path cannot be walked, else "".
+std::string editDotted(YAML::Node root, const std::string& key, const YAML::Node* value, bool lists);
+
+/// The node at the dotted `key` of `root`, list items by index (formation.offsets.1), or an
+/// undefined node where the tree has no such key. Reading never inserts keys.
+YAML::Node findDotted(const YAML::Node& root, const std::string& key);
+
 /// Whether the loader's message about a scenario with `key` set names the key itself, or a part
 /// of its path, rather than its value ("unknown key 'gains.rbf.alpha'", or "unknown key 'gain'"
 /// for gain.rbf.a).
