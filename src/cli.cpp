@@ -31,45 +31,31 @@ std::string shortNumber(double x) {  // 6 significant digits, for messages
 
 constexpr const char* kVersion = "0.1.0";
 
-/// One option of the single run: its spellings, its value's name ("" for a flag) and its help.
-/// The help's synopsis and option list are written from this table, and an option absent from
-/// it is refused before the parser looks at it, so the help lists every option there is.
-struct OptionHelp {
-  const char* name;
-  const char* alias;  ///< another spelling ("" if none)
-  const char* value;
-  const char* help;   ///< lines after the first indented by the writer
-};
-
-const std::vector<OptionHelp>& runOptions() {
-  static const std::vector<OptionHelp> options = {
-      {"--out", "", "DIR", "output folder (default results/<name>/)"},
-      {"--controllers", "", "LIST", ""},  // written from the registry (printHelp)
+/// The options of the single run (OptionSpec): the help's synopsis and option list are written
+/// from this table, and the parser accepts what it holds.
+const std::vector<OptionSpec>& runOptions() {
+  static const std::vector<OptionSpec> options = {
+      {"--out", "", "DIR", "output folder (default results/<name>/)", "a value"},
+      {"--controllers", "", "LIST", "", "a value"},  // written from the registry (printHelp)
       {"--set", "", "KEY=VALUE",
        "set a scenario key: dotted, the value YAML (gains.position.c1=5, name=c1_5,\n"
        "'formation.offsets=[[1, 0, 0]]'), checked as the file's own key; repeatable\n"
-       "(the last of a key wins); the echoed scenario.yaml has the value"},
-      {"--separation", "", "", "also write separation.csv (every pair's distance over time)"},
-      {"--view", "", "", "also write flight.html: the run's 3-D replay, one offline HTML file"},
-      {"--quiet", "-q", "", "no summary table on stdout, no notes on stderr"},
-      {"--verbose", "", "", "the notes for each UAV rather than one line per controller"},
-      {"--threads", "", "N", "run on N threads (default: all cores; results do not depend on it)"},
+       "(the last of a key wins); the echoed scenario.yaml has the value", "a value"},
+      {"--separation", "", "", "also write separation.csv (every pair's distance over time)", ""},
+      {"--view", "", "", "also write flight.html: the run's 3-D replay, one offline HTML file", ""},
+      {"--quiet", "-q", "", "no summary table on stdout, no notes on stderr", ""},
+      {"--verbose", "", "", "the notes for each UAV rather than one line per controller", ""},
+      {"--threads", "", "N", "run on N threads (default: all cores; results do not depend on it)", "a value"},
       {"--format", "", "csv|npy",
        "the trace files: csv (default) or npy (errors.npy, disturbance.npy,\n"
        "states.npy: NumPy structured arrays with the CSV's columns, np.load reads\n"
-       "them; summary.csv, phases.csv, scenario.yaml are the same)"},
-      {"--max-output", "", "SIZE", "refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)"},
-      {"--max-steps", "", "N", "refuse runs of more than N position-loop steps in all (default 1e10)"},
-      {"--help", "-h", "", "this text"},
-      {"--version", "", "", "the version"},
+       "them; summary.csv, phases.csv, scenario.yaml are the same)", "a value"},
+      {"--max-output", "", "SIZE", "refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)", "a value"},
+      {"--max-steps", "", "N", "refuse runs of more than N position-loop steps in all (default 1e10)", "a value"},
+      {"--help", "-h", "", "this text", ""},
+      {"--version", "", "", "the version", ""},
   };
   return options;
-}
-
-bool isRunOption(const std::string& a) {
-  for (const OptionHelp& o : runOptions())
-    if (a == o.name || (*o.alias && a == o.alias)) return true;
-  return false;
 }
 
 void printHelp(std::ostream& out) {
@@ -79,7 +65,7 @@ void printHelp(std::ostream& out) {
   // The synopsis: every option of the table but --help and --version, wrapped at 100 columns.
   std::string line = "  formation_sim SCENARIO.yaml";
   const std::string indent(16, ' ');
-  for (const OptionHelp& o : runOptions()) {
+  for (const OptionSpec& o : runOptions()) {
     const std::string name = o.name;
     if (name == "--help" || name == "--version") continue;
     std::string item = "[" + name + (*o.value ? std::string(" ") + o.value : "") + "]";
@@ -101,22 +87,12 @@ void printHelp(std::ostream& out) {
          "(default results/<name>/).\n"
          "\n"
          "options:\n";
-  for (const OptionHelp& o : runOptions()) {
-    std::string head = std::string("  ") + o.name + (*o.alias ? std::string(", ") + o.alias : "") +
-                       (*o.value ? std::string(" ") + o.value : "");
+  for (const OptionSpec& o : runOptions()) {
     std::string help = o.help;
     if (std::string(o.name) == "--controllers")
       help = "comma-separated subset of: " + join(allControllers(), ",") + "\n(default: the scenario's controllers, else " +
              join(knownControllers(), ",") + ")";
-    head.resize(std::max<std::size_t>(head.size() + 1, 23), ' ');
-    out << head;
-    for (std::size_t pos = 0;;) {  // the help's lines, the later ones under the first
-      const std::size_t nl = help.find('\n', pos);
-      out << help.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos) << "\n";
-      if (nl == std::string::npos) break;
-      out << std::string(23, ' ');
-      pos = nl + 1;
-    }
+    writeOptionHelp(out, o, help, 23, true);
   }
   out << "\n"
          "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all cores\n"
@@ -175,6 +151,109 @@ void printNotes(std::ostream& err, const std::vector<UavRun>& runs, bool verbose
   }
 }
 
+/// What the single run's command line says.
+struct RunArguments {
+  std::string scenario_path, out_dir, controllers;
+  std::vector<std::string> sets;
+  bool quiet = false, have_controllers = false, separation = false, verbose = false, view = false;
+  unsigned threads = 0;
+  TraceFormat format = TraceFormat::csv;
+  ResourceBudget budget;
+};
+
+/// Reads the single run's arguments into `r` (UsageError on a bad one); false after printing
+/// --help or --version.
+bool parseRunArguments(const std::vector<std::string>& args, RunArguments& r) {
+  auto on_option = [&](const OptionSpec& o, const std::string& v) {
+    const std::string name = o.name;
+    if (name == "--help") {
+      printHelp(std::cout);
+      return false;
+    } else if (name == "--version") {
+      std::cout << "formation_sim " << kVersion << "\n";
+      return false;
+    } else if (name == "--out") {
+      r.out_dir = v;
+      if (r.out_dir.empty()) throw UsageError{"--out: expected a folder, got an empty path"};
+    } else if (name == "--max-output") {
+      if (!parseByteSize(v, r.budget.max_output_bytes))
+        throw UsageError{"--max-output: expected a size such as 500M or 8G, got '" + v + "'"};
+    } else if (name == "--max-steps") {
+      r.budget.max_steps = parseStepLimit(v);
+    } else if (name == "--controllers") {
+      r.controllers = v;
+      r.have_controllers = true;
+    } else if (name == "--set") {
+      r.sets.push_back(v);
+    } else if (name == "--verbose") {
+      r.verbose = true;
+    } else if (name == "--separation") {
+      r.separation = true;
+    } else if (name == "--view") {
+      r.view = true;
+    } else if (name == "--quiet") {
+      r.quiet = true;
+    } else if (name == "--threads") {
+      r.threads = parseThreadCount("--threads", v);
+    } else if (name == "--format") {
+      r.format = parseFormatOption(v);
+    }
+    return true;
+  };
+  auto on_argument = [&](const std::string& a) {
+    if (!r.scenario_path.empty())
+      throw UsageError{"more than one scenario file given ('" + r.scenario_path + "', '" + a + "')"};
+    r.scenario_path = a;
+  };
+  if (!parseOptions(args, runOptions(), "", "--help", on_option, on_argument)) return false;
+  if (r.scenario_path.empty()) throw UsageError{"no scenario file given (see --help)"};
+  if (r.view && !flightViewAvailable())
+    throw UsageError{"--view: this formation_sim was built without three.js (Debian's libjs-three); install it and "
+                     "rebuild, or run scripts/flight_view.py on the output folder"};
+  return true;
+}
+
+/// The safety warnings of a run: pairs closer than safety.min_separation, and the first time
+/// each vehicle came closer than safety.min_clearance to a box.
+void warnSafety(const Scenario& s, const std::vector<UavRun>& runs) {
+  for (const auto& v : separationViolations(s, runs))  // safety.min_separation
+    std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
+              << " came within " << shortNumber(v.distance) << " m of each other at t = " << v.t
+              << " s (safety.min_separation: " << shortNumber(s.safety_min_separation) << " m)\n";
+  for (const auto& r : runs)  // safety.min_clearance: the first time each vehicle came closer
+    if (const ClearanceEvent& c = r.clearance_warning; c.happened())
+      std::cerr << "formation_sim: warning: " << r.controller << ": UAV " << r.uav << " came within "
+                << shortNumber(c.clearance) << " m of the box " << s.scene[static_cast<std::size_t>(c.box)].name
+                << " at t = " << c.t << " s (safety.min_clearance: " << shortNumber(s.safety_min_clearance)
+                << " m)\n";
+}
+
+/// Says on stderr when each diverged UAV diverged; whether any did.
+bool reportDiverged(const std::vector<UavRun>& runs) {
+  bool diverged = false;
+  for (const auto& r : runs)
+    if (r.diverged()) {
+      diverged = true;
+      std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav << " diverged at t = " << r.metrics.diverged_at
+                << " s" << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
+                << " (traces kept up to then)\n";
+    }
+  return diverged;
+}
+
+/// The line naming the files written.
+void printWritten(std::ostream& out, const std::filesystem::path& dir, const Scenario& s, const RunArguments& a) {
+  const char* clearance = s.scene.empty() ? "" : ",clearance";
+  if (a.format == TraceFormat::npy)
+    out << "wrote " << dir.string() << "/{errors,disturbance,states}.npy, {summary,phases"
+        << (a.separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "") << clearance
+        << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "") << "\n";
+  else
+    out << "wrote " << dir.string() << "/{errors,disturbance,states,summary,phases" << (a.separation ? ",separation" : "")
+        << (s.has_downwash ? ",downwash" : "") << clearance << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "")
+        << "\n";
+}
+
 }  // namespace
 
 int runMain(int argc, char** argv) {
@@ -183,68 +262,9 @@ int runMain(int argc, char** argv) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
   }
-  std::string scenario_path, out_dir, controllers;
-  std::vector<std::string> sets;
-  bool quiet = false, have_controllers = false, separation = false, verbose = false, view = false;
-  unsigned threads = 0;
-  TraceFormat format = TraceFormat::csv;
-  ResourceBudget budget;
+  RunArguments a;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&](const char* opt) -> std::string {
-        if (i + 1 >= args.size()) throw UsageError{std::string(opt) + " needs a value"};
-        return args[++i];
-      };
-      if (!a.empty() && a[0] == '-' && !isRunOption(a)) {
-        throw UsageError{"unknown option '" + a + "' (see --help)"};
-      } else if (a == "--help" || a == "-h") {
-        printHelp(std::cout);
-        return exit_ok;
-      } else if (a == "--version") {
-        std::cout << "formation_sim " << kVersion << "\n";
-        return exit_ok;
-      } else if (a == "--out") {
-        out_dir = value("--out");
-        if (out_dir.empty()) throw UsageError{"--out: expected a folder, got an empty path"};
-      } else if (a == "--max-output") {
-        const std::string v = value("--max-output");
-        if (!parseByteSize(v, budget.max_output_bytes))
-          throw UsageError{"--max-output: expected a size such as 500M or 8G, got '" + v + "'"};
-      } else if (a == "--max-steps") {
-        const std::string v = value("--max-steps");
-        long n = 0;
-        if (!parseLong(v, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + v + "'"};
-        budget.max_steps = n;
-      } else if (a == "--controllers") {
-        controllers = value("--controllers");
-        have_controllers = true;
-      } else if (a == "--set") {
-        sets.push_back(value("--set"));
-      } else if (a == "--verbose") {
-        verbose = true;
-      } else if (a == "--separation") {
-        separation = true;
-      } else if (a == "--view") {
-        view = true;
-      } else if (a == "--quiet" || a == "-q") {
-        quiet = true;
-      } else if (a == "--threads") {
-        threads = parseThreadCount("--threads", value("--threads"));
-      } else if (a == "--format") {
-        format = parseFormatOption(value("--format"));
-      } else if (!a.empty() && a[0] == '-') {
-        throw UsageError{"unknown option '" + a + "' (see --help)"};
-      } else if (scenario_path.empty()) {
-        scenario_path = a;
-      } else {
-        throw UsageError{"more than one scenario file given ('" + scenario_path + "', '" + a + "')"};
-      }
-    }
-    if (scenario_path.empty()) throw UsageError{"no scenario file given (see --help)"};
-    if (view && !flightViewAvailable())
-      throw UsageError{"--view: this formation_sim was built without three.js (Debian's libjs-three); install it and "
-                       "rebuild, or run scripts/flight_view.py on the output folder"};
+    if (!parseRunArguments(args, a)) return exit_ok;
   } catch (const UsageError& e) {
     std::cerr << "formation_sim: error: " << printable(shortened(e.message, 360)) << "\n";
     return exit_input;
@@ -253,12 +273,12 @@ int runMain(int argc, char** argv) {
   Scenario s;
   try {
     std::vector<Warning> warnings;
-    s = loadScenarioWithSets(scenario_path, sets, warnings);
+    s = loadScenarioWithSets(a.scenario_path, a.sets, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
-    if (have_controllers) s.controllers = parseControllerList(controllers, "--controllers");
-    const ResourceEstimate estimate = estimateResources(s, format, separation);
-    checkBudget(s, estimate, budget);
-    if (view && estimate.samples > kFlightViewMaxSamples) {  // the page reads every sample into memory
+    if (a.have_controllers) s.controllers = parseControllerList(a.controllers, "--controllers");
+    const ResourceEstimate estimate = estimateResources(s, a.format, a.separation);
+    checkBudget(s, estimate, a.budget);
+    if (a.view && estimate.samples > kFlightViewMaxSamples) {  // the page reads every sample into memory
       std::cerr << "formation_sim: error: --view: " << estimate.samples << " output samples (controllers x UAVs x "
                 << "samples); the page holds at most " << kFlightViewMaxSamples
                 << ": raise output_dt or run fewer controllers\n";
@@ -272,43 +292,19 @@ int runMain(int argc, char** argv) {
     return exit_input;
   }
 
-  const std::filesystem::path out = out_dir.empty() ? std::filesystem::path("results") / s.name : std::filesystem::path(out_dir);
+  const std::filesystem::path out = a.out_dir.empty() ? std::filesystem::path("results") / s.name : std::filesystem::path(a.out_dir);
   try {
     OutputSet set(out);  // an unwritable --out is reported here, before the simulation
     RunOptions options;
-    options.threads = threads;
-    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, separation, format);  // traces streamed to files
-    if (view) set.write("flight.html", flightViewHtml(set.staging()));  // read back from the staged files
+    options.threads = a.threads;
+    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, a.separation, a.format);  // traces streamed to files
+    if (a.view) set.write("flight.html", flightViewHtml(set.staging()));  // read back from the staged files
     set.commit();
-    for (const auto& v : separationViolations(s, runs))  // safety.min_separation
-      std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
-                << " came within " << shortNumber(v.distance) << " m of each other at t = " << v.t
-                << " s (safety.min_separation: " << shortNumber(s.safety_min_separation) << " m)\n";
-    for (const auto& r : runs)  // safety.min_clearance: the first time each vehicle came closer
-      if (const ClearanceEvent& c = r.clearance_warning; c.happened())
-        std::cerr << "formation_sim: warning: " << r.controller << ": UAV " << r.uav << " came within "
-                  << shortNumber(c.clearance) << " m of the box " << s.scene[static_cast<std::size_t>(c.box)].name
-                  << " at t = " << c.t << " s (safety.min_clearance: " << shortNumber(s.safety_min_clearance)
-                  << " m)\n";
-    if (!quiet) printSummary(std::cout, s, runs);
-    if (!quiet) printNotes(std::cerr, runs, verbose);  // what the step reports counted
-    bool diverged = false;
-    for (const auto& r : runs)
-      if (r.diverged()) {
-        diverged = true;
-        std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav << " diverged at t = " << r.metrics.diverged_at
-                  << " s" << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
-                  << " (traces kept up to then)\n";
-      }
-    const char* clearance = s.scene.empty() ? "" : ",clearance";
-    if (!quiet && format == TraceFormat::npy)
-      std::cout << "wrote " << out.string() << "/{errors,disturbance,states}.npy, {summary,phases"
-                << (separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "") << clearance
-                << "}.csv, scenario.yaml" << (view ? ", flight.html" : "") << "\n";
-    else if (!quiet)
-      std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
-                << (s.has_downwash ? ",downwash" : "") << clearance << "}.csv, scenario.yaml"
-                << (view ? ", flight.html" : "") << "\n";
+    warnSafety(s, runs);
+    if (!a.quiet) printSummary(std::cout, s, runs);
+    if (!a.quiet) printNotes(std::cerr, runs, a.verbose);  // what the step reports counted
+    const bool diverged = reportDiverged(runs);
+    if (!a.quiet) printWritten(std::cout, out, s, a);
     return diverged ? exit_diverged : exit_ok;
   } catch (const std::bad_alloc&) {
     std::cerr << "formation_sim: error: out of memory\n";

@@ -2,17 +2,65 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+
 #include "npy.hpp"
 #include "text.hpp"
 #include "yaml_reader.hpp"
 
 namespace formation::sim {
 
+bool parseOptions(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
+                  const std::string& command, const std::string& hint,
+                  const std::function<bool(const OptionSpec&, const std::string&)>& on_option,
+                  const std::function<void(const std::string&)>& on_argument) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const OptionSpec* found = nullptr;
+    for (const OptionSpec& o : options)
+      if (a == o.name || (*o.alias && a == o.alias)) found = &o;
+    if (!found) {
+      if (!a.empty() && a[0] == '-')
+        throw UsageError{(command.empty() ? "" : command + ": ") + "unknown option '" + a + "' (see " + hint + ")"};
+      on_argument(a);
+      continue;
+    }
+    std::string value;
+    if (*found->value) {
+      if (i + 1 >= args.size()) throw UsageError{std::string(found->name) + " needs " + found->missing};
+      value = args[++i];
+    }
+    if (!on_option(*found, value)) return false;
+  }
+  return true;
+}
+
+void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help, std::size_t column,
+                     bool alias) {
+  std::string head = std::string("  ") + option.name + (alias && *option.alias ? std::string(", ") + option.alias : "") +
+                     (*option.value ? std::string(" ") + option.value : "");
+  head.resize(std::max<std::size_t>(head.size() + 1, column), ' ');
+  out << head;
+  for (std::size_t pos = 0;;) {  // the help's lines, the later ones under the first
+    const std::size_t nl = help.find('\n', pos);
+    out << help.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos) << "\n";
+    if (nl == std::string::npos) break;
+    out << std::string(column, ' ');
+    pos = nl + 1;
+  }
+}
+
 unsigned parseThreadCount(const std::string& option, const std::string& value) {
   long n = 0;
   if (!parseLong(value, n) || n < 1 || n > 1024)
     throw UsageError{option + ": expected an integer from 1 to 1024, got '" + value + "'"};
   return static_cast<unsigned>(n);
+}
+
+long parseStepLimit(const std::string& value) {
+  long n = 0;
+  if (!parseLong(value, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + value + "'"};
+  return n;
 }
 
 TraceFormat parseFormatOption(const std::string& value) {

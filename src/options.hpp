@@ -2,6 +2,8 @@
 // What formation_sim's commands share (the single run, batch and merge): the exit statuses,
 // the usage error and the values of the options they have in common (INTERFACES.md "Command
 // line").
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -14,8 +16,38 @@ namespace formation::sim {
 enum ExitStatus { exit_ok = 0, exit_other = 1, exit_input = 2, exit_diverged = 3 };
 
 
+/// One option of a command: its spellings, its value's name ("" for a flag) and its help. A
+/// command's table is what its parser accepts (parseOptions) and what its help lists
+/// (writeOptionHelp), so the help names every option there is.
+struct OptionSpec {
+  const char* name;
+  const char* alias;    ///< another spelling ("" if none)
+  const char* value;    ///< "" for a flag
+  const char* help;     ///< lines after the first indented by the writer
+  const char* missing;  ///< what a missing value is said to be: `NAME needs MISSING`
+};
+
+/// Walks `args` by the table `options`. An argument that spells one of them calls `on_option`
+/// with the entry and its value (the next argument; none left: UsageError `NAME needs MISSING`,
+/// "" for a flag); `on_option` returns false to stop there (after printing the help). Any other
+/// argument that starts with '-' is a UsageError `COMMAND: unknown option 'A' (see HINT)`
+/// (`command` "" leaves out its `COMMAND: `); the rest are passed to `on_argument`, in order.
+/// Returns false when `on_option` stopped the walk.
+bool parseOptions(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
+                  const std::string& command, const std::string& hint,
+                  const std::function<bool(const OptionSpec&, const std::string&)>& on_option,
+                  const std::function<void(const std::string&)>& on_argument);
+
+/// Writes an option's entry of a help: `  NAME[, ALIAS] [VALUE]` (the alias with `alias`), padded
+/// to `column` (at least one space), then `help`, its later lines indented to `column`.
+void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help, std::size_t column,
+                     bool alias);
+
 /// The value of a thread-count option (`--threads`, `--jobs`): an integer from 1 to 1024.
 unsigned parseThreadCount(const std::string& option, const std::string& value);
+
+/// The value of `--max-steps`: an integer >= 1.
+long parseStepLimit(const std::string& value);
 
 /// The value of `--format`: csv or npy (npy refused on a big-endian host).
 TraceFormat parseFormatOption(const std::string& value);
