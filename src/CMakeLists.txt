@@ -4,7 +4,7 @@
 #   scenario (the in-memory scenario, its loader and echo, the models it describes),
 #   clearance, run (a run's samples and metrics), separation, run_recorder,
 #   simulation (the runner), output (the writers), flight_view (--view's page), budget (the estimate and the budget),
-#   options (what the commands share), batch (batch.cpp, batch_run.cpp), cli. tests/scripts/test_layers.sh checks it.
+#   options (what the commands share), batch (batch.cpp, batch_folder.cpp, batch_run.cpp, batch_merge.cpp), cli. tests/scripts/test_layers.sh checks it.
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 file(GLOB FORMATION_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -1,5 +1,5 @@
 // Batch files: strict loader, run construction, runs.csv rows, statistics and aggregate.csv.
-// The runner, the progress display, sharding and merging are in batch_run.cpp.
+// The runner, the progress display and sharding are in batch_run.cpp, merging in batch_merge.cpp.
 #include "batch.hpp"
 #include "budget.hpp"
 #include "text.hpp"
@@ -32,7 +32,8 @@ constexpr long kMaxRuns = 100000000;  // 1e8: far beyond any real campaign; guar
 constexpr long kMaxGridPoints = 10000;
 // And each point (and each value, checked alone first) loads the whole base scenario: the grid
 // points x the base's YAML nodes are at most 5e6 (a 1000-value grid over a 3.97 MB base of
-// 600,000 nodes took an hour), which keeps loading a batch within about half a minute.
+// 600,000 nodes, 6e8 nodes, loads for about an hour), which keeps loading a batch within about
+// half a minute.
 constexpr long long kMaxGridNodes = 5000000;
 // The budget's cost of a run beyond its steps, in position-loop steps (measured: see
 // checkBatchBudget): setting it up, writing its record and reading it back.
@@ -250,8 +251,270 @@ BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
   return loadBatchFromText(text, path, warnings);
 }
 
-BatchSpec loadBatchFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings) {
+namespace {
+
+/// What the steps of loadBatchFromText share: the reader, the spec they fill, the base
+/// scenario (its tree, its loaded form, its warnings) and the keys varied so far.
+struct BatchLoad {
+  BatchReader& r;
+  BatchSpec& spec;
+  std::vector<Warning>& warnings;
+  YAML::Node base;
+  Scenario base_scenario;
+  std::set<std::string> base_warnings;
+  std::vector<std::string> varied;                  ///< every dotted key varied anywhere, to catch overlaps
+  std::vector<std::vector<YAML::Node>> grid_nodes;  ///< each axis's values, as nodes
+
+  /// Validates `value` for `key` alone on the base scenario; errors go to the batch file.
+  void check(const std::string& batch_key, const std::string& key, const YAML::Node& key_node,
+             const YAML::Node& value, const Place& value_place, const std::string& what) const {
+    YAML::Node doc = YAML::Clone(base);
+    const std::string path_error = setDotted(doc, key, YAML::Clone(value));
+    if (!path_error.empty()) r.fail(key_node, batch_key + ": not a key of the scenario: " + path_error);
+    std::vector<Warning> ignored;
+    try {
+      loadScenarioFromNode(doc, spec.scenario_path, ignored);
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      if (isKeyError(m, key)) r.fail(key_node, batch_key + ": not a key of the scenario: " + m);
+      r.fail(value_place, batch_key + ": " + what + ": " + m);
+    }
+  }
+  /// Refuses a key the batch sets itself (the seed, the wind's scale...).
+  void checkKey(const YAML::Node& key_node, const std::string& batch_key) const {
+    const std::string reserved = reservedKeyMessage(key_node.Scalar());
+    if (!reserved.empty()) r.fail(key_node, batch_key + ": " + reserved);
+  }
+  /// Refuses a key varied twice, or inside (or around) another varied key.
+  void checkOverlap(const YAML::Node& key_node, const std::string& batch_key) {
+    const std::string key = key_node.Scalar();
+    for (const auto& other : varied) {
+      if (other == key) r.fail(key_node, batch_key + ": '" + key + "' is varied twice (in grid and monte_carlo.draws)");
+      if (startsWith(key, other + ".") || startsWith(other, key + "."))
+        r.fail(key_node, batch_key + ": '" + key + "' overlaps '" + other + "', also varied");
+    }
+    varied.push_back(key);
+  }
+};
+
+/// name, description, seeds.
+void readBatchNames(const BatchReader& r, const YAML::Node& root, const std::string& path, BatchSpec& spec) {
   namespace fs = std::filesystem;
+  spec.name = fs::path(path).stem().string();
+  if (const YAML::Node n = root["name"]) {
+    spec.name = r.string(n, "name");
+    if (!isPlainName(spec.name))
+      r.fail(n, "name: expected letters, digits, '_' or '-' only, got '" + YamlReader::shortText(spec.name) + "'");
+    r.checkNameLength(n, "name", spec.name);
+  } else if (!isPlainName(spec.name) || spec.name.size() > kMaxNameLength) {
+    r.fail(Place{}, "the file name '" + YamlReader::shortText(spec.name) + "' is not a valid batch name (letters, digits, '_', '-', at most " +
+                        std::to_string(kMaxNameLength) + "); add a 'name:'");
+  }
+  if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
+  if (const YAML::Node n = root["seed"]) spec.seed = r.unsignedInteger(n, "seed", 0, std::numeric_limits<std::uint64_t>::max());
+  if (const YAML::Node n = root["scenario_seed"]) {
+    if (!(n.IsScalar() && n.Scalar() == "derived"))
+      spec.scenario_seed = r.unsignedInteger(n, "scenario_seed", 0, static_cast<std::uint64_t>(std::numeric_limits<long long>::max()));
+  }
+}
+
+/// The base scenario: read (relative to the batch file), loaded with its warnings, hashed with
+/// the batch file's `text`.
+void readBaseScenario(BatchLoad& L, const YAML::Node& root, const std::string& text, const std::string& path) {
+  namespace fs = std::filesystem;
+  BatchReader& r = L.r;
+  BatchSpec& spec = L.spec;
+  const YAML::Node sc = root["scenario"];
+  if (!sc) r.fail(root, "missing required key 'scenario' (the base scenario file, relative to the batch file)");
+  const std::string rel = r.string(sc, "scenario");
+  if (rel.empty()) r.fail(sc, "scenario: expected the path of a scenario file");
+  const fs::path rel_path(rel);
+  spec.scenario_path = rel_path.is_absolute() ? rel : (fs::path(path).parent_path() / rel_path).lexically_normal().string();
+  spec.base_text = readFile(spec.scenario_path, "base scenario", [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
+  spec.hash = fnv1a64Hex(text + '\0' + spec.base_text);
+  L.base_scenario = loadScenarioFromString(spec.base_text, spec.scenario_path, L.warnings);
+  for (const auto& w : L.warnings) L.base_warnings.insert(w.message);
+  L.base = YAML::Load(spec.base_text);
+  spec.base_nodes = countNodes(L.base);
+}
+
+/// controllers: the batch's list, or the base scenario's.
+void readBatchControllers(const BatchReader& r, const YAML::Node& root, const Scenario& base, BatchSpec& spec) {
+  spec.controllers = base.controllers;
+  const YAML::Node c = root["controllers"];
+  if (!c) return;
+  if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
+  spec.controllers.clear();
+  const auto& known = allControllers();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::string key = "controllers[" + std::to_string(i) + "]";
+    const std::string name = r.string(c[i], key);
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      r.fail(c[i], key + ": unknown controller '" + name + "'" + didYouMean(name, known) + "; expected one of: " + join(known));
+    if (std::find(spec.controllers.begin(), spec.controllers.end(), name) != spec.controllers.end())
+      r.fail(c[i], key + ": '" + name + "' is listed twice");
+    spec.controllers.push_back(name);
+  }
+}
+
+/// grid's size, checked before any value is (each check loads a scenario).
+void checkGridSize(const BatchLoad& L, const YAML::Node& g) {
+  const BatchReader& r = L.r;
+  long grid_points = 1;
+  for (const auto& [key_node, list] : r.dottedMap(g, "grid")) {
+    if (!list.IsSequence() || list.size() == 0) continue;  // reported by readGrid
+    grid_points *= static_cast<long>(std::min<std::size_t>(list.size(), kMaxGridPoints + 1));
+    if (grid_points > kMaxGridPoints)
+      r.fail(key_node, "grid: more than " + std::to_string(kMaxGridPoints) + " grid points (at 'grid." +
+                           YamlReader::shortText(key_node.Scalar()) + "'), above the limit of " +
+                           std::to_string(kMaxGridPoints) + "; split the batch or use monte_carlo");
+    grid_points = std::max(1L, grid_points);
+  }
+  if (static_cast<long long>(grid_points) * L.spec.base_nodes > kMaxGridNodes)
+    r.fail(g, "grid: " + std::to_string(grid_points) + " grid points over a base scenario of " +
+                  std::to_string(L.spec.base_nodes) + " YAML nodes: loading them reads " +
+                  std::to_string(static_cast<long long>(grid_points) * L.spec.base_nodes) +
+                  " nodes, above the limit of " + std::to_string(kMaxGridNodes) +
+                  "; split the batch, use fewer values, or a smaller base scenario");
+}
+
+/// grid: each axis's key and values, every value checked on the base scenario.
+void readGrid(BatchLoad& L, const YAML::Node& g) {
+  const BatchReader& r = L.r;
+  checkGridSize(L, g);
+  for (const auto& [key_node, list] : r.dottedMap(g, "grid")) {
+    const std::string key = key_node.Scalar(), batch_key = "grid." + key;
+    L.checkKey(key_node, batch_key);
+    L.checkOverlap(key_node, batch_key);
+    if (!list.IsSequence()) r.fail(list, batch_key + ": expected a list of values, e.g. [0.05, 0.1]");
+    if (list.size() == 0) r.fail(list, batch_key + ": expected a non-empty list of values");
+    GridAxis axis;
+    axis.key = key;
+    axis.place = placeOf(key_node);
+    std::vector<YAML::Node> nodes;
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node v = list[i];
+      GridValue gv;
+      gv.place = placeOf(v);
+      gv.text = valueText(v);
+      // The value is a field of runs.csv and aggregate.csv, one line per row: no line breaks.
+      for (char ch : gv.text)
+        if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+          r.fail(v, batch_key + ": value " + std::to_string(i + 1) +
+                        " holds a line break or another control character; a grid value is a field of runs.csv "
+                        "and aggregate.csv (one line per row)");
+      YAML::Emitter e;
+      e << v;
+      gv.yaml = e.c_str();
+      L.check(batch_key, key, key_node, v, gv.place, "value " + std::to_string(i + 1) + " (" + gv.text + ")");
+      if (!seen.insert(gv.text).second) r.fail(v, batch_key + ": the value " + gv.text + " is listed twice");
+      axis.values.push_back(gv);
+      nodes.push_back(v);
+    }
+    L.spec.grid.push_back(axis);
+    L.grid_nodes.push_back(nodes);
+  }
+}
+
+/// monte_carlo.draws: each key's distribution, checked on the base scenario at its ends (a
+/// uniform range) or its mean (a normal one); every run's own draw is checked again before
+/// anything runs.
+void readDraws(BatchLoad& L, const YAML::Node& d) {
+  for (const auto& [key_node, dist] : L.r.dottedMap(d, "monte_carlo.draws")) {
+    const std::string key = key_node.Scalar(), batch_key = "monte_carlo.draws." + key;
+    L.checkKey(key_node, batch_key);
+    L.checkOverlap(key_node, batch_key);
+    KeyDraw kd;
+    kd.key = key;
+    kd.place = placeOf(key_node);
+    kd.distribution = readDistribution(L.r, dist, batch_key);
+    const Distribution& dd = kd.distribution;
+    std::vector<double> probes = {dd.a};
+    if (dd.kind == Distribution::Kind::uniform) probes.push_back(dd.b);
+    for (double x : probes)
+      L.check(batch_key, key, key_node, YAML::Node(formatDouble(x)), dd.place,
+              "the draws are real numbers, e.g. " + formatDouble(x));
+    L.spec.draws.push_back(kd);
+  }
+}
+
+/// monte_carlo: the runs per grid point, the draws, the wind scale and the start's jitter.
+void readMonteCarlo(BatchLoad& L, const YAML::Node& mc) {
+  BatchReader& r = L.r;
+  BatchSpec& spec = L.spec;
+  r.checkMap(mc, "monte_carlo", {"runs", "draws", "wind_scale", "initial_position_jitter"});
+  spec.monte_carlo = true;
+  const YAML::Node runs = mc["runs"];
+  if (!runs) r.fail(mc, "missing required key 'monte_carlo.runs' (runs per grid point)");
+  spec.runs_per_point = static_cast<long>(r.unsignedInteger(runs, "monte_carlo.runs", 1, kMaxRuns));
+  spec.runs_place = placeOf(runs);
+  if (const YAML::Node d = mc["draws"]) readDraws(L, d);
+  if (const YAML::Node w = mc["wind_scale"]) {
+    spec.wind_scale = readDistribution(r, w, "monte_carlo.wind_scale");
+    // A scale multiplies the wind's amplitudes: >= 0 (a normal draw below 0 is refused per run).
+    if (spec.wind_scale->kind == Distribution::Kind::uniform && !(spec.wind_scale->a >= 0))
+      r.fail(w, "monte_carlo.wind_scale.uniform: expected scales >= 0 (the wind's amplitudes are multiplied by "
+                "them), got [" + formatDouble(spec.wind_scale->a) + ", " + formatDouble(spec.wind_scale->b) + "]");
+    if (spec.wind_scale->kind == Distribution::Kind::normal && !(spec.wind_scale->a >= 0))
+      r.fail(w, "monte_carlo.wind_scale.normal: expected a mean scale >= 0, got " + formatDouble(spec.wind_scale->a));
+  }
+  if (const YAML::Node j = mc["initial_position_jitter"]) {
+    spec.jitter = readJitter(r, j, "monte_carlo.initial_position_jitter");
+    if (L.base_scenario.ground.enabled && spec.jitter->size > 0)
+      r.warn(j, "monte_carlo.initial_position_jitter: the base scenario has plant.ground: true; a jittered start "
+                "below the ground is put on it (z = 0)", L.warnings);
+  }
+}
+
+/// Every grid point's scenario, loaded and checked; the warnings a point adds to the base
+/// scenario's are kept once, at the grid.
+void loadGridPoints(BatchLoad& L, const YAML::Node& root, const std::string& path) {
+  BatchSpec& spec = L.spec;
+  long points = 1;
+  for (const auto& axis : spec.grid) points *= static_cast<long>(axis.values.size());  // <= kMaxGridPoints
+  if (!spec.monte_carlo) spec.runs_place = placeOf(root["grid"]);
+  if (points * spec.runs_per_point > kMaxRuns)
+    L.r.fail(root["monte_carlo"]["runs"], "monte_carlo.runs: more than 1e8 runs in all (" + std::to_string(points) +
+                                              " grid points x " + std::to_string(spec.runs_per_point) + ")");
+  std::set<std::string> seen_warnings;
+  for (long g = 0; g < points; ++g) {
+    const std::vector<std::size_t> index = spec.gridIndex(g);
+    std::string label;
+    for (std::size_t k = 0; k < spec.grid.size(); ++k)
+      label += (k ? ", " : "") + spec.grid[k].key + " = " + spec.grid[k].values[index[k]].text;
+    std::vector<Warning> point_warnings;
+    try {
+      spec.grid_scenarios.push_back(
+          loadScenarioFromNode(gridDocument(L.base, spec.grid, L.grid_nodes, index), spec.scenario_path, point_warnings));
+    } catch (const InputError& e) {
+      L.r.fail(root["grid"], "grid point " + std::to_string(g) + " (" + label + "): " + e.what());
+    }
+    for (const auto& w : point_warnings)
+      if (!L.base_warnings.count(w.message) && seen_warnings.insert(w.message).second) {
+        const Place p = placeOf(root["grid"]);
+        L.warnings.push_back({path, p.line, p.column, "grid point " + std::to_string(g) + " (" + label + "): " + w.message});
+      }
+    spec.grid_scenarios.back().controllers = spec.controllers;
+  }
+}
+
+/// The identity covers every file a scenario reads (series files), by the digest of its
+/// bytes (not its path: shards may run from other folders): a file changed between shards,
+/// or before a resume, is another batch. Each content once, in the order first read; a batch
+/// that reads none keeps the hash of its two files.
+void hashInputFiles(BatchSpec& spec, const std::string& text) {
+  std::string inputs;
+  std::set<std::string> hashed;
+  for (const auto& point : spec.grid_scenarios)
+    for (const auto& f : point.input_files)
+      if (hashed.insert(f.digest).second) inputs += '\0' + f.digest;
+  if (!inputs.empty()) spec.hash = fnv1a64Hex(text + '\0' + spec.base_text + inputs);
+}
+
+}  // namespace
+
+BatchSpec loadBatchFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings) {
   BatchReader r(path);
   BatchSpec spec;
   spec.file = path;
@@ -262,227 +525,16 @@ BatchSpec loadBatchFromText(const std::string& text, const std::string& path, st
     if (!root || root.IsNull()) r.fail(Place{}, "the file is empty; expected a batch mapping");
     r.indexEmptyValues(root);
     r.checkMap(root, "", {"name", "description", "scenario", "seed", "scenario_seed", "controllers", "grid", "monte_carlo"});
-
-    // name, description, seeds
-    spec.name = fs::path(path).stem().string();
-    if (const YAML::Node n = root["name"]) {
-      spec.name = r.string(n, "name");
-      if (!isPlainName(spec.name))
-        r.fail(n, "name: expected letters, digits, '_' or '-' only, got '" + YamlReader::shortText(spec.name) + "'");
-      r.checkNameLength(n, "name", spec.name);
-    } else if (!isPlainName(spec.name) || spec.name.size() > kMaxNameLength) {
-      r.fail(Place{}, "the file name '" + YamlReader::shortText(spec.name) + "' is not a valid batch name (letters, digits, '_', '-', at most " +
-                          std::to_string(kMaxNameLength) + "); add a 'name:'");
-    }
-    if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
-    if (const YAML::Node n = root["seed"]) spec.seed = r.unsignedInteger(n, "seed", 0, std::numeric_limits<std::uint64_t>::max());
-    if (const YAML::Node n = root["scenario_seed"]) {
-      if (!(n.IsScalar() && n.Scalar() == "derived"))
-        spec.scenario_seed = r.unsignedInteger(n, "scenario_seed", 0, static_cast<std::uint64_t>(std::numeric_limits<long long>::max()));
-    }
-
-    // the base scenario
-    const YAML::Node sc = root["scenario"];
-    if (!sc) r.fail(root, "missing required key 'scenario' (the base scenario file, relative to the batch file)");
-    const std::string rel = r.string(sc, "scenario");
-    if (rel.empty()) r.fail(sc, "scenario: expected the path of a scenario file");
-    const fs::path rel_path(rel);
-    spec.scenario_path = rel_path.is_absolute() ? rel : (fs::path(path).parent_path() / rel_path).lexically_normal().string();
-    spec.base_text = readFile(spec.scenario_path, "base scenario", [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
-    spec.hash = fnv1a64Hex(text + '\0' + spec.base_text);
-    const Scenario base_scenario = loadScenarioFromString(spec.base_text, spec.scenario_path, warnings);
-    std::set<std::string> base_warnings;
-    for (const auto& w : warnings) base_warnings.insert(w.message);
-    const YAML::Node base = YAML::Load(spec.base_text);
-    spec.base_nodes = countNodes(base);
-
-    // controllers
-    spec.controllers = base_scenario.controllers;
-    if (const YAML::Node c = root["controllers"]) {
-      if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
-      spec.controllers.clear();
-      const auto& known = allControllers();
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        const std::string key = "controllers[" + std::to_string(i) + "]";
-        const std::string name = r.string(c[i], key);
-        if (std::find(known.begin(), known.end(), name) == known.end())
-          r.fail(c[i], key + ": unknown controller '" + name + "'" + didYouMean(name, known) + "; expected one of: " + join(known));
-        if (std::find(spec.controllers.begin(), spec.controllers.end(), name) != spec.controllers.end())
-          r.fail(c[i], key + ": '" + name + "' is listed twice");
-        spec.controllers.push_back(name);
-      }
-    }
-
-    // Validates `value` for `key` alone on the base scenario; errors go to the batch file.
-    auto check = [&](const std::string& batch_key, const std::string& key, const YAML::Node& key_node,
-                     const YAML::Node& value, const Place& value_place, const std::string& what) {
-      YAML::Node doc = YAML::Clone(base);
-      const std::string path_error = setDotted(doc, key, YAML::Clone(value));
-      if (!path_error.empty()) r.fail(key_node, batch_key + ": not a key of the scenario: " + path_error);
-      std::vector<Warning> ignored;
-      try {
-        loadScenarioFromNode(doc, spec.scenario_path, ignored);
-      } catch (const InputError& e) {
-        const std::string m = e.what();
-        if (isKeyError(m, key)) r.fail(key_node, batch_key + ": not a key of the scenario: " + m);
-        r.fail(value_place, batch_key + ": " + what + ": " + m);
-      }
-    };
-    auto checkKey = [&](const YAML::Node& key_node, const std::string& batch_key) {
-      const std::string key = key_node.Scalar();
-      const std::string reserved = reservedKeyMessage(key);
-      if (!reserved.empty()) r.fail(key_node, batch_key + ": " + reserved);
-    };
-    std::vector<std::string> varied;  // every dotted key varied anywhere, to catch overlaps
-    auto checkOverlap = [&](const YAML::Node& key_node, const std::string& batch_key) {
-      const std::string key = key_node.Scalar();
-      for (const auto& other : varied) {
-        if (other == key) r.fail(key_node, batch_key + ": '" + key + "' is varied twice (in grid and monte_carlo.draws)");
-        if (startsWith(key, other + ".") || startsWith(other, key + "."))
-          r.fail(key_node, batch_key + ": '" + key + "' overlaps '" + other + "', also varied");
-      }
-      varied.push_back(key);
-    };
-
-    // grid
-    std::vector<std::vector<YAML::Node>> grid_nodes;
-    if (const YAML::Node g = root["grid"]) {
-      // The size first, before any value is checked (each check loads a scenario).
-      long grid_points = 1;
-      for (const auto& [key_node, list] : r.dottedMap(g, "grid")) {
-        if (!list.IsSequence() || list.size() == 0) continue;  // reported below
-        grid_points *= static_cast<long>(std::min<std::size_t>(list.size(), kMaxGridPoints + 1));
-        if (grid_points > kMaxGridPoints)
-          r.fail(key_node, "grid: more than " + std::to_string(kMaxGridPoints) + " grid points (at 'grid." +
-                               YamlReader::shortText(key_node.Scalar()) + "'), above the limit of " +
-                               std::to_string(kMaxGridPoints) + "; split the batch or use monte_carlo");
-        grid_points = std::max(1L, grid_points);
-      }
-      if (static_cast<long long>(grid_points) * spec.base_nodes > kMaxGridNodes)
-        r.fail(g, "grid: " + std::to_string(grid_points) + " grid points over a base scenario of " +
-                      std::to_string(spec.base_nodes) + " YAML nodes: loading them reads " +
-                      std::to_string(static_cast<long long>(grid_points) * spec.base_nodes) +
-                      " nodes, above the limit of " + std::to_string(kMaxGridNodes) +
-                      "; split the batch, use fewer values, or a smaller base scenario");
-      for (const auto& [key_node, list] : r.dottedMap(g, "grid")) {
-        const std::string key = key_node.Scalar(), batch_key = "grid." + key;
-        checkKey(key_node, batch_key);
-        checkOverlap(key_node, batch_key);
-        if (!list.IsSequence()) r.fail(list, batch_key + ": expected a list of values, e.g. [0.05, 0.1]");
-        if (list.size() == 0) r.fail(list, batch_key + ": expected a non-empty list of values");
-        GridAxis axis;
-        axis.key = key;
-        axis.place = placeOf(key_node);
-        std::vector<YAML::Node> nodes;
-        std::set<std::string> seen;
-        for (std::size_t i = 0; i < list.size(); ++i) {
-          const YAML::Node v = list[i];
-          GridValue gv;
-          gv.place = placeOf(v);
-          gv.text = valueText(v);
-          // The value is a field of runs.csv and aggregate.csv, one line per row: no line breaks.
-          for (char ch : gv.text)
-            if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
-              r.fail(v, batch_key + ": value " + std::to_string(i + 1) +
-                            " holds a line break or another control character; a grid value is a field of runs.csv "
-                            "and aggregate.csv (one line per row)");
-          YAML::Emitter e;
-          e << v;
-          gv.yaml = e.c_str();
-          check(batch_key, key, key_node, v, gv.place, "value " + std::to_string(i + 1) + " (" + gv.text + ")");
-          if (!seen.insert(gv.text).second) r.fail(v, batch_key + ": the value " + gv.text + " is listed twice");
-          axis.values.push_back(gv);
-          nodes.push_back(v);
-        }
-        spec.grid.push_back(axis);
-        grid_nodes.push_back(nodes);
-      }
-    }
-
-    // monte_carlo
-    if (const YAML::Node mc = root["monte_carlo"]) {
-      r.checkMap(mc, "monte_carlo", {"runs", "draws", "wind_scale", "initial_position_jitter"});
-      spec.monte_carlo = true;
-      const YAML::Node runs = mc["runs"];
-      if (!runs) r.fail(mc, "missing required key 'monte_carlo.runs' (runs per grid point)");
-      spec.runs_per_point = static_cast<long>(r.unsignedInteger(runs, "monte_carlo.runs", 1, kMaxRuns));
-      spec.runs_place = placeOf(runs);
-      if (const YAML::Node d = mc["draws"]) {
-        for (const auto& [key_node, dist] : r.dottedMap(d, "monte_carlo.draws")) {
-          const std::string key = key_node.Scalar(), batch_key = "monte_carlo.draws." + key;
-          checkKey(key_node, batch_key);
-          checkOverlap(key_node, batch_key);
-          KeyDraw kd;
-          kd.key = key;
-          kd.place = placeOf(key_node);
-          kd.distribution = readDistribution(r, dist, batch_key);
-          const Distribution& dd = kd.distribution;
-          // Range check: both ends of a uniform range, the mean of a normal one (every run's own
-          // draw is checked again before anything runs).
-          std::vector<double> probes = {dd.a};
-          if (dd.kind == Distribution::Kind::uniform) probes.push_back(dd.b);
-          for (double x : probes)
-            check(batch_key, key, key_node, YAML::Node(formatDouble(x)), dd.place,
-                  "the draws are real numbers, e.g. " + formatDouble(x));
-          spec.draws.push_back(kd);
-        }
-      }
-      if (const YAML::Node w = mc["wind_scale"]) {
-        spec.wind_scale = readDistribution(r, w, "monte_carlo.wind_scale");
-        // A scale multiplies the wind's amplitudes: >= 0 (a normal draw below 0 is refused per run).
-        if (spec.wind_scale->kind == Distribution::Kind::uniform && !(spec.wind_scale->a >= 0))
-          r.fail(w, "monte_carlo.wind_scale.uniform: expected scales >= 0 (the wind's amplitudes are multiplied by "
-                    "them), got [" + formatDouble(spec.wind_scale->a) + ", " + formatDouble(spec.wind_scale->b) + "]");
-        if (spec.wind_scale->kind == Distribution::Kind::normal && !(spec.wind_scale->a >= 0))
-          r.fail(w, "monte_carlo.wind_scale.normal: expected a mean scale >= 0, got " + formatDouble(spec.wind_scale->a));
-      }
-      if (const YAML::Node j = mc["initial_position_jitter"]) {
-        spec.jitter = readJitter(r, j, "monte_carlo.initial_position_jitter");
-        if (base_scenario.ground.enabled && spec.jitter->size > 0)
-          r.warn(j, "monte_carlo.initial_position_jitter: the base scenario has plant.ground: true; a jittered start "
-                    "below the ground is put on it (z = 0)", warnings);
-      }
-    }
+    readBatchNames(r, root, path, spec);
+    BatchLoad L{r, spec, warnings, YAML::Node(), Scenario(), {}, {}, {}};
+    readBaseScenario(L, root, text, path);
+    readBatchControllers(r, root, L.base_scenario, spec);
+    if (const YAML::Node g = root["grid"]) readGrid(L, g);
+    if (const YAML::Node mc = root["monte_carlo"]) readMonteCarlo(L, mc);
     if (!root["grid"] && !root["monte_carlo"])
       r.fail(root, "the batch varies nothing: expected 'grid:' and/or 'monte_carlo:'");
-
-    // every grid point's scenario
-    long points = 1;
-    for (const auto& axis : spec.grid) points *= static_cast<long>(axis.values.size());  // <= kMaxGridPoints
-    if (!spec.monte_carlo) spec.runs_place = placeOf(root["grid"]);
-    if (points * spec.runs_per_point > kMaxRuns)
-      r.fail(root["monte_carlo"]["runs"], "monte_carlo.runs: more than 1e8 runs in all (" + std::to_string(points) +
-                                              " grid points x " + std::to_string(spec.runs_per_point) + ")");
-    std::set<std::string> seen_warnings;
-    for (long g = 0; g < points; ++g) {
-      const std::vector<std::size_t> index = spec.gridIndex(g);
-      std::string label;
-      for (std::size_t k = 0; k < spec.grid.size(); ++k)
-        label += (k ? ", " : "") + spec.grid[k].key + " = " + spec.grid[k].values[index[k]].text;
-      std::vector<Warning> point_warnings;
-      try {
-        spec.grid_scenarios.push_back(
-            loadScenarioFromNode(gridDocument(base, spec.grid, grid_nodes, index), spec.scenario_path, point_warnings));
-      } catch (const InputError& e) {
-        r.fail(root["grid"], "grid point " + std::to_string(g) + " (" + label + "): " + e.what());
-      }
-      for (const auto& w : point_warnings)
-        if (!base_warnings.count(w.message) && seen_warnings.insert(w.message).second) {
-          const Place p = placeOf(root["grid"]);
-          warnings.push_back({path, p.line, p.column, "grid point " + std::to_string(g) + " (" + label + "): " + w.message});
-        }
-      spec.grid_scenarios.back().controllers = spec.controllers;
-    }
-    // The identity covers every file a scenario reads (series files), by the digest of its
-    // bytes (not its path: shards may run from other folders): a file changed between shards,
-    // or before a resume, is another batch. Each content once, in the order first read; a batch
-    // that reads none keeps the hash of its two files.
-    std::string inputs;
-    std::set<std::string> hashed;
-    for (const auto& point : spec.grid_scenarios)
-      for (const auto& f : point.input_files)
-        if (hashed.insert(f.digest).second) inputs += '\0' + f.digest;
-    if (!inputs.empty()) spec.hash = fnv1a64Hex(text + '\0' + spec.base_text + inputs);
+    loadGridPoints(L, root, path);
+    hashInputFiles(spec, text);
   } catch (const YAML::Exception& e) {  // anything the schema did not foresee
     r.fail(placeOf(e.mark), e.msg);
   }

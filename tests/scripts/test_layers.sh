@@ -8,7 +8,7 @@ order=(text diagnostics npy yaml_reader series_file scenario clearance run separ
        simulation output flight_view budget options batch cli)
 rank() {
   local m=$1 i
-  [[ $m == batch_run ]] && m=batch
+  [[ $m == batch_run || $m == batch_merge || $m == batch_folder ]] && m=batch
   for i in "${!order[@]}"; do [[ ${order[$i]} == "$m" ]] && { echo "$i"; return; }; done
   echo -1
 }
