@@ -42,14 +42,6 @@ struct Traces {
   std::vector<std::vector<double>> fields;  // [field][row]
 };
 
-std::string readAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 double parseDouble(const std::string& text, const fs::path& file, std::size_t line) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
@@ -59,7 +51,7 @@ double parseDouble(const std::string& text, const fs::path& file, std::size_t li
 }
 
 Traces readCsv(const fs::path& p, const std::vector<std::string>& fields) {
-  const std::string text = readAll(p);
+  const std::string text = readFileText(p);
   Traces tr;
   tr.fields.resize(fields.size());
   std::vector<int> index;  // column of controller, uav, t, fields...
@@ -101,7 +93,7 @@ Traces readCsv(const fs::path& p, const std::vector<std::string>& fields) {
 }
 
 Traces readNpy(const fs::path& p, const std::vector<std::string>& fields) {
-  const std::string bytes = readAll(p);
+  const std::string bytes = readFileText(p);
   const npy::Header h = npy::parseHeader(bytes);
   const std::size_t rec = npy::recordSize(h.fields);
   if (bytes.size() < h.data_offset + rec * h.rows) throw std::runtime_error(p.string() + ": shorter than its header says");
@@ -225,33 +217,16 @@ double number(const YAML::Node& n, double fallback) {
   return n.as<double>();
 }
 
-std::string smallFile(const fs::path& p) { return fs::is_regular_file(p) ? readAll(p) : std::string(); }
+std::string smallFile(const fs::path& p) { return fs::is_regular_file(p) ? readFileText(p) : std::string(); }
 
-}  // namespace
-
-bool flightViewAvailable() { return viewer_assets::kThreeSize > 0; }
-
-std::string flightViewData(const fs::path& folder) {
-  const fs::path scenario_path = folder / "scenario.yaml";
-  if (!fs::is_regular_file(scenario_path)) throw std::runtime_error(folder.string() + ": no scenario.yaml");
-  const YAML::Node sc = YAML::LoadFile(scenario_path.string());
-  const Traces st = readTraces(folder, "states", kStateFields);
-  const Traces er = readTraces(folder, "errors", {"norm"});
-  std::vector<std::string> controllers;
-  for (const auto& c : st.controller)
-    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) controllers.push_back(c);
-  if (controllers.empty()) throw std::runtime_error(folder.string() + ": the traces have no samples");
-  int nu = 0;
-  for (int u : st.uav) nu = std::max(nu, u);
-  const double dt = number(sc["output_dt"], 0.0);
-  if (!(dt > 0)) throw std::runtime_error(scenario_path.string() + ": no output_dt");
+/// The "runs" object of the page's data: per controller its sample count and the states,
+/// references and errors on the output grid (a UAV whose run stopped early holds its last
+/// sample), as scaled integers. Widens [lo, hi] to every position; `max_n`: the most samples.
+std::string runsJson(const Traces& st, const Traces& er, const std::vector<std::string>& controllers, int nu,
+                     double dt, std::array<double, 3>& lo, std::array<double, 3>& hi, int& max_n) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::array<double, 3> lo{}, hi{};
-  lo.fill(std::numeric_limits<double>::infinity());
-  hi.fill(-std::numeric_limits<double>::infinity());
-
   std::string runs = "{";
-  int max_n = 0;
+  max_n = 0;
   for (std::size_t ci = 0; ci < controllers.size(); ++ci) {
     const std::string& c = controllers[ci];
     long n = 0;
@@ -310,7 +285,11 @@ std::string flightViewData(const fs::path& folder) {
     runs += "}";
   }
   runs += "}";
+  return runs;
+}
 
+/// The "boxes" array of the page's data: the scene's boxes (name, min, max); widens [lo, hi] to them.
+std::string boxesJson(const YAML::Node& sc, std::array<double, 3>& lo, std::array<double, 3>& hi) {
   std::string boxes = "[";
   const YAML::Node scene = sc["scene"];
   if (scene && scene.IsMap() && scene["boxes"] && scene["boxes"].IsSequence()) {
@@ -335,13 +314,11 @@ std::string flightViewData(const fs::path& folder) {
     }
   }
   boxes += "]";
-  if (!(std::isfinite(lo[0]) && std::isfinite(lo[1]) && std::isfinite(lo[2]))) {
-    lo = {0, 0, 0};
-    hi = {1, 1, 1};
-  }
+  return boxes;
+}
 
-  // the sum of the constant wind velocities
-  std::array<double, 3> wind{0, 0, 0};
+/// The sum of the scenario's constant wind velocities, added into `wind`; whether it has any.
+bool constantWindVelocity(const YAML::Node& sc, std::array<double, 3>& wind) {
   bool have_wind = false;
   YAML::Node winds = sc["wind"];
   if (winds && winds.IsMap()) {
@@ -358,6 +335,53 @@ std::string flightViewData(const fs::path& folder) {
       for (std::size_t j = 0; j < 3; ++j) wind[j] += a[j].as<double>();
       have_wind = true;
     }
+  return have_wind;
+}
+
+/// `out` made safe inside <script>: no "</" (JSON allows "\\/").
+std::string scriptSafe(const std::string& out) {
+  std::string safe;
+  safe.reserve(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (out[i] == '<' && i + 1 < out.size() && out[i + 1] == '/') safe += "<\\";
+    else safe += out[i];
+  }
+  return safe;
+}
+
+}  // namespace
+
+bool flightViewAvailable() { return viewer_assets::kThreeSize > 0; }
+
+std::string flightViewData(const fs::path& folder) {
+  const fs::path scenario_path = folder / "scenario.yaml";
+  if (!fs::is_regular_file(scenario_path)) throw std::runtime_error(folder.string() + ": no scenario.yaml");
+  const YAML::Node sc = YAML::LoadFile(scenario_path.string());
+  const Traces st = readTraces(folder, "states", kStateFields);
+  const Traces er = readTraces(folder, "errors", {"norm"});
+  std::vector<std::string> controllers;
+  for (const auto& c : st.controller)
+    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) controllers.push_back(c);
+  if (controllers.empty()) throw std::runtime_error(folder.string() + ": the traces have no samples");
+  int nu = 0;
+  for (int u : st.uav) nu = std::max(nu, u);
+  const double dt = number(sc["output_dt"], 0.0);
+  if (!(dt > 0)) throw std::runtime_error(scenario_path.string() + ": no output_dt");
+  std::array<double, 3> lo{}, hi{};
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+
+  int max_n = 0;
+  const std::string runs = runsJson(st, er, controllers, nu, dt, lo, hi, max_n);
+
+  const std::string boxes = boxesJson(sc, lo, hi);
+  if (!(std::isfinite(lo[0]) && std::isfinite(lo[1]) && std::isfinite(lo[2]))) {
+    lo = {0, 0, 0};
+    hi = {1, 1, 1};
+  }
+
+  std::array<double, 3> wind{0, 0, 0};  // the sum of the constant wind velocities
+  const bool have_wind = constantWindVelocity(sc, wind);
   const YAML::Node plant = sc["plant"], safety = sc["safety"];
   bool downwash = false;
   if (plant && plant.IsMap() && plant["downwash"]) {
@@ -417,14 +441,7 @@ std::string flightViewData(const fs::path& folder) {
     else out += "null";
   }
   out += "},\"runs\":" + runs + "}";
-  // inside <script>: no "</" (JSON allows "\/")
-  std::string safe;
-  safe.reserve(out.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (out[i] == '<' && i + 1 < out.size() && out[i + 1] == '/') safe += "<\\";
-    else safe += out[i];
-  }
-  return safe;
+  return scriptSafe(out);
 }
 
 std::string flightViewHtml(const fs::path& folder) {
