@@ -59,9 +59,9 @@ struct WakeWind {
 };
 
 // Every UAV of one controller flown together under each other's downwash (plant.downwash): the
-// closed loop of `step`, written out with the calls of controller.hpp and vehicle.hpp (`step` is
-// their composition, bit for bit: tests/test_split.cpp), so that all UAVs advance one substep at
-// a time. At each substep's start the wake's force on every UAV is computed from every UAV's
+// closed loop of `step`, its position loop written with the calls of controller.hpp and its
+// substeps the same closedLoopSubstep as `step`'s (closed_loop.hpp), so that all UAVs advance
+// one substep at a time. At each substep's start the wake's force on every UAV is computed from every UAV's
 // state and realised thrust (DownwashField), then each UAV is advanced under it: the field does
 // not depend on the order of the updates. A UAV whose run stops (diverged) leaves the field.
 // UAV i's run goes to runs[i]; its samples are kept when keep[i], or sent to sinks[i] when set.
@@ -147,20 +147,9 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
       // Every UAV's attitude loop and vehicle over the substep, under the wake's force held.
       for (std::size_t i = 0; i < n; ++i) {
         if (!flying[i]) continue;
-        VehicleData<double>& vd = vehicleData(data[i]);
-        ControllerData<C>& cd = controllerData(data[i]);
-        StepReport& rep = report[i];
-        const QuadrotorState<double>& seen = sub == 0 ? *measured[i] : measure(vm[i], vd);
-        const QuadrotorInput<double> u = attitudeControl(cm, cd, seen, tk);
         const bool pushed = field.force[i].any();
-        const VehicleReport v = vehicleStep(vm[i], vd, u, commanded[i], WakeWind{wind[i], field.force[i], pushed}, tk);
-        if (sub == 0) vd.plant.disturbance = vd.disturbance;  // the force felt at the step's start
-        setAppliedThrust(cd, vd.input.thrust);
-        rep.rotor_saturated |= v.rotor_saturated;
-        if (v.ground_crash && !rep.ground_crash) {
-          rep.ground_crash = true;
-          rep.impact_speed = v.impact_speed;
-        }
+        detail::closedLoopSubstep(cm, vm[i], vehicleData(data[i]), controllerData(data[i]), *measured[i], commanded[i],
+                                  WakeWind{wind[i], field.force[i], pushed}, tk, h, sub, substeps, report[i]);
         if (field.speed[i] > 0) {
           ++wake_substeps[i];
           peak[i] = std::max(peak[i], field.force[i].norm());

@@ -56,8 +56,8 @@ template <class Controller> struct UavModel {
   SensorParams<Scalar> sensors;               ///< default: the exact state, no delay
   Wind<Scalar> air;                           ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
 
-  /// Whether the physical plant (rather than eq. 2 as is) is simulated.
-  bool physical() const { return plant.physical() || !air.components.empty(); }
+  /// Whether the physical plant (rather than eq. 2 as is) is simulated (as VehicleModel's).
+  bool physical() const { return detail::simulatesPhysicalPlant(*this); }
 };
 
 /// One UAV's mutable data: the vehicle's (`state`, `plant`, `input`: the realised thrust and
@@ -192,6 +192,33 @@ UavData<Controller> makeUavData(const UavModel<Controller>& model,
   return data;
 }
 
+namespace detail {
+/// Substep k of n of the closed loop, from time t over h (step's, and the lockstep runner's in
+/// formation_sim): the attitude loop on what the sensors give (`measured`, the position loop's
+/// measurement, at k = 0; a new one after), the vehicle advanced under `wind` following
+/// `commanded_euler`, the realised thrust handed to the controller, and what happened in
+/// `report`. `cm` is the controller's side of the model (a UavModel or a ControllerModel), `vm`
+/// the vehicle's (a UavModel or a VehicleModel). The state's finiteness is checked once per
+/// step, by the caller.
+template <class C, class CM, class VM, class WindFn>
+void closedLoopSubstep(const CM& cm, const VM& vm, VehicleData<typename C::Scalar>& vd, ControllerData<C>& cd,
+                       const QuadrotorState<typename C::Scalar>& measured,
+                       const Vec3<typename C::Scalar>& commanded_euler, const WindFn& wind, typename C::Scalar t,
+                       typename C::Scalar h, int k, int n, StepReport& report) {
+  using Scalar = typename C::Scalar;
+  const QuadrotorState<Scalar>& seen = k == 0 ? measured : detail::measure(vm, vd, n);
+  const QuadrotorInput<Scalar>& u = detail::attitudeControl(cm, cd, seen, h);
+  const VehicleReport v = detail::vehicleStep<false>(vm, vd, u, commanded_euler, wind, t, h);
+  if (k == 0) vd.plant.disturbance = vd.disturbance;  // the force felt at the step's start
+  setAppliedThrust(cd, vd.input.thrust);
+  report.rotor_saturated |= v.rotor_saturated;
+  if (v.ground_crash && !report.ground_crash) {
+    report.ground_crash = true;
+    report.impact_speed = v.impact_speed;
+  }
+}
+}  // namespace detail
+
 /// Advances one UAV by one position-loop step from time t. `wind(t)` gives the disturbance
 /// force [N] (world frame) and is evaluated at integrator stages inside [t, t + dt].
 /// `after_substep(vehicle_data, t_end)` is called after every substep with the vehicle's data
@@ -217,16 +244,7 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   const Vec3<Scalar> commanded_euler = sp.commandedEuler();
   for (int k = 0; k < n; ++k) {
     const Scalar tau = h * Scalar(k);
-    const QuadrotorState<Scalar>& seen = k == 0 ? measured : detail::measure(model, vd, n);
-    const QuadrotorInput<Scalar>& u = detail::attitudeControl(model, cd, seen, h);
-    const VehicleReport v = detail::vehicleStep<false>(model, vd, u, commanded_euler, wind, t + tau, h);  // finite: below
-    if (k == 0) vd.plant.disturbance = vd.disturbance;  // the force felt at the step's start
-    setAppliedThrust(cd, vd.input.thrust);
-    report.rotor_saturated |= v.rotor_saturated;
-    if (v.ground_crash && !report.ground_crash) {
-      report.ground_crash = true;
-      report.impact_speed = v.impact_speed;
-    }
+    detail::closedLoopSubstep(model, model, vd, cd, measured, commanded_euler, wind, t + tau, h, k, n, report);
     after_substep(static_cast<const VehicleData<Scalar>&>(vd), t + h * Scalar(k + 1));
   }
   report.finite = vd.state.allFinite() && cd.position_output.U.allFinite() && cd.position_output.D_hat.allFinite() &&

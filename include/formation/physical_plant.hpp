@@ -3,7 +3,7 @@
 /// The physical plant: what a real quadrotor adds to eq. 2 (INTERFACES.md `plant`, `wind`,
 /// `sensors`). Every feature is optional; closed_loop.hpp uses this file only when one is set
 /// (PlantOptions::physical(), an air-velocity wind or SensorParams::enabled()), otherwise the
-/// plant is quadrotor.hpp's eq. 2 exactly as before.
+/// plant is quadrotor.hpp's eq. 2 as printed, bit for bit.
 ///
 /// One substep of length h, the commanded thrust and torques held:
 ///   1. rotors (rotors.hpp): mixed with the documented priority, clipped per rotor, lagged;
@@ -102,13 +102,35 @@ void rk4Step(Eigen::Matrix<Scalar, N, 1>& y, const F& f, const Eigen::Matrix<Sca
 }  // namespace detail
 
 namespace detail {
-/// physicalPlantSubstep's work; `disturbance` receives the force felt at the substep's start
-/// (force wind + aerodynamic force at t) [N], which is also the first integrator stage's.
-template <class Scalar, class WindFn>
-bool physicalSubstep(const QuadrotorParams<Scalar>& vehicle, const PlantOptions<Scalar>& options,
-                     const Wind<Scalar>& air, PlantData<Scalar>& pd, QuadrotorState<Scalar>& x,
-                     QuadrotorInput<Scalar>& u, const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t,
-                     Scalar h, Vec3<Scalar>& disturbance) {
+/// What physicalSubstep reads of a model, as references (physicalPlantSubstep's arguments).
+template <class Scalar> struct PhysicalModelRef {
+  const QuadrotorParams<Scalar>& vehicle;
+  const PlantOptions<Scalar>& plant;
+  const Wind<Scalar>& air;
+};
+/// What physicalSubstep advances of a vehicle's data, as references, and the force it felt.
+template <class Scalar> struct PhysicalDataRef {
+  PlantData<Scalar>& plant;
+  QuadrotorState<Scalar>& state;
+  QuadrotorInput<Scalar>& input;
+  Vec3<Scalar> disturbance;
+};
+
+/// physicalPlantSubstep's work on a vehicle's `model` (a VehicleModel or a UavModel: its
+/// `vehicle`, `plant` and `air`) and `data` (a VehicleData: its `plant`, `state`, `input` and
+/// `disturbance`). `data.input` holds the commanded thrust and torques on entry and the realised
+/// ones on return; `data.disturbance` receives the force felt at the substep's start (force wind +
+/// aerodynamic force at t) [N], which is also the first integrator stage's.
+template <class Scalar, class M, class D, class WindFn>
+bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t,
+                     Scalar h) {
+  const QuadrotorParams<Scalar>& vehicle = model.vehicle;
+  const PlantOptions<Scalar>& options = model.plant;
+  const Wind<Scalar>& air = model.air;
+  PlantData<Scalar>& pd = data.plant;
+  QuadrotorState<Scalar>& x = data.state;
+  QuadrotorInput<Scalar>& u = data.input;
+  Vec3<Scalar>& disturbance = data.disturbance;
   const QuadrotorParams<Scalar> truth = options.trueVehicle(vehicle);
   pd.commanded = u;
   bool saturated = false;
@@ -205,11 +227,10 @@ bool physicalPlantSubstep(const QuadrotorParams<Scalar>& vehicle, const PlantOpt
                           const Wind<Scalar>& air, PlantData<Scalar>& pd, QuadrotorState<Scalar>& x,
                           QuadrotorInput<Scalar>& u, const NonDeducedT<Vec3<Scalar>>& commanded_euler,
                           const WindFn& wind, NonDeducedT<Scalar> t, NonDeducedT<Scalar> h, bool first) {
-  Vec3<Scalar> disturbance;
-  const bool saturated =
-      detail::physicalSubstep(vehicle, options, air, pd, x, u, Vec3<Scalar>(commanded_euler), wind, Scalar(t),
-                              Scalar(h), disturbance);
-  if (first) pd.disturbance = disturbance;
+  const detail::PhysicalModelRef<Scalar> m{vehicle, options, air};
+  detail::PhysicalDataRef<Scalar> d{pd, x, u, Vec3<Scalar>::Zero()};
+  const bool saturated = detail::physicalSubstep(m, d, Vec3<Scalar>(commanded_euler), wind, Scalar(t), Scalar(h));
+  if (first) pd.disturbance = d.disturbance;
   return saturated;
 }
 

@@ -134,7 +134,7 @@ template <class Scalar> struct PlantOptions {
   Scalar mass = 0;                          ///< true mass [kg] when it differs from the vehicle's; 0: the same
   Vec3<Scalar> inertia = Vec3<Scalar>::Zero();  ///< true Ix, Iy, Iz [kg m^2]; 0: the vehicle's
 
-  /// Whether any physical-plant feature is set (otherwise the plant is eq. 2 exactly as before).
+  /// Whether any physical-plant feature is set (otherwise the plant is eq. 2 as printed).
   bool physical() const {
     return rotational != RotationalModel::euler || has_rotors || drag.any() || mass > 0 || inertia.any();
   }
@@ -185,13 +185,28 @@ QuadrotorState<Scalar> addScaled(const QuadrotorState<Scalar>& x, Scalar h, cons
 /// R(commanded) e3 ft/m (six trigonometric functions), and RK4's two midpoint stages share
 /// one wind evaluation at t + h/2 (`wind` is a function of time).
 namespace detail {
-/// integratePlant with the wind at t, `wind_t` = wind(t), already evaluated by the caller.
-template <class Scalar, class WindFn>
-void integratePlantFrom(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>& options,
-                        QuadrotorState<Scalar>& x, const QuadrotorInput<Scalar>& u,
-                        const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t, Scalar h,
-                        const Vec3<Scalar>& wind_t) {
-  const bool commanded = options.attitude_coupling == AttitudeCoupling::commanded;
+/// What integratePlantFrom reads of a model, as references (integratePlant's arguments).
+template <class Scalar> struct PlantModelRef {
+  const QuadrotorParams<Scalar>& vehicle;
+  const PlantOptions<Scalar>& plant;
+};
+/// What integratePlantFrom advances and reads of a vehicle's data, as references.
+template <class Scalar> struct PlantDataRef {
+  QuadrotorState<Scalar>& state;
+  const QuadrotorInput<Scalar>& input;
+  Vec3<Scalar> disturbance;
+};
+
+/// integratePlant on a vehicle's `model` (a VehicleModel or a UavModel: its `vehicle` and
+/// `plant`) and `data` (a VehicleData: its `state` advanced under its `input`), with the wind
+/// at t, `data.disturbance` = wind(t), already evaluated by the caller.
+template <class Scalar, class M, class D, class WindFn>
+void integratePlantFrom(const M& model, D& data, const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t,
+                        Scalar h) {
+  const QuadrotorParams<Scalar>& p = model.vehicle;
+  QuadrotorState<Scalar>& x = data.state;
+  const QuadrotorInput<Scalar>& u = data.input;
+  const bool commanded = model.plant.attitude_coupling == AttitudeCoupling::commanded;
   const Vec3<Scalar> commanded_thrust = commanded ? Vec3<Scalar>(thrustDirection(commanded_euler) * (u.thrust / p.mass))
                                                   : Vec3<Scalar>::Zero();
   auto f = [&](const QuadrotorState<Scalar>& s, const Vec3<Scalar>& force) {
@@ -203,13 +218,13 @@ void integratePlantFrom(const QuadrotorParams<Scalar>& p, const PlantOptions<Sca
     dx.euler_rate = rotationalAcceleration(p, s.euler_rate, u.torque);
     return dx;
   };
-  if (options.integrator == Integrator::euler) {
-    x = addScaled(x, h, f(x, wind_t));
+  if (model.plant.integrator == Integrator::euler) {
+    x = addScaled(x, h, f(x, data.disturbance));
     return;
   }
   const Scalar half = h / 2;
   const Vec3<Scalar> wind_half(wind(t + half));
-  const QuadrotorState<Scalar> k1 = f(x, wind_t);
+  const QuadrotorState<Scalar> k1 = f(x, data.disturbance);
   const QuadrotorState<Scalar> k2 = f(addScaled(x, half, k1), wind_half);
   const QuadrotorState<Scalar> k3 = f(addScaled(x, half, k2), wind_half);
   const QuadrotorState<Scalar> k4 = f(addScaled(x, h, k3), Vec3<Scalar>(wind(t + h)));
@@ -226,8 +241,9 @@ template <class Scalar, class WindFn>
 void integratePlant(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>& options, QuadrotorState<Scalar>& x,
                     const QuadrotorInput<Scalar>& u, const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
                     NonDeducedT<Scalar> t, NonDeducedT<Scalar> h) {
-  detail::integratePlantFrom(p, options, x, u, Vec3<Scalar>(commanded_euler), wind, Scalar(t), Scalar(h),
-                             Vec3<Scalar>(wind(t)));
+  const detail::PlantModelRef<Scalar> m{p, options};
+  detail::PlantDataRef<Scalar> d{x, u, Vec3<Scalar>(wind(t))};
+  detail::integratePlantFrom(m, d, Vec3<Scalar>(commanded_euler), wind, Scalar(t), Scalar(h));
 }
 
 using QuadrotorParamsd = QuadrotorParams<double>;

@@ -33,6 +33,12 @@
 
 namespace formation {
 
+namespace detail {
+/// Whether a model (a VehicleModel or a UavModel) asks for the physical plant rather than eq. 2
+/// as is: a physical-plant feature of `plant`, or wind of its own in `air`.
+template <class M> bool simulatesPhysicalPlant(const M& m) { return m.plant.physical() || !m.air.components.empty(); }
+}  // namespace detail
+
 /// The vehicle's constant parameters. Defaults: those of `UavModel` (paper Table 1, eq. 2 as
 /// printed, no wind of its own, no ground, exact sensors, h = 0.01 s).
 template <class Scalar> struct VehicleModel {
@@ -50,7 +56,7 @@ template <class Scalar> struct VehicleModel {
   int position_sample_substeps = 1;
 
   /// Whether the physical plant (rather than eq. 2 as is) is simulated.
-  bool physical() const { return plant.physical() || !air.components.empty(); }
+  bool physical() const { return detail::simulatesPhysicalPlant(*this); }
 };
 
 /// The vehicle's mutable state.
@@ -113,12 +119,10 @@ VehicleReport vehicleStep(const M& m, VehicleData<Scalar>& d, const QuadrotorInp
   d.input.torque = input.torque;
   r.thrust_limited = d.input.thrust != input.thrust;
   if (m.physical()) {
-    r.rotor_saturated =
-        detail::physicalSubstep(m.vehicle, m.plant, m.air, d.plant, d.state, d.input, commanded_euler, wind, t, h,
-                                d.disturbance);
+    r.rotor_saturated = detail::physicalSubstep(m, d, commanded_euler, wind, t, h);
   } else {
     d.disturbance = Vec3<Scalar>(wind(t));
-    detail::integratePlantFrom(m.vehicle, m.plant, d.state, d.input, commanded_euler, wind, t, h, d.disturbance);
+    detail::integratePlantFrom(m, d, commanded_euler, wind, t, h);
   }
   const GroundContact<Scalar> contact = applyGround(m.ground, d.state.position, d.state.velocity);
   r.ground_contact = contact.contact;
