@@ -206,10 +206,7 @@ struct MergeArguments {
 bool parseMergeArguments(const std::vector<std::string>& args, MergeArguments& a) {
   auto on_option = [&](const OptionSpec& o, const std::string& v) {
     const std::string name = o.name;
-    if (name == "--help") {
-      printMergeHelp(std::cout);
-      return false;
-    } else if (name == "--out") {
+    if (name == "--out") {
       if (v.empty()) throw UsageError{"--out needs a folder"};
       a.out_arg = v;
     } else if (name == "--quiet") {
@@ -218,7 +215,8 @@ bool parseMergeArguments(const std::vector<std::string>& args, MergeArguments& a
     return true;
   };
   auto on_argument = [&](const std::string& v) { a.dirs.push_back(v); };
-  if (!parseOptions(args, mergeOptions(), "merge", "formation_sim merge --help", on_option, on_argument)) return false;
+  if (!parseOptions(args, mergeOptions(), "merge", "formation_sim merge --help", printMergeHelp, on_option,
+                    on_argument)) return false;
   if (a.dirs.empty()) throw UsageError{"merge: no shard folders given (see formation_sim merge --help)"};
   return true;
 }
@@ -342,12 +340,7 @@ void checkShardInput(const std::string& shard_yaml, const std::string& yaml_file
 
 int runMergeCommand(const std::vector<std::string>& args) {
   MergeArguments a;
-  try {
-    if (!parseMergeArguments(args, a)) return exit_ok;
-  } catch (const UsageError& e) {
-    std::cerr << "formation_sim: error: " << printable(shortened(e.message, 360)) << "\n";
-    return exit_input;
-  }
+  if (const int status = readArguments([&] { return parseMergeArguments(args, a); }); status >= 0) return status;
   MergedShards m;
   try {
     m = readShards(a.dirs);

@@ -349,10 +349,7 @@ struct BatchArguments {
 bool parseBatchArguments(const std::vector<std::string>& args, BatchArguments& a) {
   auto on_option = [&](const OptionSpec& o, const std::string& v) {
     const std::string name = o.name;
-    if (name == "--help") {
-      printBatchHelp(std::cout);
-      return false;
-    } else if (name == "--out") {
+    if (name == "--out") {
       a.out_arg = v;
       if (a.out_arg.empty()) throw UsageError{"--out: expected a folder"};
     } else if (name == "--jobs") {
@@ -376,7 +373,8 @@ bool parseBatchArguments(const std::vector<std::string>& args, BatchArguments& a
       throw UsageError{"batch: more than one batch file given ('" + a.batch_path + "', '" + v + "')"};
     a.batch_path = v;
   };
-  if (!parseOptions(args, batchOptions(), "batch", "formation_sim batch --help", on_option, on_argument)) return false;
+  if (!parseOptions(args, batchOptions(), "batch", "formation_sim batch --help", printBatchHelp, on_option,
+                    on_argument)) return false;
   if (a.batch_path.empty()) throw UsageError{"batch: no batch file given (see formation_sim batch --help)"};
   if (a.have_format && !a.traces) throw UsageError{"batch: --format is the format of the traces: give --traces too"};
   return true;
@@ -709,12 +707,8 @@ int runBatchJob(const BatchJob& job) {
 
 int runBatchCommand(const std::vector<std::string>& args) {
   BatchJob job;
-  try {
-    if (!parseBatchArguments(args, job.args)) return exit_ok;
-  } catch (const UsageError& e) {
-    std::cerr << "formation_sim: error: " << printable(shortened(e.message, 360)) << "\n";
-    return exit_input;
-  }
+  if (const int status = readArguments([&] { return parseBatchArguments(args, job.args); }); status >= 0)
+    return status;
   try {
     loadBatchJob(job);
   } catch (const InputError& e) {

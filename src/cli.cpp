@@ -166,10 +166,7 @@ struct RunArguments {
 bool parseRunArguments(const std::vector<std::string>& args, RunArguments& r) {
   auto on_option = [&](const OptionSpec& o, const std::string& v) {
     const std::string name = o.name;
-    if (name == "--help") {
-      printHelp(std::cout);
-      return false;
-    } else if (name == "--version") {
+    if (name == "--version") {
       std::cout << "formation_sim " << kVersion << "\n";
       return false;
     } else if (name == "--out") {
@@ -205,7 +202,7 @@ bool parseRunArguments(const std::vector<std::string>& args, RunArguments& r) {
       throw UsageError{"more than one scenario file given ('" + r.scenario_path + "', '" + a + "')"};
     r.scenario_path = a;
   };
-  if (!parseOptions(args, runOptions(), "", "--help", on_option, on_argument)) return false;
+  if (!parseOptions(args, runOptions(), "", "--help", printHelp, on_option, on_argument)) return false;
   if (r.scenario_path.empty()) throw UsageError{"no scenario file given (see --help)"};
   if (r.view && !flightViewAvailable())
     throw UsageError{"--view: this formation_sim was built without three.js (Debian's libjs-three); install it and "
@@ -263,12 +260,7 @@ int runMain(int argc, char** argv) {
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
   }
   RunArguments a;
-  try {
-    if (!parseRunArguments(args, a)) return exit_ok;
-  } catch (const UsageError& e) {
-    std::cerr << "formation_sim: error: " << printable(shortened(e.message, 360)) << "\n";
-    return exit_input;
-  }
+  if (const int status = readArguments([&] { return parseRunArguments(args, a); }); status >= 0) return status;
 
   Scenario s;
   try {

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <iostream>
 
 #include "npy.hpp"
 #include "text.hpp"
@@ -11,7 +12,7 @@
 namespace formation::sim {
 
 bool parseOptions(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
-                  const std::string& command, const std::string& hint,
+                  const std::string& command, const std::string& hint, const std::function<void(std::ostream&)>& help,
                   const std::function<bool(const OptionSpec&, const std::string&)>& on_option,
                   const std::function<void(const std::string&)>& on_argument) {
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -30,9 +31,22 @@ bool parseOptions(const std::vector<std::string>& args, const std::vector<Option
       if (i + 1 >= args.size()) throw UsageError{std::string(found->name) + " needs " + found->missing};
       value = args[++i];
     }
+    if (std::string(found->name) == "--help") {
+      help(std::cout);
+      return false;
+    }
     if (!on_option(*found, value)) return false;
   }
   return true;
+}
+
+int readArguments(const std::function<bool()>& read) {
+  try {
+    return read() ? -1 : exit_ok;
+  } catch (const UsageError& e) {
+    std::cerr << "formation_sim: error: " << printable(shortened(e.message, 360)) << "\n";
+    return exit_input;
+  }
 }
 
 void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help, std::size_t column,

@@ -29,14 +29,20 @@ struct OptionSpec {
 
 /// Walks `args` by the table `options`. An argument that spells one of them calls `on_option`
 /// with the entry and its value (the next argument; none left: UsageError `NAME needs MISSING`,
-/// "" for a flag); `on_option` returns false to stop there (after printing the help). Any other
-/// argument that starts with '-' is a UsageError `COMMAND: unknown option 'A' (see HINT)`
-/// (`command` "" leaves out its `COMMAND: `); the rest are passed to `on_argument`, in order.
-/// Returns false when `on_option` stopped the walk.
+/// "" for a flag), except `--help`, which writes `help` on stdout and stops the walk; `on_option`
+/// returns false to stop there too (after printing the version). Any other argument that
+/// starts with '-' is a UsageError `COMMAND: unknown option 'A' (see HINT)` (`command` ""
+/// leaves out its `COMMAND: `); the rest are passed to `on_argument`, in order. Returns false
+/// when the walk was stopped.
 bool parseOptions(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
-                  const std::string& command, const std::string& hint,
+                  const std::string& command, const std::string& hint, const std::function<void(std::ostream&)>& help,
                   const std::function<bool(const OptionSpec&, const std::string&)>& on_option,
                   const std::function<void(const std::string&)>& on_argument);
+
+/// Runs a command's reading of its arguments, `read` (true: go on; false: it printed the help
+/// or the version). A UsageError it throws is printed on stderr as `formation_sim: error: WHAT`.
+/// Returns -1 to go on, else the exit status: exit_ok after the help, exit_input after an error.
+int readArguments(const std::function<bool()>& read);
 
 /// Writes an option's entry of a help: `  NAME[, ALIAS] [VALUE]` (the alias with `alias`), padded
 /// to `column` (at least one space), then `help`, its later lines indented to `column`.
