@@ -240,7 +240,7 @@ bool FileLock::acquire(const fs::path& path, bool wait) {
       const int err = errno;
       ::close(fd);
       if (err == EWOULDBLOCK) return false;
-      ::unlink(path.c_str());  // no locks on this file system: no file, liveness by the PID as before
+      ::unlink(path.c_str());  // no locks on this file system: no file, liveness by the PID alone
       return true;
     }
     struct stat held {}, named {};
@@ -379,7 +379,7 @@ void OutputSet::recover(const fs::path& parent, const std::string& name) {
   std::error_code ec;
   const std::string staging_prefix = "." + name + ".staging-", old_prefix = "." + name + ".old-";
   // A folder's writer is alive while it holds the lock file .NAME.staging-TOKEN.lock (any host,
-  // any PID namespace); a folder without one (an earlier version's) while its PID exists here.
+  // any PID namespace); a folder without one (no lock file beside it) while its PID exists here.
   // The lock of a leftover is taken (claims) until the leftover is gone.
   std::vector<fs::path> stale;
   std::vector<std::unique_ptr<FileLock>> claims;

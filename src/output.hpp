@@ -37,7 +37,7 @@ class FileLock {
   /// Takes the lock of `path` (created if missing): true when taken, false when another owner
   /// holds it. With `wait`, waits for it instead (always true). A file system without locks
   /// (flock fails otherwise) gives true with held() false and no file (liveness is then the
-  /// PID's, as for a folder of an earlier version).
+  /// PID's, as for a folder that has no lock file).
   /// Throws OutputError when the file cannot be created.
   bool acquire(const std::filesystem::path& path, bool wait = false);
   /// Removes the file and releases the lock (nothing when not held).
@@ -74,7 +74,7 @@ void lockOutputFolder(const std::filesystem::path& dir, FileLock& lock,
 /// which the next OutputSet on the same folder cleans up (and puts carried entries back). A
 /// writer holds the lock file `.NAME.staging-PID.lock` (FileLock) while its staging folder
 /// lives: a staging folder is a leftover only when its lock is free, which holds across hosts
-/// and PID namespaces (a folder of an earlier version, without a lock file: when its PID is gone).
+/// and PID namespaces (a staging folder without a lock file: when its PID is gone).
 /// The constructor checks and prepares everything that can fail before a long run: an
 /// unwritable or invalid folder is reported before the simulation.
 /// `names` are the entries the set replaces (default outputFileNames(): a run's folder; a

@@ -529,7 +529,7 @@ TEST_CASE("series files: the size limits (64 MiB, 1,000,000 rows) are checked be
   fs::remove_all(dir);
 }
 
-TEST_CASE("uavs: a component acts on the UAVs it names - without uavs on every UAV, as before", "[series][program]") {
+TEST_CASE("uavs: a component acts on the UAVs it names - without uavs on every UAV", "[series][program]") {
   const std::string base =
       "name: u\nduration: 1.0\ndt: 0.01\nsettle_time: 0.5\nleader: {type: hover, position: [0, 0, 5]}\n"
       "formation: {offsets: [[0, 0, 0], [2, 0, 0], [4, 0, 0]], initial_positions: [[0, 0, 5], [2, 0, 5], [4, 0, 5]]}\n"

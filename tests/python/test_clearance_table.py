@@ -89,7 +89,7 @@ class Row(dict):
 
 def test_the_table_streams_its_rows():
     """Given a one-shot iterator, the table consumes it once, and no row it was given is alive
-    while it reads the next one (the old algorithm held every row: 20,000 alive at the end)."""
+    while it reads the next one (a table that held every row would have 20,000 alive at the end)."""
     ct = load()
     rows = generated(7) * 400
     count = {"alive": 0, "most": 0}

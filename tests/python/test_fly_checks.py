@@ -126,8 +126,8 @@ def test_an_error_raised_while_converting_propagates_unchanged():
 
 
 def test_ctrl_c_during_a_python_controllers_flight_is_a_keyboard_interrupt():
-    """SIGINT at 1 s into a 5e7-step flight of a callable returning lists (the conversion used to
-    turn it into 'TypeError: the torque: expected 3 numbers')."""
+    """SIGINT at 1 s into a 5e7-step flight of a callable returning lists is a KeyboardInterrupt,
+    not the conversion's 'TypeError: the torque: expected 3 numbers'."""
     last, out = in_child("""
         import formation, os, signal, threading
         sc = formation.load_scenario("config/scenario1.yaml")

@@ -169,8 +169,8 @@ def test_a_line_without_end_is_not_held_in_memory(work):
 # ---- the four files are one set ------------------------------------------------------------------
 
 def test_a_write_error_leaves_the_old_set(work, monkeypatch):
-    """A full disk at the third file: the old four files stay as they were (they used to become
-    the new disturbance.csv and reference.csv beside the old recorded.csv and scenario.yaml), no
+    """A full disk at the third file: the old four files stay as they were (not the new
+    disturbance.csv and reference.csv beside the old recorded.csv and scenario.yaml), no
     staging folder is left, and the exit status is 1 with one line; the folder's other entries
     (a results/ folder) are kept across a replacement."""
     imp = load_script("import_flight_log.py")
