@@ -33,8 +33,8 @@ INTERFACES.md) of each folder and writes one markdown report: for every folder
   F. the RBF network (when rbf_bsmc ran): the hidden layer at each UAV's initial state
      (|h|^2, sum h, neurons with h_j > 0.2), the per-step estimator gain a |h|^2, the
      integral gain a |h|^2 / dt it amounts to (and / (1 - beta) with the momentum), the
-     initial estimate W0^T h (the initial weights are redrawn here with the simulator's
-     generator: random.hpp, seeds as simulation.cpp) and, as a check of that, the first
+     initial estimate W0^T h (the initial weights drawn by the formation module's controller,
+     UavModel.make_data with the UAV's seed, as formation_sim draws them) and, as a check of that, the first
      step's estimate predicted from it against the logged one; |h|^2 along the flown path;
      the discrete leakage bound |s| < 2 (1 + beta) / (a eta) beyond which Algorithm 1's
      weights grow without bound, when |s| (rebuilt from e) first exceeds it, the largest
@@ -50,9 +50,11 @@ Defaults: --tol 0.05,0.01 (m), --window 2 (s), --skip 1 (s), --dhat-rel 0.1, --d
 Without --out the report goes to standard output.
 
 Exit status: 0 done; 2 bad input (missing folder or file, wrong columns, unreadable values,
-a scenario.yaml this reader does not understand); 1 anything else. Every error is one line
-on stderr. Needs numpy; when the interpreter running it lacks numpy it re-runs itself under
-/usr/bin/python3 (Debian's python3-numpy), as plot_results.py does for matplotlib.
+a scenario.yaml formation_sim's loader refuses); 1 anything else. Every error is one line
+on stderr. Needs numpy and the formation Python module (PYTHONPATH=build/python: scenario.yaml
+is read by its loader, the wind by its wind model, the RBF weights drawn by its controller);
+when the interpreter running it lacks numpy it re-runs itself under /usr/bin/python3 (Debian's
+python3-numpy), as plot_results.py does for matplotlib.
 """
 
 import argparse
@@ -87,230 +89,6 @@ def ensure_numpy():
             return False
 
     ensure_modules(PROG, __file__, try_import, "numpy", REEXEC_GUARD)
-
-
-# ----------------------------------------------------------------------------------------
-# a reader for the YAML subset formation_sim writes (scenario.yaml): block mappings and
-# sequences, flow [..] and {..}, plain and quoted scalars, full-line and trailing comments
-# ----------------------------------------------------------------------------------------
-class YamlError(Exception):
-    pass
-
-
-def _strip_comment(line):
-    quote = None
-    for i, ch in enumerate(line):
-        if quote:
-            if ch == "\\" and quote == '"':
-                continue
-            if ch == quote:
-                quote = None
-        elif ch in "\"'":
-            quote = ch
-        elif ch == "#" and (i == 0 or line[i - 1] in " \t"):
-            return line[:i].rstrip()
-    return line.rstrip()
-
-
-def _scalar(text):
-    t = text.strip()
-    if t == "" or t in ("~", "null"):
-        return None
-    if t[0] == '"':
-        out, i = [], 1
-        while i < len(t) and t[i] != '"':
-            if t[i] == "\\" and i + 1 < len(t):
-                i += 1
-                out.append({"n": "\n", "t": "\t"}.get(t[i], t[i]))
-            else:
-                out.append(t[i])
-            i += 1
-        return "".join(out)
-    if t[0] == "'":
-        return t[1:-1].replace("''", "'")
-    if t in ("true", "True"):
-        return True
-    if t in ("false", "False"):
-        return False
-    try:
-        return int(t)
-    except ValueError:
-        pass
-    try:
-        return float(t)
-    except ValueError:
-        return t
-
-
-def _flow(text, i):
-    """Parses a flow value at text[i:]; returns (value, next index)."""
-    while i < len(text) and text[i] in " \t":
-        i += 1
-    if i >= len(text):
-        raise YamlError("unexpected end of a flow value")
-    if text[i] == "[":
-        items, i = [], i + 1
-        while True:
-            while i < len(text) and text[i] in " \t":
-                i += 1
-            if i < len(text) and text[i] == "]":
-                return items, i + 1
-            v, i = _flow(text, i)
-            items.append(v)
-            while i < len(text) and text[i] in " \t":
-                i += 1
-            if i < len(text) and text[i] == ",":
-                i += 1
-            elif i < len(text) and text[i] == "]":
-                return items, i + 1
-            else:
-                raise YamlError("expected ',' or ']'")
-    if text[i] == "{":
-        d, i = {}, i + 1
-        while True:
-            while i < len(text) and text[i] in " \t":
-                i += 1
-            if i < len(text) and text[i] == "}":
-                return d, i + 1
-            j = text.index(":", i)
-            key = _scalar(text[i:j])
-            v, i = _flow(text, j + 1)
-            d[key] = v
-            while i < len(text) and text[i] in " \t":
-                i += 1
-            if i < len(text) and text[i] == ",":
-                i += 1
-            elif i < len(text) and text[i] == "}":
-                return d, i + 1
-            else:
-                raise YamlError("expected ',' or '}'")
-    if text[i] in "\"'":
-        q, j = text[i], i + 1
-        while j < len(text):
-            if text[j] == "\\" and q == '"':
-                j += 2
-                continue
-            if text[j] == q:
-                break
-            j += 1
-        return _scalar(text[i:j + 1]), j + 1
-    j = i
-    while j < len(text) and text[j] not in ",]}":
-        j += 1
-    return _scalar(text[i:j]), j
-
-
-def _value(text):
-    t = text.strip()
-    if t and t[0] in "[{":
-        v, i = _flow(t, 0)
-        if t[i:].strip():
-            raise YamlError(f"trailing text '{t[i:].strip()}'")
-        return v
-    return _scalar(t)
-
-
-def parse_yaml(text):
-    lines = []
-    for raw in text.splitlines():
-        s = _strip_comment(raw)
-        if s.strip() and s.strip() != "---":
-            lines.append((len(s) - len(s.lstrip(" ")), s.strip()))
-    pos = [0]
-
-    def block(indent):
-        if pos[0] >= len(lines):
-            return None
-        ind, s = lines[pos[0]]
-        if s.startswith("- ") or s == "-":
-            seq = []
-            while pos[0] < len(lines) and lines[pos[0]][0] == ind and lines[pos[0]][1].startswith("-"):
-                item = lines[pos[0]][1][1:].strip()
-                pos[0] += 1
-                if not item:
-                    seq.append(block(lines[pos[0]][0]) if pos[0] < len(lines) else None)
-                elif item[0] not in "[{\"'" and (": " in item or item.endswith(":")):
-                    # "- key: value" starting a mapping
-                    k, v = item.split(":", 1)
-                    m = {_scalar(k): _value(v) if v.strip() else block(ind + 2)}
-                    if pos[0] < len(lines) and lines[pos[0]][0] > ind:
-                        more = block(lines[pos[0]][0])
-                        if isinstance(more, dict):
-                            m.update(more)
-                    seq.append(m)
-                else:
-                    seq.append(_value(item))
-            return seq
-        m = {}
-        while pos[0] < len(lines) and lines[pos[0]][0] == ind and not lines[pos[0]][1].startswith("- "):
-            s = lines[pos[0]][1]
-            if ":" not in s:
-                raise YamlError(f"expected 'key: value', got '{s}'")
-            if s.startswith('"'):
-                j = s.index('"', 1)
-                key, rest = s[1:j], s[j + 1:].lstrip()[1:]
-            else:
-                key, rest = s.split(":", 1)
-            pos[0] += 1
-            if rest.strip():
-                m[key.strip()] = _value(rest)
-            elif pos[0] < len(lines) and (lines[pos[0]][0] > ind or
-                                          (lines[pos[0]][0] == ind and lines[pos[0]][1].startswith("- "))):
-                m[key.strip()] = block(lines[pos[0]][0])
-            else:
-                m[key.strip()] = None
-        return m
-
-    return block(lines[0][0]) if lines else {}
-
-
-# ----------------------------------------------------------------------------------------
-# the simulator's random generator (include/formation/random.hpp) and seeds (simulation.cpp)
-# ----------------------------------------------------------------------------------------
-M64 = (1 << 64) - 1
-
-
-def _splitmix64(state):
-    state = (state + 0x9E3779B97F4A7C15) & M64
-    z = state
-    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & M64
-    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & M64
-    return state, z ^ (z >> 31)
-
-
-def derive_seed(base, stream):
-    x = (base ^ ((0xD1B54A32D192ED03 * (stream + 1)) & M64)) & M64
-    x, _ = _splitmix64(x)
-    x, z = _splitmix64(x)
-    return z
-
-
-class Xoshiro256ss:
-    def __init__(self, seed):
-        x = seed & M64
-        self.s = []
-        for _ in range(4):
-            x, z = _splitmix64(x)
-            self.s.append(z)
-
-    @staticmethod
-    def _rotl(x, k):
-        return ((x << k) | (x >> (64 - k))) & M64
-
-    def next(self):
-        s = self.s
-        result = (self._rotl((s[1] * 5) & M64, 7) * 9) & M64
-        t = (s[1] << 17) & M64
-        s[2] ^= s[0]
-        s[3] ^= s[1]
-        s[1] ^= s[2]
-        s[0] ^= s[3]
-        s[2] ^= t
-        s[3] = self._rotl(s[3], 45)
-        return result
-
-    def uniform(self):
-        return (self.next() >> 11) * 2.0 ** -53
 
 
 # ----------------------------------------------------------------------------------------
@@ -358,18 +136,34 @@ def read_summary(folder):
     return rows
 
 
+def import_formation():
+    """The formation Python module (PYTHONPATH=build/python): its strict loader reads
+    scenario.yaml, its controllers draw the RBF network's initial weights."""
+    try:
+        import formation  # noqa: F401
+    except ImportError as e:
+        raise InputError(f"cannot import the formation module ({e}): build it and set PYTHONPATH=build/python")
+    return sys.modules["formation"]
+
+
 def read_scenario(folder):
+    """(the scenario as nested dicts, every default filled in; the formation.Scenario) of the
+    folder's scenario.yaml, read by formation_sim's own loader (its warnings, already issued
+    when the run was made, are not repeated)."""
+    import warnings
     path = os.path.join(folder, "scenario.yaml")
     if not os.path.isfile(path):
         raise InputError(f"{path}: missing (formation_sim writes it with every run)")
+    formation = import_formation()
     try:
-        with open(path, encoding="utf-8") as f:
-            doc = parse_yaml(f.read())
-    except (YamlError, ValueError, IndexError) as e:
-        raise InputError(f"{path}: cannot read it: {e}")
-    if not isinstance(doc, dict) or "dt" not in doc or "vehicle" not in doc:
-        raise InputError(f"{path}: not a formation_sim scenario.yaml (no dt or vehicle)")
-    return doc
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", formation.ScenarioWarning)
+            sc = formation.load_scenario(path)
+    except formation.ScenarioError as e:
+        raise InputError(f"not a formation_sim scenario.yaml: {e}")
+    except OSError as e:
+        raise InputError(f"{path}: cannot read it: {e.strerror or e}")
+    return sc.to_dict(), sc
 
 
 # ----------------------------------------------------------------------------------------
@@ -446,8 +240,9 @@ def wind_events(scen):
     return [(t, j, l) for t, (j, l) in sorted(merged.items()) if 0 < t < dur]
 
 
-def constant_phases(scen):
-    """[(t0, t1, D)]: intervals on which the wind is constant and not zero."""
+def constant_phases(scen, wind):
+    """[(t0, t1, D)]: intervals on which the wind is constant and not zero; D the force of the
+    scenario's wind model (`wind`, formation.Wind) inside the interval."""
     comps = scen.get("wind") or []
     if any(w.get("type") == "sine" and any(float(a) != 0 for a in w.get("amplitude", [0])) for w in comps):
         return []
@@ -456,25 +251,16 @@ def constant_phases(scen):
     out = []
     for t0, t1 in zip(cuts[:-1], cuts[1:]):
         tm = 0.5 * (t0 + t1)
-        D, ok = [0.0, 0.0, 0.0], True
+        ok = True
         for w in comps:
-            typ, amp = w.get("type"), [float(a) for a in w.get("amplitude", [0, 0, 0])]
-            if typ == "constant":
-                on = True
-            elif typ == "step":
-                on = tm >= float(w["start"])
-            elif typ == "rectangle":
-                on = float(w["start"]) <= tm < float(w["start"]) + float(w["duration"])
-            elif typ == "one_minus_cosine":
+            typ = w.get("type")
+            if typ == "one_minus_cosine":
                 s, d = float(w["start"]), float(w["duration"])
                 if s <= tm <= s + d:
                     ok = False
-                on = w.get("wavelength", "full") == "half" and tm > s + d
-            else:
+            elif typ not in ("constant", "step", "rectangle"):
                 ok = False
-                on = False
-            if on:
-                D = [a + b for a, b in zip(D, amp)]
+        D = [float(x) for x in wind(tm)]
         if ok and any(abs(x) > 0 for x in D):
             out.append((t0, t1, D))
     return out
@@ -570,7 +356,7 @@ def settle_after(t, x, t0, t1, tol, dt):
 
 def analyze(folder, opts):
     import numpy as np
-    scen = read_scenario(folder)
+    scen, scenario = read_scenario(folder)
     summary = read_summary(folder)
     err = read_csv(folder, "errors.csv")
     dist = read_csv(folder, "disturbance.csv")
@@ -708,7 +494,7 @@ def analyze(folder, opts):
         L += [""]
 
     # E. constant phases
-    phases = constant_phases(scen)
+    phases = constant_phases(scen, scenario.wind_model())
     res["phases"] = []
     if phases:
         pos = gains(scen, "position")
@@ -765,7 +551,7 @@ def analyze(folder, opts):
         init = rb.get("initial_weights", "uniform")
         pos = gains(scen, "position")
         lam, gam = float(pos.get("lambda", 3)), float(pos.get("gamma", 2))
-        seed = int(scen.get("seed", 1))
+        model = scenario.uav_model("rbf_bsmc")  # its make_data draws W0 as formation_sim does
         cen = np.linspace(-r, r, n) if n > 1 else np.zeros(1)
         s_bound = 2 * (1 + beta) / (a * eta)
 
@@ -790,14 +576,7 @@ def analyze(folder, opts):
             v0 = np.array([st["vx"][0], st["vy"][0], st["vz"][0]])
             h = hidden(x0, v0)
             h2 = float(h @ h)
-            if init == "zero":
-                W0 = np.zeros((n, 3))
-            else:
-                rng = Xoshiro256ss(derive_seed(seed, u - 1))
-                W0 = np.zeros((n, 3))
-                for col in range(3):
-                    for j in range(n):
-                        W0[j, col] = rng.uniform()
+            W0 = np.array(model.make_data(scenario.initial_state(u - 1), scenario.uav_seed(u - 1)).weights)
             D0 = W0.T @ h
             # first step: s0 = (lambda + gamma) e0 + (xi_dot0 - xi_d_dot0), xi_d_dot0 by a 2nd-order difference
             pred1 = logged1 = None
