@@ -666,34 +666,36 @@ py::array_t<double> quaternionArray(const Quat<double>& q) {
   return array(wxyz, 4);
 }
 
-}  // namespace
-
-void bindFly(py::module_& m) {
-  {  // formation.Flight: fly's traces (a dict) and why the flight stopped early
-    py::dict scope;
-    scope["__builtins__"] = py::module_::import("builtins");
-    scope["__name__"] = "formation";
-    py::exec(R"(
+/// formation.Flight: fly's traces (a dict) and why the flight stopped early.
+void bindFlight(py::module_& m) {
+  // formation.Flight: fly's traces (a dict) and why the flight stopped early
+  py::dict scope;
+  scope["__builtins__"] = py::module_::import("builtins");
+  scope["__name__"] = "formation";
+  py::exec(R"(
 class Flight(dict):
-    """What formation.fly returns: the traces as Result.traces gives them (a dict: the same keys,
-    (N, 3) arrays included) and two attributes, as formation.run's metrics and summary.csv give
-    them: diverged_at, the time [s] the flight stopped early (NaN: it flew the whole duration),
-    and divergence_reason, why (the tracking error past divergence_limit, a non-finite state, a
-    crash into the ground, ...; '' when it did not)."""
+  """What formation.fly returns: the traces as Result.traces gives them (a dict: the same keys,
+  (N, 3) arrays included) and two attributes, as formation.run's metrics and summary.csv give
+  them: diverged_at, the time [s] the flight stopped early (NaN: it flew the whole duration),
+  and divergence_reason, why (the tracking error past divergence_limit, a non-finite state, a
+  crash into the ground, ...; '' when it did not)."""
 
-    diverged_at = float("nan")
-    divergence_reason = ""
+  diverged_at = float("nan")
+  divergence_reason = ""
 
-    def __init__(self, traces=(), diverged_at=float("nan"), divergence_reason=""):
-        super().__init__(traces)
-        self.diverged_at = diverged_at
-        self.divergence_reason = divergence_reason
+  def __init__(self, traces=(), diverged_at=float("nan"), divergence_reason=""):
+      super().__init__(traces)
+      self.diverged_at = diverged_at
+      self.divergence_reason = divergence_reason
 
-    def __reduce__(self):
-        return (Flight, (dict(self), self.diverged_at, self.divergence_reason))
+  def __reduce__(self):
+      return (Flight, (dict(self), self.diverged_at, self.divergence_reason))
 )", scope);
-    m.attr("Flight") = scope["Flight"];
-  }
+  m.attr("Flight") = scope["Flight"];
+}
+
+/// formation.Vehicle.
+void bindVehicle(py::module_& m) {
   py::class_<PyVehicle>(m, "Vehicle",
                         "UAV `uav`'s vehicle of a scenario (1-based, as in the CSV files), with everything the scenario\n"
                         "sets: the true vehicle and plant (eq. 2 or the physical plant: rotors, drag, rigid body, model\n"
@@ -744,7 +746,10 @@ class Flight(dict):
         return "<formation.Vehicle " + p.v.scenario->name + " UAV " + std::to_string(p.v.uav + 1) + " at t = " +
                sim::formatDouble(p.v.time()) + " s>";
       });
+}
 
+/// formation.Controller.
+void bindControllerClass(py::module_& m) {
   py::class_<PyController>(m, "Controller",
                            "One of the library's controllers for UAV `uav` (1-based) of a scenario, as formation_sim builds\n"
                            "it (the controller half of its closed-loop model, defaults derived; the UAV's seed; its initial\n"
@@ -814,7 +819,14 @@ class Flight(dict):
         return "<formation.Controller " + std::string(c.impl->name()) + " for UAV " + std::to_string(c.uav + 1) + " of " +
                c.scenario->name + ">";
       });
+}
 
+}  // namespace
+
+void bindFly(py::module_& m) {
+  bindFlight(m);
+  bindVehicle(m);
+  bindControllerClass(m);
   m.def("fly", &fly, py::arg("scenario"), py::arg("controller"), py::arg("uav") = 1,
         "Flies `controller` on UAV `uav`'s Vehicle of the scenario (1-based) at the scenario's rates for its\n"
         "duration, recorded as formation.run records a run, and returns a formation.Flight: the traces as\n"
