@@ -269,9 +269,12 @@ case_help() {
   for c in $names; do
     grep -q -- "--controllers LIST .*[ ,]$c\(,\|$\)" "$help" || fail "--help's --controllers line does not list $c"
   done
-  # Every option the parser compares an argument with is in the synopsis and in the option list,
-  # and every option of the list is accepted (not "unknown option").
-  accepted=$(grep -o 'a == "-[-a-z]*"' "$CLI_DIR/../../src/cli.cpp" | sed 's/a == "//; s/"$//' | sort -u)
+  # Every option the parser accepts (its table's spellings, and each one the handler compares a
+  # name with) is in the synopsis and in the option list, and every option of the list is
+  # accepted (not "unknown option").
+  accepted=$({ grep -oE '(a|name) == "-[-a-z]*"' "$CLI_DIR/../../src/cli.cpp" | sed -E 's/^(a|name) == "//; s/"$//'
+               grep -oE '^ *\{"-[-a-z]*", "(-[a-z]+)?"' "$CLI_DIR/../../src/cli.cpp" | grep -oE '"-[-a-z]+"' | tr -d '"'
+             } | sort -u)
   [[ -n $accepted ]] || fail "no options found in src/cli.cpp"
   for opt in $accepted; do
     grep -Eq -- "^  $opt[ ,]|^  --[a-z-]+, $opt( |$)" "$help" || fail "--help's option list does not describe $opt"
