@@ -118,7 +118,8 @@ def functions(path):
     return found
 
 
-def files(paths, excluded):
+def files(paths):
+    """The C++ files of `paths`: each file as given, each folder's recursively, in name order."""
     for p in paths:
         if os.path.isdir(p):
             for root, _, names in os.walk(p):
@@ -127,7 +128,6 @@ def files(paths, excluded):
                         yield os.path.join(root, name)
         else:
             yield p
-    del excluded
 
 
 def main(argv):
@@ -140,7 +140,7 @@ def main(argv):
         parser.error("--over takes a whole number from 0")
     excluded = {os.path.normpath(e) for e in args.exclude}
     rows = []
-    for path in files(args.paths, excluded):
+    for path in files(args.paths):
         if os.path.normpath(path) in excluded:
             continue
         if not os.path.isfile(path):
