@@ -86,15 +86,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (scenarioToYaml(again) != echo) finding("the echo reloads to another scenario", echo);
   // Every controller's model passes the library's checks, and flies a few steps the same from
   // the file and from its echo.
-  checkModel<RbfBsmcd>(s);
-  checkModel<Bsmcd>(s);
-  checkModel<Smcd>(s);
-  checkModel<Mpcd>(s);
-  checkModel<RbfBsmcRobustd>(s);
-  checkModel<BsmcDobd>(s);
+  forEachController<double>([&](auto tag) { checkModel<typename decltype(tag)::type>(s); });
   if (s.plant.attitude_substeps > 1000 || s.rbf.neurons > 5000 || s.rbf_robust.neurons > 5000) return 0;  // the budget
   for (const auto& c : allControllers()) {
-    if (c == "mpc" && mpcStepWeight(s.mpc) > kMaxStepWork) continue;
+    if (controllerCost(s, c).step_weight > kMaxStepWork) continue;
     if (flight(s, c) != flight(again, c)) finding("the echo flies differently", c + "\n" + echo);
   }
   return 0;

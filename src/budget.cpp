@@ -124,11 +124,11 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
       static_cast<long double>(pilot_substeps) / static_cast<long double>(UP * static_cast<long>(std::max<std::size_t>(1, s.controllers.size())));
   double bytes = 0;
   for (const auto& c : s.controllers) {
-    const long double weight = c == "mpc" ? mpcStepWeight(s.mpc) : 1.0L;
-    const long double per_sample = static_cast<long double>(stride) * static_cast<long double>(s.plant.attitude_substeps) * weight;
-    // An mpc step is counted at its worst case (the QP at its iteration cap) but is about 1/50
-    // of it with the warm start: its pilot may take 64 times the budget of the others.
-    const long double budget = c == "mpc" ? 64 * pilot_budget : pilot_budget;
+    const ControllerCost cost = controllerCost(s, c);
+    const long double per_sample = static_cast<long double>(stride) * static_cast<long double>(s.plant.attitude_substeps) * cost.step_weight;
+    // A step counted at its worst case (mpc: the QP at its iteration cap) may be far cheaper as
+    // flown (the registry's pilot_budget: mpc's 64 shares of the pilot's budget).
+    const long double budget = cost.pilot_budget * pilot_budget;
     const long pilot = std::min<long>(n, static_cast<long>(std::min<long double>(128, budget / per_sample)));
     double numbers = 0, distance_chars = kDistanceChars;  // per sample and UAV; per distance
     long distance_count = 0;
@@ -150,7 +150,7 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
       for (int k = 0; k < kFlightColumns; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         double w = kColumnChars[k];
-        if (k >= 7 && k <= 9 && !(c == "rbf_bsmc" || c == "rbf_bsmc_robust" || c == "bsmc_dob")) w = 1;  // no estimate
+        if (k >= 7 && k <= 9 && !cost.has_estimator) w = 1;  // no estimate
         if (sink.samples > 0) w = !sink.nonzero[kk] ? 1 : measured ? sink.chars[kk] / static_cast<double>(sink.samples) : w;
         if (k >= 4 && k <= 6 && !physical) w = wind_chars / 3;  // the force wind, formatted exactly
         if (k >= 4 && k <= 6 && s.has_downwash) w = std::max(w, kDragDisturbanceChars);  // the wakes' force (not in the pilot)
@@ -188,8 +188,18 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
 }
 
 long double mpcStepWeight(const MpcPositionController<double>::Params& p) {
-  const long double n = p.horizon;
-  return 1 + 3.0L * static_cast<long double>(p.max_iterations) * (n * n * n / 3 + 4 * n * n) / 2000;
+  return ControllerTraits<MpcPositionController<double>>::stepWeight(p);
+}
+
+ControllerCost controllerCost(const Scenario& s, const std::string& controller) {
+  ControllerCost cost;
+  visitController<double>(controller.c_str(), [&](auto tag) {
+    using T = ControllerTraits<typename decltype(tag)::type>;
+    cost.has_estimator = T::has_estimator;
+    cost.step_weight = T::stepWeight(T::params(s));
+    cost.pilot_budget = T::pilot_budget;
+  });
+  return cost;
 }
 
 long double boxWork(const Scenario& s) {
@@ -209,7 +219,7 @@ long double pairWork(const Scenario& s) {
 long double scenarioWork(const Scenario& s) {
   long double work = 0;
   const long double per_controller = static_cast<long double>(s.steps()) * static_cast<long double>(s.uavCount());
-  for (const auto& c : s.controllers) work += per_controller * (c == "mpc" ? mpcStepWeight(s.mpc) : 1.0L);
+  for (const auto& c : s.controllers) work += per_controller * controllerCost(s, c).step_weight;
   return work + boxWork(s) + pairWork(s);
 }
 

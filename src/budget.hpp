@@ -61,6 +61,17 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
 /// about 2000 such operations). 321 for the defaults (horizon 20, 50 iterations).
 long double mpcStepWeight(const MpcPositionController<double>::Params& p);
 
+/// What the budget counts of a controller, from its traits (formation/registry.hpp): whether it
+/// has a disturbance estimate (the estimate's columns of the csv traces), the worst-case cost of
+/// one step with the scenario's gains (mpc: mpcStepWeight; 1 for a closed-form law) and its
+/// shares of the csv estimate's pilot flight. The closed-form values for a name of no controller.
+struct ControllerCost {
+  bool has_estimator = false;
+  long double step_weight = 1;
+  long double pilot_budget = 1;
+};
+ControllerCost controllerCost(const Scenario& s, const std::string& controller);
+
 /// What a box of scene.boxes costs, in position-loop steps, at each substep of each UAV (its
 /// clearance is measured there: clearance.hpp): 3.0 ns of CPU against 0.32 us for a step, rounded
 /// up (docs/cli.md "What the step budget counts" says how it was measured).

@@ -141,7 +141,8 @@ struct Scenario {
 /// the paper's four. The controllers added later run only when named.
 const std::vector<std::string>& knownControllers();
 
-/// Every controller this build knows: the default set, then rbf_bsmc_robust and bsmc_dob.
+/// Every controller this build knows (AllControllers, include/formation/registry.hpp): the
+/// default set, then rbf_bsmc_robust and bsmc_dob (and a test build's controllers).
 const std::vector<std::string>& allControllers();
 
 /// Loads and validates a scenario file. Throws InputError; appends warnings.
@@ -183,19 +184,10 @@ std::optional<StartContact> startTouchingBox(const Scenario& s);
 /// "UAV 3 starts touching the box pillar (clearance -0.5 m with vehicle.radius 0.3 m) with scene.solid: true".
 std::string startContactMessage(const Scenario& s, const StartContact& c);
 
-/// Each controller's parameters from the scenario's gains (one overload per controller of the
-/// registry, include/formation/registry.hpp).
-inline RbfBsmcd::Params controllerParams(const Scenario& s, ControllerTag<RbfBsmcd>) {
-  return {s.position_gains, s.rbf};
-}
-inline Bsmcd::Params controllerParams(const Scenario& s, ControllerTag<Bsmcd>) { return s.position_gains; }
-inline Smcd::Params controllerParams(const Scenario& s, ControllerTag<Smcd>) { return s.smc; }
-inline Mpcd::Params controllerParams(const Scenario& s, ControllerTag<Mpcd>) { return s.mpc; }
-inline RbfBsmcRobustd::Params controllerParams(const Scenario& s, ControllerTag<RbfBsmcRobustd>) {
-  return {s.position_gains, s.rbf_robust};
-}
-inline BsmcDobd::Params controllerParams(const Scenario& s, ControllerTag<BsmcDobd>) {
-  return {s.position_gains, s.dob};
+/// Controller C's parameters from the scenario's gains: its registry traits' assembly
+/// (ControllerTraits<C>::params, include/formation/registry.hpp).
+template <class C> typename C::Params controllerParams(const Scenario& s, ControllerTag<C> = {}) {
+  return ControllerTraits<C>::params(s);
 }
 
 /// The closed-loop model runUav flies with controller C (vehicle, plant, gains, dt, ...): one
