@@ -35,6 +35,16 @@ option(FORMATION_BUILD_APPS "Build formation_sim (needs yaml-cpp)" ${FORMATION_I
 option(FORMATION_BUILD_BENCHMARKS "Build the Google Benchmark programs (not run by ctest)" ${FORMATION_IS_TOP_LEVEL})
 option(FORMATION_BUILD_EXAMPLES "Build examples/flight_stack (the controller in a flight stack's loop)" ${FORMATION_IS_TOP_LEVEL})
 option(FORMATION_INSTALL "Generate install rules" ${FORMATION_IS_TOP_LEVEL})
+# The controllers of a test build (tests/controllers/formation_test_controllers.hpp: pd_test,
+# a plain PD law) registered in every target of this build folder: the program, the Python
+# module and the tests fly them as any other controller (include/formation/registry.hpp). On by
+# default with the tests; pip's build, a consumer's and a build without the tests have the
+# library's six controllers only.
+option(FORMATION_TEST_CONTROLLERS "Register the test-only controllers of tests/controllers/ (pd_test)" ${FORMATION_BUILD_TESTS})
+if(FORMATION_TEST_CONTROLLERS)
+  add_compile_definitions(FORMATION_TEST_CONTROLLERS)
+  include_directories(${CMAKE_CURRENT_SOURCE_DIR}/tests/controllers)
+endif()
 # Sanitizers for a whole build folder (CI: -DFORMATION_SANITIZE=address,undefined in build-asan/).
 set(FORMATION_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (e.g. address,undefined)")
 # libFuzzer targets in fuzz/ (clang only; a build folder of their own, see fuzz/README.md).

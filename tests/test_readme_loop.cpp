@@ -75,7 +75,7 @@ TEST_CASE("README's C++ loops fly every registry controller; composed and apart 
     const double error = (run.composed.position - formation::Vec3<double>(0, 0, 5)).norm();
     CHECK(error < (C::has_estimator ? 0.05 : 0.5));
   });
-  CHECK(controllers == 6);
+  CHECK(controllers == 6 + static_cast<int>(formation::TestControllers<double>::size));  // and a test build's
 }
 
 TEST_CASE("README's C++ loops without deriveDefaults: refused for the controllers that derive values", "[readme]") {

@@ -276,7 +276,7 @@ TEST_CASE("the controller in float: a hover on the vehicle in float", "[split][f
 
 TEST_CASE("the registry: six controllers, named once, the paper's four first", "[split][registry]") {
   std::vector<std::string> names;
-  forEachController<double>([&](auto tag) { names.emplace_back(decltype(tag)::type::name); });
+  forEachController<double, LibraryControllers<double>>([&](auto tag) { names.emplace_back(decltype(tag)::type::name); });
   CHECK(names == std::vector<std::string>{"rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"});
   CHECK(std::set<std::string>(names.begin(), names.end()).size() == names.size());
   CHECK(PaperControllers<double>::size == 4);
@@ -287,6 +287,8 @@ TEST_CASE("the registry: six controllers, named once, the paper's four first", "
   CHECK(seen == "bsmc_dob");
   CHECK(isController<double>("mpc"));
   CHECK_FALSE(isController<double, PaperControllers<double>>("rbf_bsmc_robust"));
+  // A test build's controllers (registry.hpp) follow the library's: nothing else.
+  CHECK(AllControllers<double>::size == LibraryControllers<double>::size + TestControllers<double>::size);
 }
 
 TEST_CASE("step's substep hook sees the vehicle at the end of every substep", "[split][compose]") {

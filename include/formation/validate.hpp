@@ -539,6 +539,12 @@ template <class P> auto validatePositionParams(const P& p) -> decltype(p.k_s, Pa
 template <class P> auto validatePositionParams(const P& p) -> decltype(p.max_iterations, ParamError()) {
   return validateMpc(p);
 }
+/// A controller outside the library (a user's, a test build's: registry.hpp): the check
+/// `ParamError validateControllerParams(const Params&)` declared beside its Params (found by
+/// argument-dependent lookup).
+template <class P> auto validatePositionParams(const P& p) -> decltype(validateControllerParams(p)) {
+  return validateControllerParams(p);
+}
 
 /// Every parameter of a closed-loop model and what is derived from it (file comment), in the
 /// order of the scenario file: dt and the substep, vehicle, plant, ground, the air wind, the

@@ -11,6 +11,12 @@ foreach(case jobs shards slurm slurm_gapped slurm_resubmit slurm_header parallel
   set_tests_properties(batch_${case} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 
+if(FORMATION_TEST_CONTROLLERS)  # a test build's pd_test in a batch
+  add_test(NAME batch_test_controller
+    COMMAND bash ${BATCH_TEST} test_controller $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_BINARY_DIR}/work_test_controller)
+  set_tests_properties(batch_test_controller PROPERTIES TIMEOUT 300)
+endif()
+
 # One test per bad batch file; each states its expected place and message on its first line.
 file(GLOB BATCH_BAD_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bad/*.yaml)
 foreach(file ${BATCH_BAD_FILES})

@@ -55,6 +55,10 @@
 #               the shards of one version merge into the single-machine run
 #   jitter_ground  initial-position jitter on a plant.ground base: a warning says starts below
 #               the ground are put on it; every run's scenario.yaml loads, no start below z = 0
+#   test_controller  a test build's pd_test (tests/controllers/formation_test_controllers.hpp) in
+#               a batch of tiny_scenario.yaml beside bsmc over gains.position.c2 (pd_test's kp =
+#               c2 (lambda + gamma)): runs.csv and aggregate.csv have its rows, and its settled
+#               error falls as kp rises (c2 = 8 against 2) for every UAV
 #   concurrent_traces  two identical `batch --traces` started together into an --out that does
 #               not exist yet, in 8 rounds: both succeed every time (the second waits for the first,
 #               holding the folder's lock .NAME.lock, then finds every run done), the folder is the
@@ -104,6 +108,19 @@ rm -rf "$work"
 mkdir -p "$work"
 
 case "$case_name" in
+  test_controller)
+    cp "$here/tiny_scenario.yaml" "$work/"
+    printf 'name: pd\nscenario: tiny_scenario.yaml\nseed: 7\ncontrollers: [pd_test, bsmc]\ngrid:\n  gains.position.c2: [2, 8]\n' \
+      > "$work/pd.yaml"
+    "$bin" batch "$work/pd.yaml" --out "$work/out" --quiet || fail "the batch with pd_test failed"
+    [ "$(grep -c '^[0-9]*,[0-9]*,pd_test,' "$work/out/runs.csv")" -eq 4 ] || fail "runs.csv: expected 2 grid points x 2 UAVs pd_test rows"
+    [ "$(grep -c '^[0-9]*,pd_test,' "$work/out/aggregate.csv")" -eq 2 ] || fail "aggregate.csv: expected 2 pd_test rows"
+    for uav in 1 2; do
+      awk -F, -v u="$uav" 'NR > 1 && $3 == "pd_test" && $4 == u { e[$2] = $6 } END { exit !(e[8] < e[2] / 2) }' \
+        "$work/out/runs.csv" || fail "UAV $uav: pd_test's rmse_settled with c2 = 8 is not below half that with c2 = 2"
+    done
+    ;;
+
   jobs)
     "$bin" batch "$small" --out "$work/j1" --jobs 1 --quiet
     "$bin" batch "$small" --out "$work/j2" --jobs 2 --quiet

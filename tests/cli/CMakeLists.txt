@@ -33,7 +33,14 @@ endmacro()
 
 # ---- options and usage ---------------------------------------------------------------------
 set(CLI_SCENARIO ${CLI_DIR}/scenarios/spiral_step.yaml)
-cli_test(help help)
+if(FORMATION_TEST_CONTROLLERS)
+  # A test build: --help and the refusal list the test controllers after the library's six, and
+  # pd_test flies from a scenario file (tests/controllers/formation_test_controllers.hpp).
+  cli_test(help help pd_test)
+  cli_test(test_controller test_controller ${CLI_SCENARIO})
+else()
+  cli_test(help help)
+endif()
 cli_test(version version)
 cli_test(quiet quiet ${CLI_SCENARIO})
 cli_test(default_out default_out ${CLI_DIR}/scenarios/waypoints_rectangle.yaml)

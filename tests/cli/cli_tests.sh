@@ -252,7 +252,7 @@ case_file() {
 }
 
 case_help() {
-  local help names opt opts=() accepted
+  local help names opt opts=() accepted test_controllers=("$@")  # a test build's controllers
   run --help
   expect_status 0
   expect_empty_stderr
@@ -265,7 +265,11 @@ case_help() {
   # the --controllers line.
   run "$CLI_DIR/scenarios/spiral_step.yaml" --controllers no_such_controller
   names=$(sed -n "s/.*expected one of: //p" "$ERR" | tr -d ',')
-  [[ $(wc -w <<<"$names") -eq 6 ]] || fail "the registry's controllers: '$names', expected 6"
+  [[ $(wc -w <<<"$names") -eq $((6 + ${#test_controllers[@]})) ]] ||
+    fail "the registry's controllers: '$names', expected the library's 6 and [${test_controllers[*]}]"
+  for c in "${test_controllers[@]}"; do
+    [[ " $names " == *" $c "* ]] || fail "the registry's controllers '$names' do not end with the test build's $c"
+  done
   for c in $names; do
     grep -q -- "--controllers LIST .*[ ,]$c\(,\|$\)" "$help" || fail "--help's --controllers line does not list $c"
   done
@@ -551,6 +555,38 @@ case_controllers() {
   expect_status 0
   [[ $(tail -n +2 "$WORK/out_one/states.csv" | cut -d, -f1 | sort -u) == bsmc ]] ||
     fail "--controllers bsmc: states.csv has other controllers"
+}
+
+# A test build's pd_test (tests/controllers/formation_test_controllers.hpp), a plain PD law, from
+# a scenario file beside bsmc: every output written, no estimate, the echo reloads to the same
+# summary, and on the ideal model (commanded coupling) e_pd - e_bsmc stays within c1 / kp =
+# 2 / 10 m on each axis at every sample (both start together; bsmc without its estimate is the
+# same linear law plus c1 sg(s)), close to it once the wind's steps have pushed s to one sign.
+case_test_controller() {
+  local base=$1 out=$WORK/out file=$WORK/pd_test.yaml worst
+  { grep -v '^# expect' "$base"; echo 'controllers: [pd_test, bsmc]'; } >"$file"
+  run "$file" --out "$out" --quiet
+  expect_status 0
+  expect_outputs "$out"
+  [[ -f $out/summary.csv ]] || return
+  [[ $(yaml_value "$out/scenario.yaml" controllers) == "[pd_test, bsmc]" ]] ||
+    fail "scenario.yaml echoes controllers: $(yaml_value "$out/scenario.yaml" controllers)"
+  [[ $(awk -F, 'NR > 1 && $1 == "pd_test"' "$out/summary.csv" | wc -l) -eq 3 ]] || fail "summary.csv: not 3 pd_test rows"
+  awk -F, 'NR > 1 && $1 == "pd_test" && ($7 != 0 || $8 != 0 || $9 != 0) { bad = 1 } END { exit bad }' \
+    "$out/disturbance.csv" || fail "disturbance.csv: pd_test has a nonzero estimate"
+  worst=$(awk -F, 'NR > 1 { k = $2 "," $3; if ($1 == "pd_test") { x[k] = $4; y[k] = $5; z[k] = $6 }
+                   else if ($1 == "bsmc") { d[1] = x[k] - $4; d[2] = y[k] - $5; d[3] = z[k] - $6
+                     for (i = 1; i <= 3; ++i) { a = d[i] < 0 ? -d[i] : d[i]; if (a > m) m = a } } }
+                   END { printf "%.12f", m }' "$out/errors.csv")
+  awk -v w="$worst" 'BEGIN { exit !(w <= 0.2 + 1e-9 && w > 0.15) }' ||
+    fail "the largest |e_pd - e_bsmc| is $worst m, expected at most c1 / kp = 0.2 m and above 0.15 m"
+  run "$out/scenario.yaml" --out "$WORK/again" --quiet
+  expect_status 0
+  cmp -s "$out/summary.csv" "$WORK/again/summary.csv" || fail "the echo flies to another summary.csv"
+  run "$file" --out "$WORK/option" --controllers pd_test --quiet
+  expect_status 0
+  [[ $(tail -n +2 "$WORK/option/summary.csv" | cut -d, -f1 | sort -u) == pd_test ]] ||
+    fail "--controllers pd_test: summary.csv has other controllers"
 }
 
 # --quiet: nothing on stdout (and nothing on stderr for a clean scenario), files still written.
@@ -1095,7 +1131,8 @@ case_write_errors() {
 case "$CASE" in
   bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
     kill_at_rename | bad_out | budget | streaming | golden | compare | separation | npy | npy_diverge | echo_names | \
-    metrics_finite | separation_budget | downwash | clearance | staging_namespaces | write_errors | set | notes)
+    metrics_finite | separation_budget | downwash | clearance | staging_namespaces | write_errors | set | notes | \
+    test_controller)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
