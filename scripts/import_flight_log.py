@@ -37,7 +37,8 @@ written, must be finite. The four files are written as one set (a staging folder
 DIR, DIR's other entries such as results/ kept): a write error leaves the old set.
 
 Then:  formation_sim DIR/scenario.yaml --out DIR/results && scripts/replay_table.py DIR
-Standard library only. Exit 0 done, 2 bad input (one line on stderr), 1 a write error.
+Standard library only (the controllers' names from the Python module formation when it imports,
+else the library's six). Exit 0 done, 2 bad input (one line on stderr), 1 a write error.
 """
 
 import json
@@ -53,7 +54,20 @@ from formation_py import InputError  # noqa: E402
 PROG = "import_flight_log.py"
 GRAVITY = 9.81
 DT, OUTPUT_DT = 0.01, 0.02
-CONTROLLERS = ["rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"]
+# The library's controllers, for when the Python module is not importable (the registry's
+# list, include/formation/registry.hpp; tests/python/test_replay.py checks that the two agree).
+LIBRARY_CONTROLLERS = ["rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"]
+
+
+def controllers():
+    """The controllers the scenario lists: every controller of the registry, from the Python
+    module (formation.known_controllers(), with a test build's) when it imports, else
+    LIBRARY_CONTROLLERS; and whether they came from the module."""
+    try:
+        import formation  # noqa: PLC0415
+    except ImportError:
+        return LIBRARY_CONTROLLERS, False
+    return list(formation.known_controllers()), True
 # The simulated vehicle of scenario.yaml (written from these): its true mass, rotors and tilt limit.
 SIM_MASS = 0.78
 THRUST_COEFFICIENT = 8.54858e-06
@@ -294,7 +308,7 @@ def convert(log, mass_arg="fit", settle_time=5.0):
         log=formation_py.printable(log), log_name=formation_py.printable(os.path.basename(log).replace("'", "")),
         name=name, how=how,
         duration=number(round(steps * DT, 9)), dt=number(DT), output_dt=number(OUTPUT_DT),
-        settle=number(settle_time), controllers=", ".join(CONTROLLERS),
+        settle=number(settle_time), controllers=", ".join(controllers()[0]),
         x0=number(p0[0]), y0=number(p0[1]), z0=number(p0[2]),
         kind="acceleration" if mass else "force", sim_mass=number(SIM_MASS),
         thrust_coefficient=number(THRUST_COEFFICIENT), max_speed=number(MAX_SPEED), max_tilt=number(MAX_TILT))
@@ -336,6 +350,9 @@ def main():
         print(line)
     for line in warnings:
         print(line, file=sys.stderr)
+    if not controllers()[1]:
+        print(f"{PROG}: note: the Python module formation does not import (PYTHONPATH=build/python): the scenario "
+              f"lists the library's controllers ({', '.join(LIBRARY_CONTROLLERS)})", file=sys.stderr)
     try:
         formation_py.write_set(a.out, files)
     except OSError as e:

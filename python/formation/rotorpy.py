@@ -44,9 +44,6 @@ from . import _core
 
 __all__ = ["Controller", "FromRotorPy", "hummingbird_params", "import_rotorpy", "controller_scenario_yaml"]
 
-_ROBUST = ("rbf_bsmc_robust", "bsmc_dob")
-
-
 def import_rotorpy():
     """The rotorpy package: from the checkout FORMATION_ROTORPY names (the folder holding
     rotorpy/), else from sys.path. ImportError saying how to get it otherwise (it is not a

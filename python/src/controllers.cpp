@@ -101,10 +101,25 @@ template <class C> std::string paramsDoc() {
   return py::str(cls.attr("__name__")).cast<std::string>() + ": " + doc.substr(0, doc.find('\n'));
 }
 
+/// The parameters of a controller whose Params library.cpp does not bind (a test build's,
+/// registry.hpp): a class `<Name>Params` made at its defaults, without attributes.
+template <class C> void bindOtherParams(py::module_& m, const std::string& suffix) {
+  using P = typename C::Params;
+  if (py::detail::get_type_info(typeid(P))) return;
+  py::class_<P> cls(m, (suffix + "Params").c_str(),
+                    (std::string(C::name) + "'s parameters, made from the scenario's gains (its attributes are not bound).")
+                        .c_str());
+  cls.attr("_fields") = py::tuple();
+  cls.def(py::init<>())
+      .def("__copy__", [](const P& p) { return P(p); })
+      .def("__deepcopy__", [](const P& p, py::dict) { return P(p); }, py::arg("memo"));
+}
+
 template <class C> void bindController(py::module_& m) {
   using Model = UavModel<C>;
   using Data = UavData<C>;
   const std::string suffix = camelCase(C::name);
+  bindOtherParams<C>(m, suffix);
   const std::string params_doc = paramsDoc<C>();
   const std::string model_name = "UavModel" + suffix, data_name = "UavData" + suffix;
   // The data first: the model's make_data names its type in its signature.

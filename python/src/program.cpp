@@ -1386,7 +1386,15 @@ void bindProgram(py::module_& m) {
         "FileNotFoundError when there is no batch file, ScenarioError on a bad one.");
   m.def("known_controllers", &sim::allControllers,
         "Every controller formation_sim knows: the default set (default_controllers()), then the\n"
-        "robust ones (rbf_bsmc_robust, bsmc_dob).");
+        "robust ones (rbf_bsmc_robust, bsmc_dob), then a test build's (test_controllers()).");
+  m.def("test_controllers",
+        [] {
+          std::vector<std::string> names;
+          forEachController<double, TestControllers<double>>([&](auto tag) { names.emplace_back(decltype(tag)::type::name); });
+          return names;
+        },
+        "The controllers of a test build (CMake FORMATION_TEST_CONTROLLERS, on with the tests:\n"
+        "pd_test, a plain PD law), the last of known_controllers(); empty in a production build.");
   m.def("default_controllers", &sim::knownControllers,
         "The controllers a scenario that names none runs (the paper's four), in order.");
   m.def("parse_csv", [](const std::string& text) { return toDict(csvColumns(text)); }, py::arg("text"),

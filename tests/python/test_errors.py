@@ -182,7 +182,10 @@ def test_uav_model_derives_its_defaults():
 
 
 def test_known_controllers_lists_all_six():
-    assert formation.known_controllers() == ["rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"]
+    # then a test build's (FORMATION_TEST_CONTROLLERS: pd_test; none in a production build)
+    assert formation.known_controllers() == ["rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"] + \
+        formation.test_controllers()
+    assert formation.test_controllers() in ([], ["pd_test"])
     assert formation.default_controllers() == ["rbf_bsmc", "bsmc", "smc", "mpc"]
     assert set(formation.known_controllers()) == set(formation.model_types)
     for c in formation.known_controllers():

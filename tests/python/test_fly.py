@@ -371,10 +371,10 @@ def test_controller_position_and_reference_forms():
 
 def test_registry_driven_bindings():
     names = formation.known_controllers()
-    assert names == ["rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"]
+    assert names == ["rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"] + formation.test_controllers()
     assert list(formation.model_types) == names
     camel = {"rbf_bsmc": "RbfBsmc", "bsmc": "Bsmc", "smc": "Smc", "mpc": "Mpc", "rbf_bsmc_robust": "RbfBsmcRobust",
-             "bsmc_dob": "BsmcDob"}
+             "bsmc_dob": "BsmcDob", "pd_test": "PdTest"}
     for n in names:
         cls = formation.model_types[n]
         assert cls.__name__ == "UavModel" + camel[n] and cls.controller == n

@@ -4,11 +4,13 @@ formation_sim run of the scenario it writes: the files by hand, the replayed for
 disturbance.csv, the table, --mass fit, and bad input."""
 import csv
 import math
+import os
 import subprocess
 import sys
 
 import numpy as np
 
+import formation
 from conftest import SOURCE_DIR, read_csv_columns, run_sim
 
 IMPORT = SOURCE_DIR / "scripts" / "import_flight_log.py"
@@ -58,6 +60,25 @@ def numbers(path):
     return {k: np.array([float(x) for x in v]) for k, v in c.items() if k not in ("controller", "uav")}
 
 
+def test_the_importer_lists_the_registry_s_controllers(work):
+    """With the Python module importable the scenario lists every controller of the registry
+    (formation.known_controllers(), a test build's too); without it the library's six, with a note
+    saying so: the same six as the module's without the test build's."""
+    log = work / "log.csv"
+    write_log(log)
+    p = importer(log, "--out", work / "with", "--mass", MASS)
+    assert p.returncode == 0, p.stderr
+    listed = "controllers: [%s]\n" % ", ".join(formation.known_controllers())
+    assert listed in (work / "with" / "scenario.yaml").read_text() and "note:" not in p.stderr
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    p = subprocess.run([sys.executable, str(IMPORT), str(log), "--out", str(work / "without"), "--mass", str(MASS)],
+                       capture_output=True, text=True, env=env, cwd=work)
+    assert p.returncode == 0, p.stderr
+    library = [c for c in formation.known_controllers() if c not in formation.test_controllers()]
+    assert "controllers: [%s]\n" % ", ".join(library) in (work / "without" / "scenario.yaml").read_text()
+    assert p.stderr.startswith("import_flight_log.py: note: the Python module formation does not import"), p.stderr
+
+
 def test_import_run_and_table_end_to_end(work, sim):
     log = work / "custom_figure8_test_35wind.csv"
     n = write_log(log)
@@ -84,7 +105,7 @@ def test_import_run_and_table_end_to_end(work, sim):
     results = out / "results"
     r = run_sim(sim, out / "scenario.yaml", "--out", results, "--quiet", expect=(0, 3))
     summary = read_csv_columns(results / "summary.csv")
-    assert summary["controller"] == ["rbf_bsmc", "bsmc", "smc", "mpc", "rbf_bsmc_robust", "bsmc_dob"]
+    assert summary["controller"] == formation.known_controllers()  # the registry's (with the module importable)
     states = numbers(results / "states.csv")
     assert states["x"][0] == 0.25 + 0.03 and states["z"][0] == 2.15 - 0.02
     # The reference is the log's p_d (the spline through it), the disturbance the replayed
@@ -96,8 +117,6 @@ def test_import_run_and_table_end_to_end(work, sim):
     np.testing.assert_allclose(d["dz"], TRUE_MASS * np.interp(ts, t, dist["z"]), rtol=1e-12)
     # The Python module loads the same scenario: the leader is a SeriesTrajectory, the wind the
     # replayed acceleration times the true mass, the file's path echoed absolute.
-    import formation
-
     sc = formation.load_scenario(str(out / "scenario.yaml"))
     leader = sc.leader()
     assert type(leader).__name__ == "SeriesTrajectory" and leader.end_time() == 7.0
@@ -110,7 +129,7 @@ def test_import_run_and_table_end_to_end(work, sim):
     lines = p.stdout.splitlines()
     assert "not a flight result" in lines[0]
     head = [c.strip() for c in lines[2].strip("|").split("|")]
-    assert head[:3] == ["log", "window [s]", "recorded flight"] and len(head) == 9
+    assert head[:3] == ["log", "window [s]", "recorded flight"] and len(head) == 3 + len(formation.known_controllers())
     row = [c.strip() for c in lines[4].strip("|").split("|")]
     assert row[:2] == ["replay", "5-7"]
     window = (t >= 5 - 1e-9) & (t < 7 - 1e-9)
