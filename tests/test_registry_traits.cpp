@@ -16,7 +16,8 @@ using namespace formation;
 using namespace formation::sim;
 
 TEST_CASE("each controller's gains sections are sections the loader reads", "[registry]") {
-  const std::string base = "leader: {type: hover, position: [0, 0, 5]}\nformation: {offsets: [[0, 0, 0]]}\n";
+  const std::string base = formation::testing::slurp(std::string(FORMATION_SOURCE_DIR) + "/tests/batch/tiny_scenario.yaml");
+  REQUIRE(base.find("\ngains:") == std::string::npos);
   std::set<std::string> sections;
   forEachController<double>([&](auto tag) {
     using C = typename decltype(tag)::type;
@@ -37,7 +38,7 @@ TEST_CASE("each controller's parameters come from its gains sections", "[registr
   Scenario s = formation::testing::loadSourceScenario("config/scenario1.yaml");
   s.position_gains.c1 = 2.5;
   s.rbf.eta = 0.25;
-  s.rbf_robust.eta = 0.35;
+  s.rbf_robust.dead_zone = 0.35;
   s.dob.bound = V3(1, 2, 3);
   s.smc.k_s = 1.5;
   s.mpc.horizon = 7;
@@ -45,7 +46,7 @@ TEST_CASE("each controller's parameters come from its gains sections", "[registr
   CHECK(controllerParams<RbfBsmcd>(s).position.c1 == 2.5);
   CHECK(controllerParams<RbfBsmcd>(s).rbf.eta == 0.25);
   CHECK(controllerParams<RbfBsmcRobustd>(s).position.c1 == 2.5);
-  CHECK(controllerParams<RbfBsmcRobustd>(s).estimator.eta == 0.35);
+  CHECK(controllerParams<RbfBsmcRobustd>(s).estimator.dead_zone == 0.35);
   CHECK(controllerParams<BsmcDobd>(s).position.c1 == 2.5);
   CHECK(controllerParams<BsmcDobd>(s).estimator.bound == V3(1, 2, 3));
   CHECK(controllerParams<Smcd>(s).k_s == 1.5);
