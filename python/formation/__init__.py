@@ -38,8 +38,8 @@ __all__ = [n for n in dir(_core) if not n.startswith("_")] + [
 
 
 def UavModel(controller="rbf_bsmc", derive=True, **fields):
-    """The closed-loop model of one UAV flown by `controller` (rbf_bsmc, bsmc, smc, mpc,
-    rbf_bsmc_robust, bsmc_dob), every parameter at its default (paper Tables 1-2), then the
+    """The closed-loop model of one UAV flown by `controller` (one of known_controllers(): rbf_bsmc,
+    bsmc, smc, mpc, rbf_bsmc_robust, bsmc_dob), every parameter at its default (paper Tables 1-2), then the
     given fields (vehicle, plant, attitude, position, dt, ground, sensors). Its values left to be
     derived (the robust estimators' bandwidth, the robust attitude loop's) are filled by
     model.make_data(...) before it builds the data, as formation_sim does, unless derive=False
