@@ -55,6 +55,8 @@ template <class Controller> struct UavModel {
   Scalar dt = Scalar(0.01);                   ///< position-loop step [s]
   SensorParams<Scalar> sensors;               ///< default: the exact state, no delay
   Wind<Scalar> air;                           ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
+  bool has_safety = false;                    ///< the safety filter between the position law and the converter
+  SafetyModel<Scalar> safety;                 ///< its parameters (used when has_safety; controller.hpp)
 
   /// Whether the physical plant (rather than eq. 2 as is) is simulated.
   bool physical() const { return plant.physical() || !air.components.empty(); }
@@ -98,6 +100,7 @@ template <class C> struct ControllerModelTraits<UavModel<C>> {
   static AttitudeSource positionAttitude(const UavModel<C>& m) {
     return m.sensors.enabled() ? AttitudeSource::attitude_loop : AttitudeSource::measured;
   }
+  static const SafetyModel<Scalar>* safety(const UavModel<C>& m) { return m.has_safety ? &m.safety : nullptr; }
   static Scalar lag(const UavModel<C>& m) {
     Scalar lag = 0;
     if (m.plant.has_rotors) lag += m.plant.rotors.time_constant;
@@ -152,6 +155,8 @@ template <class Controller> ControllerModel<Controller> controllerModel(const Ua
   c.limits.estimate_delay = model.sensors.enabled() ? model.sensors.delay : 0;
   c.coupling = model.plant.attitude_coupling;
   c.position_attitude = T::positionAttitude(model);
+  c.has_safety = model.has_safety;
+  c.safety = model.safety;
   return c;
 }
 

@@ -21,6 +21,16 @@
 /// (a rotor model, an ESC's telemetry) gives it with setAppliedThrust after each attitude
 /// update, as closed_loop.hpp's `step` does.
 ///
+/// The safety filter (safety_filter.hpp), when `has_safety` is set in the model, sits between the
+/// position law and the converter: the converter gets the filter's U, the position law's own U
+/// stays in `position_output.U`, and the difference is told to the estimator at the next update
+/// as a saturation is (PositionLoopInput::saturation = U_law - U_filtered, plus any clamping of
+/// the filtered U by the thrust or tilt limits), so an estimator with anti-windup does not learn
+/// the correction as a disturbance; the applied acceleration the estimators see is the thrust
+/// the vehicle got, which includes the correction. What the filter avoids is given per update:
+/// `positionControl(model, data, measured, reference, t, SafetyScene{neighbours, obstacles})`.
+/// Without `has_safety` (the default) the update is the one above, bit for bit.
+///
 /// Nothing here allocates after makeControllerData, and nothing throws: the header builds with
 /// -fno-exceptions -fno-rtti (examples/flight_stack/).
 
@@ -35,6 +45,7 @@
 #include "formation/quadrotor.hpp"
 #include "formation/robust_attitude.hpp"
 #include "formation/rotors.hpp"
+#include "formation/safety_filter.hpp"
 #include "formation/virtual_leader.hpp"
 
 namespace formation {
@@ -54,6 +65,13 @@ template <class Scalar> struct ActuatorLimits {
   /// The largest collective thrust [N] (thrust limits, rotors); infinity if none.
   Scalar thrustCeiling() const { return detail::thrustCeilingOf<Scalar>(*this); }
   Scalar clampThrust(Scalar ft) const { return limit_thrust ? std::clamp(ft, thrust_min, thrust_max) : ft; }
+};
+
+/// What the safety filter avoids at one position update: the neighbours as the vehicle knows them
+/// and the obstacles (views of the caller's arrays, read during the call only).
+template <class Scalar> struct SafetyScene {
+  ConstSpan<SafetyAgent<Scalar>> neighbours;
+  ConstSpan<AxisBox<Scalar>> obstacles;
 };
 
 /// Which attitude the position controller works with (the robust design's conversion heading;
@@ -102,6 +120,8 @@ template <class C> struct ControllerModel {
   /// inner loop, as the authors' model is wired).
   AttitudeCoupling coupling = AttitudeCoupling::actual;
   AttitudeSource position_attitude = AttitudeSource::measured;
+  bool has_safety = false;              ///< the safety filter runs between the position law and the converter
+  SafetyModel<Scalar> safety;           ///< its parameters (used when has_safety)
 
   /// The attitude loop's period, dt / attitude_substeps [s].
   Scalar substep() const { return substepOf(dt, attitude_substeps); }
@@ -125,6 +145,9 @@ template <class C> struct ControllerData {
   bool has_attitude = false;                    ///< attitude_seen is set
   bool has_setpoint = false;                    ///< a position update has run
   int attitude_updates = 0;                     ///< attitude updates since the setpoint
+  SafetyData<Scalar> safety;                    ///< the safety filter's workspace and counters
+  SafetyResult<Scalar> safety_result;           ///< the last update's filter outcome (has_safety)
+  Vec3<Scalar> safe_U = Vec3<Scalar>::Zero();   ///< the U the converter got (has_safety: the filter's)
 };
 
 namespace detail {
@@ -138,6 +161,7 @@ template <class C> struct ControllerModelTraits<ControllerModel<C>> {
   static const ActuatorLimits<Scalar>& limits(const ControllerModel<C>& m) { return m.limits; }
   static AttitudeCoupling coupling(const ControllerModel<C>& m) { return m.coupling; }
   static AttitudeSource positionAttitude(const ControllerModel<C>& m) { return m.position_attitude; }
+  static const SafetyModel<Scalar>* safety(const ControllerModel<C>& m) { return m.has_safety ? &m.safety : nullptr; }
   /// The lag around the attitude loop [s]: motors plus estimate.
   static Scalar lag(const ControllerModel<C>& m) {
     return m.limits.actuator_time_constant + m.limits.estimate_delay;
@@ -191,10 +215,12 @@ template <class C, class M>
 const AttitudeSetpoint<typename C::Scalar>& positionControl(const M& model, ControllerData<C>& d,
                                                             const QuadrotorState<typename C::Scalar>& measured,
                                                             const FollowerReference<typename C::Scalar>& reference,
-                                                            typename C::Scalar t) {
+                                                            typename C::Scalar t,
+                                                            const SafetyScene<typename C::Scalar>& scene = {}) {
   using Scalar = typename C::Scalar;
   using T = ControllerModelTraits<M>;
   const auto& limits = T::limits(model);
+  const SafetyModel<Scalar>* safety = T::safety(model);
   const QuadrotorParams<Scalar>& vehicle = model.vehicle;
   PositionLoopInput<Scalar>& in = d.position_input;
   const bool from_attitude_loop = T::positionAttitude(model) == AttitudeSource::attitude_loop && d.has_attitude;
@@ -215,6 +241,8 @@ const AttitudeSetpoint<typename C::Scalar>& positionControl(const M& model, Cont
       Vec3<Scalar> achievable = thrustDirection(commanded_euler) * (last.thrust / vehicle.mass);
       achievable.z() -= vehicle.gravity;
       in.saturation = d.position_output.U - achievable;
+    } else if (safety) {
+      in.saturation = d.position_output.U - d.safe_U;  // the filter's correction, as a saturation
     } else {
       in.saturation.setZero();
     }
@@ -228,6 +256,17 @@ const AttitudeSetpoint<typename C::Scalar>& positionControl(const M& model, Cont
   in.reference = reference.translation;
   C::update(model.position, d.controller, in, d.position_output);
 
+  // Safety filter (safety_filter.hpp): the U closest to the law's that keeps clear of the scene.
+  const Vec3<Scalar>* U = &d.position_output.U;
+  if (safety) {
+    SafetyAgent<Scalar> self;
+    self.position = measured.position;
+    self.velocity = measured.velocity;
+    d.safety_result = safetyFilter(*safety, d.safety, self, scene.neighbours, scene.obstacles, d.position_output.U);
+    d.safe_U = d.safety_result.U;
+    U = &d.safe_U;
+  }
+
   // Converter (eq. 19). The robust design converts at the vehicle's own heading (tilt first, yaw
   // second: the thrust direction is right even while the yaw, which has the least torque, lags
   // its reference; robust_attitude.hpp), and tracks the reference yaw beside it.
@@ -236,10 +275,10 @@ const AttitudeSetpoint<typename C::Scalar>& positionControl(const M& model, Cont
   AttitudeSetpoint<Scalar>& sp = d.setpoint;
   sp.tilt_limited = false;
   if (vehicle.hasTiltLimit())
-    d.command = convertToAttitudeTiltLimited(vehicle.mass, vehicle.gravity, d.position_output.U, heading,
+    d.command = convertToAttitudeTiltLimited(vehicle.mass, vehicle.gravity, *U, heading,
                                              vehicle.max_tilt, limits.thrustCeiling(), sp.tilt_limited);
   else
-    d.command = convertToAttitude(vehicle.mass, vehicle.gravity, d.position_output.U, heading);
+    d.command = convertToAttitude(vehicle.mass, vehicle.gravity, *U, heading);
   sp.thrust = limits.clampThrust(d.command.thrust);
   sp.thrust_limited = sp.thrust != d.command.thrust;
   sp.phi = d.command.phi;
@@ -332,6 +371,17 @@ AttitudeSetpoint<typename C::Scalar> positionControl(const ControllerModel<C>& m
                                                      const FollowerReference<typename C::Scalar>& reference,
                                                      typename C::Scalar t) {
   return detail::positionControl(model, data, measured, reference, t);
+}
+
+/// The position update with the safety filter (model.has_safety) keeping clear of `scene`: the
+/// neighbours as the vehicle knows them and the obstacles. The filter's outcome is in
+/// `data.safety_result`, its counters in `data.safety`; `data.position_output.U` stays the law's.
+template <class C>
+AttitudeSetpoint<typename C::Scalar> positionControl(const ControllerModel<C>& model, ControllerData<C>& data,
+                                                     const QuadrotorState<typename C::Scalar>& measured,
+                                                     const FollowerReference<typename C::Scalar>& reference,
+                                                     typename C::Scalar t, const SafetyScene<typename C::Scalar>& scene) {
+  return detail::positionControl(model, data, measured, reference, t, scene);
 }
 
 /// The attitude update, once per substep from the last setpoint: thrust [N] and body torques

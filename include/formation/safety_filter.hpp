@@ -28,9 +28,15 @@
 ///     a = -2 p,   b = 2 |v|^2 - 2 p' a_j + (alpha_1 + alpha_2) 2 p'v + alpha_1 alpha_2 h.
 ///
 /// a_j is the neighbour's acceleration as the caller gives it (`SafetyAgent::acceleration`):
-/// its last commanded value if known, zero otherwise (the default). Each vehicle takes the whole
-/// responsibility for the pair (Wang et al. split it in halves when both run the filter and
-/// share their commands; with a_j = 0 each vehicle assumes the other does not brake).
+/// its last commanded value if known, zero otherwise (the default). By default each vehicle takes
+/// the whole responsibility for the pair (`responsibility` = 1): safe against a neighbour that
+/// does not run the filter and does not accelerate. When both run it with a_j = 0, each may
+/// spend the whole margin, and the pair's h'' only satisfies the condition with the margin
+/// counted twice: with `responsibility` = r the row's b (without its a_j term) is scaled by r,
+/// and r = 1/2 on both (Wang et al.'s split) makes the two rows add up to the barrier's exact
+/// condition, whatever each vehicle's command:
+///
+///     a = -2 p,   b = r (2 |v|^2 + (alpha_1 + alpha_2) 2 p'v + alpha_1 alpha_2 h) - 2 p' a_j.
 ///
 /// **Box B** (axis-aligned, [min, max]; R = vehicle_radius + obstacle_margin): with c the point of
 /// B closest to the centre p (c = clamp(p, min, max)) and n = p - c, the barrier h = |n|^2 - R^2
@@ -111,6 +117,10 @@ template <class Scalar> struct SafetyModel {
   Scalar horizon = Scalar(3);            ///< m: nearer neighbours and boxes make a row (> min_separation)
   Scalar vehicle_radius = Scalar(0.15);  ///< m, the vehicle's bounding sphere (> 0)
   Scalar tie_break_angle = Scalar(0);    ///< rad, rotation of the pairwise rows about z; |.| < pi/4
+  /// The share of each pairwise condition this vehicle takes, in (0, 1]: 1 (the default) the
+  /// whole of it (a neighbour that does not run the filter), 0.5 when every vehicle runs it
+  /// (Wang, Ames & Egerstedt's split: the two rows of a pair then add up to the barrier's condition).
+  Scalar responsibility = Scalar(1);
 };
 
 /// nullptr if the model is valid, else the name of the first invalid parameter.
@@ -124,6 +134,7 @@ template <class Scalar> const char* safetyModelError(const SafetyModel<Scalar>& 
   if (!std::isfinite(m.horizon) || !(m.horizon > m.min_separation)) return "horizon";
   if (!std::isfinite(m.tie_break_angle) || !(std::abs(m.tie_break_angle) < Scalar(0.7853981633974483)))
     return "tie_break_angle";
+  if (!(m.responsibility > 0 && m.responsibility <= 1)) return "responsibility";
   return nullptr;
 }
 
@@ -167,8 +178,9 @@ bool neighbourRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self,
   if (dist2 > m.horizon * m.horizon) return false;
   const Scalar h = dist2 - m.min_separation * m.min_separation;
   const Scalar hdot = Scalar(2) * p.dot(v);
-  b = Scalar(2) * v.squaredNorm() - Scalar(2) * p.dot(other.acceleration) + (m.alpha[0] + m.alpha[1]) * hdot +
-      m.alpha[0] * m.alpha[1] * h;
+  b = Scalar(2) * v.squaredNorm() + (m.alpha[0] + m.alpha[1]) * hdot + m.alpha[0] * m.alpha[1] * h;
+  if (m.responsibility != 1) b *= m.responsibility;
+  b -= Scalar(2) * p.dot(other.acceleration);
   a = -(Scalar(2) * p);
   if (m.tie_break_angle != 0) {
     const Scalar c = std::cos(m.tie_break_angle), s = std::sin(m.tie_break_angle);
