@@ -303,11 +303,11 @@ int runMain(int argc, char** argv) {
     const char* clearance = s.scene.empty() ? "" : ",clearance";
     if (!quiet && format == TraceFormat::npy)
       std::cout << "wrote " << out.string() << "/{errors,disturbance,states}.npy, {summary,phases"
-                << (separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "") << clearance
+                << (separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "") << (s.has_safety_filter ? ",safety" : "") << clearance
                 << "}.csv, scenario.yaml" << (view ? ", flight.html" : "") << "\n";
     else if (!quiet)
       std::cout << "wrote " << out.string() << "/{errors,disturbance,states,summary,phases" << (separation ? ",separation" : "")
-                << (s.has_downwash ? ",downwash" : "") << clearance << "}.csv, scenario.yaml"
+                << (s.has_downwash ? ",downwash" : "") << (s.has_safety_filter ? ",safety" : "") << clearance << "}.csv, scenario.yaml"
                 << (view ? ", flight.html" : "") << "\n";
     return diverged ? exit_diverged : exit_ok;
   } catch (const std::bad_alloc&) {

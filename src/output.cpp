@@ -138,6 +138,20 @@ std::string downwashCsv(const std::vector<UavRun>& runs) {
   return o;
 }
 
+std::string safetyCsv(const std::vector<UavRun>& runs) {
+  std::string o = "controller,uav,active_time,max_correction,infeasible_steps\n";
+  for (const auto& r : runs) {
+    o += runPrefix(r);
+    appendNumber(o, r.metrics.safety_active_time);
+    o += ',';
+    appendNumber(o, r.metrics.safety_max_correction);
+    o += ',';
+    o += std::to_string(r.metrics.safety_infeasible_steps);
+    o += '\n';
+  }
+  return o;
+}
+
 std::vector<std::pair<std::string, std::string>> traceCsvs(const std::vector<UavRun>& runs) {
   return {{"errors.csv", errorsCsv(runs)}, {"disturbance.csv", disturbanceCsv(runs)}, {"states.csv", statesCsv(runs)}};
 }
@@ -289,7 +303,7 @@ const std::vector<std::string>& outputFileNames() {
   static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",    "summary.csv",
                                                  "phases.csv",  "scenario.yaml",   "separation.csv", "errors.npy",
                                                  "disturbance.npy", "states.npy", "downwash.csv", "clearance.csv",
-                                                 "flight.html"};
+                                                 "flight.html", "safety.csv"};
   return names;
 }
 
@@ -754,6 +768,7 @@ void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>
     out.close();
   }
   if (s.has_downwash) set.write("downwash.csv", downwashCsv(runs));
+  if (s.has_safety_filter) set.write("safety.csv", safetyCsv(runs));
   if (!s.scene.empty()) {  // streamed as separation.csv is (1000 UAVs x 10,000 boxes give 388 MB)
     File out(set.staging() / "clearance.csv", "wb");
     clearanceCsv(s, runs, [&out](const std::string& part) { put(out.f, part, out.path); });

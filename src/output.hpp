@@ -115,7 +115,7 @@ void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std
 
 /// The files of the set that follow from the runs' metrics: summary.csv, phases.csv,
 /// scenario.yaml, separation.csv when `separation`, downwash.csv with plant.downwash,
-/// clearance.csv when the scene has boxes (a new one: add it here).
+/// safety.csv with safety.filter, clearance.csv when the scene has boxes (a new one: add it here).
 void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs, bool separation = false);
 
 /// The phases.csv text: per controller, UAV and phase (Scenario::phases()), its times and the
@@ -161,6 +161,11 @@ long long npyTraceBytes(const std::vector<std::string>& controllers, long long r
 /// The downwash.csv text (written with plant.downwash): per controller and UAV, the time [s]
 /// it spent inside another UAV's wake and the peak force [N] the wakes gave it.
 std::string downwashCsv(const std::vector<UavRun>& runs);
+
+/// The safety.csv text (written with safety.filter): per controller and UAV, the time [s] the
+/// filter changed the command (steps times dt), the largest correction |U - U_law| [m/s^2] and
+/// the steps with no command satisfying every constraint (the least-violating one flown).
+std::string safetyCsv(const std::vector<UavRun>& runs);
 
 /// The summary.csv text (also used by the batch runner and the golden tests).
 std::string summaryCsv(const std::vector<UavRun>& runs);

@@ -95,6 +95,9 @@ struct Metrics {
   long rotor_saturated_steps = 0;     ///< steps where a rotor saturated (plant.rotors)
   double wake_time = 0;        ///< [s] plant.downwash: time spent inside another UAV's wake (downwash.csv)
   double wake_peak_force = 0;  ///< [N] plant.downwash: the largest force the wakes gave it (downwash.csv)
+  double safety_active_time = 0;       ///< [s] safety.filter: steps whose command it changed, times dt (safety.csv)
+  double safety_max_correction = 0;    ///< [m/s^2] safety.filter: the largest |U - U_law| (safety.csv)
+  long safety_infeasible_steps = 0;    ///< safety.filter: steps with no command satisfying every row (safety.csv)
 };
 
 struct UavRun {

@@ -2,6 +2,7 @@
 // missing required keys, types, ranges, list lengths) and reported as
 // FILE:LINE:COLUMN: error: KEY: WHAT.
 #include "scenario.hpp"
+#include "scenario_safety.hpp"
 #include "series_file.hpp"
 #include "text.hpp"
 #include "yaml_reader.hpp"
@@ -945,7 +946,8 @@ void validateLoaded(const Reader& r, const YAML::Node& root, const Scenario& s) 
 // starts clear of every box.
 void readClearanceChecks(const Reader& r, const YAML::Node& root, const Scenario& s) {
   if (s.scene.empty()) {
-    if (const YAML::Node v = root["vehicle"]; v && v["radius"])
+    const bool filter = root["safety"] && root["safety"]["filter"];  // its spheres are vehicle.radius too
+    if (const YAML::Node v = root["vehicle"]; v && v["radius"] && !filter)
       r.fail(v["radius"], "vehicle.radius: has no effect without scene.boxes (the clearance to them)");
     if (const YAML::Node safety = root["safety"]; safety && safety["min_clearance"])
       r.fail(safety["min_clearance"], "safety.min_clearance: has no effect without scene.boxes");
@@ -1073,7 +1075,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   if (const YAML::Node sched = f["schedule"]) s.schedule = readSchedule(r, sched, s, warnings);
 
   if (const YAML::Node safety = root["safety"]) {
-    r.checkMap(safety, "safety", {"min_separation", "min_clearance"});
+    r.checkMap(safety, "safety", {"min_separation", "min_clearance", "filter"});
     s.safety_min_separation = r.number(safety, "safety", "min_separation", 0.0, rules::positive);
     s.safety_min_clearance = r.number(safety, "safety", "min_clearance", 0.0, rules::positive);
   }
@@ -1099,6 +1101,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
     }
   }
   readClearanceChecks(r, root, s);
+  if (const YAML::Node safety = root["safety"]; safety && safety["filter"]) readSafetyFilter(r, safety["filter"], s, warnings);
 
   if (const YAML::Node wind = root["wind"]) {
     if (!wind.IsSequence()) r.fail(wind, "wind: expected a list of components");
@@ -1305,7 +1308,7 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "vehicle:\n  mass: " << num(s.vehicle.mass) << "\n  gravity: " << num(s.vehicle.gravity)
     << "\n  inertia: " << v3(s.vehicle.inertia) << "\n  arm_length: " << num(s.vehicle.arm_length) << "\n";
   if (s.vehicle.hasTiltLimit()) o << "  max_tilt: " << num(s.vehicle.max_tilt) << "\n";
-  if (!s.scene.empty()) o << "  radius: " << num(s.vehicleRadius()) << "\n";  // what the clearance is of
+  if (!s.scene.empty() || s.has_safety_filter) o << "  radius: " << num(s.vehicleRadius()) << "\n";  // what the clearance (and the filter) is of
   o << "plant:\n  attitude_coupling: "
     << (s.plant.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual") << "\n";
   if (s.plant.limit_thrust)
@@ -1373,9 +1376,10 @@ std::string scenarioToYaml(const Scenario& s) {
       for (const auto& d : e.change.offsets) o << "        - " << v3(d) << "\n";
     }
   }
-  if (s.safety_min_separation > 0 || s.safety_min_clearance > 0) o << "safety:\n";
+  if (s.safety_min_separation > 0 || s.safety_min_clearance > 0 || s.has_safety_filter) o << "safety:\n";
   if (s.safety_min_separation > 0) o << "  min_separation: " << num(s.safety_min_separation) << "\n";
   if (s.safety_min_clearance > 0) o << "  min_clearance: " << num(s.safety_min_clearance) << "\n";
+  echoSafetyFilter(o, s);
   if (!s.scene.empty() || s.scene_solid) {
     o << "scene:\n";
     if (s.scene_solid) o << "  solid: true\n";

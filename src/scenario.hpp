@@ -96,6 +96,8 @@ struct Scenario {
   DownwashParams<double> downwash;             ///< used when has_downwash (include/formation/downwash.hpp)
   double safety_min_separation = 0;            ///< safety.min_separation [m]; 0: no check
   double safety_min_clearance = 0;             ///< safety.min_clearance [m]; 0: no check
+  bool has_safety_filter = false;              ///< safety.filter: every controller's command is filtered
+  SafetyModel<double> safety_filter;           ///< used when has_safety_filter (vehicle_radius: vehicleRadius())
   std::vector<SceneBox> scene;                 ///< scene.boxes
   bool scene_solid = false;                    ///< scene.solid: touching a box is a crash
   /// vehicle.radius [m] as given; < 0: not given (vehicleRadius() derives it).
@@ -124,6 +126,9 @@ struct Scenario {
   int duration_line = 1, duration_column = 1;  ///< where `duration` is in the file (for budget messages)
 
   std::size_t uavCount() const { return offsets.size(); }
+  /// The UAVs of a controller fly together, step by step (plant.downwash: each other's wakes;
+  /// safety.filter: each other's states), one job per controller.
+  bool flownTogether() const { return has_downwash || has_safety_filter; }
   /// The radius of the sphere whose clearance to the boxes is measured [m]: vehicle.radius,
   /// default vehicle.arm_length + kDefaultRotorRadius (the rotor discs' reach).
   double vehicleRadius() const { return vehicle_radius >= 0 ? vehicle_radius : vehicle.arm_length + kDefaultRotorRadius; }
@@ -210,6 +215,8 @@ template <class C> UavModel<C> uavModelFor(const Scenario& s) {
   model.ground = s.ground;
   model.sensors = s.sensors;
   model.air = Wind<double>{s.wind}.airPart();
+  model.has_safety = s.has_safety_filter;
+  model.safety = s.safety_filter;
   deriveDefaults(model);  // the robust RBF's and the observer's "derive" values
   return model;
 }

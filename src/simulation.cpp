@@ -58,6 +58,40 @@ struct WakeWind {
   V3 operator()(double t) const { return on ? V3(wind(t) + wake) : V3(wind(t)); }
 };
 
+// What the safety filter (safety.filter) of each UAV flown together avoids: the other UAVs still
+// flying, exact (their true states at the step's start, zero acceleration assumed), those within
+// the filter's horizon, and the scene's boxes. Sized once; scene() allocates nothing.
+class SafetyNeighbours {
+ public:
+  explicit SafetyNeighbours(const Scenario& s) : on_(s.has_safety_filter), horizon_(s.safety_filter.horizon) {
+    if (!on_) return;
+    others_.resize(s.uavCount());
+    for (const SceneBox& b : s.scene) boxes_.push_back(AxisBox<double>{b.min, b.max});
+  }
+  template <class Data>
+  SafetyScene<double> scene(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i) {
+    SafetyScene<double> sc;
+    if (!on_) return sc;
+    const V3& p = data[i].state.position;
+    int m = 0;
+    for (std::size_t j = 0; j < data.size(); ++j) {
+      if (j == i || !flying[j] || (data[j].state.position - p).squaredNorm() > horizon_ * horizon_) continue;
+      others_[m].position = data[j].state.position;
+      others_[m].velocity = data[j].state.velocity;
+      ++m;
+    }
+    sc.neighbours = ConstSpan<SafetyAgent<double>>(others_.data(), m);
+    sc.obstacles = ConstSpan<AxisBox<double>>(boxes_.data(), static_cast<int>(boxes_.size()));
+    return sc;
+  }
+
+ private:
+  bool on_;
+  double horizon_;
+  std::vector<SafetyAgent<double>> others_;
+  std::vector<AxisBox<double>> boxes_;
+};
+
 // Every UAV of one controller flown together under each other's downwash (plant.downwash): the
 // closed loop of `step`, written out with the calls of controller.hpp and vehicle.hpp (`step` is
 // their composition, bit for bit: tests/test_split.cpp), so that all UAVs advance one substep at
@@ -107,6 +141,7 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
   std::vector<long> wake_substeps(n, 0);
   std::vector<double> peak(n, 0.0);
   DownwashField<double> field(n);
+  SafetyNeighbours safety(s);  // safety.filter: what each UAV avoids
   const long steps = s.steps(), stride = s.outputStride();
   for (long k = 0; k < steps; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) break;
@@ -126,7 +161,7 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
       StepReport& rep = report[i];
       rep = StepReport{};
       measured[i] = &measure(vm[i], vd);
-      const AttitudeSetpoint<double> sp = positionControl(cm, cd, *measured[i], ref[i], t);
+      const AttitudeSetpoint<double> sp = positionControl(cm, cd, *measured[i], ref[i], t, safety.scene(data, flying, i));
       rep.control = sp.control;
       rep.converter = sp.converter;
       rep.tilt_limited = sp.tilt_limited;
@@ -137,13 +172,13 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
     for (int sub = 0; sub < substeps; ++sub) {
       const double tk = t + h * static_cast<double>(sub);
       // The field at the substep's start, from every UAV's state and realised thrust.
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = 0; i < n && s.has_downwash; ++i) {
         field.position[i] = data[i].state.position;
         field.euler[i] = data[i].state.euler;
         field.thrust[i] = data[i].input.thrust;
         field.active[i] = flying[i];
       }
-      field.compute(s.downwash);
+      if (s.has_downwash) field.compute(s.downwash);  // else no wake: the force stays zero
       // Every UAV's attitude loop and vehicle over the substep, under the wake's force held.
       for (std::size_t i = 0; i < n; ++i) {
         if (!flying[i]) continue;
@@ -190,13 +225,19 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
     runs[i] = rec[i].finish();
     runs[i].metrics.wake_time = static_cast<double>(wake_substeps[i]) * h;
     runs[i].metrics.wake_peak_force = peak[i];
+    if (s.has_safety_filter) {
+      const SafetyData<double>& sd = controllerData(data[i]).safety;
+      runs[i].metrics.safety_active_time = static_cast<double>(sd.active_calls) * s.dt;
+      runs[i].metrics.safety_max_correction = sd.max_correction;
+      runs[i].metrics.safety_infeasible_steps = sd.infeasible_calls;
+    }
   }
 }
 
 }  // namespace
 
 namespace {
-// Every UAV of `controller` flown together (plant.downwash); see flyTogether.
+// Every UAV of `controller` flown together (plant.downwash, safety.filter); see flyTogether.
 void dispatchTogether(const Scenario& s, const std::string& controller, const std::vector<char>& keep,
                       const std::vector<SampleSink*>& sinks, UavRun* runs, const std::atomic<bool>* stop = nullptr) {
   const bool known = visitController<double>(controller.c_str(), [&](auto tag) {
@@ -218,7 +259,7 @@ UavRun dispatch(const Scenario& s, const std::string& controller, std::size_t ua
 namespace {
 // One UAV's run: alone, or with plant.downwash flown with the others (whose runs are dropped).
 UavRun runOne(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces, SampleSink* sink) {
-  if (!s.has_downwash) return dispatch(s, controller, uav, keep_traces, sink);
+  if (!s.flownTogether()) return dispatch(s, controller, uav, keep_traces, sink);
   if (uav >= s.uavCount()) throw std::invalid_argument("runUav: no UAV " + std::to_string(uav + 1));
   std::vector<char> keep(s.uavCount(), 0);
   std::vector<SampleSink*> sinks(s.uavCount(), nullptr);
@@ -301,7 +342,7 @@ template <class Job> void runJobs(std::size_t n_jobs, const RunOptions& options,
 std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options) {
   const std::size_t n_uav = s.uavCount();
   std::vector<UavRun> results(s.controllers.size() * n_uav);
-  if (s.has_downwash) {  // one job per controller: its UAVs fly together
+  if (s.flownTogether()) {  // one job per controller: its UAVs fly together
     runJobs(s.controllers.size(), options, [&](std::size_t c) { runTogether(s, options, c, &results[c * n_uav]); });
   } else {  // one job per controller and UAV
     runJobs(results.size(), options, [&](std::size_t j) {

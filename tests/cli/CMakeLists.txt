@@ -54,6 +54,7 @@ cli_test(echo_names echo_names)
 cli_test(metrics_finite metrics_finite ${CLI_DIR}/metrics_far_start.yaml)
 cli_test(separation_budget separation_budget)
 cli_test(downwash downwash ${CLI_DIR}/physical/downwash_stack.yaml)
+cli_test(safety_filter safety ${CLI_DIR}/safety/head_on_pair.yaml)
 cli_test(staging_namespaces staging_namespaces ${CLI_DIR}/scenarios/harmonic_sine.yaml)
 cli_test(write_errors write_errors)
 

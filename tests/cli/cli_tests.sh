@@ -54,6 +54,7 @@ declare -A HEADER=(
   [separation.csv]="controller,uav_a,uav_b,t,distance"
   [downwash.csv]="controller,uav,time_in_wake,peak_force"
   [clearance.csv]="controller,uav,box,min_clearance,t_min"
+  [safety.csv]="controller,uav,active_time,max_correction,infeasible_steps"
 )
 OUTPUTS="errors.csv disturbance.csv states.csv summary.csv phases.csv scenario.yaml"
 TRACES="errors.csv disturbance.csv states.csv"
@@ -585,7 +586,7 @@ case_warn() {
   run "$file" --out "$WORK/out" --quiet
   expect_status "${status:-0}"
   expect_one_stderr_line "$file:$place: warning: " "$text"
-  expect_outputs "$WORK/out"
+  expect_outputs "$WORK/out" "$(header_value "$file" outputs)"  # '# outputs: FILE': one its keys add
 }
 
 # A scenario of tests/cli/diverge/ that diverges: exit 3; the traces are written up to the
@@ -1009,6 +1010,50 @@ case_downwash() {
   expect_outputs "$WORK/off"
 }
 
+# safety.filter (docs/safety.md): safety.csv beside the six files, one row per controller and
+# UAV in summary.csv's order, active_time within the run, corrections >= 0, whole infeasible
+# counts; every UAV kept at least the filter's min_separation from the others (summary.csv's
+# last column, at the output samples); every file the same on 1 and 2 threads and when the
+# echoed scenario.yaml is run. With `--set safety.filter.type=none` no safety.csv, and the same
+# pair comes closer than two vehicle radii (they collide).
+case_safety() {
+  local file=$1 n f problems d
+  for n in 1 2; do
+    run "$file" --out "$WORK/threads_$n" --quiet --threads $n
+    expect_status 0
+    expect_empty_stderr
+  done
+  expect_outputs "$WORK/threads_1" safety.csv
+  [[ -f $WORK/threads_1/safety.csv ]] || return
+  for f in $OUTPUTS safety.csv; do
+    cmp -s "$WORK/threads_1/$f" "$WORK/threads_2/$f" || fail "$f differs between --threads 1 and --threads 2"
+  done
+  run "$WORK/threads_1/scenario.yaml" --out "$WORK/echo" --quiet
+  expect_status 0
+  for f in $OUTPUTS safety.csv; do
+    cmp -s "$WORK/threads_1/$f" "$WORK/echo/$f" || fail "$f differs when the echoed scenario.yaml is run"
+  done
+  grep -q '^  filter:$' "$WORK/threads_1/scenario.yaml" || fail "the echo has no safety.filter"
+  [[ $(tail -n +2 "$WORK/threads_1/safety.csv" | cut -d, -f1,2) == $(tail -n +2 "$WORK/threads_1/summary.csv" | cut -d, -f1,2) ]] ||
+    fail "safety.csv's rows are not summary.csv's controllers and UAVs"
+  problems=$(awk -F, -v T="$(yaml_value "$WORK/threads_1/scenario.yaml" duration)" '
+    NR == 1 { next }
+    NF != 5 { print "line " NR ": " NF " cells"; next }
+    !($3 > 0 && $3 <= T) { print "line " NR ": active_time " $3 " not in (0, " T "]" }
+    !($4 > 0) { print "line " NR ": max_correction " $4 " <= 0" }
+    $5 !~ /^[0-9]+$/ { print "line " NR ": infeasible_steps " $5 " is not a count" }' "$WORK/threads_1/safety.csv")
+  [[ -z $problems ]] || fail "safety.csv: $problems"
+  d=$(sed -n 's/^    min_separation: //p' "$WORK/threads_1/scenario.yaml")
+  problems=$(awk -F, -v d="$d" 'NR > 1 && !($8 >= d) { print $1 " UAV " $2 ": " $8 " m" }' "$WORK/threads_1/summary.csv")
+  [[ -z $problems ]] || fail "closer than safety.filter.min_separation ($d m) with the filter: $problems"
+  run "$file" --out "$WORK/off" --quiet --set safety.filter.type=none
+  expect_status 0
+  expect_outputs "$WORK/off"
+  d=$(sed -n 's/^  radius: //p' "$WORK/threads_1/scenario.yaml")
+  problems=$(awk -F, -v d="$d" 'NR > 1 && $8 >= 2 * d { print $1 " UAV " $2 ": " $8 " m" }' "$WORK/off/summary.csv")
+  [[ -z $problems ]] || fail "without the filter the pair kept apart (2 * vehicle.radius = $(awk -v d="$d" 'BEGIN { print 2 * d }') m): $problems"
+}
+
 # compare_summary itself: what it must accept and what it must reject.
 case_compare() {
   local g=$WORK/golden.csv
@@ -1095,7 +1140,7 @@ case_write_errors() {
 case "$CASE" in
   bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
     kill_at_rename | bad_out | budget | streaming | golden | compare | separation | npy | npy_diverge | echo_names | \
-    metrics_finite | separation_budget | downwash | clearance | staging_namespaces | write_errors | set | notes)
+    metrics_finite | separation_budget | downwash | safety | clearance | staging_namespaces | write_errors | set | notes)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
