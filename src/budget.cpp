@@ -141,6 +141,7 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
         Scenario p = s;
         p.controllers = {c};
         p.has_downwash = false;  // alone: with the downwash the pilot would fly every UAV of the formation
+        p.has_safety_filter = false;  // likewise with the filter (its corrections are not in the pilot)
         p.duration = static_cast<double>(pilot * stride) * s.dt;
         const UavRun run = runUav(p, c, i, sink);
         positions.push_back(run.positions);
@@ -206,11 +207,19 @@ long double pairWork(const Scenario& s) {
          static_cast<long double>(s.plant.attitude_substeps) * (n * (n - 1) / 2) * kPairSubstepSteps;
 }
 
+long double safetyWork(const Scenario& s) {
+  if (!s.has_safety_filter) return 0;
+  const long double n = static_cast<long double>(s.uavCount());
+  const long double looked_at = n - 1 + static_cast<long double>(s.scene.size());
+  return static_cast<long double>(s.controllers.size()) * static_cast<long double>(s.steps()) * n *
+         (kSafetyStepSteps + looked_at * kSafetyNeighbourSteps);
+}
+
 long double scenarioWork(const Scenario& s) {
   long double work = 0;
   const long double per_controller = static_cast<long double>(s.steps()) * static_cast<long double>(s.uavCount());
   for (const auto& c : s.controllers) work += per_controller * (c == "mpc" ? mpcStepWeight(s.mpc) : 1.0L);
-  return work + boxWork(s) + pairWork(s);
+  return work + boxWork(s) + pairWork(s) + safetyWork(s);
 }
 
 std::string workParts(const Scenario& s, const ResourceEstimate& e) {
@@ -231,6 +240,11 @@ std::string workParts(const Scenario& s, const ResourceEstimate& e) {
     std::snprintf(b, sizeof b, "%.3Lg for plant.downwash: %.3Lg pairs of UAVs evaluated at every substep (attitude_substeps %d)",
                   e.pair_work, static_cast<long double>(s.uavCount()) * static_cast<long double>(s.uavCount() - 1) / 2,
                   s.plant.attitude_substeps);
+    add(b);
+  }
+  if (e.safety_work > 0) {
+    std::snprintf(b, sizeof b, "%.3Lg for safety.filter: a QP at every step of every UAV, flown in lockstep with the %zu others and %zu boxes",
+                  e.safety_work, s.uavCount() - 1, s.scene.size());
     add(b);
   }
   return parts;
@@ -255,6 +269,7 @@ ResourceEstimate estimateResources(const Scenario& s, TraceFormat format, bool s
   if (std::find(s.controllers.begin(), s.controllers.end(), "mpc") != s.controllers.end()) e.mpc_weight = mpcStepWeight(s.mpc);
   e.box_work = boxWork(s);
   e.pair_work = pairWork(s);
+  e.safety_work = safetyWork(s);
   e.samples = e.runs * ((steps + stride - 1) / stride);
   e.trace_memory = e.samples * static_cast<long long>(sizeof(Sample));
   e.separation = separation;
@@ -270,6 +285,13 @@ ResourceEstimate estimateResources(const Scenario& s, TraceFormat format, bool s
     std::size_t name = 1;
     for (const auto& c : s.controllers) name = std::max(name, c.size());
     e.output_bytes += 40 + e.runs * static_cast<long long>(name + 8 + 2 * 25);
+  }
+  // safety.csv (safety.filter): one row per run, "controller,uav,", two numbers of at most 24
+  // characters and a count of at most 19 digits, after its 59-character header.
+  if (s.has_safety_filter) {
+    std::size_t name = 1;
+    for (const auto& c : s.controllers) name = std::max(name, c.size());
+    e.output_bytes += 59 + e.runs * static_cast<long long>(name + 8 + 2 * 25 + 20);
   }
   e.clearance_bytes = clearanceCsvBytes(s);  // at most; 0 without scene.boxes
   e.output_bytes += e.clearance_bytes;
@@ -336,6 +358,7 @@ void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBud
     if (e.mpc_weight > 1) advice += "lower gains.mpc.horizon or max_iterations, ";
     if (e.box_work > 0) advice += "use fewer scene.boxes or attitude_substeps, ";
     if (e.pair_work > 0) advice += "fly fewer UAVs with plant.downwash, ";
+    if (e.safety_work > 0) advice += "fly fewer UAVs with safety.filter, ";
     std::snprintf(what, sizeof what,
                   "duration: the run takes %lld steps (%lld runs x %lld), about %.3Lg weighted (%s), above the budget of "
                   "%lld steps (--max-steps); %sor raise it with --max-steps N",

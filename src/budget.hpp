@@ -31,11 +31,12 @@ struct ResourceEstimate {
   TraceFormat format = TraceFormat::csv;  ///< of the trace files counted in output_bytes
   /// Position-loop steps weighted by their worst-case cost (the budget --max-steps counts these):
   /// 1 per step, an mpc step mpcStepWeight(gains.mpc) (its QP's iteration cap x horizon^3),
-  /// plus box_work and pair_work.
+  /// plus box_work, pair_work and safety_work.
   long double work = 0;
   long double mpc_weight = 1;   ///< mpcStepWeight of the scenario's mpc (when it runs mpc)
   long double box_work = 0;     ///< scene.boxes: boxWork(s), in steps (part of work)
   long double pair_work = 0;    ///< plant.downwash: pairWork(s), in steps (part of work)
+  long double safety_work = 0;  ///< safety.filter: safetyWork(s), in steps (part of work)
   bool separation = false;      ///< separation.csv counted in output_bytes
   long long separation_bytes = 0;  ///< its estimate (part of output_bytes)
 };
@@ -69,6 +70,18 @@ constexpr long double kBoxSubstepSteps = 0.01L;
 /// substep (the wake of each on the other: downwash.hpp's DownwashField): 11 ns (100 UAVs) to
 /// 14 ns (1000 UAVs) against 0.32 us, rounded up.
 constexpr long double kPairSubstepSteps = 0.05L;
+
+/// What the safety filter (safety.filter) costs, in position-loop steps, at each step of each
+/// UAV: its QP (bench/bench_safety_filter.cpp: 0.06 us with no row to 0.9 us with 32 feasible
+/// rows, against 0.32 us for a step; up to 32 rows are kept), rounded up; and each other UAV
+/// of the controller (a distance against the horizon, in the lockstep flight) and each box
+/// (its closest point) looked at per step, as a box's substep.
+constexpr long double kSafetyStepSteps = 3.0L;
+constexpr long double kSafetyNeighbourSteps = 0.01L;
+
+/// The safety filter's work of one run of `s` in steps: controllers x steps x UAVs x
+/// (kSafetyStepSteps + (UAVs - 1 + boxes) x kSafetyNeighbourSteps) (0 without safety.filter).
+long double safetyWork(const Scenario& s);
 
 /// The boxes' work of one run of `s` in steps: controllers x UAVs x steps x attitude_substeps x
 /// boxes x kBoxSubstepSteps (0 without scene.boxes).

@@ -1015,7 +1015,7 @@ case_downwash() {
 # counts; every UAV kept at least the filter's min_separation from the others (summary.csv's
 # last column, at the output samples); every file the same on 1 and 2 threads and when the
 # echoed scenario.yaml is run. With `--set safety.filter.type=none` no safety.csv, and the same
-# pair comes closer than two vehicle radii (they collide).
+# pair comes closer than two vehicle radii (they collide). The step budget counts the filter.
 case_safety() {
   local file=$1 n f problems d
   for n in 1 2; do
@@ -1052,6 +1052,13 @@ case_safety() {
   d=$(sed -n 's/^  radius: //p' "$WORK/threads_1/scenario.yaml")
   problems=$(awk -F, -v d="$d" 'NR > 1 && $8 >= 2 * d { print $1 " UAV " $2 ": " $8 " m" }' "$WORK/off/summary.csv")
   [[ -z $problems ]] || fail "without the filter the pair kept apart (2 * vehicle.radius = $(awk -v d="$d" 'BEGIN { print 2 * d }') m): $problems"
+  # The step budget counts the filter's QPs: 4000 steps, about 1.6e4 weighted with it.
+  run "$file" --out "$WORK/budget" --max-steps 10000
+  expect_status 2
+  expect_one_stderr_line "$file:$(grep -n "^duration:" "$file" | cut -d: -f1):11: error: " "for safety.filter: a QP at every step of every UAV"
+  grep -q "fly fewer UAVs with safety.filter" "$ERR" || fail "the budget message gives no advice for the filter: $(cat "$ERR")"
+  run "$file" --out "$WORK/budget" --max-steps 10000 --quiet --set safety.filter.type=none
+  expect_status 0
 }
 
 # compare_summary itself: what it must accept and what it must reject.
