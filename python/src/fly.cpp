@@ -592,6 +592,9 @@ py::object fly(py::handle scenario, py::handle controller, const py::object& uav
   if (s->has_downwash)
     throw py::value_error("fly: with plant.downwash the UAVs of a controller fly together (each in the others' "
                           "wakes); fly flies one UAV alone: use formation.run, or set plant.downwash to false");
+  if (s->has_safety_filter)
+    throw py::value_error("fly: with safety.filter the UAVs of a controller fly together (each avoids the others); "
+                          "fly flies one UAV alone: use formation.run, or set safety.filter.type to none");
   // formation_sim's default budget (--max-steps, --max-output), on this run's steps and the
   // memory of its traces, before anything is made.
   const sim::ResourceBudget budget;

@@ -856,11 +856,12 @@ py::tuple metricsState(const sim::Metrics& m) {
   return py::make_tuple(m.rmse, m.rmse_settled, m.max_settled, m.dhat_rmse_settled, m.diverged_at, m.samples,
                         m.settled_samples, m.converter_singular_steps, m.thrust_limited_steps, m.solver_warning_steps,
                         m.divergence_reason, m.min_separation, phases, m.tilt_limited_steps, m.rotor_saturated_steps,
-                        m.wake_time, m.wake_peak_force);
+                        m.wake_time, m.wake_peak_force, m.safety_active_time, m.safety_max_correction,
+                        m.safety_infeasible_steps);
 }
 
 sim::Metrics metricsFromState(const py::tuple& t) {
-  if (t.size() != 17) throw py::value_error("formation.Result: a corrupt pickle");
+  if (t.size() != 20) throw py::value_error("formation.Result: a corrupt pickle");
   sim::Metrics m;
   m.rmse = t[0].cast<double>();
   m.rmse_settled = t[1].cast<double>();
@@ -890,6 +891,9 @@ sim::Metrics metricsFromState(const py::tuple& t) {
   m.rotor_saturated_steps = t[14].cast<long>();
   m.wake_time = t[15].cast<double>();
   m.wake_peak_force = t[16].cast<double>();
+  m.safety_active_time = t[17].cast<double>();
+  m.safety_max_correction = t[18].cast<double>();
+  m.safety_infeasible_steps = t[19].cast<long>();
   return m;
 }
 
@@ -959,6 +963,7 @@ struct PyResult {
     if (name == "separation.csv") return sim::separationCsv(scenario, *runs);
     if (name == "clearance.csv" && !scenario.scene.empty()) return sim::clearanceCsv(scenario, *runs);
     if (name == "downwash.csv" && scenario.has_downwash) return sim::downwashCsv(*runs);
+    if (name == "safety.csv" && scenario.has_safety_filter) return sim::safetyCsv(*runs);
     if (name == "scenario.yaml") return sim::scenarioToYaml(scenario);
     for (auto& [n, text] : sim::traceCsvs(*runs))
       if (n == name) return text;
@@ -978,6 +983,11 @@ struct PyResult {
     d["converter_singular_steps"] = m.converter_singular_steps;
     d["thrust_limited_steps"] = m.thrust_limited_steps;
     d["solver_warning_steps"] = m.solver_warning_steps;
+    if (scenario.has_safety_filter) {  // safety.csv's numbers
+      d["safety_active_time"] = m.safety_active_time;
+      d["safety_max_correction"] = m.safety_max_correction;
+      d["safety_infeasible_steps"] = m.safety_infeasible_steps;
+    }
     return d;
   }
 
@@ -1076,6 +1086,7 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
     if (e.mpc_weight > 1) advice += "lower gains.mpc.horizon or max_iterations, ";
     if (e.box_work > 0) advice += "use fewer scene.boxes or attitude_substeps, ";
     if (e.pair_work > 0) advice += "fly fewer UAVs with plant.downwash, ";
+    if (e.safety_work > 0) advice += "fly fewer UAVs with safety.filter, ";
     throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), " + work + " " +
                           sim::workParts(res.scenario, e) + ", above the budget of " +
                           std::to_string(budget.max_steps) + " steps (" + advice + "or give a shorter duration)");
@@ -1333,7 +1344,7 @@ void bindProgram(py::module_& m) {
       .def("csv", &PyResult::csv, py::arg("name"),
            "The text of one output file as formation_sim writes it: errors.csv, disturbance.csv,\n"
            "states.csv, summary.csv, phases.csv, separation.csv, scenario.yaml, downwash.csv (with\n"
-           "plant.downwash), or clearance.csv (a scene with boxes).")
+           "plant.downwash), safety.csv (with safety.filter), or clearance.csv (a scene with boxes).")
       .def_property_readonly("phases", [](const PyResult& r) { return toDict(csvColumns(sim::phasesCsv(r.scenario, *r.runs))); },
                              "phases.csv as a dict: column -> numpy array (per controller, UAV and phase).")
       .def("write", [](const PyResult& r, const py::object& dir, bool separation) {
