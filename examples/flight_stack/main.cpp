@@ -9,6 +9,11 @@
 //                        heavier airframe than the controller knows, noisy 10 ms old sensors,
 //                        a 1-cosine force gust and a steady wind on the drag)
 //
+// Between the position law and the converter, positionControl runs the safety filter
+// (safety_filter.hpp): the command stays clear of 8 other vehicles (here hovering on a ring
+// outside the path; a stack gives what its neighbours last broadcast) and 6 columns of a
+// structure around the path, all within the filter's horizon at some point of the flight.
+//
 // It prints the tracking error of the true vehicle against the trajectory setpoint and exits
 // 1 when the error after settling is past the limits below (README.md says why those), 3 when
 // anything allocates on the heap after setup. The same source runs on a host and on a
@@ -23,6 +28,7 @@
 
 #include <formation/controller.hpp>
 #include <formation/robust_rbf.hpp>
+#include <formation/safety_filter.hpp>
 #include <formation/vehicle.hpp>
 
 #include "board.hpp"
@@ -175,6 +181,10 @@ ControllerModel<Controller> makeControllerModel() {
   // subscribes to the position estimate only); before the first attitude update, the attitude
   // given to makeControllerData.
   cm.position_attitude = AttitudeSource::attitude_loop;
+  // The safety filter, its defaults (0.6 m between centres, 0.2 m from a column, 8 m/s^2 per
+  // axis, a 3 m horizon) around the airframe's sphere of arm + rotor (0.27 m).
+  cm.has_safety = true;
+  cm.safety.vehicle_radius = Scalar(0.27);
   deriveDefaults(cm);  // w_att, the estimator's bandwidth, bound, leakage, boundary layer
   return cm;
 }
@@ -217,6 +227,27 @@ Wind<Scalar> makeGust() {
   Wind<Scalar> w;
   w.components.push_back(gust);
   return w;
+}
+
+// ---- what the safety filter keeps clear of ----------------------------------------------------
+// 8 vehicles hovering on a ring of 7 m radius (2 m outside the path), one every 45 degrees, at
+// the heights the path climbs through; a stack fills these from its neighbours' broadcasts.
+void neighbourRing(SafetyAgent<Scalar> (&out)[8]) {
+  for (int k = 0; k < 8; ++k) {
+    const Scalar a = Scalar(2 * M_PI) * Scalar(k) / 8;
+    out[k].position = V3(7 * std::cos(a), 7 * std::sin(a), Scalar(5.5) + Scalar(1.25) * Scalar(k));
+  }
+}
+
+// 6 columns of 0.6 m x 0.6 m, 20 m high, centred 8 m from the path's axis between the
+// neighbours (2.7 m from the path at their nearest).
+void columns(AxisBox<Scalar> (&out)[6]) {
+  for (int k = 0; k < 6; ++k) {
+    const Scalar a = Scalar(2 * M_PI) * (Scalar(k) + Scalar(0.5)) / 6;
+    const V3 c(8 * std::cos(a), 8 * std::sin(a), 10);
+    out[k].min = c - V3(Scalar(0.3), Scalar(0.3), 10);
+    out[k].max = c + V3(Scalar(0.3), Scalar(0.3), 10);
+  }
 }
 
 struct LogRecord {
@@ -283,6 +314,11 @@ int main(int argc, char** argv) {
   // The controller starts from the estimate at arming (its attitude stands for the attitude
   // loop's until the first attitude update).
   ControllerData<Controller> cd = makeControllerData(cm, seed, measure(vm, vd));
+  static SafetyAgent<Scalar> neighbours[8];
+  static AxisBox<Scalar> obstacles[6];
+  neighbourRing(neighbours);
+  columns(obstacles);
+  const SafetyScene<Scalar> scene{ConstSpan<SafetyAgent<Scalar>>(neighbours), ConstSpan<AxisBox<Scalar>>(obstacles)};
   static LogRecord flight_log[64];
   const int steps = static_cast<int>(kDuration / kPositionPeriod + Scalar(0.5));
   const int log_capacity = static_cast<int>(sizeof flight_log / sizeof flight_log[0]);
@@ -333,7 +369,8 @@ int main(int argc, char** argv) {
     // 2. The position update, 100 Hz (PX4: mc_pos_control's Run()): the trajectory setpoint in,
     //    an attitude and thrust setpoint out (PX4: vehicle_attitude_setpoint).
     std::uint32_t t0 = board::startTicks();
-    const AttitudeSetpoint<Scalar> sp = positionControl(cm, cd, estimate, setpoint, t);
+    //    The safety filter sits inside, between the law and the converter.
+    const AttitudeSetpoint<Scalar> sp = positionControl(cm, cd, estimate, setpoint, t, scene);
     timed(t_position, t0);
     tilt_limited += sp.tilt_limited;
     singular += sp.converter != ConverterStatus::ok;
@@ -383,7 +420,8 @@ int main(int argc, char** argv) {
   const double final_error = static_cast<double>((vd.state.position - trajectorySetpoint(kDuration).translation.position).norm());
   Line().str("flight_stack: position updates ").integer(t_position.calls).str(", attitude updates ").integer(t_attitude.calls)
       .str(", tilt-limited ").integer(tilt_limited).str(", rotor-saturated substeps ").integer(rotor_saturated)
-      .str(", singular ").integer(singular).print();
+      .str(", singular ").integer(singular).str(", safety-active ").integer(cd.safety.active_calls)
+      .str(", safety-infeasible ").integer(cd.safety.infeasible_calls).print();
   board::reportTiming(t_position, t_attitude, t_vehicle);
   const bool pass = finite && settled > 0 && rms <= kRmsLimit && max_e <= kMaxLimit;
   Line().str("flight_stack: result rms_error_m=").fixed(rms, 6).str(" max_error_m=").fixed(max_e, 6)
