@@ -11,6 +11,10 @@
 // least-violating rule: one dual run per halving, up to numeric_limits<Scalar>::digits of them).
 // BM_SafetyFilter<Scalar>/ROWS/1: the neighbours all around the vehicle, closing at up to 2 m/s:
 // mostly infeasible calls, the least-violating rule's cost.
+// BM_SwapRun/FILTER: a whole formation_sim run of config/missions/swap_six.yaml (six UAVs, 24 s,
+// 10 attitude substeps), one controller (bsmc), 1 thread, summaries only: with the safety filter
+// (FILTER 1: the six UAVs flown in lockstep, a QP per UAV and step) or without it (FILTER 0:
+// safety.filter type none, each UAV flown on its own).
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -18,6 +22,11 @@
 #include <random>
 
 #include <formation/safety_filter.hpp>
+
+#ifdef FORMATION_SOURCE_DIR_BENCH
+#include "scenario.hpp"
+#include "simulation.hpp"
+#endif
 
 using namespace formation;
 
@@ -67,5 +76,25 @@ template <class S> void BM_SafetyFilter(benchmark::State& state) {
 
 BENCHMARK_TEMPLATE(BM_SafetyFilter, double)->Args({0, 0})->Args({8, 0})->Args({32, 0})->Args({8, 1})->Args({32, 1});
 BENCHMARK_TEMPLATE(BM_SafetyFilter, float)->Args({0, 0})->Args({8, 0})->Args({32, 0})->Args({8, 1})->Args({32, 1});
+
+#ifdef FORMATION_SOURCE_DIR_BENCH
+namespace {
+void BM_SwapRun(benchmark::State& state) {
+  std::vector<sim::Warning> warnings;
+  sim::Scenario s = sim::loadScenario(FORMATION_SOURCE_DIR_BENCH "/config/missions/swap_six.yaml", warnings);
+  s.controllers = {"bsmc"};
+  s.has_safety_filter = state.range(0) != 0;
+  sim::RunOptions opt;
+  opt.threads = 1;
+  opt.keep_traces = false;
+  for (auto _ : state) {
+    auto runs = sim::runScenario(s, opt);
+    benchmark::DoNotOptimize(runs.data());
+  }
+  state.SetItemsProcessed(state.iterations() * s.steps() * static_cast<long>(s.uavCount()));
+}
+}  // namespace
+BENCHMARK(BM_SwapRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+#endif
 
 BENCHMARK_MAIN();
