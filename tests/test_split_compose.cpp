@@ -42,18 +42,20 @@ long compareWithStep(const UavModel<C>& model, const QuadrotorState<double>& x0,
       break;
     const StepReport a = step(model, data, ref, wind, t);
     const testing::CanonicalReport b = testing::canonicalStep(cm, vm, cd, vd, ref, wind, t);
-    const StepReport c = testing::stepBeforeSplit(model, before, ref, wind, t);
     INFO(C::name << " step " << k);
-    REQUIRE(sameBits(data.state, before.state));
-    REQUIRE(sameBits(data.input.thrust, before.input.thrust));
-    REQUIRE(sameBits(data.input.torque, before.input.torque));
-    REQUIRE(sameBits(data.position_output.D_hat, before.position_output.D_hat));
-    REQUIRE(a.finite == c.finite);
-    REQUIRE(a.thrust_limited == c.thrust_limited);
-    REQUIRE(a.tilt_limited == c.tilt_limited);
-    REQUIRE(a.rotor_saturated == c.rotor_saturated);
-    REQUIRE(a.ground_crash == c.ground_crash);
-    if (model.physical()) REQUIRE(sameBits(data.plant.disturbance, before.plant.disturbance));
+    if (!model.has_safety) {  // the step before the split predates the safety filter
+      const StepReport c = testing::stepBeforeSplit(model, before, ref, wind, t);
+      REQUIRE(sameBits(data.state, before.state));
+      REQUIRE(sameBits(data.input.thrust, before.input.thrust));
+      REQUIRE(sameBits(data.input.torque, before.input.torque));
+      REQUIRE(sameBits(data.position_output.D_hat, before.position_output.D_hat));
+      REQUIRE(a.finite == c.finite);
+      REQUIRE(a.thrust_limited == c.thrust_limited);
+      REQUIRE(a.tilt_limited == c.tilt_limited);
+      REQUIRE(a.rotor_saturated == c.rotor_saturated);
+      REQUIRE(a.ground_crash == c.ground_crash);
+      if (model.physical()) REQUIRE(sameBits(data.plant.disturbance, before.plant.disturbance));
+    }
     REQUIRE(sameBits(data.state, vd.state));
     REQUIRE(sameBits(data.input.thrust, vd.input.thrust));
     REQUIRE(sameBits(data.input.torque, vd.input.torque));
