@@ -13,7 +13,7 @@ def test_filter_keys_are_edited_and_validated():
     assert sc.safety.filter.min_separation == 0.6
     sc.safety.filter.min_separation = 0.7
     sc.safety.filter.alpha = [3.0, 5.0]
-    assert "    min_separation: 0.7\n" in sc.yaml and "    alpha: [3, 5]\n" in sc.yaml
+    assert "    min_separation: 0.7\n" in sc.yaml and "    alpha: [3.0, 5.0]\n" in sc.yaml
     with pytest.raises(formation.ScenarioError) as info:
         sc.safety.filter.min_separation = 0.3  # below 2 * vehicle.radius (0.27 m)
     assert info.value.key == "safety.filter.min_separation"
