@@ -114,13 +114,9 @@ const auto positive = [](double v) { return rules::isPositive(v); };
 const auto nonnegative = [](double v) { return rules::isNonnegative(v); };
 
 BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon"});
+  r.checkMap(n, path, fieldKeys<BsmcPositionGains<double>>());
   BsmcPositionGains<double> g;
-  g.lambda = r.number(n, path, "lambda", g.lambda, rules::positive);
-  g.gamma = r.number(n, path, "gamma", g.gamma, rules::positive);
-  g.c1 = r.number(n, path, "c1", g.c1, rules::positive);
-  g.c2 = r.number(n, path, "c2", g.c2, rules::positive);
-  g.epsilon = r.number(n, path, "epsilon", g.epsilon, rules::positive);
+  readFields(r, n, path, g);
   return g;
 }
 
@@ -133,14 +129,9 @@ double autoNumber(const Reader& r, const YAML::Node& n, const std::string& path,
 }
 
 AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"lambda", "gamma", "c1", "c2", "epsilon", "filter_frequency", "design", "bandwidth"});
+  r.checkMap(n, path, fieldKeys<AttitudeGains<double>>());
   AttitudeGains<double> g;
-  g.lambda = r.number(n, path, "lambda", g.lambda, rules::positive);
-  g.gamma = r.number(n, path, "gamma", g.gamma, rules::positive);
-  g.c1 = r.number(n, path, "c1", g.c1, rules::positive);
-  g.c2 = r.number(n, path, "c2", g.c2, rules::positive);
-  g.epsilon = r.number(n, path, "epsilon", g.epsilon, rules::positive);
-  g.filter_frequency = r.number(n, path, "filter_frequency", g.filter_frequency, rules::positive);
+  readFields(r, n, path, g);
   if (n["design"])
     g.design = r.choice(n["design"], path + ".design", {"paper", "robust"}) == "robust" ? AttitudeDesign::robust
                                                                                      : AttitudeDesign::paper;
@@ -168,20 +159,14 @@ Vec3<double> autoBound(const Reader& r, const YAML::Node& n, const std::string& 
 }
 
 RobustRbfParams<double> readRbfRobust(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"neurons", "b", "center_range", "bandwidth", "leakage", "dead_zone", "bound", "use_bound",
-                       "anti_windup", "initial_weights", "learning", "boundary_layer"});
+  r.checkMap(n, path, fieldKeys<RobustRbfParams<double>>());
   RobustRbfParams<double> p;
-  p.neurons = r.integer(n, path, "neurons", p.neurons, rules::rbf_neurons);
-  p.b = r.number(n, path, "b", p.b, rules::positive);
-  p.center_range = r.number(n, path, "center_range", p.center_range, rules::positive);
+  readFields(r, n, path, p);
   p.bandwidth = autoNumber(r, n, path, "bandwidth", p.bandwidth);
   if (n["leakage"] && !(n["leakage"].IsScalar() && n["leakage"].Scalar() == "auto"))
     p.leakage = r.number(n, path, "leakage", p.leakage, ">= 0 or 'auto'", nonnegative);
-  p.dead_zone = r.number(n, path, "dead_zone", p.dead_zone, rules::nonnegative);
   p.boundary_layer = autoNumber(r, n, path, "boundary_layer", p.boundary_layer);
   p.bound = autoBound(r, n, path, p.bound);
-  p.use_bound = r.boolean(n, path, "use_bound", p.use_bound);
-  p.anti_windup = r.boolean(n, path, "anti_windup", p.anti_windup);
   if (n["initial_weights"])
     p.initial_weights = r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
                             ? RbfInitialWeights::zero
@@ -195,24 +180,19 @@ RobustRbfParams<double> readRbfRobust(const Reader& r, const YAML::Node& n, cons
 }
 
 ObserverParams<double> readDob(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"bandwidth", "bound", "use_bound", "boundary_layer"});
+  r.checkMap(n, path, fieldKeys<ObserverParams<double>>());
   ObserverParams<double> p;
+  readFields(r, n, path, p);
   p.bandwidth = autoNumber(r, n, path, "bandwidth", p.bandwidth);
   p.boundary_layer = autoNumber(r, n, path, "boundary_layer", p.boundary_layer);
   p.bound = autoBound(r, n, path, p.bound);
-  p.use_bound = r.boolean(n, path, "use_bound", p.use_bound);
   return p;
 }
 
 RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights", "update"});
+  r.checkMap(n, path, fieldKeys<RbfParams<double>>());
   RbfParams<double> p;
-  p.neurons = r.integer(n, path, "neurons", p.neurons, rules::rbf_neurons);
-  p.a = r.number(n, path, "a", p.a, rules::positive);
-  p.b = r.number(n, path, "b", p.b, rules::positive);
-  p.eta = r.number(n, path, "eta", p.eta, rules::nonnegative);
-  p.beta = r.number(n, path, "beta", p.beta, rules::momentum);
-  p.center_range = r.number(n, path, "center_range", p.center_range, rules::positive);
+  readFields(r, n, path, p);
   if (n["initial_weights"])
     p.initial_weights = r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
                             ? RbfInitialWeights::zero
@@ -224,33 +204,23 @@ RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::strin
 }
 
 SmcPositionController<double>::Params readSmc(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"lambda", "k_p", "k_s", "epsilon"});
-  SmcPositionController<double>::Params p;
-  p.lambda = r.number(n, path, "lambda", p.lambda, rules::positive);
-  p.k_p = r.number(n, path, "k_p", p.k_p, rules::nonnegative);
-  p.k_s = r.number(n, path, "k_s", p.k_s, rules::nonnegative);
-  p.epsilon = r.number(n, path, "epsilon", p.epsilon, rules::positive);
+  using P = SmcPositionController<double>::Params;
+  r.checkMap(n, path, fieldKeys<P>());
+  P p;
+  readFields(r, n, path, p);
   return p;
 }
 
 MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight", "u_min",
-                       "u_max", "max_iterations", "tolerance", "warm_start"});
-  MpcPositionController<double>::Params p;
-  p.horizon = r.integer(n, path, "horizon", p.horizon, rules::mpc_horizon);
-  p.prediction_dt = r.number(n, path, "prediction_dt", p.prediction_dt, rules::positive);
-  p.q_position = r.number(n, path, "q_position", p.q_position, rules::nonnegative);
-  p.q_velocity = r.number(n, path, "q_velocity", p.q_velocity, rules::nonnegative);
-  p.r_input = r.number(n, path, "r_input", p.r_input, rules::positive);
-  p.terminal_weight = r.number(n, path, "terminal_weight", p.terminal_weight, rules::nonnegative);
+  using P = MpcPositionController<double>::Params;
+  r.checkMap(n, path, fieldKeys<P>());
+  P p;
+  readFields(r, n, path, p);
   if (n["u_min"]) p.u_min = r.vec3(n["u_min"], path + ".u_min");
   if (n["u_max"]) p.u_max = r.vec3(n["u_max"], path + ".u_max");
   for (int k = 0; k < 3; ++k)
     if (!(p.u_min[k] < p.u_max[k]))
       r.fail(n["u_max"] ? n["u_max"] : n["u_min"], path + ": u_min must be below u_max on every axis");
-  p.max_iterations = r.integer(n, path, "max_iterations", p.max_iterations, rules::mpc_max_iterations);
-  p.tolerance = r.number(n, path, "tolerance", p.tolerance, rules::positive);
-  p.warm_start = r.boolean(n, path, "warm_start", p.warm_start);
   return p;
 }
 
@@ -452,7 +422,7 @@ WindComponent<double> readDryden(const Reader& r, const YAML::Node& n, const std
   if (n["kind"] && r.choice(n["kind"], path + ".kind", {"force", "velocity", "acceleration"}) != "velocity")
     r.fail(n["kind"], path + ".kind: a dryden component is always an air velocity (kind: velocity)");
   auto& d = w.dryden;
-  d.airspeed = r.requiredNumber(n, path, "airspeed", rules::positive);
+  readNamedField(r, n, path, d, "airspeed");
   if (n["intensity"]) {
     if (n["sigma"]) r.fail(n["sigma"], path + ": give either intensity (with altitude) or sigma and length_scale");
     if (n["length_scale"])
@@ -465,11 +435,9 @@ WindComponent<double> readDryden(const Reader& r, const YAML::Node& n, const std
   } else {
     if (!n["sigma"]) r.fail(n, "missing required key '" + path + ".intensity' (or '" + path + ".sigma' and '" + path + ".length_scale')");
     if (n["altitude"]) r.fail(n["altitude"], path + ".altitude: only used with intensity");
-    d.sigma = r.vec3(n["sigma"], path + ".sigma");
-    if (!(d.sigma.minCoeff() >= 0)) r.fail(n["sigma"], path + ".sigma: expected 3 numbers >= 0 (m/s)");
-    d.length_scale = r.vec3(r.required(n, path, "length_scale"), path + ".length_scale");
-    if (!(d.length_scale.minCoeff() > 0))
-      r.fail(n["length_scale"], path + ".length_scale: expected 3 numbers > 0 (m)");
+    readNamedField(r, n, path, d, "sigma");
+    r.required(n, path, "length_scale");
+    readNamedField(r, n, path, d, "length_scale");
   }
   return w;
 }
@@ -716,15 +684,16 @@ std::vector<ScheduleEntry> readSchedule(const Reader& r, const YAML::Node& n, co
 }
 
 RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::string& path, double arm_length) {
-  r.checkMap(n, path, {"configuration", "thrust_coefficient", "torque_coefficient", "max_speed", "max_thrust",
-                       "time_constant"});
+  std::vector<std::string> keys = fieldKeys<RotorParams<double>>();
+  keys.insert(std::find(keys.begin(), keys.end(), "max_thrust"), "max_speed");  // or max_thrust: k_f max_speed^2
+  r.checkMap(n, path, keys);
   RotorParams<double> p;
   p.arm_length = arm_length;
   p.configuration = r.choice(r.required(n, path, "configuration"), path + ".configuration", {"x", "plus"}) == "x"
                         ? RotorConfiguration::x
                         : RotorConfiguration::plus;
-  p.thrust_coefficient = r.requiredNumber(n, path, "thrust_coefficient", rules::positive);
-  p.torque_coefficient = r.requiredNumber(n, path, "torque_coefficient", rules::positive);
+  readNamedField(r, n, path, p, "thrust_coefficient");
+  readNamedField(r, n, path, p, "torque_coefficient");
   if (n["max_speed"] && n["max_thrust"])
     r.fail(n["max_thrust"], path + ": give max_speed or max_thrust, not both");
   if (n["max_speed"]) {
@@ -740,29 +709,15 @@ RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::
   } else {
     r.fail(n, "missing required key '" + path + ".max_speed' (or '" + path + ".max_thrust')");
   }
-  p.time_constant = r.number(n, path, "time_constant", 0.0, rules::nonnegative);
+  readNamedField(r, n, path, p, "time_constant");
   return p;
-}
-
-/// A standard deviation: one number for all three axes, or [x, y, z]; every value >= 0.
-V3 readSigma(const Reader& r, const YAML::Node& map, const std::string& path, const std::string& key) {
-  const YAML::Node n = map[key];
-  if (!n) return V3::Zero();
-  const std::string full = path + "." + key;
-  V3 v = n.IsSequence() ? r.vec3(n, full) : V3::Constant(r.number(n, full));
-  if (!(v.minCoeff() >= 0)) r.fail(n, full + ": expected standard deviations >= 0");
-  return v;
 }
 
 SensorParams<double> readSensors(const Reader& r, const YAML::Node& n, double substep) {
   const std::string path = "sensors";
-  r.checkMap(n, path, {"position_noise", "velocity_noise", "euler_noise", "rate_noise", "delay"});
+  r.checkMap(n, path, fieldKeys<SensorParams<double>>());
   SensorParams<double> p;
-  p.position_noise = readSigma(r, n, path, "position_noise");
-  p.velocity_noise = readSigma(r, n, path, "velocity_noise");
-  p.euler_noise = readSigma(r, n, path, "euler_noise");
-  p.rate_noise = readSigma(r, n, path, "rate_noise");
-  p.delay = r.number(n, path, "delay", 0.0, rules::nonnegative);
+  readFields(r, n, path, p);
   const long k = rules::delaySubsteps(p.delay, substep);  // the library's rule (validateSensors)
   if (k < 0)
     r.fail(n["delay"], "sensors.delay: expected a whole multiple of the substep dt / attitude_substeps (" +
@@ -802,8 +757,7 @@ void readPhysicalPlant(const Reader& r, const YAML::Node& plant, Scenario& s) {
 /// vehicle's arm plus the rotor radius.
 void readDownwash(const Reader& r, const YAML::Node& n, Scenario& s) {
   const std::string path = "plant.downwash";
-  const std::vector<std::string> keys = {"rotor_radius", "air_density", "decay", "spread", "wake_radius",
-                                         "thrust_loss", "range"};
+  const std::vector<std::string> keys = fieldKeys<DownwashParams<double>>();
   const std::string expected = path + ": expected true, false or a mapping of {" + join(keys) + "}";
   DownwashParams<double> p;
   if (n.IsScalar()) {
@@ -817,16 +771,8 @@ void readDownwash(const Reader& r, const YAML::Node& n, Scenario& s) {
     p.wake_radius = s.vehicle.arm_length + p.rotor_radius;
   } else if (n.IsMap()) {
     r.checkMap(n, path, keys);
-    auto within = [&](const char* key, double fallback, double hi, const char* range) {
-      return r.number(n, path, key, fallback, range, [hi](double v) { return v > 0 && v <= hi; });
-    };
-    p.rotor_radius = within("rotor_radius", p.rotor_radius, 10.0, "in (0, 10] m");
-    p.air_density = within("air_density", p.air_density, 100.0, "in (0, 100] kg/m^3");
-    p.decay = within("decay", p.decay, 100.0, "in (0, 100]");
-    p.spread = within("spread", p.spread, 10.0, "in (0, 10]");
-    p.wake_radius = within("wake_radius", s.vehicle.arm_length + p.rotor_radius, 100.0, "in (0, 100] m");
-    p.thrust_loss = within("thrust_loss", p.thrust_loss, 1.0, "in (0, 1]");
-    p.range = within("range", p.range, 1e6, "in (0, 1e6] m");
+    readFields(r, n, path, p);
+    if (!n["wake_radius"]) p.wake_radius = s.vehicle.arm_length + p.rotor_radius;
   } else {
     r.fail(n, expected);
   }
@@ -1001,14 +947,8 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
                                                                                         : Integrator::rk4;
 
   if (const YAML::Node v = root["vehicle"]) {
-    r.checkMap(v, "vehicle", {"mass", "gravity", "inertia", "arm_length", "max_tilt", "radius"});
-    s.vehicle.mass = r.number(v, "vehicle", "mass", s.vehicle.mass, rules::positive);
-    s.vehicle.gravity = r.number(v, "vehicle", "gravity", s.vehicle.gravity, rules::positive);
-    if (v["inertia"]) {
-      s.vehicle.inertia = r.vec3(v["inertia"], "vehicle.inertia");
-      if (!(s.vehicle.inertia.minCoeff() > 0)) r.fail(v["inertia"], "vehicle.inertia: expected 3 numbers > 0");
-    }
-    s.vehicle.arm_length = r.number(v, "vehicle", "arm_length", s.vehicle.arm_length, rules::positive);
+    r.checkMap(v, "vehicle", fieldKeys<QuadrotorParams<double>>({"radius"}));
+    readFields(r, v, "vehicle", s.vehicle);
     if (v["max_tilt"])
       s.vehicle.max_tilt = r.number(v, "vehicle", "max_tilt", 0.0, rules::tilt);
     s.vehicle_radius = r.number(v, "vehicle", "radius", -1.0, ">= 0 (m)", nonnegative);
@@ -1276,11 +1216,10 @@ void echoPhysicalPlant(std::ostream& o, const PlantOptions<double>& p) {
   if (p.rotational == RotationalModel::rigid_body) o << "  rotational: rigid_body\n";
   if (p.has_rotors) {
     const auto& r = p.rotors;
-    o << "  rotors:\n    configuration: " << (r.configuration == RotorConfiguration::x ? "x" : "plus")
-      << "\n    thrust_coefficient: " << formatDouble(r.thrust_coefficient)
-      << "\n    torque_coefficient: " << formatDouble(r.torque_coefficient)
-      << "\n    max_thrust: " << formatDouble(r.max_thrust) << "\n    time_constant: " << formatDouble(r.time_constant)
-      << "\n";
+    o << "  rotors:\n" << blockFields(r, "    ", [&](const std::string& key) {
+      return key == "configuration" ? std::string(r.configuration == RotorConfiguration::x ? "x" : "plus")
+                                    : formatDouble(r.max_thrust);
+    });
   }
   if (p.drag.any()) o << "  drag: " << v3(p.drag) << "\n";
   if (p.mass > 0) o << "  mass: " << formatDouble(p.mass) << "\n";
@@ -1302,9 +1241,9 @@ std::string scenarioToYaml(const Scenario& s) {
   o << "settle_time: " << num(s.settle_time) << "\n";
   o << "divergence_limit: " << num(s.divergence_limit) << "\n";
   o << "integrator: " << (s.plant.integrator == Integrator::rk4 ? "rk4" : "euler") << "\n";
-  o << "vehicle:\n  mass: " << num(s.vehicle.mass) << "\n  gravity: " << num(s.vehicle.gravity)
-    << "\n  inertia: " << v3(s.vehicle.inertia) << "\n  arm_length: " << num(s.vehicle.arm_length) << "\n";
-  if (s.vehicle.hasTiltLimit()) o << "  max_tilt: " << num(s.vehicle.max_tilt) << "\n";
+  o << "vehicle:\n" << blockFields(s.vehicle, "  ", [&](const std::string&) {
+    return s.vehicle.hasTiltLimit() ? num(s.vehicle.max_tilt) : std::string();  // max_tilt: absent, none
+  });
   if (!s.scene.empty()) o << "  radius: " << num(s.vehicleRadius()) << "\n";  // what the clearance is of
   o << "plant:\n  attitude_coupling: "
     << (s.plant.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual") << "\n";
@@ -1313,11 +1252,7 @@ std::string scenarioToYaml(const Scenario& s) {
   echoPhysicalPlant(o, s.plant);
   if (s.ground.enabled) o << "  ground: true\n  ground_crash_speed: " << num(s.ground.crash_speed) << "\n";
   if (s.has_downwash) {
-    const DownwashParams<double>& d = s.downwash;
-    o << "  downwash:\n    rotor_radius: " << num(d.rotor_radius) << "\n    air_density: " << num(d.air_density)
-      << "\n    decay: " << num(d.decay) << "\n    spread: " << num(d.spread)
-      << "\n    wake_radius: " << num(d.wake_radius) << "\n    thrust_loss: " << num(d.thrust_loss)
-      << "\n    range: " << num(d.range) << "\n";
+    o << "  downwash:\n" << blockFields(s.downwash, "    ");
   }
   o << "leader:\n";
   const LeaderSpec& l = s.leader;
@@ -1403,8 +1338,7 @@ std::string scenarioToYaml(const Scenario& s) {
           << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half") << kindText(w) << "}\n";
         break;
       case WindType::dryden:
-        o << "  - {type: dryden, sigma: " << v3(w.dryden.sigma) << ", length_scale: " << v3(w.dryden.length_scale)
-          << ", airspeed: " << num(w.dryden.airspeed) << uavsText(w) << "}\n";
+        o << "  - {type: dryden, " << flowFields(w.dryden) << uavsText(w) << "}\n";
         break;
       case WindType::series: {
         // Every key, the file absolute (the echo reloads the same samples from any folder).
@@ -1427,28 +1361,27 @@ std::string scenarioToYaml(const Scenario& s) {
   }
   if (s.sensors.enabled()) {
     const auto& n = s.sensors;
-    o << "sensors:\n  position_noise: " << v3(n.position_noise) << "\n  velocity_noise: " << v3(n.velocity_noise)
-      << "\n  euler_noise: " << v3(n.euler_noise) << "\n  rate_noise: " << v3(n.rate_noise)
-      << "\n  delay: " << num(n.delay) << "\n";
+    o << "sensors:\n" << blockFields(n, "  ");
   }
   o << "controllers: [" << join(s.controllers) << "]\n";
   const auto& p = s.position_gains;
   const auto& a = s.attitude_gains;
   const auto& r = s.rbf;
   o << "gains:\n";
-  o << "  position: {lambda: " << num(p.lambda) << ", gamma: " << num(p.gamma) << ", c1: " << num(p.c1)
-    << ", c2: " << num(p.c2) << ", epsilon: " << num(p.epsilon) << "}\n";
-  o << "  attitude: {lambda: " << num(a.lambda) << ", gamma: " << num(a.gamma) << ", c1: " << num(a.c1)
-    << ", c2: " << num(a.c2) << ", epsilon: " << num(a.epsilon) << ", filter_frequency: " << num(a.filter_frequency)
-    << ", design: " << (a.design == AttitudeDesign::robust ? "robust" : "paper")
-    << (a.bandwidth > 0 ? ", bandwidth: " + num(a.bandwidth) : std::string()) << "}\n";
-  o << "  rbf:\n    neurons: " << r.neurons << "\n    a: " << num(r.a) << "\n    b: " << num(r.b)
-    << "\n    eta: " << num(r.eta) << "\n    beta: " << num(r.beta) << "\n    center_range: " << num(r.center_range)
-    << "\n    initial_weights: " << (r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform") << "\n";
-  if (r.update == RbfUpdate::per_stage) o << "    update: per_stage\n";  // per_step, the default, is left out
+  o << "  position: {" << flowFields(p) << "}\n";
+  o << "  attitude: {" << flowFields(a, [&](const std::string& key) -> std::string {
+    if (key == "design") return a.design == AttitudeDesign::robust ? "robust" : "paper";
+    return a.bandwidth > 0 ? num(a.bandwidth) : std::string();  // bandwidth: left out when derived
+  }) << "}\n";
+  o << "  rbf:\n" << blockFields(r, "    ", [&](const std::string& key) -> std::string {
+    if (key == "initial_weights") return r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform";
+    return r.update == RbfUpdate::per_stage ? "per_stage" : "";  // update: per_step, the default, is left out
+  });
   const auto autoText = [&](double x) { return x > 0 ? num(x) : std::string("auto"); };
   const auto boundText = [&](const V3& b) { return b.minCoeff() > 0 ? v3(b) : std::string("auto"); };
   const auto& rr = s.rbf_robust;
+  // rbf_robust and dob: written by hand, in the order the echo has always had (boundary_layer
+  // beside dead_zone and bandwidth; the tables keep the loader's key order, which its messages list).
   o << "  rbf_robust:\n    neurons: " << rr.neurons << "\n    b: " << num(rr.b)
     << "\n    center_range: " << num(rr.center_range) << "\n    bandwidth: " << autoText(rr.bandwidth)
     << "\n    leakage: " << (rr.leakage >= 0 ? num(rr.leakage) : std::string("auto"))
@@ -1463,14 +1396,9 @@ std::string scenarioToYaml(const Scenario& s) {
     << "\n";
   o << "  dob: {bandwidth: " << autoText(s.dob.bandwidth) << ", boundary_layer: " << autoText(s.dob.boundary_layer) << ", bound: " << boundText(s.dob.bound)
     << ", use_bound: " << (s.dob.use_bound ? "true" : "false") << "}\n";
-  o << "  smc: {lambda: " << num(s.smc.lambda) << ", k_p: " << num(s.smc.k_p) << ", k_s: " << num(s.smc.k_s)
-    << ", epsilon: " << num(s.smc.epsilon) << "}\n";
+  o << "  smc: {" << flowFields(s.smc) << "}\n";
   const auto& m = s.mpc;
-  o << "  mpc:\n    horizon: " << m.horizon << "\n    prediction_dt: " << num(m.prediction_dt)
-    << "\n    q_position: " << num(m.q_position) << "\n    q_velocity: " << num(m.q_velocity)
-    << "\n    r_input: " << num(m.r_input) << "\n    terminal_weight: " << num(m.terminal_weight)
-    << "\n    u_min: " << v3(m.u_min) << "\n    u_max: " << v3(m.u_max) << "\n    max_iterations: " << m.max_iterations
-    << "\n    tolerance: " << num(m.tolerance) << "\n    warm_start: " << (m.warm_start ? "true" : "false") << "\n";
+  o << "  mpc:\n" << blockFields(m, "    ", [&](const std::string& key) { return v3(key == "u_min" ? m.u_min : m.u_max); });
   return o.str();
 }
 

@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <formation/validate.hpp>
@@ -304,5 +305,112 @@ class YamlReader {
   std::string document_;
   std::vector<std::pair<YAML::Node, YAML::Mark>> empty_values_;
 };
+
+// ---- field tables (formation/fields.hpp) ----------------------------------------------------
+
+/// The keys of the table of `S` (every field, those read by hand too), then `extra`: the key
+/// list of checkMap, which suggests the nearest for an unknown key.
+template <class S> std::vector<std::string> fieldKeys(std::vector<std::string> extra = {}) {
+  std::vector<std::string> keys;
+  keys.reserve(fieldCount<S>() + extra.size());
+  forEachField(Tag<S>{}, [&](const auto& f) { keys.emplace_back(f.key); });
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
+/// Reads one field of a table from `map` (left as it is when the key is absent): a number
+/// or an integer through the reader's checked readers with the field's rule, a 3-vector as
+/// [x, y, z] each within the rule (`KEY: expected EXPECTED`), a flag as true or false.
+template <class F, class M>
+void readField(const YamlReader& r, const YAML::Node& map, const std::string& path, const F& f, M& value) {
+  using Rule = typename F::RuleType;
+  const YAML::Node n = f.required ? r.required(map, path, f.key) : map[f.key];
+  if (!n) return;
+  const std::string key = YamlReader::keyPath(path, f.key);
+  if constexpr (std::is_same_v<Rule, IntegerRule>) {
+    value = r.checkedInteger<M>(n, key, f.rule.min, static_cast<std::uint64_t>(f.rule.max));
+  } else if constexpr (std::is_same_v<Rule, NumberRule> && IsFieldVector<M>::value) {
+    const V3 v = f.per_axis && !n.IsSequence() ? V3::Constant(r.number(n, key)) : r.vec3(n, key);
+    for (int k = 0; k < 3; ++k)
+      if (!f.rule(v[k])) r.fail(n, key + ": expected " + f.expectedText());
+    value = v.cast<typename M::Scalar>();
+  } else if constexpr (std::is_same_v<Rule, NumberRule>) {
+    value = static_cast<M>(r.checked(n, key, r.number(n, key), f.rule.range, [&f](double x) { return f.rule(x); }));
+  } else if constexpr (std::is_same_v<M, bool>) {
+    value = r.boolean(map, path, f.key, value);
+  } else {
+    // A choice (an enum) is read by hand: the caller marks it byHand(), and readFields skips it.
+    static_assert(std::is_enum_v<M>, "a field without a rule is a flag or a choice read by hand (byHand())");
+  }
+}
+
+/// Reads every field of `s`'s table but those read by hand from the mapping `map` (whose keys
+/// the caller has checked, e.g. checkMap(map, path, fieldKeys<S>())).
+template <class S> void readFields(const YamlReader& r, const YAML::Node& map, const std::string& path, S& s) {
+  visitFields(s, [&](const auto& f, auto& value) {
+    if (!f.by_hand) readField(r, map, path, f, value);
+  });
+}
+
+/// Reads the one field `key` of `s`'s table (a section whose keys depend on each other reads
+/// them one at a time, in its own order).
+template <class S>
+void readNamedField(const YamlReader& r, const YAML::Node& map, const std::string& path, S& s, const std::string& key) {
+  visitFields(s, [&](const auto& f, auto& value) {
+    if (key == f.key) readField(r, map, path, f, value);
+  });
+}
+
+/// One value of a field as the echo writes it: a number in shortest round-trip form, an
+/// integer in decimal, a flag as true or false, a 3-vector as [x, y, z].
+template <class M> std::string fieldText(const M& value) {
+  if constexpr (std::is_same_v<M, bool>) {
+    return value ? "true" : "false";
+  } else if constexpr (IsFieldVector<M>::value) {
+    return "[" + formatDouble(static_cast<double>(value[0])) + ", " + formatDouble(static_cast<double>(value[1])) + ", " +
+           formatDouble(static_cast<double>(value[2])) + "]";
+  } else if constexpr (std::is_integral_v<M>) {
+    return std::to_string(value);
+  } else if constexpr (std::is_enum_v<M>) {
+    return std::to_string(static_cast<long long>(value));  // a choice is written by hand; this is never used
+  } else {
+    return formatDouble(static_cast<double>(value));
+  }
+}
+
+/// What the echo writes for a field written by hand: nothing (the writers below without one).
+struct NoHandText {
+  std::string operator()(const std::string&) const { return {}; }
+};
+
+/// The fields of `s`'s table as a flow mapping's entries (`lambda: 3, gamma: 2`, no braces), in
+/// table order; a field written by hand as `hand(key)` gives it (left out when that is "").
+template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& hand = {}) {
+  std::string out;
+  visitFields(s, [&](const auto& f, const auto& value) {
+    const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
+    if (text.empty()) return;
+    if (!out.empty()) out += ", ";
+    out += f.key;
+    out += ": ";
+    out += text;
+  });
+  return out;
+}
+
+/// The same as block mapping lines, each `indent` then `key: value` and a newline.
+template <class S, class H = NoHandText> std::string blockFields(const S& s, const std::string& indent, H&& hand = {}) {
+  std::string out;
+  visitFields(s, [&](const auto& f, const auto& value) {
+    const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
+    if (text.empty()) return;
+    out += indent;
+    out += f.key;
+    out += ": ";
+    out += text;
+    out += "\n";
+  });
+  return out;
+}
 
 }  // namespace formation::sim

@@ -23,6 +23,7 @@
 
 #include <cmath>
 
+#include "formation/fields.hpp"
 #include "formation/quadrotor.hpp"
 #include "formation/types.hpp"
 
@@ -47,6 +48,23 @@ template <class Scalar> struct AttitudeGains {
   /// the motor lag and the sensor delay (robustAttitudeBandwidth, filled in by deriveDefaults).
   Scalar bandwidth = 0;
 };
+
+/// `gains.attitude`: the keys of AttitudeGains (fields.hpp). design (a choice) and bandwidth
+/// (`auto`, and only with design: robust) are read and written by hand beside the table.
+template <class Scalar> constexpr auto fields(Tag<AttitudeGains<Scalar>>) {
+  using S = AttitudeGains<Scalar>;
+  return std::make_tuple(field("lambda", &S::lambda, rules::positive, "1/s", "lambda, eq. 21"),
+                         field("gamma", &S::gamma, rules::positive, "1/s", "gamma, eq. 24"),
+                         field("c1", &S::c1, rules::positive, "rad/s^2", "switching gain"),
+                         field("c2", &S::c2, rules::positive, "1/s", "proportional reaching gain"),
+                         field("epsilon", &S::epsilon, rules::positive, "rad/s", "boundary layer of sg"),
+                         field("filter_frequency", &S::filter_frequency, rules::positive, "rad/s",
+                               "wn of the command filter"),
+                         field("design", &S::design, "", "paper or robust (the robust inner loop)").byHand(),
+                         field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s",
+                               "the robust design's w_att; auto: derived from the substep, the motor lag and the sensor delay")
+                             .byHand());
+}
 
 /// Desired angles with their first two derivatives.
 template <class Scalar> struct AttitudeReference {

@@ -15,6 +15,7 @@
 /// e = (D - c1) / (c2 (gamma + lambda)) per axis when D > c1 (docs/authors_code.md "What the published figures show").
 
 #include "formation/estimator.hpp"
+#include "formation/fields.hpp"
 #include "formation/position_loop.hpp"
 
 namespace formation {
@@ -27,6 +28,16 @@ template <class Scalar> struct BsmcPositionGains {
   Scalar c2 = 2;                    ///< proportional reaching gain, eq. 13 [1/s]
   Scalar epsilon = Scalar(0.05);    ///< boundary layer of sg [m/s]
 };
+
+/// `gains.position`: the keys of BsmcPositionGains (fields.hpp).
+template <class Scalar> constexpr auto fields(Tag<BsmcPositionGains<Scalar>>) {
+  using S = BsmcPositionGains<Scalar>;
+  return std::make_tuple(field("lambda", &S::lambda, rules::positive, "1/s", "lambda_xi, eq. 6"),
+                         field("gamma", &S::gamma, rules::positive, "1/s", "gamma_xi, eq. 9"),
+                         field("c1", &S::c1, rules::positive, "m/s^2", "switching gain, eq. 13"),
+                         field("c2", &S::c2, rules::positive, "1/s", "proportional reaching gain, eq. 13"),
+                         field("epsilon", &S::epsilon, rules::positive, "m/s", "boundary layer of sg"));
+}
 
 /// Sliding surface s (eq. 9) for the input's state and reference.
 template <class Scalar>

@@ -46,6 +46,21 @@ template <class Scalar> struct ObserverParams {
   }
 };
 
+/// `gains.dob`: the keys of ObserverParams (fields.hpp); the `auto` values are read, written
+/// and checked by hand.
+template <class Scalar> constexpr auto fields(Tag<ObserverParams<Scalar>>) {
+  using S = ObserverParams<Scalar>;
+  return std::make_tuple(
+      field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s", "auto: min(attitude bandwidth / 5, 0.1 / dt)").byHand(),
+      field("bound", &S::bound, rules::positive, "m/s^2",
+            "per axis (one number: every axis); auto: the disturbance the vehicle can reject")
+          .byHand(),
+      field("use_bound", &S::use_bound, "", "clamp the estimate to the bound"),
+      field("boundary_layer", &S::boundary_layer, rules::nonnegative, "m/s",
+            "the position loop's epsilon, replaces gains.position.epsilon; auto: the rule")
+          .byHand());
+}
+
 template <class Scalar> struct ObserverState {
   Vec3<Scalar> v_hat = Vec3<Scalar>::Zero();   ///< predicted velocity [m/s]
   Vec3<Scalar> D_hat = Vec3<Scalar>::Zero();   ///< [m/s^2]

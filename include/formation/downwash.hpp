@@ -33,6 +33,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "formation/fields.hpp"
 #include "formation/quadrotor.hpp"
 #include "formation/types.hpp"
 
@@ -95,6 +96,37 @@ template <class Scalar> struct DownwashParams {
     return std::min(thrust, thrust_loss * w * std::sqrt(Scalar(2) * air_density * diskArea() * thrust));
   }
 };
+
+namespace rules {
+inline bool isRotorRadius(double v) { return v > 0 && v <= 10; }
+inline bool isAirDensity(double v) { return v > 0 && v <= 100; }
+inline bool isJetDecay(double v) { return v > 0 && v <= 100; }
+inline bool isJetSpread(double v) { return v > 0 && v <= 10; }
+inline bool isWakeRadius(double v) { return v > 0 && v <= 100; }
+inline bool isThrustLoss(double v) { return v > 0 && v <= 1; }
+inline bool isWakeRange(double v) { return v > 0 && v <= 1e6; }
+inline constexpr NumberRule rotor_radius{"in (0, 10] m", &isRotorRadius, "a number in (0, 10] m"};
+inline constexpr NumberRule air_density{"in (0, 100] kg/m^3", &isAirDensity, "a number in (0, 100] kg/m^3"};
+inline constexpr NumberRule jet_decay{"in (0, 100]", &isJetDecay, "a number in (0, 100]"};
+inline constexpr NumberRule jet_spread{"in (0, 10]", &isJetSpread, "a number in (0, 10]"};
+inline constexpr NumberRule wake_radius{"in (0, 100] m", &isWakeRadius, "a number in (0, 100] m"};
+inline constexpr NumberRule thrust_loss{"in (0, 1]", &isThrustLoss, "a number in (0, 1]"};
+inline constexpr NumberRule wake_range{"in (0, 1e6] m", &isWakeRange, "a number in (0, 1e6] m"};
+}  // namespace rules
+
+/// `plant.downwash`: the keys of DownwashParams (fields.hpp). The scenario's wake_radius
+/// defaults to vehicle.arm_length + rotor_radius.
+template <class Scalar> constexpr auto fields(Tag<DownwashParams<Scalar>>) {
+  using S = DownwashParams<Scalar>;
+  return std::make_tuple(
+      field("rotor_radius", &S::rotor_radius, rules::rotor_radius, "m", "R: the disk area is 4 pi R^2"),
+      field("air_density", &S::air_density, rules::air_density, "kg/m^3", "rho"),
+      field("decay", &S::decay, rules::jet_decay, "", "B: the jet's centre-line decay constant"),
+      field("spread", &S::spread, rules::jet_spread, "", "S: the half-width's growth per metre below the rotors"),
+      field("wake_radius", &S::wake_radius, rules::wake_radius, "m", "b0: the half-width at the rotor plane"),
+      field("thrust_loss", &S::thrust_loss, rules::thrust_loss, "", "kappa: dT / T per (w / v) of the vehicle below"),
+      field("range", &S::range, rules::wake_range, "m", "no wake further than this below the rotors"));
+}
 
 /// The field of n vehicles at one instant: set position, euler (ZYX, for the thrust axis),
 /// thrust (the realised collective thrust [N]) and active (a vehicle that is not active

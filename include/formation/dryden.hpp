@@ -33,6 +33,7 @@
 
 #include <Eigen/Core>
 
+#include "formation/fields.hpp"
 #include "formation/random.hpp"
 #include "formation/types.hpp"
 
@@ -49,6 +50,15 @@ template <class Scalar> struct DrydenParams {
   Vec3<Scalar> length_scale = Vec3<Scalar>::Constant(100);   ///< [Lu, Lv, Lw] [m]
   Scalar airspeed = 5;                                       ///< V [m/s]
 };
+
+/// A Dryden wind component's keys (`wind[i]`, type: dryden; fields.hpp).
+template <class Scalar> constexpr auto fields(Tag<DrydenParams<Scalar>>) {
+  using S = DrydenParams<Scalar>;
+  return std::make_tuple(
+      field("sigma", &S::sigma, rules::nonnegative, "m/s", "su, sv, sw").expecting("3 numbers >= 0 (m/s)"),
+      field("length_scale", &S::length_scale, rules::positive, "m", "Lu, Lv, Lw").expecting("3 numbers > 0 (m)"),
+      field("airspeed", &S::airspeed, rules::positive, "m/s", "V"));
+}
 
 /// MIL-F-8785C low-altitude sigma and length scales at `altitude` [m] (clipped to [10, 1000] ft).
 template <class Scalar>

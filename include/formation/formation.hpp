@@ -7,6 +7,7 @@
 /// Aerial Vehicles", Robotica 2024, with its baselines. Depends on Eigen 3.4 only.
 
 #include "formation/types.hpp"
+#include "formation/fields.hpp"
 #include "formation/random.hpp"
 #include "formation/rotors.hpp"
 #include "formation/quadrotor.hpp"

@@ -90,6 +90,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "formation/fields.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/qp_box.hpp"
 #include "formation/types.hpp"
@@ -131,6 +132,24 @@ template <class Scalar_> struct MpcPositionController {
     int max_iterations = 50;           ///< BoxQp iteration cap per axis and step (>= 0)
     Scalar tolerance = Scalar(1e-9);   ///< BoxQp KKT tolerance [units of the QP gradient] (> 0)
     bool warm_start = true;            ///< start each QP from the shifted previous plan
+
+    /// `gains.mpc`: the keys (fields.hpp); u_min and u_max (u_min below u_max on every axis)
+    /// are read and checked by hand.
+    friend constexpr auto fields(Tag<Params>) {
+      using S = Params;
+      return std::make_tuple(
+          field("horizon", &S::horizon, rules::mpc_horizon, "", "N, prediction steps"),
+          field("prediction_dt", &S::prediction_dt, rules::positive, "s", "h, prediction step"),
+          field("q_position", &S::q_position, rules::nonnegative, "1/s^4", "weight on the squared position error"),
+          field("q_velocity", &S::q_velocity, rules::nonnegative, "1/s^2", "weight on the squared velocity error"),
+          field("r_input", &S::r_input, rules::positive, "", "weight on the squared input deviation"),
+          field("terminal_weight", &S::terminal_weight, rules::nonnegative, "", "P = terminal_weight * P_inf"),
+          field("u_min", &S::u_min, rules::finite, "m/s^2", "lower bound on each component of U").byHand(),
+          field("u_max", &S::u_max, rules::finite, "m/s^2", "upper bound on each component of U").byHand(),
+          field("max_iterations", &S::max_iterations, rules::mpc_max_iterations, "", "QP iteration cap per axis and step"),
+          field("tolerance", &S::tolerance, rules::positive, "", "QP KKT tolerance"),
+          field("warm_start", &S::warm_start, "", "start each QP from the shifted previous plan"));
+    }
   };
 
   /// Precomputed matrices, workspace and warm start. Everything is sized in `init`.

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 
+#include "formation/fields.hpp"
 #include "formation/rotors.hpp"
 #include "formation/types.hpp"
 
@@ -29,6 +30,19 @@ template <class Scalar> struct QuadrotorParams {
 
   bool hasTiltLimit() const { return max_tilt < std::numeric_limits<Scalar>::infinity(); }
 };
+
+/// `vehicle`: the keys of QuadrotorParams (fields.hpp). max_tilt (absent: none, infinity) is
+/// read, written and checked by hand; `vehicle.radius` is the scenario's, not this struct's.
+template <class Scalar> constexpr auto fields(Tag<QuadrotorParams<Scalar>>) {
+  using S = QuadrotorParams<Scalar>;
+  return std::make_tuple(field("mass", &S::mass, rules::positive, "kg", "m"),
+                         field("gravity", &S::gravity, rules::positive, "m/s^2", "g"),
+                         field("inertia", &S::inertia, rules::positive, "kg m^2", "Ix, Iy, Iz").expecting("3 numbers > 0"),
+                         field("arm_length", &S::arm_length, rules::positive, "m", "l (not used by eq. 2; the rotors' arm)"),
+                         field("max_tilt", &S::max_tilt, rules::tilt, "rad",
+                               "the tilt every converter keeps the commanded attitude within; absent: none")
+                             .byHand());
+}
 
 /// State of one vehicle: position, velocity, Euler angles (roll, pitch, yaw) and their rates.
 template <class Scalar> struct QuadrotorState {

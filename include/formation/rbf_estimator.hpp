@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 
+#include "formation/fields.hpp"
 #include "formation/random.hpp"
 #include "formation/types.hpp"
 
@@ -62,6 +63,21 @@ template <class Scalar> struct RbfParams {
   RbfInitialWeights initial_weights = RbfInitialWeights::uniform;  ///< uniform in [0, 1), as the code
   RbfUpdate update = RbfUpdate::per_step;           ///< updates per step: Algorithm 1's one, or one per solver stage
 };
+
+/// `gains.rbf`: the keys of RbfParams (fields.hpp); the choices initial_weights and update are
+/// read and written by hand.
+template <class Scalar> constexpr auto fields(Tag<RbfParams<Scalar>>) {
+  using S = RbfParams<Scalar>;
+  return std::make_tuple(
+      field("neurons", &S::neurons, rules::rbf_neurons, "", "m, hidden neurons"),
+      field("a", &S::a, rules::positive, "", "learning rate, eq. 14 (Table 2: 0.1)"),
+      field("b", &S::b, rules::positive, "", "width, eq. 11 exp(-(..)/b^2) (the authors' code: 20 sqrt 2)"),
+      field("eta", &S::eta, rules::nonnegative, "", "leakage (e-modification) gain, eq. 14"),
+      field("beta", &S::beta, rules::momentum, "", "momentum factor, Algorithm 1 (the authors' code; not in the paper)"),
+      field("center_range", &S::center_range, rules::positive, "m and m/s", "r: centres linspace(-r, r, m)"),
+      field("initial_weights", &S::initial_weights, "", "uniform (in [0, 1), as the authors' code) or zero").byHand(),
+      field("update", &S::update, "", "per_step (Algorithm 1) or per_stage (one update per solver stage)").byHand());
+}
 
 template <class Scalar, int Neurons = Eigen::Dynamic> struct RbfState {
   using Weights = Eigen::Matrix<Scalar, Neurons, 3>;

@@ -83,6 +83,30 @@ template <class Scalar> struct RobustRbfParams {
   }
 };
 
+/// `gains.rbf_robust`: the keys of RobustRbfParams (fields.hpp). The `auto` values (bandwidth,
+/// leakage, boundary_layer, bound) and the choices are read, written and checked by hand;
+/// delta is no scenario key.
+template <class Scalar> constexpr auto fields(Tag<RobustRbfParams<Scalar>>) {
+  using S = RobustRbfParams<Scalar>;
+  return std::make_tuple(
+      field("neurons", &S::neurons, rules::rbf_neurons, "", "m, hidden neurons"),
+      field("b", &S::b, rules::positive, "", "width, eq. 11 (as the paper's code)"),
+      field("center_range", &S::center_range, rules::positive, "m and m/s", "r: centres linspace(-r, r, m)"),
+      field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s", "auto: min(attitude bandwidth / 5, 0.1 / dt)").byHand(),
+      field("leakage", &S::leakage, rules::finite, "1/s", "auto: bandwidth / 100; 0: none").byHand(),
+      field("dead_zone", &S::dead_zone, rules::nonnegative, "m/s", "dead zone on |s|; 0: none"),
+      field("bound", &S::bound, rules::positive, "m/s^2",
+            "per axis (one number: every axis); auto: the disturbance the vehicle can reject")
+          .byHand(),
+      field("use_bound", &S::use_bound, "", "project the estimate onto the bound"),
+      field("anti_windup", &S::anti_windup, "", "conditional integration while U saturates"),
+      field("initial_weights", &S::initial_weights, "", "uniform or zero").byHand(),
+      field("learning", &S::learning, "", "prediction, tracking or composite").byHand(),
+      field("boundary_layer", &S::boundary_layer, rules::nonnegative, "m/s",
+            "the position loop's epsilon, replaces gains.position.epsilon; auto: the rule")
+          .byHand());
+}
+
 template <class Scalar, int Neurons = Eigen::Dynamic> struct RobustRbfState {
   RbfState<Scalar, Neurons> net;  ///< weights (net.W1; W2 unused), hidden layer, centres
   Vec3<Scalar> D_hat = Vec3<Scalar>::Zero();   ///< the last estimate [m/s^2]

@@ -35,6 +35,7 @@
 
 #include <Eigen/Core>
 
+#include "formation/fields.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
@@ -53,6 +54,19 @@ template <class Scalar> struct RotorParams {
   Scalar max_thrust = Scalar(8.54858e-6 * 838.0 * 838.0);   ///< per rotor [N] (k_f max_speed^2)
   Scalar time_constant = 0;                                 ///< first-order lag [s]; 0: none
   Scalar arm_length = Scalar(0.17);                         ///< l [m]: set it to the vehicle's
+
+  /// `plant.rotors`: the keys (fields.hpp). configuration (a choice) and max_thrust (or the
+  /// scenario's max_speed, k_f max_speed^2) are read by hand; arm_length is vehicle.arm_length.
+  friend constexpr auto fields(Tag<RotorParams>) {
+    using S = RotorParams;
+    return std::make_tuple(
+        field("configuration", &S::configuration, "", "x or plus: the rotors on the diagonals or on the axes").byHand(),
+        field("thrust_coefficient", &S::thrust_coefficient, rules::positive, "N/(rad/s)^2", "k_f").requiredKey(),
+        field("torque_coefficient", &S::torque_coefficient, rules::positive, "N m/(rad/s)^2", "k_m").requiredKey(),
+        field("max_thrust", &S::max_thrust, rules::positive, "N", "per rotor (or max_speed [rad/s]: k_f max_speed^2)")
+            .byHand(),
+        field("time_constant", &S::time_constant, rules::nonnegative, "s", "first-order lag; 0: none"));
+  }
 
   /// c = k_m / k_f [m]: reaction torque per newton of thrust.
   Scalar yawCoefficient() const { return torque_coefficient / thrust_coefficient; }

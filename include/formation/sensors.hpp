@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "formation/fields.hpp"
 #include "formation/quadrotor.hpp"
 #include "formation/random.hpp"
 #include "formation/types.hpp"
@@ -29,6 +30,19 @@ template <class Scalar> struct SensorParams {
     return delay > 0 || position_noise.any() || velocity_noise.any() || euler_noise.any() || rate_noise.any();
   }
 };
+
+/// `sensors`: the keys of SensorParams (fields.hpp); each noise is one number (every axis) or
+/// [x, y, z]. The delay's own rule (a whole multiple of the substep) is checked beside it.
+template <class Scalar> constexpr auto fields(Tag<SensorParams<Scalar>>) {
+  using S = SensorParams<Scalar>;
+  constexpr const char* sigma = "standard deviations >= 0";
+  return std::make_tuple(
+      field("position_noise", &S::position_noise, rules::nonnegative, "m", "standard deviation").expecting(sigma).perAxis(),
+      field("velocity_noise", &S::velocity_noise, rules::nonnegative, "m/s", "standard deviation").expecting(sigma).perAxis(),
+      field("euler_noise", &S::euler_noise, rules::nonnegative, "rad", "standard deviation").expecting(sigma).perAxis(),
+      field("rate_noise", &S::rate_noise, rules::nonnegative, "rad/s", "standard deviation").expecting(sigma).perAxis(),
+      field("delay", &S::delay, rules::nonnegative, "s", "measurement delay, a whole multiple of dt / attitude_substeps"));
+}
 
 template <class Scalar> struct SensorData {
   std::vector<QuadrotorState<Scalar>> history;  ///< ring of true states, one per substep

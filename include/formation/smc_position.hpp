@@ -43,6 +43,7 @@
 
 #include <cstdint>
 
+#include "formation/fields.hpp"
 #include "formation/position_loop.hpp"
 #include "formation/types.hpp"
 
@@ -59,6 +60,14 @@ template <class Scalar_> struct SmcPositionController {
     Scalar k_p = Scalar(5);         ///< proportional reaching gain [1/s] (>= 0)
     Scalar k_s = Scalar(2);         ///< switching (constant-rate reaching) gain [m/s^2] (>= 0)
     Scalar epsilon = Scalar(0.05);  ///< boundary-layer half-width of sg [m/s] (> 0)
+
+    /// `gains.smc`: the keys (fields.hpp).
+    friend constexpr auto fields(Tag<Params>) {
+      return std::make_tuple(field("lambda", &Params::lambda, rules::positive, "1/s", "sliding-surface slope"),
+                             field("k_p", &Params::k_p, rules::nonnegative, "1/s", "proportional reaching gain"),
+                             field("k_s", &Params::k_s, rules::nonnegative, "m/s^2", "switching gain"),
+                             field("epsilon", &Params::epsilon, rules::positive, "m/s", "boundary-layer half-width of sg"));
+    }
   };
 
   /// No memory.

@@ -20,8 +20,10 @@
 #include <cstddef>
 #include <cstdio>
 #include <limits>
+#include <type_traits>
 
 #include "formation/attitude_control.hpp"
+#include "formation/fields.hpp"
 #include "formation/closed_loop.hpp"
 #include "formation/disturbance_observer.hpp"
 #include "formation/downwash.hpp"
@@ -51,40 +53,7 @@ struct ParamError {
   explicit operator bool() const { return key != nullptr; }
 };
 
-/// A rule for one number: the range for messages ("> 0") and the test.
-struct NumberRule {
-  const char* range;
-  bool (*test)(double);
-  bool operator()(double v) const { return test(v); }
-};
-
-/// The range of an integer key, checked on the 64-bit value before it is narrowed.
-struct IntegerRule {
-  long long min, max;
-  const char* expected;  ///< "an integer from MIN to MAX"
-  bool operator()(long long v) const { return v >= min && v <= max; }
-};
-
 namespace rules {
-inline bool isPositive(double v) { return std::isfinite(v) && v > 0; }
-inline bool isNonnegative(double v) { return std::isfinite(v) && v >= 0; }
-inline bool isFinite(double v) { return std::isfinite(v); }
-inline bool isMomentum(double v) { return v >= 0 && v < 1; }
-inline bool isTilt(double v) { return v > 0 && v < M_PI / 2; }
-inline bool isAltitude(double v) { return v > 0 && v <= 304.8; }
-
-inline constexpr NumberRule positive{"> 0", &isPositive};
-inline constexpr NumberRule nonnegative{">= 0", &isNonnegative};
-inline constexpr NumberRule finite{"", &isFinite};
-inline constexpr NumberRule momentum{"in [0, 1)", &isMomentum};                       ///< gains.rbf.beta
-inline constexpr NumberRule tilt{"in (0, pi/2) rad", &isTilt};                        ///< vehicle.max_tilt
-inline constexpr NumberRule dryden_altitude{"in (0, 304.8] m (the low-altitude model, h <= 1000 ft)", &isAltitude};
-
-inline constexpr IntegerRule attitude_substeps{1, 10000, "an integer from 1 to 10000"};
-inline constexpr IntegerRule rbf_neurons{1, 100000, "an integer from 1 to 100000"};  ///< gains.rbf(_robust).neurons
-inline constexpr IntegerRule mpc_horizon{1, 1000, "an integer from 1 to 1000"};
-inline constexpr IntegerRule mpc_max_iterations{1, 1000000, "an integer from 1 to 1000000"};
-
 /// The largest sensor delay in substeps (sensors.delay / (dt / attitude_substeps)).
 inline constexpr long max_delay_substeps = 100000;
 
@@ -118,6 +87,40 @@ inline ParamError paramError(const char* section, const char* key, const char* e
   e.integer = integer;
   return e;
 }
+/// The first field of a table (fields.hpp) whose value breaks its rule, or ok(): a number or
+/// each component of a 3-vector against its NumberRule, an integer against its IntegerRule
+/// (checked as a 64-bit value); fields without a rule and those checked by hand are skipped.
+template <class F, class M> ParamError validateField(const char* section, const F& f, const M& value, int index) {
+  using Rule = typename F::RuleType;
+  if constexpr (std::is_same_v<Rule, IntegerRule>) {
+    const long long v = static_cast<long long>(value);
+    if (!f.rule(v)) return paramError(section, f.key, f.expectedText(), static_cast<double>(v), true, index);
+  } else if constexpr (std::is_same_v<Rule, NumberRule>) {
+    if constexpr (IsFieldVector<M>::value) {
+      for (int k = 0; k < 3; ++k) {
+        const double v = static_cast<double>(value[k]);
+        if (!f.rule(v)) return paramError(section, f.key, f.expectedText(), v, false, index);
+      }
+    } else {
+      const double v = static_cast<double>(value);
+      if (!f.rule(v)) return paramError(section, f.key, f.expectedText(), v, false, index);
+    }
+  }
+  return {};
+}
+}  // namespace detail
+
+/// Every field of `s`'s table (fields.hpp) against its rule, in table order: the first bad one
+/// as `section.key` (`section[index].key` for a list entry), or ok().
+template <class S> ParamError validateFields(const char* section, const S& s, int index = -1) {
+  ParamError e;
+  visitFields(s, [&](const auto& f, const auto& value) {
+    if (e.ok() && !f.by_hand) e = detail::validateField(section, f, value, index);
+  });
+  return e;
+}
+
+namespace detail {
 /// Checks one number against a rule; "a number > 0" style message.
 #define FORMATION_CHECK_NUMBER(section, key, value, rule, expected)                                \
   do {                                                                                            \
@@ -144,10 +147,7 @@ inline ParamError paramError(const char* section, const char* key, const char* e
 
 /// `vehicle`: mass, gravity, inertia, arm_length > 0; max_tilt in (0, pi/2) or infinity (none).
 template <class Scalar> ParamError validateVehicle(const QuadrotorParams<Scalar>& p) {
-  FORMATION_CHECK_NUMBER("vehicle", "mass", p.mass, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER("vehicle", "gravity", p.gravity, rules::positive, "a number > 0");
-  FORMATION_CHECK_VEC("vehicle", "inertia", p.inertia, rules::positive, "3 numbers > 0");
-  FORMATION_CHECK_NUMBER("vehicle", "arm_length", p.arm_length, rules::positive, "a number > 0");
+  FORMATION_CHECK_OK(validateFields("vehicle", p));
   // The rotors' mixer divides by 2 arm_length^2: it must not underflow to 0 (5e-324 m).
   if (!rules::isPositive(static_cast<double>(2 * p.arm_length * p.arm_length)))
     return detail::paramError("vehicle", "arm_length", "a number > 0 whose 2 arm_length^2 (the mixer divides by it) is > 0 and finite",
@@ -163,14 +163,12 @@ template <class Scalar> ParamError validateRotors(const RotorParams<Scalar>& r) 
   const char* s = "plant.rotors";
   if (r.configuration != RotorConfiguration::x && r.configuration != RotorConfiguration::plus)
     return detail::paramError(s, "configuration", "x or plus", static_cast<double>(r.configuration), true);
-  FORMATION_CHECK_NUMBER(s, "thrust_coefficient", r.thrust_coefficient, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "torque_coefficient", r.torque_coefficient, rules::positive, "a number > 0");
+  FORMATION_CHECK_OK(validateFields(s, r));  // thrust_coefficient, torque_coefficient, time_constant
   FORMATION_CHECK_NUMBER(s, "max_thrust", r.max_thrust, rules::positive, "a number > 0 (N per rotor)");
   FORMATION_CHECK_NUMBER(s, "max_thrust", r.maxCollective(), rules::positive,
                          "a number > 0 whose collective 4 max_thrust is finite");
   FORMATION_CHECK_NUMBER(s, "torque_coefficient", r.yawCoefficient(), rules::positive,
                          "a number > 0 with torque_coefficient / thrust_coefficient finite and > 0");
-  FORMATION_CHECK_NUMBER(s, "time_constant", r.time_constant, rules::nonnegative, "a number >= 0");
   FORMATION_CHECK_NUMBER("vehicle", "arm_length", r.arm_length, rules::positive, "a number > 0");
   if (!rules::isPositive(static_cast<double>(2 * r.arm_length * r.arm_length)))
     return detail::paramError("vehicle", "arm_length", "a number > 0 whose 2 arm_length^2 (the mixer divides by it) is > 0 and finite",
@@ -215,11 +213,7 @@ template <class Scalar> ParamError validateStep(Scalar dt, int attitude_substeps
 /// rules::max_delay_substeps of them.
 template <class Scalar> ParamError validateSensors(const SensorParams<Scalar>& p, NonDeducedT<Scalar> h) {
   const char* s = "sensors";
-  FORMATION_CHECK_VEC(s, "position_noise", p.position_noise, rules::nonnegative, "standard deviations >= 0");
-  FORMATION_CHECK_VEC(s, "velocity_noise", p.velocity_noise, rules::nonnegative, "standard deviations >= 0");
-  FORMATION_CHECK_VEC(s, "euler_noise", p.euler_noise, rules::nonnegative, "standard deviations >= 0");
-  FORMATION_CHECK_VEC(s, "rate_noise", p.rate_noise, rules::nonnegative, "standard deviations >= 0");
-  FORMATION_CHECK_NUMBER(s, "delay", p.delay, rules::nonnegative, "a number >= 0");
+  FORMATION_CHECK_OK(validateFields(s, p));
   const long n = rules::delaySubsteps(static_cast<double>(p.delay), static_cast<double>(h));
   if (n < 0)
     return detail::paramError(s, "delay", "0 or a whole multiple (1, 2, ...) of the substep dt / attitude_substeps",
@@ -233,12 +227,7 @@ template <class Scalar> ParamError validateSensors(const SensorParams<Scalar>& p
 /// the command filter for the substep h finite (e^{-wn h} (1 + wn h) and its partners).
 template <class Scalar> ParamError validateAttitudeGains(const AttitudeGains<Scalar>& g, NonDeducedT<Scalar> h) {
   const char* s = "gains.attitude";
-  FORMATION_CHECK_NUMBER(s, "lambda", g.lambda, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "gamma", g.gamma, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "c1", g.c1, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "c2", g.c2, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "epsilon", g.epsilon, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "filter_frequency", g.filter_frequency, rules::positive, "a number > 0");
+  FORMATION_CHECK_OK(validateFields(s, g));
   if (g.design != AttitudeDesign::paper && g.design != AttitudeDesign::robust)
     return detail::paramError(s, "design", "paper or robust", static_cast<double>(g.design), true);
   FORMATION_CHECK_NUMBER(s, "bandwidth", g.bandwidth, rules::nonnegative, "a number > 0 (0: derived)");
@@ -254,13 +243,7 @@ template <class Scalar> ParamError validateAttitudeGains(const AttitudeGains<Sca
 
 /// `gains.position` (BSMC, RBF-BSMC and the robust controllers' position loop): every gain > 0.
 template <class Scalar> ParamError validatePositionGains(const BsmcPositionGains<Scalar>& g) {
-  const char* s = "gains.position";
-  FORMATION_CHECK_NUMBER(s, "lambda", g.lambda, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "gamma", g.gamma, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "c1", g.c1, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "c2", g.c2, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "epsilon", g.epsilon, rules::positive, "a number > 0");
-  return {};
+  return validateFields("gains.position", g);
 }
 
 namespace detail {
@@ -288,10 +271,7 @@ template <class Scalar> ParamError validateBound(const char* s, const Vec3<Scala
 /// initial_weights and update one of their enumerators.
 template <class Scalar> ParamError validateRbf(const RbfParams<Scalar>& p) {
   const char* s = "gains.rbf";
-  FORMATION_CHECK_INT(s, "neurons", p.neurons, rules::rbf_neurons);
-  FORMATION_CHECK_NUMBER(s, "a", p.a, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "eta", p.eta, rules::nonnegative, "a number >= 0");
-  FORMATION_CHECK_NUMBER(s, "beta", p.beta, rules::momentum, "a number in [0, 1)");
+  FORMATION_CHECK_OK(validateFields(s, p));
   FORMATION_CHECK_OK(detail::validateRbfShape(s, p.b, p.center_range));
   if (p.initial_weights != RbfInitialWeights::uniform && p.initial_weights != RbfInitialWeights::zero)
     return detail::paramError(s, "initial_weights", "uniform or zero", static_cast<double>(p.initial_weights), true);
@@ -304,11 +284,10 @@ template <class Scalar> ParamError validateRbf(const RbfParams<Scalar>& p) {
 /// (0: derived), leakage >= 0 or < 0 (derived), dead_zone and boundary_layer >= 0, bound, delta > 0.
 template <class Scalar> ParamError validateRbfRobust(const RobustRbfParams<Scalar>& p) {
   const char* s = "gains.rbf_robust";
-  FORMATION_CHECK_INT(s, "neurons", p.neurons, rules::rbf_neurons);
+  FORMATION_CHECK_OK(validateFields(s, p));
   FORMATION_CHECK_OK(detail::validateRbfShape(s, p.b, p.center_range));
   FORMATION_CHECK_NUMBER(s, "bandwidth", p.bandwidth, rules::nonnegative, "a number > 0 (0: derived)");
   FORMATION_CHECK_NUMBER(s, "leakage", p.leakage, rules::finite, "a number >= 0 (< 0: derived)");
-  FORMATION_CHECK_NUMBER(s, "dead_zone", p.dead_zone, rules::nonnegative, "a number >= 0");
   FORMATION_CHECK_NUMBER(s, "boundary_layer", p.boundary_layer, rules::nonnegative, "a number > 0 (0: derived)");
   FORMATION_CHECK_OK(detail::validateBound(s, p.bound));
   FORMATION_CHECK_NUMBER(s, "delta", p.delta, rules::positive, "a number > 0");
@@ -330,12 +309,7 @@ template <class Scalar> ParamError validateObserver(const ObserverParams<Scalar>
 
 /// `gains.smc` (SmcPositionController<Scalar>::Params): lambda, epsilon > 0; k_p, k_s >= 0.
 template <class SmcParams> ParamError validateSmc(const SmcParams& p) {
-  const char* s = "gains.smc";
-  FORMATION_CHECK_NUMBER(s, "lambda", p.lambda, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "k_p", p.k_p, rules::nonnegative, "a number >= 0");
-  FORMATION_CHECK_NUMBER(s, "k_s", p.k_s, rules::nonnegative, "a number >= 0");
-  FORMATION_CHECK_NUMBER(s, "epsilon", p.epsilon, rules::positive, "a number > 0");
-  return {};
+  return validateFields("gains.smc", p);
 }
 
 /// `gains.mpc` (any Params with the fields of MpcPositionController<Scalar>::Params; generic so
@@ -344,19 +318,12 @@ template <class SmcParams> ParamError validateSmc(const SmcParams& p) {
 /// u_min < u_max on every axis (not NaN).
 template <class MpcParams> ParamError validateMpc(const MpcParams& p) {
   const char* s = "gains.mpc";
-  FORMATION_CHECK_INT(s, "horizon", p.horizon, rules::mpc_horizon);
-  FORMATION_CHECK_NUMBER(s, "prediction_dt", p.prediction_dt, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "q_position", p.q_position, rules::nonnegative, "a number >= 0");
-  FORMATION_CHECK_NUMBER(s, "q_velocity", p.q_velocity, rules::nonnegative, "a number >= 0");
-  FORMATION_CHECK_NUMBER(s, "r_input", p.r_input, rules::positive, "a number > 0");
-  FORMATION_CHECK_NUMBER(s, "terminal_weight", p.terminal_weight, rules::nonnegative, "a number >= 0");
+  FORMATION_CHECK_OK(validateFields(s, p));
   for (int k = 0; k < 3; ++k) {
     const double lo = static_cast<double>(p.u_min[k]), hi = static_cast<double>(p.u_max[k]);
     if (!(lo < hi) || lo == std::numeric_limits<double>::infinity() || hi == -std::numeric_limits<double>::infinity())
       return detail::paramError(s, "u_max", "u_min below u_max on every axis", hi);
   }
-  FORMATION_CHECK_INT(s, "max_iterations", p.max_iterations, rules::mpc_max_iterations);
-  FORMATION_CHECK_NUMBER(s, "tolerance", p.tolerance, rules::positive, "a number > 0");
   return {};
 }
 
@@ -371,14 +338,7 @@ template <class Scalar> ParamError validateGround(const GroundParams<Scalar>& g)
 /// beta^2, 1 / beta^3; a value far out of scale gives inf or NaN).
 template <class Scalar> ParamError validateDryden(const DrydenParams<Scalar>& d, NonDeducedT<Scalar> h, int index) {
   const char* s = "wind";
-  for (int k = 0; k < 3; ++k) {
-    if (!rules::isNonnegative(static_cast<double>(d.sigma[k])))
-      return detail::paramError(s, "sigma", "3 numbers >= 0 (m/s)", static_cast<double>(d.sigma[k]), false, index);
-    if (!rules::isPositive(static_cast<double>(d.length_scale[k])))
-      return detail::paramError(s, "length_scale", "3 numbers > 0 (m)", static_cast<double>(d.length_scale[k]), false, index);
-  }
-  if (!rules::isPositive(static_cast<double>(d.airspeed)))
-    return detail::paramError(s, "airspeed", "a number > 0", static_cast<double>(d.airspeed), false, index);
+  FORMATION_CHECK_OK(validateFields(s, d, index));
   const DrydenModel<Scalar> m = DrydenModel<Scalar>::make(d, h);
   bool finite = std::isfinite(static_cast<double>(m.a_u)) && std::isfinite(static_cast<double>(m.b_u)) &&
                 std::isfinite(static_cast<double>(m.sigma_u));
@@ -626,26 +586,11 @@ template <class Controller> ParamError validateModel(const UavModel<Controller>&
   return validateDerived(m);
 }
 
-namespace rules {
-inline bool isRotorRadius(double v) { return v > 0 && v <= 10; }
-inline bool isAirDensity(double v) { return v > 0 && v <= 100; }
-inline bool isJetDecay(double v) { return v > 0 && v <= 100; }
-inline bool isJetSpread(double v) { return v > 0 && v <= 10; }
-inline bool isWakeRadius(double v) { return v > 0 && v <= 100; }
-inline bool isThrustLoss(double v) { return v > 0 && v <= 1; }
-inline bool isWakeRange(double v) { return v > 0 && v <= 1e6; }
-}  // namespace rules
 
 /// plant.downwash (downwash.hpp): every parameter within the range the scenario loader applies.
 template <class Scalar> ParamError validateDownwash(const DownwashParams<Scalar>& p) {
   const char* s = "plant.downwash";
-  FORMATION_CHECK_NUMBER(s, "rotor_radius", p.rotor_radius, rules::isRotorRadius, "a number in (0, 10] m");
-  FORMATION_CHECK_NUMBER(s, "air_density", p.air_density, rules::isAirDensity, "a number in (0, 100] kg/m^3");
-  FORMATION_CHECK_NUMBER(s, "decay", p.decay, rules::isJetDecay, "a number in (0, 100]");
-  FORMATION_CHECK_NUMBER(s, "spread", p.spread, rules::isJetSpread, "a number in (0, 10]");
-  FORMATION_CHECK_NUMBER(s, "wake_radius", p.wake_radius, rules::isWakeRadius, "a number in (0, 100] m");
-  FORMATION_CHECK_NUMBER(s, "thrust_loss", p.thrust_loss, rules::isThrustLoss, "a number in (0, 1]");
-  FORMATION_CHECK_NUMBER(s, "range", p.range, rules::isWakeRange, "a number in (0, 1e6] m");
+  FORMATION_CHECK_OK(validateFields(s, p));
   // What the model derives from them must not underflow to 0 (nor overflow): the disk area
   // 4 pi R^2, 2 rho A (the induced velocity divides by it) and the jet scale B S sqrt(2 A / pi).
   // Each is reported at the parameter that took it out of range, with its value.

@@ -3,6 +3,12 @@
 // equation numbers of Bui & Phung 2024).
 #include "common.hpp"
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <type_traits>
+
 namespace formation::python {
 
 namespace {
@@ -35,6 +41,54 @@ template <class T, class... Extra> void withFields(py::class_<T, Extra...>& cls,
   cls.def("copy", [](const T& t) { return T(t); }, "An independent copy.");
   cls.def("__copy__", [](const T& t) { return T(t); });
   cls.def("__deepcopy__", [](const T& t, const py::dict&) { return T(t); });
+}
+
+/// A scenario key as a Python attribute name: `lambda` (a keyword) is `lambda_`.
+inline std::string attributeName(const char* key) {
+  const std::string k = key;
+  return k == "lambda" ? k + "_" : k;
+}
+
+/// A default for a docstring: the shortest form that reads back (0.05, 3, 8.54858e-06).
+inline std::string defaultText(double x) {
+  char buf[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+template <class M> std::string defaultOf(const M& v) {
+  if constexpr (std::is_same_v<M, bool>) return v ? "True" : "False";
+  else if constexpr (IsFieldVector<M>::value)
+    return "[" + defaultText(v[0]) + ", " + defaultText(v[1]) + ", " + defaultText(v[2]) + "]";
+  else if constexpr (std::is_enum_v<M>) return py::str(py::cast(v)).cast<std::string>();
+  else return defaultText(static_cast<double>(v));
+}
+
+/// Binds the fields of T's table (formation/fields.hpp) as attributes, each with the docstring
+/// `DESCRIPTION [UNIT] (default VALUE)` from the table and T's default; 3-vectors as numpy
+/// arrays (vget, vset). Returns the attribute names, in table order, for withFields.
+/// The keys in `by_hand` are left to the caller to bind (a docstring of their own) but keep
+/// their place in the returned names.
+template <class T, class... Extra>
+std::vector<std::string> bindFields(py::class_<T, Extra...>& cls, const std::vector<std::string>& by_hand = {}) {
+  std::vector<std::string> names;
+  const T defaults{};
+  visitFields(defaults, [&](const auto& f, const auto& value) {
+    using M = std::decay_t<decltype(value)>;
+    names.push_back(attributeName(f.key));
+    if (std::find(by_hand.begin(), by_hand.end(), f.key) != by_hand.end()) return;
+    std::string doc = f.description;
+    if (*f.unit) doc += std::string(" [") + f.unit + "]";
+    doc += " (default " + defaultOf(value) + ")";
+    if constexpr (IsFieldVector<M>::value) {
+      cls.def_property(names.back().c_str(), vget(f.member), vset(f.member), doc.c_str());
+    } else {
+      cls.def_readwrite(names.back().c_str(), f.member, doc.c_str());
+    }
+  });
+  return names;
 }
 
 }  // namespace
@@ -101,13 +155,10 @@ void bindLibrary(py::module_& m) {
   {
     using T = QuadrotorParams<double>;
     py::class_<T> c(m, "QuadrotorParams", "Vehicle parameters. Defaults: paper Table 1 (AscTec Hummingbird).");
-    c.def_readwrite("mass", &T::mass, "m [kg] (default 0.68)")
-        .def_readwrite("gravity", &T::gravity, "g [m/s^2] (default 9.81)")
-        .def_property("inertia", vget(&T::inertia), vset(&T::inertia), "Ix, Iy, Iz [kg m^2] (default [0.007, 0.007, 0.012])")
-        .def_readwrite("arm_length", &T::arm_length, "l [m] (default 0.17; not used by eq. 2)")
-        .def_readwrite("max_tilt", &T::max_tilt,
-                       "tilt limit of every controller's converter [rad] (`vehicle.max_tilt`; default inf: none)");
-    withFields(c, {"mass", "gravity", "inertia", "arm_length", "max_tilt"});
+    const std::vector<std::string> names = bindFields(c, {"max_tilt"});
+    c.def_readwrite("max_tilt", &T::max_tilt,
+                    "tilt limit of every controller's converter [rad] (`vehicle.max_tilt`; default inf: none)");
+    withFields(c, names);
   }
   {
     using T = QuadrotorState<double>;
@@ -130,28 +181,22 @@ void bindLibrary(py::module_& m) {
     py::class_<T> c(m, "RotorParams",
                     "Rotors (`plant.rotors`, rotors.hpp): mixer, per-rotor thrust limit, first-order lag. Defaults:\n"
                     "RotorS's hummingbird.xacro.");
+    std::vector<std::string> names = bindFields(c, {"configuration", "max_thrust"});
     c.def_readwrite("configuration", &T::configuration, "RotorConfiguration (default plus)")
-        .def_readwrite("thrust_coefficient", &T::thrust_coefficient, "k_f [N/(rad/s)^2] (default 8.54858e-6)")
-        .def_readwrite("torque_coefficient", &T::torque_coefficient, "k_m [N m/(rad/s)^2] (default 1.3677728e-7)")
         .def_readwrite("max_thrust", &T::max_thrust, "per rotor [N] (default k_f 838^2 = 6.0)")
-        .def_readwrite("time_constant", &T::time_constant, "first-order lag [s] (default 0: none)")
         .def_readwrite("arm_length", &T::arm_length, "l [m] (default 0.17; set it to the vehicle's)")
         .def("max_collective", &T::maxCollective, "4 max_thrust [N]");
-    withFields(c, {"configuration", "thrust_coefficient", "torque_coefficient", "max_thrust", "time_constant",
-                   "arm_length"});
+    names.emplace_back("arm_length");  // no scenario key: vehicle.arm_length
+    withFields(c, names);
   }
   {
     using T = SensorParams<double>;
     py::class_<T> c(m, "SensorParams",
                     "What the controllers measure (`sensors`, sensors.hpp): Gaussian noise (one standard deviation)\n"
                     "and a delay. Default: the exact state, no delay.");
-    c.def_property("position_noise", vget(&T::position_noise), vset(&T::position_noise), "[m] per axis")
-        .def_property("velocity_noise", vget(&T::velocity_noise), vset(&T::velocity_noise), "[m/s] per axis")
-        .def_property("euler_noise", vget(&T::euler_noise), vset(&T::euler_noise), "[rad] per angle")
-        .def_property("rate_noise", vget(&T::rate_noise), vset(&T::rate_noise), "[rad/s] per rate")
-        .def_readwrite("delay", &T::delay, "[s], a whole multiple of dt / attitude_substeps (default 0)")
-        .def("enabled", &T::enabled, "Whether any noise or a delay is set.");
-    withFields(c, {"position_noise", "velocity_noise", "euler_noise", "rate_noise", "delay"});
+    const std::vector<std::string> names = bindFields(c);
+    c.def("enabled", &T::enabled, "Whether any noise or a delay is set.");
+    withFields(c, names);
   }
   {
     using T = PlantOptions<double>;
@@ -184,45 +229,30 @@ void bindLibrary(py::module_& m) {
     py::class_<T> c(m, "AttitudeGains",
                     "Attitude gains (eqs. 20-29), shared by roll, pitch and yaw. Defaults: paper Table 2; epsilon\n"
                     "as the position loop's (authors' code); filter_frequency is this project's command filter.");
-    c.def_readwrite("lambda_", &T::lambda, "lambda, eq. 21 [1/s] (default 5)")
-        .def_readwrite("gamma", &T::gamma, "gamma, eq. 24 [1/s] (default 5)")
-        .def_readwrite("c1", &T::c1, "switching gain [rad/s^2] (default 2)")
-        .def_readwrite("c2", &T::c2, "proportional reaching gain [1/s] (default 2)")
-        .def_readwrite("epsilon", &T::epsilon, "boundary layer of sg [rad/s] (default 0.05)")
-        .def_readwrite("filter_frequency", &T::filter_frequency, "wn of the command filter [rad/s] (default 50)")
-        .def_readwrite("design", &T::design, "AttitudeDesign (default paper)")
+    const std::vector<std::string> names = bindFields(c, {"design", "bandwidth"});
+    c.def_readwrite("design", &T::design, "AttitudeDesign (default paper)")
         .def_readwrite("bandwidth", &T::bandwidth,
                        "the robust design's w_att [rad/s] (default 0: derived by derive_defaults,\n"
                        "min(30, 0.1 / h, 0.35 / (lag + h / 2)), h the substep, lag the rotors' time constant plus\n"
                        "the sensor delay; a step with it still 0 uses min(30, 0.1 / h), no lag)");
-    withFields(c, {"lambda_", "gamma", "c1", "c2", "epsilon", "filter_frequency", "design", "bandwidth"});
+    withFields(c, names);
   }
   {
     using T = BsmcPositionGains<double>;
     py::class_<T> c(m, "BsmcPositionGains",
                     "Position-loop gains of BSMC and RBF-BSMC (eqs. 5-15). Defaults: paper Table 2; epsilon from the\n"
                     "authors' code.");
-    c.def_readwrite("lambda_", &T::lambda, "lambda_xi, eq. 6 [1/s] (default 3)")
-        .def_readwrite("gamma", &T::gamma, "gamma_xi, eq. 9 [1/s] (default 2)")
-        .def_readwrite("c1", &T::c1, "switching gain, eq. 13 [m/s^2] (default 2)")
-        .def_readwrite("c2", &T::c2, "proportional reaching gain, eq. 13 [1/s] (default 2)")
-        .def_readwrite("epsilon", &T::epsilon, "boundary layer of sg [m/s] (default 0.05)");
-    withFields(c, {"lambda_", "gamma", "c1", "c2", "epsilon"});
+    withFields(c, bindFields(c));
   }
   {
     using T = RbfParams<double>;
     py::class_<T> c(m, "RbfParams",
                     "RBF network parameters (eqs. 11-14, Algorithm 1). Defaults: the authors' code, the values behind\n"
                     "the published figures (Table 2 prints a = 0.1 and b = 10; see config/as_printed/).");
-    c.def_readwrite("neurons", &T::neurons, "m, hidden neurons (default 50)")
-        .def_readwrite("a", &T::a, "learning rate, eq. 14 (default 0.2; Table 2: 0.1)")
-        .def_readwrite("b", &T::b, "width, eq. 11 exp(-(..)/b^2) (default 28.2842712474619 = 20 sqrt 2)")
-        .def_readwrite("eta", &T::eta, "leakage (e-modification) gain, eq. 14 (default 0.2)")
-        .def_readwrite("beta", &T::beta, "momentum factor, Algorithm 1 (default 0.3; code, not in the paper)")
-        .def_readwrite("center_range", &T::center_range, "r: centres linspace(-r, r, m) [m and m/s] (default 15)")
-        .def_readwrite("initial_weights", &T::initial_weights, "RbfInitialWeights (default uniform)")
+    const std::vector<std::string> names = bindFields(c, {"initial_weights", "update"});
+    c.def_readwrite("initial_weights", &T::initial_weights, "RbfInitialWeights (default uniform)")
         .def_readwrite("update", &T::update, "RbfUpdate (default per_step)");
-    withFields(c, {"neurons", "a", "b", "eta", "beta", "center_range", "initial_weights", "update"});
+    withFields(c, names);
   }
   {
     using T = RbfBsmcParams<double>;
@@ -236,24 +266,19 @@ void bindLibrary(py::module_& m) {
                     "The robust RBF estimator of rbf_bsmc_robust (robust_rbf.hpp, `gains.rbf_robust`): the paper's\n"
                     "network with a normalised learning rate, projection, leakage, dead zone and anti-windup. A value\n"
                     "<= 0 for bandwidth or boundary_layer, < 0 for leakage or bound means derived (derive_defaults).");
-    c.def_readwrite("neurons", &T::neurons, "m, hidden neurons (default 50)")
-        .def_readwrite("b", &T::b, "width, eq. 11 (default 28.2842712474619, as the paper's code)")
-        .def_readwrite("center_range", &T::center_range, "r: centres linspace(-r, r, m) (default 15)")
-        .def_readwrite("bandwidth", &T::bandwidth,
-                       "[rad/s] (default 0: min(attitude bandwidth / 5, 0.1 / dt))")
+    std::vector<std::string> names =
+        bindFields(c, {"bandwidth", "leakage", "bound", "initial_weights", "learning", "boundary_layer"});
+    c.def_readwrite("bandwidth", &T::bandwidth, "[rad/s] (default 0: min(attitude bandwidth / 5, 0.1 / dt))")
         .def_readwrite("leakage", &T::leakage, "[1/s] (default -1: bandwidth / 100; 0: none)")
-        .def_readwrite("dead_zone", &T::dead_zone, "on |s| [m/s] (default 0: none)")
         .def_property("bound", vget(&T::bound), vset(&T::bound),
                       "[m/s^2] per axis (default -1: the disturbance the vehicle can reject)")
-        .def_readwrite("use_bound", &T::use_bound, "project the estimate onto the bound (default True)")
-        .def_readwrite("anti_windup", &T::anti_windup, "conditional integration while U saturates (default True)")
         .def_readwrite("initial_weights", &T::initial_weights, "RbfInitialWeights (default zero)")
         .def_readwrite("learning", &T::learning, "RbfLearning (default prediction)")
         .def_readwrite("boundary_layer", &T::boundary_layer,
                        "the position loop's epsilon [m/s], replaces position.epsilon (default 0: the rule)")
         .def_readwrite("delta", &T::delta, "keeps the normalisation finite far from every centre (default 1e-6)");
-    withFields(c, {"neurons", "b", "center_range", "bandwidth", "leakage", "dead_zone", "bound", "use_bound",
-                   "anti_windup", "initial_weights", "learning", "boundary_layer", "delta"});
+    names.emplace_back("delta");  // no scenario key
+    withFields(c, names);
   }
   {
     using T = BsmcEstimatorParams<double, RobustRbfParams<double>>;
@@ -267,13 +292,13 @@ void bindLibrary(py::module_& m) {
                     "The extended-state observer of bsmc_dob (disturbance_observer.hpp, `gains.dob`): both poles at\n"
                     "-bandwidth on the velocity model v_dot = a + D. A value <= 0 for bandwidth or boundary_layer,\n"
                     "< 0 for bound means derived (derive_defaults), by the robust RBF's rules.");
+    const std::vector<std::string> names = bindFields(c, {"bandwidth", "bound", "boundary_layer"});
     c.def_readwrite("bandwidth", &T::bandwidth, "[rad/s] (default 0: min(attitude bandwidth / 5, 0.1 / dt))")
         .def_property("bound", vget(&T::bound), vset(&T::bound),
                       "[m/s^2] per axis (default -1: the disturbance the vehicle can reject)")
-        .def_readwrite("use_bound", &T::use_bound, "clamp the estimate to the bound (default True)")
         .def_readwrite("boundary_layer", &T::boundary_layer,
                        "the position loop's epsilon [m/s], replaces position.epsilon (default 0: the rule)");
-    withFields(c, {"bandwidth", "bound", "use_bound", "boundary_layer"});
+    withFields(c, names);
   }
   {
     using T = BsmcEstimatorParams<double, ObserverParams<double>>;
@@ -286,28 +311,12 @@ void bindLibrary(py::module_& m) {
     py::class_<T> c(m, "SmcParams",
                     "Gains of the first-order sliding-mode baseline `smc`: s = e_dot + lambda e,\n"
                     "U = xi_d_ddot - lambda e_dot - k_s sg(s, epsilon) - k_p s (smc_position.hpp).");
-    c.def_readwrite("lambda_", &T::lambda, "sliding-surface slope [1/s] (default 2)")
-        .def_readwrite("k_p", &T::k_p, "proportional reaching gain [1/s] (default 5)")
-        .def_readwrite("k_s", &T::k_s, "switching gain [m/s^2] (default 2)")
-        .def_readwrite("epsilon", &T::epsilon, "boundary-layer half-width of sg [m/s] (default 0.05)");
-    withFields(c, {"lambda_", "k_p", "k_s", "epsilon"});
+    withFields(c, bindFields(c));
   }
   {
     using T = MpcPositionController<double>::Params;
     py::class_<T> c(m, "MpcParams", "Parameters of the box-constrained linear MPC baseline `mpc` (mpc_position.hpp).");
-    c.def_readwrite("horizon", &T::horizon, "N, prediction steps (default 20)")
-        .def_readwrite("prediction_dt", &T::prediction_dt, "h, prediction step [s] (default 0.1)")
-        .def_readwrite("q_position", &T::q_position, "weight on the squared position error [1/s^4] (default 100)")
-        .def_readwrite("q_velocity", &T::q_velocity, "weight on the squared velocity error [1/s^2] (default 29)")
-        .def_readwrite("r_input", &T::r_input, "weight on the squared input deviation (default 0.35)")
-        .def_readwrite("terminal_weight", &T::terminal_weight, "P = terminal_weight * P_inf (default 1)")
-        .def_property("u_min", vget(&T::u_min), vset(&T::u_min), "lower bound on each component of U [m/s^2]")
-        .def_property("u_max", vget(&T::u_max), vset(&T::u_max), "upper bound on each component of U [m/s^2]")
-        .def_readwrite("max_iterations", &T::max_iterations, "QP iteration cap per axis and step (default 50)")
-        .def_readwrite("tolerance", &T::tolerance, "QP KKT tolerance (default 1e-9)")
-        .def_readwrite("warm_start", &T::warm_start, "start each QP from the shifted previous plan (default True)");
-    withFields(c, {"horizon", "prediction_dt", "q_position", "q_velocity", "r_input", "terminal_weight", "u_min",
-                   "u_max", "max_iterations", "tolerance", "warm_start"});
+    withFields(c, bindFields(c));
   }
 
   // ---- references, leader and formation ------------------------------------------------------------
