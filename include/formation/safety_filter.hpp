@@ -92,6 +92,7 @@
 #include <cstddef>
 
 #include "formation/clearance.hpp"
+#include "formation/fields.hpp"
 #include "formation/qp_dense.hpp"
 #include "formation/types.hpp"
 
@@ -122,6 +123,29 @@ template <class Scalar> struct SafetyModel {
   /// (Wang, Ames & Egerstedt's split: the two rows of a pair then add up to the barrier's condition).
   Scalar responsibility = Scalar(1);
 };
+
+namespace rules {
+inline bool isTieBreakAngle(double v) { return std::isfinite(v) && std::abs(v) < 0.7853981633974483; }
+inline bool isShare(double v) { return std::isfinite(v) && v > 0 && v <= 1; }
+inline constexpr NumberRule tie_break_angle{"in (-pi/4, pi/4) rad", &isTieBreakAngle, "a number in (-pi/4, pi/4) rad"};
+inline constexpr NumberRule share{"in (0, 1]", &isShare, "a number in (0, 1]"};  ///< safety.filter.responsibility
+}  // namespace rules
+
+/// The scenario keys of SafetyModel (`safety.filter`, fields.hpp). Not in the table:
+/// `vehicle_radius` (the scenario's vehicle.radius), `alpha` (a pair, [alpha_1, alpha_2], read
+/// and written beside the table, each > 0), and the rules that tie keys together
+/// (min_separation >= 2 vehicle_radius, horizon > min_separation), written by hand.
+template <class Scalar> constexpr auto fields(Tag<SafetyModel<Scalar>>) {
+  using S = SafetyModel<Scalar>;
+  return std::make_tuple(
+      field("min_separation", &S::min_separation, rules::positive, "m", "between vehicle centres, at least 2 vehicle.radius"),
+      field("obstacle_margin", &S::obstacle_margin, rules::positive, "m", "between the vehicle's sphere and a box"),
+      field("max_acceleration", &S::max_acceleration, rules::positive, "m/s^2", "per axis, the box the corrected command stays in"),
+      field("horizon", &S::horizon, rules::positive, "m", "nearer neighbours and boxes make a constraint; above min_separation"),
+      field("tie_break_angle", &S::tie_break_angle, rules::tie_break_angle, "rad",
+            "rotation of the pairwise constraints about z (the deadlock tie-break)"),
+      field("responsibility", &S::responsibility, rules::share, "", "the share of each pair's condition a vehicle takes"));
+}
 
 /// nullptr if the model is valid, else the name of the first invalid parameter.
 template <class Scalar> const char* safetyModelError(const SafetyModel<Scalar>& m) {

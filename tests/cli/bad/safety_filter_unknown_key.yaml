@@ -1,4 +1,4 @@
-# expect: 9:12 unknown key 'safety.filter.margin'; expected one of: type, min_separation, obstacle_margin, alpha, max_acceleration, horizon, tie_break_angle, responsibility
+# expect: 9:12 unknown key 'safety.filter.margin'; expected one of: min_separation, obstacle_margin, max_acceleration, horizon, tie_break_angle, responsibility, type, alpha
 # The margin to the boxes is obstacle_margin.
 name: bad
 duration: 3.0
