@@ -1,9 +1,9 @@
 # Six UAVs swap to the antipodal slots of a circle through its centre (a formation change whose
 # straight references all meet at the centre at the same instant), in a gusty wind, with the
 # safety filter (safety.filter, docs/safety.md) between every controller's position law and its
-# converter. docs/missions.md "swap_six" gives the results and the commands that compare them
-# with the filter off (--set safety.filter.type=none) and without the tie-break
-# (--set safety.filter.tie_break_angle=0).
+# converter. docs/missions.md "Six UAVs swap through the centre" gives the results and the
+# commands that compare them with the filter off (--set safety.filter.type=none) and without
+# the tie-break (--set safety.filter.tie_break_angle=0).
 #
 # The leader hovers at [0, 0, 3]; the six slots are on a circle of radius 4 m (60 degrees
 # apart, 8 m between antipodes). From t = 4 s each offset moves to its antipode over 8 s along
