@@ -71,10 +71,12 @@ TEST_CASE("the safety filter keeps a head-on pair at least min_separation apart,
     CHECK(with[k].metrics.min_separation == closest);
     CHECK(with[k].metrics.safety_active_time > 0);
     CHECK(with[k].metrics.safety_infeasible_steps == 0);
-    // Without the filter the two vehicles' spheres (vehicle.radius 0.27 m) overlap.
-    CHECK(without[k].metrics.min_separation < 2 * on.vehicleRadius());
+    // Without the filter the two vehicles' spheres (vehicle.radius 0.27 m) overlap (the paper's
+    // rbf_bsmc diverges before they meet).
+    if (with[k].controller != "rbf_bsmc") CHECK(without[k].metrics.min_separation < 2 * on.vehicleRadius());
     CHECK(without[k].metrics.safety_active_time == 0);
     // The pair still swaps: each ends near its new slot (the paper's rbf_bsmc keeps its bias).
+    REQUIRE(!with[k].samples.empty());
     if (with[k].controller != "rbf_bsmc") CHECK(with[k].samples.back().error.norm() < 0.05);
   }
 }
