@@ -243,11 +243,12 @@ void printWritten(std::ostream& out, const std::filesystem::path& dir, const Sce
   const char* clearance = s.scene.empty() ? "" : ",clearance";
   if (a.format == TraceFormat::npy)
     out << "wrote " << dir.string() << "/{errors,disturbance,states}.npy, {summary,phases"
-        << (a.separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "") << clearance
-        << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "") << "\n";
+        << (a.separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "")
+        << (s.has_safety_filter ? ",safety" : "") << clearance << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "") << "\n";
   else
     out << "wrote " << dir.string() << "/{errors,disturbance,states,summary,phases" << (a.separation ? ",separation" : "")
-        << (s.has_downwash ? ",downwash" : "") << clearance << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "")
+        << (s.has_downwash ? ",downwash" : "") << (s.has_safety_filter ? ",safety" : "") << clearance
+        << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "")
         << "\n";
 }
 

@@ -42,6 +42,7 @@
 
 #include <Eigen/Core>
 
+#include "formation/fields.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
@@ -62,6 +63,19 @@ template <class Scalar> struct RotorParams {
   Scalar arm_length = Scalar(0.17);                         ///< l [m]: set it to the vehicle's
   /// Each rotor's efficiency: the fraction of its thrust it gives, in [0, 1] (1: healthy).
   Vec4<Scalar> efficiency = Vec4<Scalar>::Ones();
+
+  /// `plant.rotors`: the keys (fields.hpp). configuration (a choice) and max_thrust (or the
+  /// scenario's max_speed, k_f max_speed^2) are read by hand; arm_length is vehicle.arm_length.
+  friend constexpr auto fields(Tag<RotorParams>) {
+    using S = RotorParams;
+    return std::make_tuple(
+        field("configuration", &S::configuration, "", "x or plus: the rotors on the diagonals or on the axes").byHand(),
+        field("thrust_coefficient", &S::thrust_coefficient, rules::positive, "N/(rad/s)^2", "k_f").requiredKey(),
+        field("torque_coefficient", &S::torque_coefficient, rules::positive, "N m/(rad/s)^2", "k_m").requiredKey(),
+        field("max_thrust", &S::max_thrust, rules::positive, "N", "per rotor (or max_speed [rad/s]: k_f max_speed^2)")
+            .byHand(),
+        field("time_constant", &S::time_constant, rules::nonnegative, "s", "first-order lag; 0: none"));
+  }
 
   /// c = k_m / k_f [m]: reaction torque per newton of thrust.
   Scalar yawCoefficient() const { return torque_coefficient / thrust_coefficient; }

@@ -28,9 +28,15 @@
 ///     a = -2 p,   b = 2 |v|^2 - 2 p' a_j + (alpha_1 + alpha_2) 2 p'v + alpha_1 alpha_2 h.
 ///
 /// a_j is the neighbour's acceleration as the caller gives it (`SafetyAgent::acceleration`):
-/// its last commanded value if known, zero otherwise (the default). Each vehicle takes the whole
-/// responsibility for the pair (Wang et al. split it in halves when both run the filter and
-/// share their commands; with a_j = 0 each vehicle assumes the other does not brake).
+/// its last commanded value if known, zero otherwise (the default). By default each vehicle takes
+/// the whole responsibility for the pair (`responsibility` = 1): safe against a neighbour that
+/// does not run the filter and does not accelerate. When both run it with a_j = 0, each may
+/// spend the whole margin, and the pair's h'' only satisfies the condition with the margin
+/// counted twice: with `responsibility` = r the row's b (without its a_j term) is scaled by r,
+/// and r = 1/2 on both (Wang et al.'s split) makes the two rows add up to the barrier's exact
+/// condition, whatever each vehicle's command:
+///
+///     a = -2 p,   b = r (2 |v|^2 + (alpha_1 + alpha_2) 2 p'v + alpha_1 alpha_2 h) - 2 p' a_j.
 ///
 /// **Box B** (axis-aligned, [min, max]; R = vehicle_radius + obstacle_margin): with c the point of
 /// B closest to the centre p (c = clamp(p, min, max)) and n = p - c, the barrier h = |n|^2 - R^2
@@ -86,6 +92,7 @@
 #include <cstddef>
 
 #include "formation/clearance.hpp"
+#include "formation/fields.hpp"
 #include "formation/qp_dense.hpp"
 #include "formation/types.hpp"
 
@@ -111,7 +118,34 @@ template <class Scalar> struct SafetyModel {
   Scalar horizon = Scalar(3);            ///< m: nearer neighbours and boxes make a row (> min_separation)
   Scalar vehicle_radius = Scalar(0.15);  ///< m, the vehicle's bounding sphere (> 0)
   Scalar tie_break_angle = Scalar(0);    ///< rad, rotation of the pairwise rows about z; |.| < pi/4
+  /// The share of each pairwise condition this vehicle takes, in (0, 1]: 1 (the default) the
+  /// whole of it (a neighbour that does not run the filter), 0.5 when every vehicle runs it
+  /// (Wang, Ames & Egerstedt's split: the two rows of a pair then add up to the barrier's condition).
+  Scalar responsibility = Scalar(1);
 };
+
+namespace rules {
+inline bool isTieBreakAngle(double v) { return std::isfinite(v) && std::abs(v) < 0.7853981633974483; }
+inline bool isShare(double v) { return std::isfinite(v) && v > 0 && v <= 1; }
+inline constexpr NumberRule tie_break_angle{"in (-pi/4, pi/4) rad", &isTieBreakAngle, "a number in (-pi/4, pi/4) rad"};
+inline constexpr NumberRule share{"in (0, 1]", &isShare, "a number in (0, 1]"};  ///< safety.filter.responsibility
+}  // namespace rules
+
+/// The scenario keys of SafetyModel (`safety.filter`, fields.hpp). Not in the table:
+/// `vehicle_radius` (the scenario's vehicle.radius), `alpha` (a pair, [alpha_1, alpha_2], read
+/// and written beside the table, each > 0), and the rules that tie keys together
+/// (min_separation >= 2 vehicle_radius, horizon > min_separation), written by hand.
+template <class Scalar> constexpr auto fields(Tag<SafetyModel<Scalar>>) {
+  using S = SafetyModel<Scalar>;
+  return std::make_tuple(
+      field("min_separation", &S::min_separation, rules::positive, "m", "between vehicle centres, at least 2 vehicle.radius"),
+      field("obstacle_margin", &S::obstacle_margin, rules::positive, "m", "between the vehicle's sphere and a box"),
+      field("max_acceleration", &S::max_acceleration, rules::positive, "m/s^2", "per axis, the box the corrected command stays in"),
+      field("horizon", &S::horizon, rules::positive, "m", "nearer neighbours and boxes make a constraint; above min_separation"),
+      field("tie_break_angle", &S::tie_break_angle, rules::tie_break_angle, "rad",
+            "rotation of the pairwise constraints about z (the deadlock tie-break)"),
+      field("responsibility", &S::responsibility, rules::share, "", "the share of each pair's condition a vehicle takes"));
+}
 
 /// nullptr if the model is valid, else the name of the first invalid parameter.
 template <class Scalar> const char* safetyModelError(const SafetyModel<Scalar>& m) {
@@ -124,6 +158,7 @@ template <class Scalar> const char* safetyModelError(const SafetyModel<Scalar>& 
   if (!std::isfinite(m.horizon) || !(m.horizon > m.min_separation)) return "horizon";
   if (!std::isfinite(m.tie_break_angle) || !(std::abs(m.tie_break_angle) < Scalar(0.7853981633974483)))
     return "tie_break_angle";
+  if (!(m.responsibility > 0 && m.responsibility <= 1)) return "responsibility";
   return nullptr;
 }
 
@@ -167,8 +202,9 @@ bool neighbourRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self,
   if (dist2 > m.horizon * m.horizon) return false;
   const Scalar h = dist2 - m.min_separation * m.min_separation;
   const Scalar hdot = Scalar(2) * p.dot(v);
-  b = Scalar(2) * v.squaredNorm() - Scalar(2) * p.dot(other.acceleration) + (m.alpha[0] + m.alpha[1]) * hdot +
-      m.alpha[0] * m.alpha[1] * h;
+  b = Scalar(2) * v.squaredNorm() + (m.alpha[0] + m.alpha[1]) * hdot + m.alpha[0] * m.alpha[1] * h;
+  if (m.responsibility != 1) b *= m.responsibility;
+  b -= Scalar(2) * p.dot(other.acceleration);
   a = -(Scalar(2) * p);
   if (m.tie_break_angle != 0) {
     const Scalar c = std::cos(m.tie_break_angle), s = std::sin(m.tie_break_angle);
