@@ -4,7 +4,8 @@
 #   scenario (the in-memory scenario, its loader and echo, the models it describes),
 #   clearance, run (a run's samples and metrics), separation, run_recorder,
 #   simulation (the runner), output (the writers), flight_view (--view's page), budget (the estimate and the budget),
-#   options (what the commands share), batch (batch.cpp, batch_run.cpp), cli. tests/scripts/test_layers.sh checks it.
+#   options (what the commands share), batch (batch.cpp, batch_run.cpp), tune (the NLopt gain search over
+#   batch Monte Carlos), cli. tests/scripts/test_layers.sh checks it.
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 file(GLOB FORMATION_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -37,3 +38,20 @@ target_link_libraries(formation_sim_core PUBLIC formation::formation yaml-cpp Th
 # without -fPIC (formation_sim's outputs are byte-identical either way).
 set_target_properties(formation_sim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(formation_sim_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+# formation_sim tune (src/tune.cpp) searches with NLopt (Debian: libnlopt-cxx-dev). Without it the
+# program builds and `tune` refuses with one line; -DFORMATION_REQUIRE_NLOPT=ON (as CI gives)
+# makes a missing NLopt a configure error.
+option(FORMATION_REQUIRE_NLOPT "Fail the configure when NLopt (formation_sim tune) is not found" OFF)
+find_package(NLopt QUIET)
+if(TARGET NLopt::nlopt_cxx)
+  target_link_libraries(formation_sim_core PRIVATE NLopt::nlopt_cxx)
+  target_compile_definitions(formation_sim_core PRIVATE FORMATION_HAVE_NLOPT)
+elseif(TARGET NLopt::nlopt)
+  target_link_libraries(formation_sim_core PRIVATE NLopt::nlopt)
+  target_compile_definitions(formation_sim_core PRIVATE FORMATION_HAVE_NLOPT)
+elseif(FORMATION_REQUIRE_NLOPT)
+  message(FATAL_ERROR "formation: NLopt not found (apt-get install libnlopt-cxx-dev, or bash scripts/install_deps.sh)")
+else()
+  message(STATUS "formation: NLopt not found: formation_sim tune will refuse "
+                 "(apt-get install libnlopt-cxx-dev, or bash scripts/install_deps.sh)")
+endif()

@@ -18,6 +18,7 @@
 #include "budget.hpp"
 #include "simulation.hpp"
 #include "text.hpp"
+#include "tune.hpp"
 
 namespace formation::sim {
 
@@ -94,6 +95,7 @@ void printHelp(std::ostream& out) {
   out << line << "\n";
   out << "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces [--format csv|npy]] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
+         "  formation_sim tune TUNE.yaml [--out DIR] [--jobs N] [--quiet]\n"
          "  formation_sim --help | --version\n"
          "\n"
          "Runs every listed controller on every UAV of the scenario and writes errors.csv,\n"
@@ -179,6 +181,7 @@ void printNotes(std::ostream& err, const std::vector<UavRun>& runs, bool verbose
 
 int runMain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "tune") return runTuneCommand(std::vector<std::string>(args.begin() + 1, args.end()));
   if (!args.empty() && (args[0] == "batch" || args[0] == "merge")) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);

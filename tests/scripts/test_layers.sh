@@ -5,7 +5,7 @@
 set -u
 src=${1:?usage: test_layers.sh SRC_DIR}
 order=(text diagnostics npy yaml_reader series_file scenario clearance run separation run_recorder
-       simulation output flight_view budget options batch cli)
+       simulation output flight_view budget options batch tune cli)
 rank() {
   local m=$1 i
   [[ $m == batch_run ]] && m=batch
