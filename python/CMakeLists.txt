@@ -7,7 +7,7 @@ set(FORMATION_PY_DIR ${CMAKE_BINARY_DIR}/python/formation)
 # NO_EXTRAS: no LTO (a serial link of minutes on a shared 2-core machine, and nothing to gain:
 # the hot loops are inlined within each translation unit).
 pybind11_add_module(formation_python_core MODULE NO_EXTRAS
-  src/module.cpp src/library.cpp src/controllers.cpp src/program.cpp src/fly.cpp)
+  src/module.cpp src/library.cpp src/controllers.cpp src/program.cpp src/fly.cpp src/tune.cpp)
 set_target_properties(formation_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${FORMATION_PY_DIR})

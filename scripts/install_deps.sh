@@ -25,8 +25,10 @@ set -euo pipefail
 
 # libjs-three: Debian's three.js, embedded at build time for formation_sim --view (the flight viewer).
 program=(cmake g++ make libeigen3-dev libyaml-cpp-dev libjs-three)
+# libnlopt-cxx-dev: NLopt, the optimiser of `formation_sim tune` (the program builds without it, and
+# the command then refuses; CI configures with -DFORMATION_REQUIRE_NLOPT=ON).
 packages=("${program[@]}" catch2 libbenchmark-dev clang-14 libclang-rt-14-dev strace
-          util-linux ccache hyperfine parallel)
+          util-linux ccache hyperfine parallel libnlopt-cxx-dev)
 plot=(python3 python3-matplotlib python3-numpy)
 # The Python module formation (python/): pybind11 and the headers of Debian's python3, numpy, pytest;
 # venv, pip, setuptools and wheel for `pip install --no-build-isolation .` (ctest python_pip_install).

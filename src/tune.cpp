@@ -901,6 +901,24 @@ void writeTuneOutputs(OutputSet& set, const TuneSpec& spec, const TuneResult& r,
                        : "convergence.png not drawn: the plot script failed (exit " + std::to_string(drawn) + ")";
 }
 
+TuneResult tuneIntoFolder(const TuneSpec& spec, const fs::path& out, TuneOptions options, std::string& note,
+                          const std::function<void(const fs::path&)>& waiting) {
+  FileLock writer;  // one tune at a time in a folder (the journal is in it)
+  lockOutputFolder(out, writer, waiting);
+  OutputSet set(out, tuneSetNames());  // an unwritable folder is reported here, before any flight
+  options.journal = out / ".partial" / "evaluations.csv";
+  options.hash_file = out / ".partial" / "tune.hash";
+  const TuneResult result = runTune(spec, options);
+  writeTuneOutputs(set, spec, result, note);
+  // The journal stays with the set (the same tune run again replays it: the same files).
+  std::error_code ec;
+  fs::create_directories(set.staging() / ".partial", ec);
+  for (const fs::path& f : {options.journal, options.hash_file})
+    fs::copy_file(f, set.staging() / ".partial" / f.filename(), fs::copy_options::overwrite_existing);
+  set.commit();
+  return result;
+}
+
 // ---- the command --------------------------------------------------------------------------
 
 namespace {
@@ -1002,16 +1020,8 @@ int runTuneCommand(const std::vector<std::string>& args) {
     std::cerr << line;
   }
   try {
-    FileLock writer;
-    lockOutputFolder(out, writer, [&](const fs::path& lock) {
-      std::cerr << "formation_sim: another tune is writing into " << printable(out.string()) << " (it holds "
-                << printable(lock.string()) << "): waiting for it to finish\n";
-    });
-    OutputSet set(out, tuneSetNames());  // an unwritable --out is reported here, before any flight
     TuneOptions options;
     options.jobs = jobs;
-    options.journal = out / ".partial" / "evaluations.csv";
-    options.hash_file = out / ".partial" / "tune.hash";
     // A test's stand-in for a kill -9 after K evaluations flown (the journal is what survives).
     long stop_after = -1;
     if (const char* k = std::getenv("FORMATION_TUNE_KILL_AFTER")) parseLong(k, stop_after);
@@ -1024,19 +1034,17 @@ int runTuneCommand(const std::vector<std::string>& args) {
                 << (e.outcome.feasible ? "" : ", saturated") << "; best " << g4(best.outcome.objective) << " m (evaluation "
                 << best.index << ")" << (e.replayed ? " [replayed]" : "") << "\n";
     };
-    const TuneResult result = runTune(spec, options);
     std::string note;
-    writeTuneOutputs(set, spec, result, note);
-    // The journal stays with the set (the same tune run again replays it: the same files).
-    std::error_code ec;
-    fs::create_directories(set.staging() / ".partial", ec);
-    for (const fs::path& f : {options.journal, options.hash_file})
-      fs::copy_file(f, set.staging() / ".partial" / f.filename(), fs::copy_options::overwrite_existing);
-    set.commit();
+    const TuneResult result = tuneIntoFolder(spec, out, options, note, [&](const fs::path& lock) {
+      std::cerr << "formation_sim: another tune is writing into " << printable(out.string()) << " (it holds "
+                << printable(lock.string()) << "): waiting for it to finish\n";
+    });
     if (!note.empty() && !quiet) std::cerr << "formation_sim: note: " << note << "\n";
     if (!quiet) {
       const TuneEvaluation& best = result.evaluations[result.best];
-      if (result.replayed) std::cerr << "formation_sim: replayed " << result.replayed << " evaluations from " << options.journal.string() << "\n";
+      if (result.replayed)
+        std::cerr << "formation_sim: replayed " << result.replayed << " evaluations from "
+                  << (out / ".partial" / "evaluations.csv").string() << "\n";
       std::cout << "best of " << result.evaluations.size() << " evaluations (evaluation " << best.index << ", " << best.phase << "):\n";
       for (std::size_t k = 0; k < spec.parameters.size(); ++k)
         std::cout << "  " << spec.parameters[k].key << ": " << number(best.values[k]) << "\n";

@@ -14,6 +14,7 @@
 // batch's (deriveSeed(seed, run id)), gathered in run-id order, and NLopt's stochastic
 // algorithms are seeded (nlopt::srand), so any --jobs gives the same bits.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -131,6 +132,12 @@ std::string tunedYaml(const TuneSpec& spec, const TuneResult& r);
 /// Writes evaluations.csv, validation.csv, tuned.yaml and convergence.png (a plot by Debian's
 /// python3 and matplotlib; a note in `note` when it cannot be drawn) into the set.
 void writeTuneOutputs(OutputSet& set, const TuneSpec& spec, const TuneResult& r, std::string& note);
+
+/// runTune with its journal in `out`/.partial/ (replayed when it is this tune's), then the
+/// outputs written into `out` as one set (writeTuneOutputs; the journal kept beside them).
+/// `waiting` is called when another writer holds the folder (lockOutputFolder).
+TuneResult tuneIntoFolder(const TuneSpec& spec, const std::filesystem::path& out, TuneOptions options, std::string& note,
+                          const std::function<void(const std::filesystem::path&)>& waiting);
 
 /// The names of the tune folder's set.
 const std::vector<std::string>& tuneSetNames();

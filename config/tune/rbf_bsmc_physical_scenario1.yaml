@@ -1,7 +1,8 @@
 # The paper's RBF-BSMC, its algorithm unchanged, retuned for the real loop: Scenario 1 with the
 # attitude loop really closed (config/physical/scenario1.yaml), where the published gains
-# diverge. Searched: the position loop's four gains, the RBF network's learning rate and
-# leakage, and the attitude loop's two gains that set its speed. docs/tuning.md has the result.
+# diverge. The objective is the mean (a diverged UAV counts as 10 m), which still ranks
+# settings of which some runs diverge. Searched: the position loop's four gains, the RBF network's learning rate and
+# leakage, and the attitude loop's four gains. docs/tuning.md has the result.
 name: rbf_bsmc_physical_scenario1
 scenario: ../physical/scenario1.yaml
 controller: rbf_bsmc
@@ -12,9 +13,11 @@ parameters:
   gains.position.gamma: {min: 0.5, max: 10, scale: log}
   gains.rbf.a: {min: 1.0e-4, max: 1.0, scale: log}
   gains.rbf.eta: {min: 0.0, max: 1.0}
-  gains.attitude.lambda: {min: 1, max: 50, scale: log}
-  gains.attitude.c2: {min: 1, max: 50, scale: log}
-objective: {metric: rmse_settled, statistic: p95, diverged: 10.0}
+  gains.attitude.lambda: {min: 1, max: 100, scale: log}
+  gains.attitude.gamma: {min: 1, max: 100, scale: log}
+  gains.attitude.c1: {min: 0.5, max: 50, scale: log}
+  gains.attitude.c2: {min: 1, max: 100, scale: log}
+objective: {metric: rmse_settled, statistic: mean, diverged: 10.0}
 constraints: {saturated_fraction: 0.05}
 monte_carlo:
   runs: 8
@@ -22,4 +25,4 @@ monte_carlo:
   wind_scale: {uniform: [0.8, 1.2]}
   initial_position_jitter: {normal: 0.2}
 validation: {runs: 100, seed: 2}
-search: {global: crs2, local: bobyqa, evaluations: 240}
+search: {global: crs2, local: bobyqa, evaluations: 600}

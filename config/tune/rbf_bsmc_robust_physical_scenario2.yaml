@@ -11,7 +11,7 @@ parameters:
   gains.rbf_robust.bandwidth: {min: 1, max: 30, scale: log}
   gains.attitude.lambda: {min: 1, max: 50, scale: log}
   gains.attitude.c2: {min: 1, max: 50, scale: log}
-objective: {metric: rmse_settled, statistic: p95, diverged: 10.0}
+objective: {metric: rmse_settled, statistic: mean, diverged: 10.0}
 constraints: {saturated_fraction: 0.05}
 monte_carlo:
   runs: 8

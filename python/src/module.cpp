@@ -6,6 +6,8 @@
 
 namespace formation::python {
 
+void bindTune(py::module_& m);  // tune (tune.cpp)
+
 void bindIntrospection(py::module_& m) {
   // CPython reads a builtin function's signature (inspect.signature, help) from the start of its
   // internal doc, `NAME(SIGNATURE)\n--\n\n`; pybind11 writes its own typed signature line
@@ -37,5 +39,6 @@ PYBIND11_MODULE(_core, m) {
   formation::python::bindControllers(m);
   formation::python::bindProgram(m);
   formation::python::bindFly(m);
+  formation::python::bindTune(m);
   formation::python::bindIntrospection(m);
 }

@@ -37,7 +37,7 @@ expect_set "--program --plots" "$program $plots" --program --plots
 expect_set "--plots --program" "$program $plots" --plots --program
 
 all="$(list)"
-for p in $program $plots $viewer catch2 pybind11-dev python3-pytest gcc-arm-none-eabi qemu-system-arm parallel; do
+for p in $program $plots $viewer catch2 pybind11-dev python3-pytest gcc-arm-none-eabi qemu-system-arm parallel libnlopt-cxx-dev; do
   has "$all" "$p" || fail "the default set lacks $p"
 done
 dups="$(tr ' ' '\n' <<<"$all" | sort | uniq -d | tr '\n' ' ')"
