@@ -3,7 +3,7 @@
 #
 #   scripts/update_goldens.sh --yes [BUILD_DIR]
 #
-# For every scenario of config/ (config/*.yaml and config/*/*.yaml, not config/batch/) it runs
+# For every scenario of config/ (config/*.yaml and config/*/*.yaml, not config/batch/ nor config/tune/) it runs
 # BUILD_DIR/apps/formation_sim (default BUILD_DIR: build) and stores
 #   config/NAME.yaml     -> tests/golden/config_NAME.csv    (its summary.csv)
 #   config/SUB/NAME.yaml -> tests/golden/SUB_NAME.csv          and .status (its exit status)
@@ -45,6 +45,7 @@ count=0
 for f in "$root"/config/*.yaml "$root"/config/*/*.yaml; do
   sub="$(basename "$(dirname "$f")")"
   [ "$sub" = batch ] && continue
+  [ "$sub" = tune ] && continue  # tune files (formation_sim tune), not scenarios
   name="${sub}_$(basename "$f" .yaml)"
   status=0
   "$sim" "$f" --quiet --out "$scratch/run/$name" 2>"$scratch/$name.stderr" || status=$?

@@ -60,7 +60,9 @@ TEST_CASE("an exception in a worker thread reaches the caller, whatever the thre
 TEST_CASE("streamed outputs are byte-identical to the in-memory writer's on every config file", "[hostile][slow]") {
   std::vector<std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(std::string(FORMATION_SOURCE_DIR) + "/config"))
-    if (e.path().extension() == ".yaml" && e.path().parent_path().filename() != "batch") files.push_back(e.path().string());
+    if (e.path().extension() == ".yaml" && e.path().parent_path().filename() != "batch" &&
+        e.path().parent_path().filename() != "tune")  // batch and tune files, not scenarios
+      files.push_back(e.path().string());
   REQUIRE(files.size() >= 7);
   for (const auto& f : files) {
     INFO(f);

@@ -114,7 +114,8 @@ TEST_CASE("the canonical loop equals step on every file of config", "[split][com
   std::vector<std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(std::string(FORMATION_SOURCE_DIR) + "/config")) {
     const std::string rel = fs::relative(e.path(), FORMATION_SOURCE_DIR).string();
-    if (e.path().extension() == ".yaml" && rel.find("config/batch/") != 0) files.push_back(rel);
+    if (e.path().extension() == ".yaml" && rel.find("config/batch/") != 0 && rel.find("config/tune/") != 0)
+      files.push_back(rel);
   }
   std::sort(files.begin(), files.end());
   REQUIRE(files.size() >= 15);

@@ -7,15 +7,15 @@ name: rbf_bsmc_physical_scenario2
 scenario: ../physical/scenario2.yaml
 controller: rbf_bsmc
 parameters:
-  gains.position.c1: {min: 0.5, max: 20, scale: log}
-  gains.position.c2: {min: 0.5, max: 20, scale: log}
-  gains.position.lambda: {min: 0.5, max: 10, scale: log}
-  gains.position.gamma: {min: 0.5, max: 10, scale: log}
+  gains.position.c1: {min: 0.05, max: 20, scale: log}
+  gains.position.c2: {min: 0.1, max: 20, scale: log}
+  gains.position.lambda: {min: 0.1, max: 10, scale: log}
+  gains.position.gamma: {min: 0.1, max: 10, scale: log}
   gains.rbf.a: {min: 1.0e-4, max: 1.0, scale: log}
   gains.rbf.eta: {min: 0.0, max: 1.0}
-  gains.attitude.lambda: {min: 1, max: 100, scale: log}
-  gains.attitude.gamma: {min: 1, max: 100, scale: log}
-  gains.attitude.c1: {min: 0.5, max: 50, scale: log}
+  gains.attitude.lambda: {min: 0.2, max: 100, scale: log}
+  gains.attitude.gamma: {min: 0.2, max: 100, scale: log}
+  gains.attitude.c1: {min: 0.05, max: 50, scale: log}
   gains.attitude.c2: {min: 1, max: 100, scale: log}
 objective: {metric: rmse_settled, statistic: mean, diverged: 10.0}
 constraints: {saturated_fraction: 0.05}

@@ -8,7 +8,6 @@ parameters:
   gains.position.c2: {min: 0.5, max: 20, scale: log}
   gains.position.lambda: {min: 0.5, max: 10, scale: log}
   gains.position.gamma: {min: 0.5, max: 10, scale: log}
-  gains.rbf_robust.bandwidth: {min: 1, max: 30, scale: log}
   gains.attitude.lambda: {min: 1, max: 50, scale: log}
   gains.attitude.c2: {min: 1, max: 50, scale: log}
 objective: {metric: rmse_settled, statistic: mean, diverged: 10.0}

@@ -101,7 +101,7 @@ endforeach()
 
 cli_test(compare_summary compare)
 
-# ---- golden regression: every scenario of config/ (not config/batch/) -----------------------
+# ---- golden regression: every scenario of config/ (not config/batch/, not config/tune/) ------
 # config/NAME.yaml -> tests/golden/config_NAME.{csv,status}; config/SUB/NAME.yaml ->
 # tests/golden/SUB_NAME.{csv,status}. scripts/update_goldens.sh uses the same names.
 file(GLOB CLI_CONFIG_TOP CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.yaml)
@@ -110,7 +110,7 @@ foreach(f ${CLI_CONFIG_TOP} ${CLI_CONFIG_SUB})
   stem(n ${f})
   get_filename_component(dir ${f} DIRECTORY)
   get_filename_component(sub ${dir} NAME)
-  if(sub STREQUAL "batch")
+  if(sub STREQUAL "batch" OR sub STREQUAL "tune")  # batch files and tune files, not scenarios
     continue()
   endif()
   cli_test(golden_${sub}_${n} golden ${f} ${PROJECT_SOURCE_DIR}/tests/golden/${sub}_${n})

@@ -21,7 +21,7 @@ def load(rel):
 
 def config_files():
     return sorted(str(p.relative_to(SOURCE_DIR)) for p in (SOURCE_DIR / "config").rglob("*.yaml")
-                  if "batch" not in p.relative_to(SOURCE_DIR).parts)
+                  if not {"batch", "tune"} & set(p.relative_to(SOURCE_DIR).parts))
 
 
 def same_bits(a, b):

@@ -18,8 +18,9 @@ import formation
 from conftest import SOURCE_DIR, assert_bits_equal, read_csv_columns, run_sim
 
 # Every scenario of config/ (globbed, so that scenarios added later are covered); config/batch/
-# holds batch files, not scenarios.
-CONFIGS = sorted(p for p in (SOURCE_DIR / "config").rglob("*.yaml") if "batch" not in p.relative_to(SOURCE_DIR / "config").parts)
+# holds batch files and config/tune/ tune files, not scenarios.
+CONFIGS = sorted(p for p in (SOURCE_DIR / "config").rglob("*.yaml")
+                 if not {"batch", "tune"} & set(p.relative_to(SOURCE_DIR / "config").parts))
 BAD = sorted((SOURCE_DIR / "tests" / "cli" / "bad").glob("*.yaml"))
 OUTPUTS = ["errors.csv", "disturbance.csv", "states.csv", "summary.csv", "scenario.yaml"]
 # Result.traces' (N, 3) arrays and the per-axis columns they stack.
