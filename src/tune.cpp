@@ -234,7 +234,7 @@ unsigned availableCpus() {
 
 /// Flies every run of `batch` (its one grid point) on `jobs` threads; the outcome from the
 /// metrics in run-id order (the same bits at any thread count).
-TuneOutcome fly(const TuneSpec& spec, const BatchSpec& batch, unsigned jobs, const std::atomic<bool>* stop) {
+[[maybe_unused]] TuneOutcome fly(const TuneSpec& spec, const BatchSpec& batch, unsigned jobs, const std::atomic<bool>* stop) {
   const long runs = batch.totalRuns();
   std::vector<std::vector<Metrics>> metrics(static_cast<std::size_t>(runs));
   std::atomic<long> next{0};
@@ -316,7 +316,7 @@ bool parseDouble(const std::string& s, double& v) {
 }
 
 /// The journal's evaluations, up to the first line that is not a whole row of this tune.
-std::vector<TuneEvaluation> readJournal(const TuneSpec& spec, const fs::path& path, std::size_t& good_bytes) {
+[[maybe_unused]] std::vector<TuneEvaluation> readJournal(const TuneSpec& spec, const fs::path& path, std::size_t& good_bytes) {
   std::vector<TuneEvaluation> out;
   good_bytes = 0;
   std::ifstream in(path, std::ios::binary);
@@ -354,14 +354,14 @@ std::vector<TuneEvaluation> readJournal(const TuneSpec& spec, const fs::path& pa
   return out;
 }
 
-void appendLine(const fs::path& path, const std::string& line) {
+[[maybe_unused]] void appendLine(const fs::path& path, const std::string& line) {
   std::ofstream out(path, std::ios::binary | std::ios::app);
   out << line;
   out.flush();
   if (!out) throw OutputError("cannot write the journal " + path.string(), errno);
 }
 
-std::string readAll(const fs::path& p) {
+[[maybe_unused]] std::string readAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();

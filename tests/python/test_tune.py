@@ -10,6 +10,19 @@ TUNE = SOURCE_DIR / "tests" / "tune"
 OFFSET = TUNE / "offset.yaml"
 
 
+def _built_with_nlopt():
+    try:
+        formation.tune(str(TUNE / "bad" / "zero_evaluations.yaml"))
+    except formation.ScenarioError:
+        return True
+    except RuntimeError:  # "this module was built without NLopt"
+        return False
+    return True
+
+
+pytestmark = pytest.mark.skipif(not _built_with_nlopt(), reason="formation was built without NLopt (libnlopt-cxx-dev)")
+
+
 def without_wall_time(csv_text):
     return [re.sub(r",[^,]*$", "", line) for line in csv_text.splitlines()]
 
