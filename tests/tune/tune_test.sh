@@ -19,6 +19,8 @@
 #   reload      tuned.yaml runs as a scenario (exit 0) and flies the tuned offset, 0.0333 m
 #   budget      --max-steps below the tune's steps: exit 2, one line at search.evaluations, the
 #               budget's figures in it, nothing written
+#   usage       tune --help (exit 0, every option); no tune file, two tune files, an unknown
+#               option, a bad --jobs: exit 2, one `formation_sim: error:` line, nothing written
 #   bad NAME    tests/tune/bad/NAME.yaml (its first line: "# expect: LINE:COLUMN: TEXT"):
 #               exit 2, exactly one line on stderr, FILE:LINE:COLUMN: error: with TEXT in it,
 #               and no output folder
@@ -139,6 +141,24 @@ case "$case_name" in
     [ $status -eq 2 ] || fail "exit $status, expected 2"
     one_error_line "$work/err.txt" "^$offset:16:52: error: search.evaluations: the tune takes 1.02e\+05 steps \(40 evaluations x 3 runs \+ 2 x 4 validation runs, each 800 steps x 1 UAV\(s\)\), above the budget of 100000 steps"
     [ ! -e "$work/t" ] || fail "an output folder was written"
+    ;;
+
+  usage)
+    "$bin" tune --help > "$work/help.txt"
+    for opt in --out --jobs --quiet --max-steps; do
+      grep -q -- "$opt" "$work/help.txt" || fail "tune --help does not mention $opt"
+    done
+    "$bin" --help | grep -q '^  formation_sim tune TUNE.yaml' || fail "formation_sim --help does not show the tune command"
+    for args in "" "$offset $offset" "$offset --frobnicate" "$offset --jobs 0"; do
+      set +e
+      # shellcheck disable=SC2086  # the arguments split on purpose
+      "$bin" tune $args --out "$work/out" > /dev/null 2> "$work/err.txt"
+      status=$?
+      set -e
+      [ $status -eq 2 ] || fail "tune $args: exit $status, expected 2"
+      one_error_line "$work/err.txt" "^formation_sim: error: "
+      [ ! -e "$work/out" ] || fail "tune $args wrote an output folder"
+    done
     ;;
 
   bad)
