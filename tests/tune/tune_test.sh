@@ -17,6 +17,9 @@
 #               replays every evaluation and writes the same files again; another tune into that
 #               folder is refused (exit 2) and leaves it alone
 #   reload      tuned.yaml runs as a scenario (exit 0) and flies the tuned offset, 0.0333 m
+#   no_matplotlib  matplotlib made unimportable (a package of that name that raises ImportError,
+#               first on PYTHONPATH): the tune writes its other files, leaves out convergence.png
+#               (an old one goes with the old set) and says why in one note
 #   budget      --max-steps below the tune's steps: exit 2, one line at search.evaluations, the
 #               budget's figures in it, nothing written
 #   usage       tune --help (exit 0, every option); no tune file, two tune files, an unknown
@@ -131,6 +134,18 @@ case "$case_name" in
     rmse=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "rmse_settled") c = i } NR == 2 { print $c }' "$work/run/summary.csv")
     near "$rmse" 0.033333 0.00017 || fail "tuned.yaml flies $rmse m, expected 0.0333 m"
     grep -q '^controllers: \[bsmc\]' "$work/run/scenario.yaml" || fail "tuned.yaml does not fly the tuned controller alone"
+    ;;
+
+  no_matplotlib)
+    "$bin" tune "$offset" --out "$work/t" --jobs 2 --quiet
+    [ -s "$work/t/convergence.png" ] || { echo "$prog $case_name: no matplotlib here: skipped" >&2; exit 77; }
+    mkdir -p "$work/shadow/matplotlib"
+    echo 'raise ImportError("matplotlib made unimportable by tune_test.sh")' > "$work/shadow/matplotlib/__init__.py"
+    PYTHONPATH="$work/shadow" "$bin" tune "$offset" --out "$work/t" --jobs 2 > /dev/null 2> "$work/err.txt"
+    grep -qx 'formation_sim: note: convergence.png not drawn: matplotlib is missing (Debian: apt-get install python3-matplotlib)' "$work/err.txt" \
+      || { cat "$work/err.txt" >&2; fail "no note that matplotlib is missing"; }
+    [ ! -e "$work/t/convergence.png" ] || fail "the old convergence.png is still in the new set"
+    for f in tuned.yaml evaluations.csv validation.csv; do [ -s "$work/t/$f" ] || fail "no $f"; done
     ;;
 
   budget)
