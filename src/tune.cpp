@@ -762,12 +762,17 @@ TuneResult runTune(const TuneSpec& spec, const TuneOptions& options) {
     if (options.on_evaluation) options.on_evaluation(result.evaluations.back(), result.evaluations[result.best]);
     return e.outcome.objective;
   };
+  // Each phase's evaluations are capped here: NLopt's maxeval is not a hard bound for every
+  // algorithm (CRS2 may ask for one more).
   struct Context {
     decltype(evaluate)* f;
     std::exception_ptr* error;
+    long left = 0;
   } context{&evaluate, &error};
   auto objective = [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
     auto* c = static_cast<Context*>(data);
+    if (c->left <= 0) throw nlopt::forced_stop();  // the phase's budget is spent (not an error)
+    --c->left;
     try {
       return (*c->f)(x);
     } catch (...) {
@@ -777,6 +782,7 @@ TuneResult runTune(const TuneSpec& spec, const TuneOptions& options) {
   };
   auto run = [&](nlopt::algorithm algorithm, long evaluations, std::vector<double> x) {
     if (evaluations <= 0) return;
+    context.left = evaluations;
     nlopt::srand(static_cast<unsigned long>(spec.search_seed));
     nlopt::opt opt(algorithm, static_cast<unsigned>(n));
     opt.set_lower_bounds(std::vector<double>(n, 0.0));

@@ -3,7 +3,7 @@
 # folder. Not built without NLopt (the command refuses there).
 set(TUNE_TEST ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh)
 
-foreach(case optimum jobs resume reload budget usage no_matplotlib)
+foreach(case optimum jobs resume reload budget usage no_matplotlib algorithms)
   add_test(NAME tune_${case}
     COMMAND bash ${TUNE_TEST} ${case} $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_BINARY_DIR}/work_${case})
   set_tests_properties(tune_${case} PROPERTIES LABELS "cli;tune" TIMEOUT 300 SKIP_RETURN_CODE 77)

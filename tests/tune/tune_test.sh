@@ -22,6 +22,10 @@
 #               (an old one goes with the old set) and says why in one note
 #   budget      --max-steps below the tune's steps: exit 2, one line at search.evaluations, the
 #               budget's figures in it, nothing written
+#   algorithms  every global (crs2, isres, esch, direct, none) with every local (bobyqa,
+#               neldermead, sbplx, none), 40 evaluations of one run: never more than 40 in evaluations.csv,
+#               evaluation 1 the start, the best no worse than it; with a local algorithm the
+#               known optimum (c1 1.5, c2 3) to 1e-3
 #   usage       tune --help (exit 0, every option); no tune file, two tune files, an unknown
 #               option, a bad --jobs: exit 2, one `formation_sim: error:` line, nothing written
 #   bad NAME    tests/tune/bad/NAME.yaml (its first line: "# expect: LINE:COLUMN: TEXT"):
@@ -156,6 +160,27 @@ case "$case_name" in
     [ $status -eq 2 ] || fail "exit $status, expected 2"
     one_error_line "$work/err.txt" "^$offset:16:52: error: search.evaluations: the tune takes 1.02e\+05 steps \(40 evaluations x 3 runs \+ 2 x 4 validation runs, each 800 steps x 1 UAV\(s\)\), above the budget of 100000 steps"
     [ ! -e "$work/t" ] || fail "an output folder was written"
+    ;;
+
+  algorithms)
+    for g in crs2 isres esch direct none; do
+      for l in bobyqa neldermead sbplx none; do
+        sed -e "s/^search: .*/search: {global: $g, local: $l, evaluations: 40}/" -e "s|^scenario: .*|scenario: $here/offset_scenario.yaml|" \
+          -e "s/^  runs: 3/  runs: 1/" -e "s/^validation: .*/validation: {runs: 1, seed: 2}/" "$offset" > "$work/alg.yaml"
+        "$bin" tune "$work/alg.yaml" --out "$work/t" --jobs 2 --quiet || fail "$g/$l: exit $?"
+        n=$(($(wc -l < "$work/t/evaluations.csv") - 1))
+        [ "$n" -ge 1 ] && [ "$n" -le 40 ] || fail "$g/$l: $n evaluations, expected 1 to 40"
+        [ "$(sed -n 2p "$work/t/evaluations.csv" | cut -d, -f2)" = start ] || fail "$g/$l: evaluation 1 is not the start"
+        v="$work/t/validation.csv"
+        awk -v a="$(value "$v" objective 3)" -v b="$(value "$v" objective 2)" 'BEGIN { exit !(a <= b) }' \
+          || fail "$g/$l: the best is worse than the start on the held-out draws"
+        if [ "$l" != none ]; then
+          near "$(value "$v" gains.position.c1 3)" 1.5 1e-3 && near "$(value "$v" gains.position.c2 3)" 3 1e-3 \
+            || fail "$g/$l: best c1 $(value "$v" gains.position.c1 3), c2 $(value "$v" gains.position.c2 3), expected 1.5 and 3"
+        fi
+        rm -rf "$work/t"
+      done
+    done
     ;;
 
   usage)
