@@ -654,7 +654,11 @@ TuneSpec loadTuneFromText(const std::string& text, const std::string& path, std:
       spec.validation_batch = batchAt(spec, nullptr, spec.validation_seed, spec.validation_runs);
       checkDrawnRuns(spec.validation_batch, 0, 1);
     }, places.fallback);
-    spec.hash = fnv1a64Hex(text + '\0' + spec.search_batch.hash);
+    // The identity: the tune file, the scenario file and every file it reads (by content, not
+    // by path, so that a moved checkout resumes its journal).
+    std::string inputs;
+    for (const auto& f : spec.scenario.input_files) inputs += '\0' + f.digest;
+    spec.hash = fnv1a64Hex(text + '\0' + base_text + inputs);
   } catch (const YAML::Exception& e) {
     r.fail(e.mark, e.msg);
   }
