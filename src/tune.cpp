@@ -33,6 +33,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
 #ifdef FORMATION_HAVE_NLOPT
 #include <nlopt.hpp>
@@ -64,74 +65,54 @@ constexpr long kMaxRuns = 100000000;
 
 // ---- the numeric keys of each controller --------------------------------------------------
 
+/// A key a tune may search, from the field tables (include/formation/fields.hpp): a number of
+/// one of the controller's parameter structs, and how to read the scenario's value of it.
 struct NumericKey {
-  const char* key;
-  double (*get)(const Scenario&);
+  std::string key;
+  std::function<double(const Scenario&)> get;
 };
 
-#define FORMATION_KEY(k, expr) NumericKey{k, [](const Scenario& s) -> double { return expr; }}
-
-const std::vector<NumericKey>& attitudeKeys() {
-  static const std::vector<NumericKey> keys = {
-      FORMATION_KEY("gains.attitude.lambda", s.attitude_gains.lambda),
-      FORMATION_KEY("gains.attitude.gamma", s.attitude_gains.gamma),
-      FORMATION_KEY("gains.attitude.c1", s.attitude_gains.c1),
-      FORMATION_KEY("gains.attitude.c2", s.attitude_gains.c2),
-      FORMATION_KEY("gains.attitude.epsilon", s.attitude_gains.epsilon),
-      FORMATION_KEY("gains.attitude.filter_frequency", s.attitude_gains.filter_frequency),
-      FORMATION_KEY("gains.attitude.bandwidth", s.attitude_gains.bandwidth > 0 ? s.attitude_gains.bandwidth : std::nan("")),
-  };
-  return keys;
+/// The number fields (a double member with a NumberRule; not an integer, a flag, a choice or a
+/// 3-vector) of the struct `S` that `section(scenario)` holds, as `prefix.key`. A number read by
+/// hand that is not > 0 holds "auto" (derived): its start is NaN.
+template <class S, class Section>
+void addNumberFields(std::vector<NumericKey>& out, const std::string& prefix, Section section) {
+  forEachField(Tag<S>{}, [&](const auto& f) {
+    using F = std::decay_t<decltype(f)>;
+    if constexpr (std::is_same_v<typename F::Member, double> && std::is_same_v<typename F::RuleType, NumberRule>) {
+      const auto member = f.member;
+      const bool derived_when_not_positive = f.by_hand;
+      out.push_back({prefix + "." + f.key, [section, member, derived_when_not_positive](const Scenario& s) {
+                       const double v = section(s).*member;
+                       return derived_when_not_positive && !(v > 0) ? std::nan("") : v;
+                     }});
+    }
+  });
 }
-
-const std::vector<NumericKey>& positionKeys() {
-  static const std::vector<NumericKey> keys = {
-      FORMATION_KEY("gains.position.lambda", s.position_gains.lambda),
-      FORMATION_KEY("gains.position.gamma", s.position_gains.gamma),
-      FORMATION_KEY("gains.position.c1", s.position_gains.c1),
-      FORMATION_KEY("gains.position.c2", s.position_gains.c2),
-      FORMATION_KEY("gains.position.epsilon", s.position_gains.epsilon),
-  };
-  return keys;
-}
-
-/// The keys of the controller's own section (beyond the position and attitude loops).
-std::vector<NumericKey> ownKeys(const std::string& controller) {
-  if (controller == "rbf_bsmc")
-    return {FORMATION_KEY("gains.rbf.a", s.rbf.a), FORMATION_KEY("gains.rbf.b", s.rbf.b),
-            FORMATION_KEY("gains.rbf.eta", s.rbf.eta), FORMATION_KEY("gains.rbf.beta", s.rbf.beta),
-            FORMATION_KEY("gains.rbf.center_range", s.rbf.center_range)};
-  if (controller == "rbf_bsmc_robust")
-    return {FORMATION_KEY("gains.rbf_robust.b", s.rbf_robust.b),
-            FORMATION_KEY("gains.rbf_robust.center_range", s.rbf_robust.center_range),
-            FORMATION_KEY("gains.rbf_robust.bandwidth", s.rbf_robust.bandwidth > 0 ? s.rbf_robust.bandwidth : std::nan("")),
-            FORMATION_KEY("gains.rbf_robust.leakage", s.rbf_robust.leakage >= 0 ? s.rbf_robust.leakage : std::nan("")),
-            FORMATION_KEY("gains.rbf_robust.dead_zone", s.rbf_robust.dead_zone),
-            FORMATION_KEY("gains.rbf_robust.boundary_layer",
-                          s.rbf_robust.boundary_layer > 0 ? s.rbf_robust.boundary_layer : std::nan(""))};
-  if (controller == "bsmc_dob")
-    return {FORMATION_KEY("gains.dob.bandwidth", s.dob.bandwidth > 0 ? s.dob.bandwidth : std::nan("")),
-            FORMATION_KEY("gains.dob.boundary_layer", s.dob.boundary_layer > 0 ? s.dob.boundary_layer : std::nan(""))};
-  if (controller == "smc")
-    return {FORMATION_KEY("gains.smc.lambda", s.smc.lambda), FORMATION_KEY("gains.smc.k_p", s.smc.k_p),
-            FORMATION_KEY("gains.smc.k_s", s.smc.k_s), FORMATION_KEY("gains.smc.epsilon", s.smc.epsilon)};
-  if (controller == "mpc")
-    return {FORMATION_KEY("gains.mpc.prediction_dt", s.mpc.prediction_dt),
-            FORMATION_KEY("gains.mpc.q_position", s.mpc.q_position),
-            FORMATION_KEY("gains.mpc.q_velocity", s.mpc.q_velocity), FORMATION_KEY("gains.mpc.r_input", s.mpc.r_input),
-            FORMATION_KEY("gains.mpc.terminal_weight", s.mpc.terminal_weight)};
-  return {};
-}
-
-#undef FORMATION_KEY
 
 std::vector<NumericKey> controllerKeys(const std::string& controller) {
   std::vector<NumericKey> keys;
   const bool bsmc_family = controller == "bsmc" || controller == "rbf_bsmc" || controller == "rbf_bsmc_robust" ||
                            controller == "bsmc_dob";
-  if (bsmc_family) keys = positionKeys();
-  for (const auto& k : ownKeys(controller)) keys.push_back(k);
-  for (const auto& k : attitudeKeys()) keys.push_back(k);
+  if (bsmc_family)
+    addNumberFields<BsmcPositionGains<double>>(keys, "gains.position",
+                                               [](const Scenario& s) -> const BsmcPositionGains<double>& { return s.position_gains; });
+  if (controller == "rbf_bsmc")
+    addNumberFields<RbfParams<double>>(keys, "gains.rbf", [](const Scenario& s) -> const RbfParams<double>& { return s.rbf; });
+  if (controller == "rbf_bsmc_robust")
+    addNumberFields<RobustRbfParams<double>>(keys, "gains.rbf_robust",
+                                             [](const Scenario& s) -> const RobustRbfParams<double>& { return s.rbf_robust; });
+  if (controller == "bsmc_dob")
+    addNumberFields<ObserverParams<double>>(keys, "gains.dob", [](const Scenario& s) -> const ObserverParams<double>& { return s.dob; });
+  if (controller == "smc")
+    addNumberFields<SmcPositionController<double>::Params>(
+        keys, "gains.smc", [](const Scenario& s) -> const SmcPositionController<double>::Params& { return s.smc; });
+  if (controller == "mpc")
+    addNumberFields<MpcPositionController<double>::Params>(
+        keys, "gains.mpc", [](const Scenario& s) -> const MpcPositionController<double>::Params& { return s.mpc; });
+  // The attitude loop every controller flies with.
+  addNumberFields<AttitudeGains<double>>(keys, "gains.attitude",
+                                         [](const Scenario& s) -> const AttitudeGains<double>& { return s.attitude_gains; });
   return keys;
 }
 

@@ -1,0 +1,11 @@
+# expect: 7:3: parameters.gains.rbf.initial_weights: not a numeric key of rbf_bsmc; e
+# gains.rbf.initial_weights is a choice (uniform or zero), not a number.
+scenario: ../offset_scenario.yaml
+controller: rbf_bsmc
+parameters:
+  gains.position.c1: {min: 0.2, max: 1.5}
+  gains.rbf.initial_weights: {min: 0, max: 1}
+objective: {metric: rmse_settled, statistic: p95, diverged: 10.0}
+monte_carlo: {runs: 2, seed: 1}
+validation: {runs: 2, seed: 2}
+search: {global: crs2, local: bobyqa, evaluations: 10}
