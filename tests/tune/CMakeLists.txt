@@ -6,7 +6,7 @@ set(TUNE_TEST ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh)
 foreach(case optimum jobs resume reload budget usage no_matplotlib algorithms)
   add_test(NAME tune_${case}
     COMMAND bash ${TUNE_TEST} ${case} $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_BINARY_DIR}/work_${case})
-  set_tests_properties(tune_${case} PROPERTIES LABELS "cli;tune" TIMEOUT 300 SKIP_RETURN_CODE 77)
+  set_tests_properties(tune_${case} PROPERTIES LABELS "cli;tune" TIMEOUT 900 SKIP_RETURN_CODE 77)  # the sanitizer build too
 endforeach()
 
 # One test per bad tune file; each states its expected place and message on its first line.
