@@ -1,7 +1,7 @@
 # The program's non-template code: scenario loading, the runner, CSV writing. yaml-cpp stays here.
 # Its headers in layers, each including only those before it (no arrow back up):
 #   text, diagnostics (InputError, Warning), npy, yaml_reader, series_file,
-#   scenario (the in-memory scenario, its loader and echo, the models it describes),
+#   scenario (the in-memory scenario, its loader scenario.cpp and echo scenario_echo.cpp, the models it describes),
 #   clearance, run (a run's samples and metrics), separation, run_recorder,
 #   simulation (the runner), output (the writers), flight_view (--view's page), budget (the estimate and the budget),
 #   options (what the commands share), batch (batch.cpp, batch_run.cpp), cli. tests/scripts/test_layers.sh checks it.

@@ -338,10 +338,8 @@ void readField(const YamlReader& r, const YAML::Node& map, const std::string& pa
     value = static_cast<M>(r.checked(n, key, r.number(n, key), f.rule.range, [&f](double x) { return f.rule(x); }));
   } else if constexpr (std::is_same_v<M, bool>) {
     value = r.boolean(map, path, f.key, value);
-  } else {
-    // A choice (an enum) is read by hand: the caller marks it byHand(), and readFields skips it.
-    static_assert(std::is_enum_v<M>, "a field without a rule is a flag or a choice read by hand (byHand())");
   }
+  // Any other field without a rule (a choice) is read by hand: its table marks it byHand().
 }
 
 /// Reads every field of `s`'s table but those read by hand from the mapping `map` (whose keys

@@ -137,8 +137,8 @@ TEST_CASE("fields: the echo writes a table's keys in table order, in the loader'
   Sample s;
   s.gain = 0.1;
   s.spread = Vec3<double>(0, 1e-300, 2.5);
-  CHECK(sim::flowFields(s) == "gain: 0.1, count: 4, spread: [0.0, 1.0e-300, 2.5], on: false");
-  CHECK(sim::blockFields(s, "    ") == "    gain: 0.1\n    count: 4\n    spread: [0.0, 1.0e-300, 2.5]\n    on: false\n");
+  CHECK(sim::flowFields(s) == "gain: 0.1, count: 4, spread: [0.0, 1e-300, 2.5], on: false");
+  CHECK(sim::blockFields(s, "    ") == "    gain: 0.1\n    count: 4\n    spread: [0.0, 1e-300, 2.5]\n    on: false\n");
   Sample back;
   back.gain = 9;
   sim::readFields(sim::YamlReader("echo.yaml"), YAML::Load("{" + sim::flowFields(s) + "}"), "sample", back);

@@ -9,6 +9,7 @@ order=(text diagnostics npy yaml_reader series_file scenario clearance run separ
 rank() {
   local m=$1 i
   [[ $m == batch_run ]] && m=batch
+  [[ $m == scenario_echo ]] && m=scenario
   for i in "${!order[@]}"; do [[ ${order[$i]} == "$m" ]] && { echo "$i"; return; }; done
   echo -1
 }
