@@ -4,6 +4,7 @@
 #include "common.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -52,11 +53,8 @@ inline std::string attributeName(const char* key) {
 /// A default for a docstring: the shortest form that reads back (0.05, 3, 8.54858e-06).
 inline std::string defaultText(double x) {
   char buf[32];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);  // the shortest form that reads back
+  return std::string(buf, r.ptr);
 }
 template <class M> std::string defaultOf(const M& v) {
   if constexpr (std::is_same_v<M, bool>) return v ? "True" : "False";
@@ -91,12 +89,8 @@ std::vector<std::string> bindFields(py::class_<T, Extra...>& cls, const std::vec
   return names;
 }
 
-}  // namespace
-
-void bindLibrary(py::module_& m) {
-  using V3 = Vec3<double>;
-
-  // ---- enums ------------------------------------------------------------------------------------
+/// Enums.
+void bindEnums(py::module_& m) {
   py::enum_<AttitudeCoupling>(m, "AttitudeCoupling",
                               "How the simulated vehicle is closed around the controller (INTERFACES.md `plant`).")
       .value("actual", AttitudeCoupling::actual, "eq. 2 as is: the translational dynamics see the simulated attitude")
@@ -150,8 +144,10 @@ void bindLibrary(py::module_& m) {
              "the velocity model's prediction error: D_hat_dot = bandwidth (D - D_hat)")
       .value("tracking", RbfLearning::tracking, "the reaching term of eq. 13 (the paper's signal), normalised")
       .value("composite", RbfLearning::composite, "the sum of both");
+}
 
-  // ---- vehicle and plant -------------------------------------------------------------------------
+/// Vehicle and plant.
+void bindVehicleAndPlant(py::module_& m) {
   {
     using T = QuadrotorParams<double>;
     py::class_<T> c(m, "QuadrotorParams", "Vehicle parameters. Defaults: paper Table 1 (AscTec Hummingbird).");
@@ -222,8 +218,10 @@ void bindLibrary(py::module_& m) {
     withFields(c, {"attitude_coupling", "limit_thrust", "thrust_min", "thrust_max", "attitude_substeps", "integrator",
                    "rotational", "has_rotors", "rotors", "drag", "mass", "inertia"});
   }
+}
 
-  // ---- gains -------------------------------------------------------------------------------------
+/// Gains.
+void bindGains(py::module_& m) {
   {
     using T = AttitudeGains<double>;
     py::class_<T> c(m, "AttitudeGains",
@@ -318,8 +316,11 @@ void bindLibrary(py::module_& m) {
     py::class_<T> c(m, "MpcParams", "Parameters of the box-constrained linear MPC baseline `mpc` (mpc_position.hpp).");
     withFields(c, bindFields(c));
   }
+}
 
-  // ---- references, leader and formation ------------------------------------------------------------
+/// References, leader and formation.
+void bindReferences(py::module_& m) {
+  using V3 = Vec3<double>;
   {
     using T = TranslationalReference<double>;
     py::class_<T> c(m, "TranslationalReference", "Desired translational motion of one UAV (world frame).");
@@ -430,8 +431,10 @@ void bindLibrary(py::module_& m) {
         .def("end_time", [](const T& s) { return s.spline ? s.spline->lastTime() : 0.0; }, "The last sample's time [s].")
         .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
   }
+}
 
-  // ---- formation changes (schedule.hpp) and the ground (ground.hpp) -------------------------------
+/// Formation changes (schedule.hpp) and the ground (ground.hpp).
+void bindScheduleAndGround(py::module_& m) {
   {
     using T = OffsetSample<double>;
     py::class_<T> c(m, "OffsetSample", "One offset Delta_i(t) and its time derivatives.");
@@ -471,8 +474,10 @@ void bindLibrary(py::module_& m) {
         .def_readwrite("crash_speed", &T::crash_speed, "[m/s] a touch-down faster than this is a crash (default 1)");
     withFields(c, {"enabled", "crash_speed"});
   }
+}
 
-  // ---- wind ------------------------------------------------------------------------------------
+/// Wind.
+void bindWind(py::module_& m) {
   {
     using T = WindComponent<double>;
     py::class_<T> c(m, "WindComponent",
@@ -499,8 +504,11 @@ void bindLibrary(py::module_& m) {
         .def("scale", &T::scale, py::arg("k"), "Multiplies every component's amplitude by k.")
         .def("__call__", &T::operator(), py::arg("t"), "The force at time t [N].");
   }
+}
 
-  // ---- formulas ------------------------------------------------------------------------------------
+/// Formulas.
+void bindFormulas(py::module_& m) {
+  using V3 = Vec3<double>;
   {
     using T = AttitudeCommand<double>;
     py::class_<T> c(m, "AttitudeCommand", "Converter output (eq. 19).");
@@ -524,6 +532,18 @@ void bindLibrary(py::module_& m) {
         "The saturation of every sliding-mode law (after eq. 8): x/epsilon for |x| <= epsilon, sign(x) outside.");
   m.def("derive_seed", &deriveSeed, py::arg("base"), py::arg("stream"),
         "A seed derived from a base seed and a stream index (a UAV or a run id), as formation_sim derives them.");
+}
+
+}  // namespace
+
+void bindLibrary(py::module_& m) {
+  bindEnums(m);
+  bindVehicleAndPlant(m);
+  bindGains(m);
+  bindReferences(m);
+  bindScheduleAndGround(m);
+  bindWind(m);
+  bindFormulas(m);
 }
 
 }  // namespace formation::python

@@ -181,3 +181,23 @@ def test_scenario_from_yaml_text():
     with pytest.raises(formation.ScenarioError) as info:
         formation.scenario_from_yaml(text.replace("dt: 0.01", "dt: zero"), "inline.yaml")
     assert (info.value.file, info.value.line, info.value.column) == ("inline.yaml", 9, 5) and "dt" in info.value.message
+
+
+def test_attributes_come_from_the_field_tables():
+    # Each bound field's docstring is its table's description, unit and the struct's default.
+    assert formation.BsmcPositionGains.c1.__doc__ == "switching gain, eq. 13 [m/s^2] (default 2)"
+    assert formation.SmcParams.k_s.__doc__ == "switching gain [m/s^2] (default 2)"
+    assert formation.MpcParams.tolerance.__doc__ == "QP KKT tolerance (default 1e-09)"
+    assert formation.SensorParams.delay.__doc__.endswith("[s] (default 0)")
+    assert formation.QuadrotorParams.inertia.__doc__ == "Ix, Iy, Iz [kg m^2] (default [0.007, 0.007, 0.012])"
+    # The attributes in the table's order (the scenario keys'; `lambda` is `lambda_`), then
+    # those that are no scenario key.
+    assert formation.BsmcPositionGains._fields == ("lambda_", "gamma", "c1", "c2", "epsilon")
+    assert formation.RotorParams._fields == ("configuration", "thrust_coefficient", "torque_coefficient",
+                                             "max_thrust", "time_constant", "arm_length")
+    assert formation.RobustRbfParams._fields[-2:] == ("boundary_layer", "delta")
+    # A vector field reads as a read-only copy and is set whole, as every vector attribute.
+    s = formation.SensorParams(position_noise=[0.1, 0.2, 0.3])
+    assert s.position_noise.tolist() == [0.1, 0.2, 0.3]
+    with pytest.raises(ValueError):
+        s.position_noise[0] = 1
