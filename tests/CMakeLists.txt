@@ -194,6 +194,17 @@ endif()
 # ---- src/ one way: no file includes a header of a layer above its own -------------------------
 add_test(NAME src_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_layers.sh ${PROJECT_SOURCE_DIR}/src)
 
+# ---- docs/INTERFACES.md's key tables, generated from the field tables (formation/fields.hpp) ----
+# Regenerate: build/tests/formation_key_tables --write docs/INTERFACES.md. The second test checks
+# that a changed cell is found.
+add_executable(formation_key_tables docs/key_tables.cpp)
+target_link_libraries(formation_key_tables PRIVATE formation::formation formation_warnings)
+add_test(NAME docs_key_tables COMMAND formation_key_tables --check ${PROJECT_SOURCE_DIR}/docs/INTERFACES.md)
+add_test(NAME docs_key_tables_detects_change COMMAND bash -c
+  "sed 's/switching gain, eq. 13 |/switching gain, eq. 14 |/' \"$1\" > \"$2\" && ! cmp -s \"$1\" \"$2\" && ! \"$0\" --check \"$2\""
+  $<TARGET_FILE:formation_key_tables> ${PROJECT_SOURCE_DIR}/docs/INTERFACES.md ${CMAKE_CURRENT_BINARY_DIR}/key_tables_changed.md)
+set_tests_properties(docs_key_tables docs_key_tables_detects_change PROPERTIES LABELS docs TIMEOUT 60)
+
 # ---- the documentation's links: every relative link, #anchor and section reference resolves ----
 # No build needed, no network. docs_links_self_test plants broken links in a scratch tree and
 # checks that the checker finds each of them (and nothing else).
