@@ -382,10 +382,13 @@ struct NoHandText {
 };
 
 /// The fields of `s`'s table as a flow mapping's entries (`lambda: 3, gamma: 2`, no braces), in
-/// table order; a field written by hand as `hand(key)` gives it (left out when that is "").
+/// table order; a field written by hand as `hand(key)` gives it (left out when that is ""); an
+/// echoWhenSet() field only when it is not the struct's default.
 template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& hand = {}) {
   std::string out;
+  const S defaults{};
   visitFields(s, [&](const auto& f, const auto& value) {
+    if (f.echo_when_set && value == defaults.*f.member) return;
     const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
     if (text.empty()) return;
     if (!out.empty()) out += ", ";
@@ -399,7 +402,9 @@ template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& 
 /// The same as block mapping lines, each `indent` then `key: value` and a newline.
 template <class S, class H = NoHandText> std::string blockFields(const S& s, const std::string& indent, H&& hand = {}) {
   std::string out;
+  const S defaults{};
   visitFields(s, [&](const auto& f, const auto& value) {
+    if (f.echo_when_set && value == defaults.*f.member) return;
     const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
     if (text.empty()) return;
     out += indent;

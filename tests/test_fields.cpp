@@ -30,13 +30,15 @@ struct Sample {
   Vec3<double> spread = Vec3<double>(1, 2, 3);
   bool on = false;
   int mode = 0;  // read by hand
+  double extra = 0;  // a key added later: echoed only when set
 };
 constexpr IntegerRule sample_count{1, 1000, "an integer from 1 to 1000"};
 constexpr auto fields(Tag<Sample>) {
   return std::make_tuple(field("gain", &Sample::gain, rules::positive, "1/s", "a gain"),
                          field("count", &Sample::count, sample_count, "", "a count"),
                          field("spread", &Sample::spread, rules::nonnegative, "m", "a spread").expecting("3 numbers >= 0 (m)"),
-                         field("on", &Sample::on, "", "a flag"), field("mode", &Sample::mode, "", "a mode").byHand());
+                         field("on", &Sample::on, "", "a flag"), field("mode", &Sample::mode, "", "a mode").byHand(),
+                         field("extra", &Sample::extra, rules::nonnegative, "", "an added key").echoWhenSet());
 }
 
 constexpr bool same(const char* a, const char* b) {
@@ -50,7 +52,7 @@ constexpr bool same(const char* a, const char* b) {
 static_assert(fieldCount<BsmcPositionGains<double>>() == 5);
 static_assert(same(std::get<2>(fields(Tag<BsmcPositionGains<double>>{})).key, "c1"));
 static_assert(same(std::get<2>(fields(Tag<BsmcPositionGains<double>>{})).unit, "m/s^2"));
-static_assert(fieldCount<Sample>() == 5);
+static_assert(fieldCount<Sample>() == 6);
 
 TEST_CASE("fields: the position gains' table lists each key once, in the scenario file's order, with its member") {
   std::vector<std::string> keys;
@@ -126,7 +128,7 @@ TEST_CASE("fields: the loader reads a table's keys with their rules and suggests
   CHECK(d.gain == 2);
   CHECK(d.count == 4);
 
-  CHECK(loadError("{gian: 1}") == "1:2: unknown key 'sample.gian' (did you mean 'gain'?); expected one of: gain, count, spread, on, mode");
+  CHECK(loadError("{gian: 1}") == "1:2: unknown key 'sample.gian' (did you mean 'gain'?); expected one of: gain, count, spread, on, mode, extra");
   CHECK(loadError("{gain: -1}") == "1:8: sample.gain: expected a number > 0, got -1");
   CHECK(loadError("{count: 4294967297}") == "1:9: sample.count: expected an integer from 1 to 1000, got 4294967297");
   CHECK(loadError("{spread: [1, -2, 3]}") == "1:10: sample.spread: expected 3 numbers >= 0 (m)");
@@ -146,5 +148,10 @@ TEST_CASE("fields: the echo writes a table's keys in table order, in the loader'
   CHECK(back.count == s.count);
   CHECK(back.spread == s.spread);
   CHECK(back.on == s.on);
+  // An echoWhenSet() field is written once it differs from the default, and reads back.
+  s.extra = 0.5;
+  CHECK(sim::flowFields(s) == "gain: 0.1, count: 4, spread: [0.0, 1e-300, 2.5], on: false, extra: 0.5");
+  sim::readFields(sim::YamlReader("echo.yaml"), YAML::Load("{" + sim::flowFields(s) + "}"), "sample", back);
+  CHECK(back.extra == 0.5);
 }
 #endif

@@ -20,6 +20,10 @@
 ///   // then: forEachField(Tag<MyGains<double>>{}, [&](const auto& f) { ... f.key, g.*f.member ... });
 ///   //       validateFields("gains.my", g)  (validate.hpp's rule of every field, in table order)
 ///
+/// A key added to a section after others should be marked `.echoWhenSet()`: the echo then
+/// writes it only when it differs from the struct's default, so every existing scenario's echo
+/// stays byte-identical.
+///
 /// A field marked `.byHand()` (a choice, an `auto` value, a key whose presence or rule depends
 /// on another key) is listed (keys, docs, Python) but read, written and checked by code written
 /// beside the table. Rules that tie fields together stay written by hand too.
@@ -94,6 +98,7 @@ template <class S, class M, class Rule> struct Field {
   bool by_hand;             ///< read, written and checked by hand beside the table (file comment)
   bool required = false;    ///< the loader refuses a section without it
   bool per_axis = false;    ///< a 3-vector that may also be given as one number for all three axes
+  bool echo_when_set = false;  ///< the echo writes it only when it differs from the struct's default
 
   /// The same field with validate.hpp's text for a bad value ("3 numbers >= 0 (N s/m)").
   constexpr Field expecting(const char* text) const {
@@ -117,6 +122,13 @@ template <class S, class M, class Rule> struct Field {
   constexpr Field perAxis() const {
     Field f = *this;
     f.per_axis = true;
+    return f;
+  }
+  /// The same field, written by the echo only when its value is not the struct's default: a
+  /// key added to a section keeps the echo of every scenario without it unchanged.
+  constexpr Field echoWhenSet() const {
+    Field f = *this;
+    f.echo_when_set = true;
     return f;
   }
   /// validate.hpp's text for a bad value.
