@@ -205,7 +205,7 @@ target_link_libraries(formation_key_tables PRIVATE formation::formation formatio
 add_test(NAME docs_key_tables COMMAND formation_key_tables --check ${PROJECT_SOURCE_DIR}/docs/INTERFACES.md)
 add_test(NAME docs_key_tables_detects_change COMMAND bash -c
   "sed 's/switching gain, eq. 13 |/switching gain, eq. 14 |/' \"$1\" > \"$2\" && ! cmp -s \"$1\" \"$2\" && ! \"$0\" --check \"$2\""
-  $<TARGET_FILE:formation_key_tables> ${PROJECT_SOURCE_DIR}/docs/INTERFACES.md ${CMAKE_CURRENT_BINARY_DIR}/key_tables_changed.md)
+  $<TARGET_FILE:formation_key_tables> ${PROJECT_SOURCE_DIR}/docs/INTERFACES.md ${CMAKE_CURRENT_BINARY_DIR}/key_tables_changed.txt)
 set_tests_properties(docs_key_tables docs_key_tables_detects_change PROPERTIES LABELS docs TIMEOUT 60)
 
 # ---- the documentation's links: every relative link, #anchor and section reference resolves ----
