@@ -346,15 +346,15 @@ template <class Scalar_, int MaxConstraints> class DenseQp {
 
   // problem data as given
   Vec a_raw_[MaxConstraints > 0 ? MaxConstraints : 1];
-  Scalar b_raw_[MaxConstraints > 0 ? MaxConstraints : 1];
-  Scalar norm_[MaxConstraints > 0 ? MaxConstraints : 1];
-  int row_of_[MaxConstraints > 0 ? MaxConstraints : 1];
+  Scalar b_raw_[MaxConstraints > 0 ? MaxConstraints : 1] = {};
+  Scalar norm_[MaxConstraints > 0 ? MaxConstraints : 1] = {};
+  int row_of_[MaxConstraints > 0 ? MaxConstraints : 1] = {};
   int m_ = 0;
   Vec lb_, ub_;
   // unit rows (the general ones, then the bounds)
   Vec a_[kMaxRows];
-  Scalar b_[kMaxRows];
-  bool is_bound_[kMaxRows];
+  Scalar b_[kMaxRows] = {};
+  bool is_bound_[kMaxRows] = {};  // value-initialised: a copy of a workspace never reads an indeterminate bool
   int nrows_ = 0;
   int lower_row_[3] = {-1, -1, -1}, upper_row_[3] = {-1, -1, -1};
   bool zero_infeasible_ = false;
