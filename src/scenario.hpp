@@ -67,6 +67,41 @@ struct SceneBox {
   V3 min = V3::Zero(), max = V3::Zero();
 };
 
+/// `network:` (INTERFACES.md "Network"): the links a UAV hears the leader and its neighbours
+/// over (include/formation/network.hpp). A link not given is exact and instantaneous: the
+/// receiver reads the sender's state of this very step, as without a network.
+struct NetworkSpec {
+  bool has_leader = false;      ///< network.leader given
+  LinkModel leader;             ///< used when has_leader (range from leader.origin)
+  bool has_neighbours = false;  ///< network.neighbours given
+  LinkModel neighbours;         ///< used when has_neighbours (range between the two UAVs)
+  Prediction prediction = Prediction::hold;  ///< network.prediction: hold | extrapolate
+};
+
+/// `formation.coupling` (include/formation/coupling.hpp): each UAV's reference corrected toward
+/// its desired offsets from what it last heard of its neighbours.
+struct CouplingSpec {
+  CouplingParams<double> params;
+  GraphSpec graph;  ///< 0-based UAV indices (the file's are 1-based)
+};
+
+enum class FaultType { link_down, lost, rotor };
+
+/// One entry of `faults:` ({uav, at, type} and, for `rotor`, {rotor, efficiency}).
+struct FaultSpec {
+  FaultType type = FaultType::lost;
+  std::size_t uav = 0;     ///< 0-based (the file's `uav` is 1-based)
+  double at = 0;           ///< [s] from then on
+  int rotor = 0;           ///< type rotor: 0-based (the file's `rotor` is 1 to 4)
+  double efficiency = 1;   ///< type rotor: the fraction of its thrust that rotor gives, in [0, 1]
+};
+
+/// `formation.on_loss`: what the others do when a UAV is lost.
+enum class OnLoss {
+  keep,         ///< every UAV keeps its slot; the lost UAV's slot stays empty
+  close_ranks,  ///< the remaining UAVs reassigned to the slots for the least total travel
+};
+
 /// The default vehicle.radius beyond vehicle.arm_length [m]: the Hummingbird's rotor radius
 /// (RotorS, rotors_description/urdf/hummingbird.xacro: radius_rotor 0.1).
 constexpr double kDefaultRotorRadius = 0.1;
@@ -98,6 +133,12 @@ struct Scenario {
   double safety_min_clearance = 0;             ///< safety.min_clearance [m]; 0: no check
   bool has_safety_filter = false;              ///< safety.filter: every controller's command is filtered
   SafetyModel<double> safety_filter;           ///< used when has_safety_filter (vehicle_radius: vehicleRadius())
+  bool has_network = false;                    ///< `network:` given
+  NetworkSpec network;                         ///< used when has_network
+  bool has_coupling = false;                   ///< formation.coupling given
+  CouplingSpec coupling;                       ///< used when has_coupling
+  std::vector<FaultSpec> faults;               ///< `faults:`, in the file's order
+  OnLoss on_loss = OnLoss::keep;               ///< formation.on_loss
   std::vector<SceneBox> scene;                 ///< scene.boxes
   bool scene_solid = false;                    ///< scene.solid: touching a box is a crash
   /// vehicle.radius [m] as given; < 0: not given (vehicleRadius() derives it).
@@ -127,8 +168,11 @@ struct Scenario {
 
   std::size_t uavCount() const { return offsets.size(); }
   /// The UAVs of a controller fly together, step by step (plant.downwash: each other's wakes;
-  /// safety.filter: each other's states), one job per controller.
-  bool flownTogether() const { return has_downwash || has_safety_filter; }
+  /// safety.filter: each other's states; a network, coupling or faults: each other's messages),
+  /// one job per controller.
+  bool flownTogether() const { return has_downwash || has_safety_filter || hasNetworkOutputs(); }
+  /// A network, coupling or faults: network.csv and formation.csv are written.
+  bool hasNetworkOutputs() const { return has_network || has_coupling || !faults.empty(); }
   /// The radius of the sphere whose clearance to the boxes is measured [m]: vehicle.radius,
   /// default vehicle.arm_length + kDefaultRotorRadius (the rotor discs' reach).
   double vehicleRadius() const { return vehicle_radius >= 0 ? vehicle_radius : vehicle.arm_length + kDefaultRotorRadius; }

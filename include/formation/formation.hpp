@@ -41,6 +41,10 @@
 #include "formation/mpc_position.hpp"
 #include "formation/registry.hpp"
 #include "formation/validate.hpp"
+#include "formation/network.hpp"
+#include "formation/coupling.hpp"
+#include "formation/assignment.hpp"
+#include "formation/spatial_grid.hpp"
 
 #define FORMATION_VERSION_MAJOR 0
 #define FORMATION_VERSION_MINOR 1
