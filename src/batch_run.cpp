@@ -15,7 +15,6 @@
 // folders in .partial/runs, no copy), with hard links of everything else the folder holds
 // (.partial/, a figures/ folder), and swapped in together at the end, so that a batch killed at
 // any point leaves the complete old set or the complete new one.
-#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -77,18 +76,6 @@ class StopSignals {
  private:
   struct sigaction old_int_ {}, old_term_ {};
 };
-
-unsigned availableCpus() {
-#ifdef CPU_COUNT
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0) {
-    const int n = CPU_COUNT(&set);
-    if (n > 0) return static_cast<unsigned>(n);
-  }
-#endif
-  return std::max(1u, std::thread::hardware_concurrency());
-}
 
 /// The run ids of a shard, computed rather than listed (a batch of 1e7 runs would otherwise
 /// hold an 80 MB list before its first run): first, first + step, ... below total.

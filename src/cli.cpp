@@ -302,15 +302,8 @@ int runMain(int argc, char** argv) {
     const bool diverged = reportDiverged(runs);
     if (!a.quiet) printWritten(std::cout, out, s, a);
     return diverged ? exit_diverged : exit_ok;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "formation_sim: error: out of memory\n";
-    return exit_other;
-  } catch (const std::exception& e) {
-    std::cerr << "formation_sim: error: " << printable(shortened(e.what(), 360)) << "\n";
-    return exit_other;
   } catch (...) {
-    std::cerr << "formation_sim: error: an unknown exception\n";
-    return exit_other;
+    return reportException();
   }
 }
 

@@ -1,9 +1,13 @@
 #include "options.hpp"
 
+#include <sched.h>
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <iostream>
+#include <new>
+#include <thread>
 
 #include "npy.hpp"
 #include "text.hpp"
@@ -69,6 +73,31 @@ unsigned parseThreadCount(const std::string& option, const std::string& value) {
   if (!parseLong(value, n) || n < 1 || n > 1024)
     throw UsageError{option + ": expected an integer from 1 to 1024, got '" + value + "'"};
   return static_cast<unsigned>(n);
+}
+
+unsigned availableCpus() {
+#ifdef CPU_COUNT
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int n = CPU_COUNT(&set);
+    if (n > 0) return static_cast<unsigned>(n);
+  }
+#endif
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+int reportException() {
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "formation_sim: error: out of memory\n";
+  } catch (const std::exception& e) {
+    std::cerr << "formation_sim: error: " << printable(shortened(e.what(), 360)) << "\n";
+  } catch (...) {
+    std::cerr << "formation_sim: error: an unknown exception\n";
+  }
+  return exit_other;
 }
 
 long parseStepLimit(const std::string& value) {

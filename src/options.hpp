@@ -52,6 +52,15 @@ void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::str
 /// The value of a thread-count option (`--threads`, `--jobs`): an integer from 1 to 1024.
 unsigned parseThreadCount(const std::string& option, const std::string& value);
 
+/// The default of a thread-count option: the CPUs this process may run on (its affinity mask),
+/// at least 1.
+unsigned availableCpus();
+
+/// The exit status of a command that an exception stopped, called inside a `catch (...)`: the
+/// exception, rethrown, is printed on stderr as `formation_sim: error: WHAT` (out of memory, its
+/// message, or an unknown exception) and the status is exit_other.
+int reportException();
+
 /// The value of `--max-steps`: an integer >= 1.
 long parseStepLimit(const std::string& value);
 

@@ -11,7 +11,6 @@
 //                               result.
 #include "tune.hpp"
 
-#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -199,18 +198,6 @@ double statisticOf(const TuneOutcome& o, const std::string& statistic) {
   if (statistic == "median") return o.median;
   if (statistic == "max") return o.max;
   return o.p95;
-}
-
-unsigned availableCpus() {
-#ifdef CPU_COUNT
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0) {
-    const int n = CPU_COUNT(&set);
-    if (n > 0) return static_cast<unsigned>(n);
-  }
-#endif
-  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 /// Flies every run of `batch` (its one grid point) on `jobs` threads; the outcome from the
@@ -446,195 +433,227 @@ TuneSpec loadTune(const std::string& path, std::vector<Warning>& warnings) {
   return loadTuneFromText(text, path, warnings);
 }
 
+namespace {
+
+/// The required key `key` of `map` (at `at`): its node, or the error naming it and what it holds.
+YAML::Node need(const YamlReader& r, const YAML::Node& map, const std::string& at, const char* key,
+                const std::string& what) {
+  const YAML::Node n = map[key];
+  if (!n) r.fail(map, "missing required key '" + YamlReader::keyPath(at, key) + "'" + what);
+  return n;
+}
+
+/// name (default: the file's stem, which must then be a valid name) and description.
+void readName(const YamlReader& r, const YAML::Node& root, const std::string& path, TuneSpec& spec) {
+  spec.name = fs::path(path).stem().string();
+  if (const YAML::Node n = root["name"]) {
+    spec.name = r.plainName(n, "name");
+  } else if (!isPlainName(spec.name) || spec.name.size() > kMaxNameLength) {
+    r.fail(root, "the file name '" + YamlReader::shortText(spec.name) + "' is not a valid tune name (letters, digits, "
+                 "'_', '-'); add a 'name:'");
+  }
+  if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
+}
+
+/// scenario (relative to the tune file) and controller: the scenario loaded, flying the
+/// controller alone. Returns the scenario file's text.
+std::string readScenario(const YamlReader& r, const YAML::Node& root, const std::string& path, TuneSpec& spec,
+                         std::vector<Warning>& warnings) {
+  const YAML::Node sc = need(r, root, "", "scenario", " (the scenario file, relative to the tune file)");
+  const std::string rel = r.string(sc, "scenario");
+  if (rel.empty()) r.fail(sc, "scenario: expected the path of a scenario file");
+  spec.scenario_path = fs::path(rel).is_absolute() ? rel : (fs::path(path).parent_path() / rel).lexically_normal().string();
+  const std::string base_text =
+      readInputFile(spec.scenario_path, "scenario file", [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
+  spec.scenario = loadScenarioFromString(base_text, spec.scenario_path, warnings);
+  const YAML::Node cn = need(r, root, "", "controller", " (the controller whose gains are tuned)");
+  spec.controller = r.choice(cn, "controller", allControllers());
+  spec.scenario.controllers = {spec.controller};
+  return base_text;
+}
+
+/// One entry of parameters (`key_node: value`): a numeric key of the controller, its range and
+/// scale, both ends values that the scenario `base` accepts (its rules are ranges: so is every
+/// value between), its start the scenario's value.
+TuneParameter readParameter(const YamlReader& r, const YAML::Node& key_node, const YAML::Node& v,
+                            const YAML::Node& base, const TuneSpec& spec) {
+  const std::vector<NumericKey> keys = controllerKeys(spec.controller);
+  const std::vector<std::string> key_names = tunableKeys(spec.controller);
+  if (!key_node.IsScalar()) r.fail(key_node, "parameters: keys must be dotted scenario keys");
+  TuneParameter p;
+  p.key = key_node.Scalar();
+  p.place = placeOf(key_node);
+  const std::string at = "parameters." + YamlReader::shortText(p.key);
+  const auto k = std::find_if(keys.begin(), keys.end(), [&](const NumericKey& x) { return p.key == x.key; });
+  if (k == keys.end())
+    r.fail(key_node, at + ": not a numeric key of " + spec.controller + didYouMean(p.key, key_names) +
+                         "; expected one of: " + join(key_names));
+  for (const TuneParameter& q : spec.parameters)
+    if (q.key == p.key) r.fail(key_node, "duplicate key '" + at + "'");
+  r.checkMap(v, at, {"min", "max", "scale"});
+  p.min = r.requiredNumber(v, at, "min");
+  p.max = r.requiredNumber(v, at, "max");
+  p.min_place = placeOf(v["min"]);
+  p.max_place = placeOf(v["max"]);
+  if (const YAML::Node s = v["scale"]) p.log = r.choice(s, at + ".scale", {"linear", "log"}) == "log";
+  if (!(p.min < p.max))
+    r.fail(v["max"], at + ": expected min < max, got min " + number(p.min) + " and max " + number(p.max));
+  if (p.log && !(p.min > 0)) r.fail(v["min"], at + ": a log scale needs min > 0, got " + number(p.min));
+  for (const auto& [end, node] : {std::pair<double, YAML::Node>{p.min, v["min"]}, {p.max, v["max"]}}) {
+    YAML::Node doc = YAML::Clone(base);
+    const std::string path_error = setDotted(doc, p.key, YAML::Node(formatDouble(end)));
+    if (!path_error.empty()) r.fail(key_node, at + ": not a key of the scenario: " + path_error);
+    std::vector<Warning> ignored;
+    try {
+      loadScenarioFromNode(doc, spec.scenario_path, ignored);
+    } catch (const InputError& e) {
+      r.fail(node, at + ": the scenario refuses " + number(end) + ": " + e.what());
+    }
+  }
+  p.start = k->get(spec.scenario);
+  return p;
+}
+
+/// parameters: dotted keys of the controller's gains, each {min, max, scale}.
+void readParameters(const YamlReader& r, const YAML::Node& root, const YAML::Node& base, TuneSpec& spec) {
+  const YAML::Node ps = need(r, root, "", "parameters", " (dotted keys of the controller's gains, each {min, max})");
+  if (!ps.IsMap() || ps.size() == 0)
+    r.fail(ps, "parameters: expected a mapping of dotted keys (e.g. gains.position.c1) to {min: A, max: B, scale: linear|log}");
+  for (auto it = ps.begin(); it != ps.end(); ++it) spec.parameters.push_back(readParameter(r, it->first, it->second, base, spec));
+}
+
+/// objective {metric, statistic, diverged} and constraints {saturated_fraction}.
+void readObjective(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
+  if (const YAML::Node o = root["objective"]) {
+    r.checkMap(o, "objective", {"metric", "statistic", "diverged"});
+    if (o["metric"]) spec.metric = r.choice(o["metric"], "objective.metric", {"rmse_settled", "rmse", "max_settled"});
+    if (o["statistic"]) spec.statistic = r.choice(o["statistic"], "objective.statistic", {"mean", "median", "p95", "max"});
+    spec.diverged = r.number(o, "objective", "diverged", spec.diverged, "> 0", [](double x) { return x > 0; });
+  }
+  if (const YAML::Node c = root["constraints"]) {
+    r.checkMap(c, "constraints", {"saturated_fraction"});
+    if (c["saturated_fraction"])
+      spec.saturated_fraction = r.number(c, "constraints", "saturated_fraction", 0, "from 0 to 1",
+                                         [](double x) { return x >= 0 && x <= 1; });
+  }
+}
+
+/// monte_carlo: its runs and seed; returns the block without its seed (the batch file's
+/// monte_carlo of each evaluation), also kept as YAML text in the spec.
+YAML::Node readMonteCarlo(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
+  const YAML::Node mc = need(r, root, "", "monte_carlo", " ({runs: N, seed: S, draws: ...}: the draws of each evaluation)");
+  r.checkMap(mc, "monte_carlo", {"runs", "seed", "draws", "wind_scale", "initial_position_jitter"});
+  const YAML::Node runs = need(r, mc, "monte_carlo", "runs", " (runs per evaluation)");
+  spec.runs = r.checkedInteger<long>(runs, "monte_carlo.runs", 1, kMaxRuns);
+  spec.runs_place = placeOf(runs);
+  if (mc["seed"])
+    spec.seed = r.checkedInteger<std::uint64_t>(mc["seed"], "monte_carlo.seed", 0, std::numeric_limits<std::uint64_t>::max());
+  YAML::Node block(YAML::NodeType::Map);
+  for (auto it = mc.begin(); it != mc.end(); ++it)
+    if (it->first.Scalar() != "seed") block.force_insert(it->first, it->second);
+  YAML::Emitter e;
+  e << block;
+  spec.monte_carlo_yaml = e.c_str();
+  return block;
+}
+
+/// validation {runs, seed}: the held-out draws (their seed other than the search's).
+void readValidation(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
+  const YAML::Node va = need(r, root, "", "validation", " ({runs: N, seed: S}: the held-out draws)");
+  r.checkMap(va, "validation", {"runs", "seed"});
+  const YAML::Node vruns = need(r, va, "validation", "runs", "");
+  spec.validation_runs = r.checkedInteger<long>(vruns, "validation.runs", 1, kMaxRuns);
+  spec.validation_runs_place = placeOf(vruns);
+  spec.validation_seed = spec.seed + 1;
+  if (va["seed"])
+    spec.validation_seed =
+        r.checkedInteger<std::uint64_t>(va["seed"], "validation.seed", 0, std::numeric_limits<std::uint64_t>::max());
+  if (spec.validation_seed == spec.seed)
+    r.fail(va["seed"] ? va["seed"] : va, "validation.seed: equal to monte_carlo.seed (" + std::to_string(spec.seed) +
+                                             "): the validation's draws would be the search's; give another seed");
+}
+
+/// search {global, local, evaluations, local_evaluations, seed}.
+void readSearch(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
+  const YAML::Node se = need(r, root, "", "search", " ({global: crs2, local: bobyqa, evaluations: N})");
+  r.checkMap(se, "search", {"global", "local", "evaluations", "local_evaluations", "seed"});
+  if (se["global"]) spec.global = r.choice(se["global"], "search.global", {"crs2", "isres", "esch", "direct", "none"});
+  if (se["local"]) spec.local = r.choice(se["local"], "search.local", {"bobyqa", "neldermead", "sbplx", "none"});
+  const YAML::Node ev = need(r, se, "search", "evaluations", " (the evaluations in all)");
+  spec.evaluations = r.checkedInteger<long>(ev, "search.evaluations", 1, kMaxEvaluations);
+  spec.evaluations_place = placeOf(ev);
+  if (spec.local == "bobyqa" && spec.parameters.size() < 2)
+    r.fail(se["local"], "search.local: bobyqa needs at least 2 parameters; use neldermead or sbplx for one");
+  const long after_start = spec.evaluations - 1;
+  spec.local_evaluations = spec.local == "none" ? 0 : spec.global == "none" ? after_start : after_start / 3;
+  if (const YAML::Node le = se["local_evaluations"]) {
+    if (spec.local == "none") r.fail(le, "search.local_evaluations: search.local is none");
+    spec.local_evaluations = r.checkedInteger<long>(le, "search.local_evaluations", 0, static_cast<std::uint64_t>(after_start));
+    if (spec.global == "none" && spec.local_evaluations != after_start)
+      r.fail(le, "search.local_evaluations: with global none every evaluation after the start is the local's (" +
+                     std::to_string(after_start) + ")");
+  }
+  if (se["seed"])
+    spec.search_seed = r.checkedInteger<std::uint64_t>(se["seed"], "search.seed", 0, 0xffffffffULL);
+  else
+    spec.search_seed = static_cast<std::uint64_t>(spec.seed & 0xffffffffULL);
+}
+
+/// Every parameter's key must not be drawn by the Monte Carlo too.
+void checkNotDrawn(const YamlReader& r, const YAML::Node& root, const TuneSpec& spec) {
+  if (const YAML::Node d = root["monte_carlo"]["draws"])
+    if (d.IsMap())
+      for (auto it = d.begin(); it != d.end(); ++it)
+        for (const auto& p : spec.parameters)
+          if (it->first.IsScalar() && (it->first.Scalar() == p.key || p.key.rfind(it->first.Scalar() + ".", 0) == 0))
+            r.fail(it->first, "monte_carlo.draws." + p.key + ": also a searched parameter (parameters." + p.key + ")");
+}
+
+/// The Monte Carlos (of the search and of the validation), checked by the batch loader (errors
+/// at the tune file's nodes) and every drawn run checked, as a batch is, before anything flies.
+void loadMonteCarlos(const YAML::Node& root, const YAML::Node& block, TuneSpec& spec) {
+  PlaceMap places;
+  places.fallback = placeOf(root["monte_carlo"]);
+  const std::string synthetic = batchText(spec, nullptr, spec.seed, spec.runs, &block);
+  {
+    const YAML::Node syn = YAML::Load(synthetic);
+    places.add(syn["monte_carlo"], block);
+  }
+  try {
+    std::vector<Warning> batch_warnings;
+    spec.search_batch = loadBatchFromText(synthetic, spec.file, batch_warnings);
+    checkDrawnRuns(spec.search_batch, 0, 1);
+    spec.validation_batch = batchAt(spec, nullptr, spec.validation_seed, spec.validation_runs);
+    checkDrawnRuns(spec.validation_batch, 0, 1);
+  } catch (const InputError& e) {
+    if (e.file != spec.file) throw;
+    const Place p = places.find(e.line, e.column);
+    throw InputError(spec.file, p.line, p.column, e.what());
+  }
+}
+
+}  // namespace
+
 TuneSpec loadTuneFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings) {
   YamlReader r(path, "the tune file");
   TuneSpec spec;
   spec.file = path;
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) r.fail(YAML::Mark::null_mark(), "the file is empty; expected a tune mapping");
-  const YAML::Node loaded = parseYamlDocument(text, path, "a tune file");
-  const YAML::Node& root = loaded;
+  const YAML::Node root = parseYamlDocument(text, path, "a tune file");
   try {
     if (!root || root.IsNull()) r.fail(YAML::Mark::null_mark(), "the file is empty; expected a tune mapping");
     r.indexEmptyValues(root);
     r.checkMap(root, "", {"name", "description", "scenario", "controller", "parameters", "objective", "constraints",
                           "monte_carlo", "validation", "search"});
-    auto need = [&](const YAML::Node& map, const std::string& path_, const char* key, const std::string& what) {
-      const YAML::Node n = map[key];
-      if (!n) r.fail(map, "missing required key '" + YamlReader::keyPath(path_, key) + "'" + what);
-      return n;
-    };
-
-    // name, description
-    spec.name = fs::path(path).stem().string();
-    if (const YAML::Node n = root["name"]) {
-      spec.name = r.plainName(n, "name");
-    } else if (!isPlainName(spec.name) || spec.name.size() > kMaxNameLength) {
-      r.fail(root, "the file name '" + YamlReader::shortText(spec.name) + "' is not a valid tune name (letters, digits, "
-                   "'_', '-'); add a 'name:'");
-    }
-    if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
-
-    // the scenario and the controller
-    const YAML::Node sc = need(root, "", "scenario", " (the scenario file, relative to the tune file)");
-    const std::string rel = r.string(sc, "scenario");
-    if (rel.empty()) r.fail(sc, "scenario: expected the path of a scenario file");
-    spec.scenario_path = fs::path(rel).is_absolute() ? rel : (fs::path(path).parent_path() / rel).lexically_normal().string();
-    const std::string base_text =
-        readInputFile(spec.scenario_path, "scenario file", [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
-    spec.scenario = loadScenarioFromString(base_text, spec.scenario_path, warnings);
-    const YAML::Node base = YAML::Load(base_text);
-    const YAML::Node cn = need(root, "", "controller", " (the controller whose gains are tuned)");
-    spec.controller = r.choice(cn, "controller", allControllers());
-    spec.scenario.controllers = {spec.controller};
-
-    // parameters
-    const YAML::Node ps = need(root, "", "parameters", " (dotted keys of the controller's gains, each {min, max})");
-    if (!ps.IsMap() || ps.size() == 0)
-      r.fail(ps, "parameters: expected a mapping of dotted keys (e.g. gains.position.c1) to {min: A, max: B, scale: linear|log}");
-    const std::vector<NumericKey> keys = controllerKeys(spec.controller);
-    std::vector<std::string> key_names = tunableKeys(spec.controller);
-    std::set<std::string> seen;
-    for (auto it = ps.begin(); it != ps.end(); ++it) {
-      if (!it->first.IsScalar()) r.fail(it->first, "parameters: keys must be dotted scenario keys");
-      TuneParameter p;
-      p.key = it->first.Scalar();
-      p.place = placeOf(it->first);
-      const std::string at = "parameters." + YamlReader::shortText(p.key);
-      const auto k = std::find_if(keys.begin(), keys.end(), [&](const NumericKey& x) { return p.key == x.key; });
-      if (k == keys.end())
-        r.fail(it->first, at + ": not a numeric key of " + spec.controller + didYouMean(p.key, key_names) +
-                              "; expected one of: " + join(key_names));
-      if (!seen.insert(p.key).second) r.fail(it->first, "duplicate key '" + at + "'");
-      const YAML::Node v = it->second;
-      r.checkMap(v, at, {"min", "max", "scale"});
-      p.min = r.requiredNumber(v, at, "min");
-      p.max = r.requiredNumber(v, at, "max");
-      p.min_place = placeOf(v["min"]);
-      p.max_place = placeOf(v["max"]);
-      if (const YAML::Node s = v["scale"]) p.log = r.choice(s, at + ".scale", {"linear", "log"}) == "log";
-      if (!(p.min < p.max))
-        r.fail(v["max"], at + ": expected min < max, got min " + number(p.min) + " and max " + number(p.max));
-      if (p.log && !(p.min > 0))
-        r.fail(v["min"], at + ": a log scale needs min > 0, got " + number(p.min));
-      // Both ends must be values the scenario accepts (its rules are ranges: so is every value between).
-      for (const auto& [end, node] : {std::pair<double, YAML::Node>{p.min, v["min"]}, {p.max, v["max"]}}) {
-        YAML::Node doc = YAML::Clone(base);
-        const std::string path_error = setDotted(doc, p.key, YAML::Node(formatDouble(end)));
-        if (!path_error.empty()) r.fail(it->first, at + ": not a key of the scenario: " + path_error);
-        std::vector<Warning> ignored;
-        try {
-          loadScenarioFromNode(doc, spec.scenario_path, ignored);
-        } catch (const InputError& e) {
-          r.fail(node, at + ": the scenario refuses " + number(end) + ": " + e.what());
-        }
-      }
-      p.start = k->get(spec.scenario);
-      spec.parameters.push_back(p);
-    }
-
-    // objective and constraints
-    if (const YAML::Node o = root["objective"]) {
-      r.checkMap(o, "objective", {"metric", "statistic", "diverged"});
-      if (o["metric"]) spec.metric = r.choice(o["metric"], "objective.metric", {"rmse_settled", "rmse", "max_settled"});
-      if (o["statistic"]) spec.statistic = r.choice(o["statistic"], "objective.statistic", {"mean", "median", "p95", "max"});
-      spec.diverged = r.number(o, "objective", "diverged", spec.diverged, "> 0", [](double x) { return x > 0; });
-    }
-    if (const YAML::Node c = root["constraints"]) {
-      r.checkMap(c, "constraints", {"saturated_fraction"});
-      if (c["saturated_fraction"])
-        spec.saturated_fraction = r.number(c, "constraints", "saturated_fraction", 0, "from 0 to 1",
-                                           [](double x) { return x >= 0 && x <= 1; });
-    }
-
-    // monte_carlo: the batch file's block, and its seed
-    const YAML::Node mc = need(root, "", "monte_carlo", " ({runs: N, seed: S, draws: ...}: the draws of each evaluation)");
-    r.checkMap(mc, "monte_carlo", {"runs", "seed", "draws", "wind_scale", "initial_position_jitter"});
-    const YAML::Node runs = need(mc, "monte_carlo", "runs", " (runs per evaluation)");
-    spec.runs = r.checkedInteger<long>(runs, "monte_carlo.runs", 1, kMaxRuns);
-    spec.runs_place = placeOf(runs);
-    if (mc["seed"])
-      spec.seed = r.checkedInteger<std::uint64_t>(mc["seed"], "monte_carlo.seed", 0, std::numeric_limits<std::uint64_t>::max());
-    YAML::Node block(YAML::NodeType::Map);
-    for (auto it = mc.begin(); it != mc.end(); ++it)
-      if (it->first.Scalar() != "seed") block.force_insert(it->first, it->second);
-    {
-      YAML::Emitter e;
-      e << block;
-      spec.monte_carlo_yaml = e.c_str();
-    }
-
-    // validation
-    const YAML::Node va = need(root, "", "validation", " ({runs: N, seed: S}: the held-out draws)");
-    r.checkMap(va, "validation", {"runs", "seed"});
-    const YAML::Node vruns = need(va, "validation", "runs", "");
-    spec.validation_runs = r.checkedInteger<long>(vruns, "validation.runs", 1, kMaxRuns);
-    spec.validation_runs_place = placeOf(vruns);
-    spec.validation_seed = spec.seed + 1;
-    if (va["seed"])
-      spec.validation_seed =
-          r.checkedInteger<std::uint64_t>(va["seed"], "validation.seed", 0, std::numeric_limits<std::uint64_t>::max());
-    if (spec.validation_seed == spec.seed)
-      r.fail(va["seed"] ? va["seed"] : va, "validation.seed: equal to monte_carlo.seed (" + std::to_string(spec.seed) +
-                                               "): the validation's draws would be the search's; give another seed");
-
-    // search
-    const YAML::Node se = need(root, "", "search", " ({global: crs2, local: bobyqa, evaluations: N})");
-    r.checkMap(se, "search", {"global", "local", "evaluations", "local_evaluations", "seed"});
-    if (se["global"]) spec.global = r.choice(se["global"], "search.global", {"crs2", "isres", "esch", "direct", "none"});
-    if (se["local"]) spec.local = r.choice(se["local"], "search.local", {"bobyqa", "neldermead", "sbplx", "none"});
-    const YAML::Node ev = need(se, "search", "evaluations", " (the evaluations in all)");
-    spec.evaluations = r.checkedInteger<long>(ev, "search.evaluations", 1, kMaxEvaluations);
-    spec.evaluations_place = placeOf(ev);
-    if (spec.local == "bobyqa" && spec.parameters.size() < 2)
-      r.fail(se["local"], "search.local: bobyqa needs at least 2 parameters; use neldermead or sbplx for one");
-    const long after_start = spec.evaluations - 1;
-    spec.local_evaluations = spec.local == "none" ? 0 : spec.global == "none" ? after_start : after_start / 3;
-    if (const YAML::Node le = se["local_evaluations"]) {
-      if (spec.local == "none") r.fail(le, "search.local_evaluations: search.local is none");
-      spec.local_evaluations = r.checkedInteger<long>(le, "search.local_evaluations", 0, static_cast<std::uint64_t>(after_start));
-      if (spec.global == "none" && spec.local_evaluations != after_start)
-        r.fail(le, "search.local_evaluations: with global none every evaluation after the start is the local's (" +
-                       std::to_string(after_start) + ")");
-    }
-    if (se["seed"])
-      spec.search_seed = r.checkedInteger<std::uint64_t>(se["seed"], "search.seed", 0, 0xffffffffULL);
-    else
-      spec.search_seed = static_cast<std::uint64_t>(spec.seed & 0xffffffffULL);
-
-    // Every parameter's key must not be drawn by the Monte Carlo too.
-    if (const YAML::Node d = mc["draws"])
-      if (d.IsMap())
-        for (auto it = d.begin(); it != d.end(); ++it)
-          for (const auto& p : spec.parameters)
-            if (it->first.IsScalar() && (it->first.Scalar() == p.key || p.key.rfind(it->first.Scalar() + ".", 0) == 0))
-              r.fail(it->first, "monte_carlo.draws." + p.key + ": also a searched parameter (parameters." + p.key + ")");
-
-    // The Monte Carlos, checked by the batch loader (errors at the tune file's nodes) and
-    // every drawn run checked, as a batch is, before anything flies.
-    PlaceMap places;
-    places.fallback = placeOf(root["monte_carlo"]);
-    const std::string synthetic = batchText(spec, nullptr, spec.seed, spec.runs, &block);
-    {
-      const YAML::Node syn = YAML::Load(synthetic);
-      places.add(syn["monte_carlo"], block);
-    }
-    auto mapped = [&](const std::function<void()>& f, const Place& fallback) {
-      try {
-        f();
-      } catch (const InputError& e) {
-        if (e.file != spec.file) throw;
-        Place p = places.find(e.line, e.column);
-        if (p.line == places.fallback.line && p.column == places.fallback.column) p = fallback;
-        throw InputError(spec.file, p.line, p.column, e.what());
-      }
-    };
-    mapped([&] {
-      std::vector<Warning> batch_warnings;
-      spec.search_batch = loadBatchFromText(synthetic, spec.file, batch_warnings);
-      checkDrawnRuns(spec.search_batch, 0, 1);
-      spec.validation_batch = batchAt(spec, nullptr, spec.validation_seed, spec.validation_runs);
-      checkDrawnRuns(spec.validation_batch, 0, 1);
-    }, places.fallback);
+    readName(r, root, path, spec);
+    const std::string base_text = readScenario(r, root, path, spec, warnings);
+    readParameters(r, root, YAML::Load(base_text), spec);
+    readObjective(r, root, spec);
+    const YAML::Node block = readMonteCarlo(r, root, spec);
+    readValidation(r, root, spec);
+    readSearch(r, root, spec);
+    checkNotDrawn(r, root, spec);
+    loadMonteCarlos(root, block, spec);
     // The identity: the tune file, the scenario file and every file it reads (by content, not
     // by path, so that a moved checkout resumes its journal).
     std::string inputs;
@@ -669,6 +688,160 @@ void checkTuneBudget(const TuneSpec& spec, long long max_steps) {
 
 // ---- the search ---------------------------------------------------------------------------
 
+#ifdef FORMATION_HAVE_NLOPT
+namespace {
+
+/// The journal of `options` (none: empty): the folder's hash file checked against the tune's
+/// (another tune's folder is refused) or written, and the evaluations the journal holds, a row
+/// that a kill cut short cut off so that the next row starts a line.
+std::vector<TuneEvaluation> openJournal(const TuneSpec& spec, const TuneOptions& options) {
+  if (options.journal.empty()) return {};
+  std::error_code ec;
+  fs::create_directories(options.journal.parent_path(), ec);
+  if (!options.hash_file.empty()) {
+    if (fs::exists(options.hash_file, ec)) {
+      std::string old = readAll(options.hash_file);
+      while (!old.empty() && (old.back() == '\n' || old.back() == '\r')) old.pop_back();
+      if (old != spec.hash)
+        throw InputError(options.hash_file.string(), 1, 1,
+                         "the folder holds the evaluations of another tune (hash " + old + ", this tune " + spec.hash +
+                             "): remove " + options.journal.parent_path().string() + " or choose another --out");
+    } else {
+      writeFileAtomically(options.hash_file, spec.hash + "\n");
+    }
+  }
+  std::size_t good = 0;
+  std::vector<TuneEvaluation> journal = readJournal(spec, options.journal, good);
+  if (fs::exists(options.journal, ec) && fs::file_size(options.journal, ec) != good)
+    fs::resize_file(options.journal, good, ec);
+  return journal;
+}
+
+/// The search's evaluations in the unit cube of the parameters: each point NLopt asks is
+/// replayed from the journal, taken from an earlier evaluation of the same point, or flown,
+/// and recorded in `result` (its best kept).
+class Search {
+ public:
+  Search(const TuneSpec& spec, const TuneOptions& options, TuneResult& result)
+      : spec_(spec), options_(options), result_(result), journal_(openJournal(spec, options)),
+        x0_(spec.parameters.size()) {
+    for (std::size_t k = 0; k < x0_.size(); ++k) x0_[k] = spec.parameters[k].toUnit(spec.parameters[k].start);
+  }
+
+  /// The start point's coordinates (the scenario's values).
+  const std::vector<double>& start() const { return x0_; }
+
+  /// The coordinates of the best evaluation so far.
+  std::vector<double> best() const {
+    std::vector<double> xb(x0_.size());
+    for (std::size_t k = 0; k < xb.size(); ++k)
+      xb[k] = spec_.parameters[k].toUnit(result_.evaluations[result_.best].values[k]);
+    return xb;
+  }
+
+  /// The evaluations from here on are of `phase` (start, global, local).
+  void setPhase(const char* phase) { phase_ = phase; }
+
+  /// The objective at `x`.
+  double evaluate(const std::vector<double>& x) {
+    TuneEvaluation e;
+    e.index = static_cast<long>(result_.evaluations.size()) + 1;
+    e.phase = phase_;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const TuneParameter& p = spec_.parameters[k];
+      // The start's own coordinate is its value itself (exp(log(v)) may differ from v in its last bit).
+      const bool at_start = x[k] == x0_[k] && p.start >= p.min && p.start <= p.max;
+      e.values.push_back(at_start ? p.start : p.fromUnit(x[k]));
+    }
+    const std::size_t k = result_.evaluations.size();
+    // A point asked again (CRS2 starts from the start point, a local search may return to its
+    // best) has the same outcome: taken from its first evaluation, not flown again.
+    const auto same = std::find_if(result_.evaluations.begin(), result_.evaluations.end(),
+                                   [&](const TuneEvaluation& o) { return o.values == e.values; });
+    if (k < journal_.size() && journal_[k].values == e.values && journal_[k].phase == e.phase) {
+      e = journal_[k];
+      ++result_.replayed;
+    } else if (same != result_.evaluations.end()) {
+      e.outcome = same->outcome;
+      if (!options_.journal.empty()) appendLine(options_.journal, evaluationRow(spec_, e));
+    } else {
+      if (k < journal_.size()) cutJournal(k);  // the journal parts from here: its rest is not this search's
+      const auto start = std::chrono::steady_clock::now();
+      const BatchSpec batch = batchAt(spec_, &e.values, spec_.seed, spec_.runs);
+      e.outcome = fly(spec_, batch, options_.jobs, options_.stop);
+      e.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!options_.journal.empty()) appendLine(options_.journal, evaluationRow(spec_, e));
+    }
+    result_.evaluations.push_back(e);
+    const TuneEvaluation& best = result_.evaluations[result_.best];
+    if (e.outcome.objective < best.outcome.objective) result_.best = result_.evaluations.size() - 1;
+    if (options_.on_evaluation) options_.on_evaluation(result_.evaluations.back(), result_.evaluations[result_.best]);
+    return e.outcome.objective;
+  }
+
+  /// One phase: `algorithm` from `x` for at most `evaluations` evaluations. The cap is kept
+  /// here: NLopt's maxeval is not a hard bound for every algorithm (CRS2 may ask for one more).
+  void run(nlopt::algorithm algorithm, long evaluations, std::vector<double> x) {
+    if (evaluations <= 0) return;
+    left_ = evaluations;
+    const std::size_t n = x.size();
+    nlopt::srand(static_cast<unsigned long>(spec_.search_seed));
+    nlopt::opt opt(algorithm, static_cast<unsigned>(n));
+    opt.set_lower_bounds(std::vector<double>(n, 0.0));
+    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    opt.set_min_objective(objective, this);
+    opt.set_maxeval(static_cast<int>(evaluations));
+    if (phase_ == "local") {
+      opt.set_initial_step(std::vector<double>(n, 0.1));
+      opt.set_xtol_abs(1e-4);
+    }
+    double f = 0;
+    try {
+      opt.optimize(x, f);
+    } catch (const nlopt::forced_stop&) {
+      if (error_) std::rethrow_exception(error_);
+    } catch (const nlopt::roundoff_limited&) {  // converged as far as the objective resolves
+    }
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  /// NLopt's objective: evaluate(), an exception kept for run() to rethrow.
+  static double objective(const std::vector<double>& x, std::vector<double>&, void* data) {
+    auto* s = static_cast<Search*>(data);
+    if (s->left_ <= 0) throw nlopt::forced_stop();  // the phase's budget is spent (not an error)
+    --s->left_;
+    try {
+      return s->evaluate(x);
+    } catch (...) {
+      s->error_ = std::current_exception();
+      throw nlopt::forced_stop();
+    }
+  }
+
+  /// The journal cut to its first `k` rows.
+  void cutJournal(std::size_t k) {
+    journal_.resize(k);
+    const std::string text = readAll(options_.journal);
+    std::size_t pos = 0;
+    for (std::size_t line = 0; line < k; ++line) pos = text.find('\n', pos) + 1;
+    std::error_code ec;
+    fs::resize_file(options_.journal, pos, ec);
+  }
+
+  const TuneSpec& spec_;
+  const TuneOptions& options_;
+  TuneResult& result_;
+  std::vector<TuneEvaluation> journal_;
+  std::vector<double> x0_;
+  std::string phase_ = "start";
+  long left_ = 0;
+  std::exception_ptr error_;
+};
+
+}  // namespace
+#endif
+
 TuneResult runTune(const TuneSpec& spec, const TuneOptions& options) {
 #ifndef FORMATION_HAVE_NLOPT
   (void)spec;
@@ -677,127 +850,13 @@ TuneResult runTune(const TuneSpec& spec, const TuneOptions& options) {
 #else
   const auto t0 = std::chrono::steady_clock::now();
   TuneResult result;
-  const std::size_t n = spec.parameters.size();
-  std::vector<TuneEvaluation> journal;
-  if (!options.journal.empty()) {
-    std::error_code ec;
-    fs::create_directories(options.journal.parent_path(), ec);
-    if (!options.hash_file.empty()) {
-      if (fs::exists(options.hash_file, ec)) {
-        std::string old = readAll(options.hash_file);
-        while (!old.empty() && (old.back() == '\n' || old.back() == '\r')) old.pop_back();
-        if (old != spec.hash)
-          throw InputError(options.hash_file.string(), 1, 1,
-                           "the folder holds the evaluations of another tune (hash " + old + ", this tune " + spec.hash +
-                               "): remove " + options.journal.parent_path().string() + " or choose another --out");
-      } else {
-        writeFileAtomically(options.hash_file, spec.hash + "\n");
-      }
-    }
-    std::size_t good = 0;
-    journal = readJournal(spec, options.journal, good);
-    // What a kill cut short is cut off, so that the next row starts a line.
-    if (fs::exists(options.journal, ec) && fs::file_size(options.journal, ec) != good)
-      fs::resize_file(options.journal, good, ec);
-  }
-
-  std::vector<double> x0(n);
-  for (std::size_t k = 0; k < n; ++k) x0[k] = spec.parameters[k].toUnit(spec.parameters[k].start);
-  std::string phase = "start";
-  std::exception_ptr error;
-  auto evaluate = [&](const std::vector<double>& x) -> double {
-    TuneEvaluation e;
-    e.index = static_cast<long>(result.evaluations.size()) + 1;
-    e.phase = phase;
-    for (std::size_t k = 0; k < n; ++k) {
-      const TuneParameter& p = spec.parameters[k];
-      // The start's own coordinate is its value itself (exp(log(v)) may differ from v in its last bit).
-      const bool at_start = x[k] == x0[k] && p.start >= p.min && p.start <= p.max;
-      e.values.push_back(at_start ? p.start : p.fromUnit(x[k]));
-    }
-    const std::size_t k = result.evaluations.size();
-    // A point asked again (CRS2 starts from the start point, a local search may return to its
-    // best) has the same outcome: taken from its first evaluation, not flown again.
-    const auto same = std::find_if(result.evaluations.begin(), result.evaluations.end(),
-                                   [&](const TuneEvaluation& o) { return o.values == e.values; });
-    if (k < journal.size() && journal[k].values == e.values && journal[k].phase == e.phase) {
-      e = journal[k];
-      ++result.replayed;
-    } else if (same != result.evaluations.end()) {
-      e.outcome = same->outcome;
-      if (!options.journal.empty()) appendLine(options.journal, evaluationRow(spec, e));
-    } else {
-      if (k < journal.size()) {  // the journal parts from here: its rest is not this search's
-        journal.resize(k);
-        const std::string text = readAll(options.journal);
-        std::size_t pos = 0;
-        for (std::size_t line = 0; line < k; ++line) pos = text.find('\n', pos) + 1;
-        std::error_code ec;
-        fs::resize_file(options.journal, pos, ec);
-      }
-      const auto start = std::chrono::steady_clock::now();
-      const BatchSpec batch = batchAt(spec, &e.values, spec.seed, spec.runs);
-      e.outcome = fly(spec, batch, options.jobs, options.stop);
-      e.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (!options.journal.empty()) appendLine(options.journal, evaluationRow(spec, e));
-    }
-    result.evaluations.push_back(e);
-    const TuneEvaluation& best = result.evaluations[result.best];
-    if (e.outcome.objective < best.outcome.objective) result.best = result.evaluations.size() - 1;
-    if (options.on_evaluation) options.on_evaluation(result.evaluations.back(), result.evaluations[result.best]);
-    return e.outcome.objective;
-  };
-  // Each phase's evaluations are capped here: NLopt's maxeval is not a hard bound for every
-  // algorithm (CRS2 may ask for one more).
-  struct Context {
-    decltype(evaluate)* f;
-    std::exception_ptr* error;
-    long left = 0;
-  } context{&evaluate, &error};
-  auto objective = [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
-    auto* c = static_cast<Context*>(data);
-    if (c->left <= 0) throw nlopt::forced_stop();  // the phase's budget is spent (not an error)
-    --c->left;
-    try {
-      return (*c->f)(x);
-    } catch (...) {
-      *c->error = std::current_exception();
-      throw nlopt::forced_stop();
-    }
-  };
-  auto run = [&](nlopt::algorithm algorithm, long evaluations, std::vector<double> x) {
-    if (evaluations <= 0) return;
-    context.left = evaluations;
-    nlopt::srand(static_cast<unsigned long>(spec.search_seed));
-    nlopt::opt opt(algorithm, static_cast<unsigned>(n));
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_min_objective(objective, &context);
-    opt.set_maxeval(static_cast<int>(evaluations));
-    if (phase == "local") {
-      opt.set_initial_step(std::vector<double>(n, 0.1));
-      opt.set_xtol_abs(1e-4);
-    }
-    double f = 0;
-    try {
-      opt.optimize(x, f);
-    } catch (const nlopt::forced_stop&) {
-      if (error) std::rethrow_exception(error);
-    } catch (const nlopt::roundoff_limited&) {  // converged as far as the objective resolves
-    }
-    if (error) std::rethrow_exception(error);
-  };
-
-  evaluate(x0);
+  Search search(spec, options, result);
+  search.evaluate(search.start());
   const long global_evaluations = spec.global == "none" ? 0 : spec.evaluations - 1 - spec.local_evaluations;
-  phase = "global";
-  if (spec.global != "none") run(globalAlgorithm(spec.global), global_evaluations, x0);
-  phase = "local";
-  if (spec.local != "none") {
-    std::vector<double> xb(n);
-    for (std::size_t k = 0; k < n; ++k) xb[k] = spec.parameters[k].toUnit(result.evaluations[result.best].values[k]);
-    run(localAlgorithm(spec.local), spec.local_evaluations, xb);
-  }
+  search.setPhase("global");
+  if (spec.global != "none") search.run(globalAlgorithm(spec.global), global_evaluations, search.start());
+  search.setPhase("local");
+  if (spec.local != "none") search.run(localAlgorithm(spec.local), spec.local_evaluations, search.best());
 
   // The validation on the held-out draws: the starting values (the scenario as it is) and the best.
   result.validation_start = fly(spec, spec.validation_batch, options.jobs, options.stop);
@@ -914,6 +973,21 @@ TuneResult tuneIntoFolder(const TuneSpec& spec, const fs::path& out, TuneOptions
 
 namespace {
 
+/// The options of `formation_sim tune` (OptionSpec): what its parser accepts and its help lists.
+const std::vector<OptionSpec>& tuneOptions() {
+  static const std::vector<OptionSpec> options = {
+      {"--out", "", "DIR", "output folder", "a value"},
+      {"--jobs", "-j", "N",
+       "each evaluation's runs on N threads (default: the CPUs this process may use;\n"
+       "the result does not depend on it)",
+       "a value"},
+      {"--quiet", "-q", "", "no progress lines on stderr, no table on stdout", ""},
+      {"--max-steps", "", "N", "refuse tunes of more than N position-loop steps in all (default 1e10)", "a value"},
+      {"--help", "-h", "", "this text", ""},
+  };
+  return options;
+}
+
 void printTuneHelp(std::ostream& out) {
   out << "usage: formation_sim tune TUNE.yaml [--out DIR] [--jobs N] [--quiet] [--max-steps N]\n"
          "\n"
@@ -923,14 +997,49 @@ void printTuneHelp(std::ostream& out) {
          "validation.csv and convergence.png into DIR (default results/<tune name>/), as one set.\n"
          "A tune run again into its folder replays the evaluations it finished (DIR/.partial/).\n"
          "\n"
-         "options:\n"
-         "  --out DIR      output folder\n"
-         "  --jobs N       each evaluation's runs on N threads (default: the CPUs this process may use;\n"
-         "                 the result does not depend on it)\n"
-         "  --quiet        no progress lines on stderr, no table on stdout\n"
-         "  --max-steps N  refuse tunes of more than N position-loop steps in all (default 1e10)\n"
-         "\n"
+         "options:\n";
+  for (const OptionSpec& o : tuneOptions())
+    if (std::string(o.name) != "--help") writeOptionHelp(out, o, o.help, 17, false);
+  out << "\n"
          "exit status: 0 done, 2 bad input, 1 anything else. See docs/tuning.md.\n";
+}
+
+/// What the tune's command line says.
+struct TuneArguments {
+  std::string tune_path, out_arg;
+  bool quiet = false;
+  unsigned jobs = 0;
+  long long max_steps = ResourceBudget{}.max_steps;
+};
+
+/// Reads the tune's arguments into `a` (UsageError on a bad one); false after printing --help.
+bool parseTuneArguments(const std::vector<std::string>& args, TuneArguments& a) {
+  auto on_option = [&](const OptionSpec& o, const std::string& v) {
+    const std::string name = o.name;
+    if (name == "--out") {
+      a.out_arg = v;
+      if (a.out_arg.empty()) throw UsageError{"--out: expected a folder"};
+    } else if (name == "--jobs") {
+      a.jobs = parseThreadCount("--jobs", v);
+    } else if (name == "--max-steps") {
+      a.max_steps = parseStepLimit(v);
+    } else if (name == "--quiet") {
+      a.quiet = true;
+    }
+    return true;
+  };
+  auto on_argument = [&](const std::string& v) {
+    if (!a.tune_path.empty())
+      throw UsageError{"tune: more than one tune file given ('" + a.tune_path + "', '" + v + "')"};
+    a.tune_path = v;
+  };
+  if (!parseOptions(args, tuneOptions(), "tune", "formation_sim tune --help", printTuneHelp, on_option, on_argument))
+    return false;
+  if (a.tune_path.empty()) throw UsageError{"tune: no tune file given (see formation_sim tune --help)"};
+  if (!tuneAvailable())
+    throw UsageError{"tune: this formation_sim was built without NLopt (Debian's libnlopt-cxx-dev): install it and "
+                     "rebuild"};
+  return true;
 }
 
 std::string g4(double x) {
@@ -942,55 +1051,15 @@ std::string g4(double x) {
 }  // namespace
 
 int runTuneCommand(const std::vector<std::string>& args) {
-  std::string tune_path, out_arg;
-  bool quiet = false;
-  unsigned jobs = 0;
-  long long max_steps = ResourceBudget{}.max_steps;
-  try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&](const char* opt) -> std::string {
-        if (i + 1 >= args.size()) throw UsageError{std::string(opt) + " needs a value"};
-        return args[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        printTuneHelp(std::cout);
-        return exit_ok;
-      } else if (a == "--out") {
-        out_arg = value("--out");
-        if (out_arg.empty()) throw UsageError{"--out: expected a folder"};
-      } else if (a == "--jobs" || a == "-j") {
-        jobs = parseThreadCount("--jobs", value("--jobs"));
-      } else if (a == "--max-steps") {
-        const std::string v = value("--max-steps");
-        long n = 0;
-        if (!parseLong(v, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + v + "'"};
-        max_steps = n;
-      } else if (a == "--quiet" || a == "-q") {
-        quiet = true;
-      } else if (!a.empty() && a[0] == '-') {
-        throw UsageError{"tune: unknown option '" + a + "' (see formation_sim tune --help)"};
-      } else if (tune_path.empty()) {
-        tune_path = a;
-      } else {
-        throw UsageError{"tune: more than one tune file given ('" + tune_path + "', '" + a + "')"};
-      }
-    }
-    if (tune_path.empty()) throw UsageError{"tune: no tune file given (see formation_sim tune --help)"};
-    if (!tuneAvailable())
-      throw UsageError{"tune: this formation_sim was built without NLopt (Debian's libnlopt-cxx-dev): install it and "
-                       "rebuild"};
-  } catch (const UsageError& e) {
-    std::cerr << "formation_sim: error: " << printable(shortened(e.message, 360)) << "\n";
-    return exit_input;
-  }
+  TuneArguments a;
+  if (const int status = readArguments([&] { return parseTuneArguments(args, a); }); status >= 0) return status;
 
   TuneSpec spec;
   try {
     std::vector<Warning> warnings;
-    spec = loadTune(tune_path, warnings);
+    spec = loadTune(a.tune_path, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
-    checkTuneBudget(spec, max_steps);
+    checkTuneBudget(spec, a.max_steps);
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;
@@ -999,9 +1068,9 @@ int runTuneCommand(const std::vector<std::string>& args) {
     return exit_input;
   }
 
-  const fs::path out = !out_arg.empty() ? fs::path(out_arg) : fs::path("results") / spec.name;
-  const unsigned threads = jobs ? jobs : availableCpus();
-  if (!quiet) {
+  const fs::path out = !a.out_arg.empty() ? fs::path(a.out_arg) : fs::path("results") / spec.name;
+  const unsigned threads = a.jobs ? a.jobs : availableCpus();
+  if (!a.quiet) {
     char line[600];
     std::snprintf(line, sizeof line,
                   "formation_sim: tune %s: %s of %zu parameter(s), %ld evaluations x %ld runs x %ld steps x %zu UAV(s), "
@@ -1012,14 +1081,14 @@ int runTuneCommand(const std::vector<std::string>& args) {
   }
   try {
     TuneOptions options;
-    options.jobs = jobs;
+    options.jobs = a.jobs;
     // A test's stand-in for a kill -9 after K evaluations flown (the journal is what survives).
     long stop_after = -1;
     if (const char* k = std::getenv("FORMATION_TUNE_KILL_AFTER")) parseLong(k, stop_after);
     long flown = 0;
     options.on_evaluation = [&](const TuneEvaluation& e, const TuneEvaluation& best) {
       if (!e.replayed && ++flown == stop_after) std::raise(SIGKILL);
-      if (quiet) return;
+      if (a.quiet) return;
       std::cerr << "formation_sim: tune " << spec.name << ": " << e.index << "/" << spec.evaluations << " (" << e.phase
                 << "): objective " << g4(e.outcome.objective) << " m" << (e.outcome.diverged ? ", " + std::to_string(e.outcome.diverged) + " diverged" : "")
                 << (e.outcome.feasible ? "" : ", saturated") << "; best " << g4(best.outcome.objective) << " m (evaluation "
@@ -1030,8 +1099,8 @@ int runTuneCommand(const std::vector<std::string>& args) {
       std::cerr << "formation_sim: another tune is writing into " << printable(out.string()) << " (it holds "
                 << printable(lock.string()) << "): waiting for it to finish\n";
     });
-    if (!note.empty() && !quiet) std::cerr << "formation_sim: note: " << note << "\n";
-    if (!quiet) {
+    if (!note.empty() && !a.quiet) std::cerr << "formation_sim: note: " << note << "\n";
+    if (!a.quiet) {
       const TuneEvaluation& best = result.evaluations[result.best];
       if (result.replayed)
         std::cerr << "formation_sim: replayed " << result.replayed << " evaluations from "
@@ -1050,12 +1119,8 @@ int runTuneCommand(const std::vector<std::string>& args) {
   } catch (const InputError& e) {
     std::cerr << e.format() << "\n";
     return exit_input;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "formation_sim: error: out of memory\n";
-    return exit_other;
-  } catch (const std::exception& e) {
-    std::cerr << "formation_sim: error: " << printable(shortened(e.what(), 360)) << "\n";
-    return exit_other;
+  } catch (...) {
+    return reportException();
   }
 }
 
