@@ -304,8 +304,7 @@ void printBatchHelp(std::ostream& out) {
          "A batch run again into the same folder skips the runs it has finished (DIR/.partial/).\n"
          "\n"
          "options:\n";
-  for (const OptionSpec& o : batchOptions())
-    if (std::string(o.name) != "--help") writeOptionHelp(out, o, o.help, 17, false);
+  writeOptionsHelp(out, batchOptions(), 17);
   out << "\n"
          "exit status: 0 done (diverged runs are results: see divergence_rate), 2 bad input,\n"
          "1 anything else. SIGINT/SIGTERM: the running runs finish and are kept, then it stops.\n";
@@ -322,47 +321,27 @@ std::vector<std::string> batchSetNames(bool traces) {
 
 namespace {
 
-/// What the batch's command line says.
-struct BatchArguments {
-  std::string batch_path, out_arg;
-  bool quiet = false, traces = false, have_format = false;
+/// What the batch's command line says (the batch file is `input`).
+struct BatchArguments : FolderArguments {
+  bool traces = false, have_format = false;
   TraceFormat format = TraceFormat::csv;
-  unsigned jobs = 0;
-  long long max_steps = ResourceBudget{}.max_steps;
   std::optional<std::string> shard_text;
 };
 
 /// Reads the batch's arguments into `a` (UsageError on a bad one); false after printing --help.
 bool parseBatchArguments(const std::vector<std::string>& args, BatchArguments& a) {
-  auto on_option = [&](const OptionSpec& o, const std::string& v) {
+  auto on_other = [&](const OptionSpec& o, const std::string& v) {
     const std::string name = o.name;
-    if (name == "--out") {
-      a.out_arg = v;
-      if (a.out_arg.empty()) throw UsageError{"--out: expected a folder"};
-    } else if (name == "--jobs") {
-      a.jobs = parseThreadCount("--jobs", v);
-    } else if (name == "--shard") {
+    if (name == "--shard") {
       a.shard_text = v;
-    } else if (name == "--max-steps") {
-      a.max_steps = parseStepLimit(v);
     } else if (name == "--traces") {
       a.traces = true;
     } else if (name == "--format") {
       a.format = parseFormatOption(v);
       a.have_format = true;
-    } else if (name == "--quiet") {
-      a.quiet = true;
     }
-    return true;
   };
-  auto on_argument = [&](const std::string& v) {
-    if (!a.batch_path.empty())
-      throw UsageError{"batch: more than one batch file given ('" + a.batch_path + "', '" + v + "')"};
-    a.batch_path = v;
-  };
-  if (!parseOptions(args, batchOptions(), "batch", "formation_sim batch --help", printBatchHelp, on_option,
-                    on_argument)) return false;
-  if (a.batch_path.empty()) throw UsageError{"batch: no batch file given (see formation_sim batch --help)"};
+  if (!parseFolderArguments(args, batchOptions(), "batch", "batch file", printBatchHelp, a, on_other)) return false;
   if (a.have_format && !a.traces) throw UsageError{"batch: --format is the format of the traces: give --traces too"};
   return true;
 }
@@ -397,7 +376,7 @@ void loadBatchJob(BatchJob& job) {
     job.shard = *s;
   }
   std::vector<Warning> warnings;
-  job.spec = loadBatch(job.args.batch_path, warnings);
+  job.spec = loadBatch(job.args.input, warnings);
   for (const auto& w : warnings) std::cerr << w.format() << "\n";
   checkBatchBudget(job.spec, job.args.max_steps);  // before any run is checked
   job.shard_ids = RunIds(job.shard.index - 1, job.shard.count, job.spec.totalRuns());
@@ -607,7 +586,7 @@ void stageTraces(const BatchJob& job, const fs::path& staging) {
 /// What shard.yaml records of the job.
 ShardInfo shardInfoOf(const BatchJob& job) {
   ShardInfo info;
-  info.batch = job.args.batch_path;
+  info.batch = job.args.input;
   info.name = job.spec.name;
   info.hash = job.spec.hash;
   info.shard = job.shard.index;

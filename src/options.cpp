@@ -44,6 +44,37 @@ bool parseOptions(const std::vector<std::string>& args, const std::vector<Option
   return true;
 }
 
+bool parseFolderArguments(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
+                          const std::string& command, const std::string& what,
+                          const std::function<void(std::ostream&)>& help, FolderArguments& a,
+                          const std::function<void(const OptionSpec&, const std::string&)>& on_other) {
+  auto on_option = [&](const OptionSpec& o, const std::string& v) {
+    const std::string name = o.name;
+    if (name == "--out") {
+      a.out_arg = v;
+      if (a.out_arg.empty()) throw UsageError{"--out: expected a folder"};
+    } else if (name == "--jobs") {
+      a.jobs = parseThreadCount("--jobs", v);
+    } else if (name == "--max-steps") {
+      a.max_steps = parseStepLimit(v);
+    } else if (name == "--quiet") {
+      a.quiet = true;
+    } else {
+      on_other(o, v);
+    }
+    return true;
+  };
+  auto on_argument = [&](const std::string& v) {
+    if (!a.input.empty())
+      throw UsageError{command + ": more than one " + what + " given ('" + a.input + "', '" + v + "')"};
+    a.input = v;
+  };
+  const std::string hint = "formation_sim " + command + " --help";
+  if (!parseOptions(args, options, command, hint, help, on_option, on_argument)) return false;
+  if (a.input.empty()) throw UsageError{command + ": no " + what + " given (see " + hint + ")"};
+  return true;
+}
+
 int readArguments(const std::function<bool()>& read) {
   try {
     return read() ? -1 : exit_ok;
@@ -66,6 +97,11 @@ void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::str
     out << std::string(column, ' ');
     pos = nl + 1;
   }
+}
+
+void writeOptionsHelp(std::ostream& out, const std::vector<OptionSpec>& options, std::size_t column) {
+  for (const OptionSpec& o : options)
+    if (std::string(o.name) != "--help") writeOptionHelp(out, o, o.help, column, false);
 }
 
 unsigned parseThreadCount(const std::string& option, const std::string& value) {

@@ -39,6 +39,24 @@ bool parseOptions(const std::vector<std::string>& args, const std::vector<Option
                   const std::function<bool(const OptionSpec&, const std::string&)>& on_option,
                   const std::function<void(const std::string&)>& on_argument);
 
+/// What the commands that fly one input file into a folder (batch, tune) read alike: the file,
+/// --out DIR (not empty), --jobs N, --quiet and --max-steps N (each command's table has them).
+struct FolderArguments {
+  std::string input, out_arg;
+  bool quiet = false;
+  unsigned jobs = 0;  ///< 0: availableCpus()
+  long long max_steps = ResourceBudget{}.max_steps;
+};
+
+/// Walks `args` by `options` (parseOptions) for `command` (batch, tune): its shared options and
+/// its one input file, the `what` ("batch file"), into `a`; any other option to `on_other`.
+/// UsageErrors: `COMMAND: more than one WHAT given ('A', 'B')`, `COMMAND: no WHAT given (see
+/// formation_sim COMMAND --help)`. Returns false after printing the help (`help`).
+bool parseFolderArguments(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
+                          const std::string& command, const std::string& what,
+                          const std::function<void(std::ostream&)>& help, FolderArguments& a,
+                          const std::function<void(const OptionSpec&, const std::string&)>& on_other);
+
 /// Runs a command's reading of its arguments, `read` (true: go on; false: it printed the help
 /// or the version). A UsageError it throws is printed on stderr as `formation_sim: error: WHAT`.
 /// Returns -1 to go on, else the exit status: exit_ok after the help, exit_input after an error.
@@ -48,6 +66,10 @@ int readArguments(const std::function<bool()>& read);
 /// to `column` (at least one space), then `help`, its later lines indented to `column`.
 void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help, std::size_t column,
                      bool alias);
+
+/// Writes the entries of `options` but --help (writeOptionHelp with each one's own help, no
+/// alias), padded to `column`.
+void writeOptionsHelp(std::ostream& out, const std::vector<OptionSpec>& options, std::size_t column);
 
 /// The value of a thread-count option (`--threads`, `--jobs`): an integer from 1 to 1024.
 unsigned parseThreadCount(const std::string& option, const std::string& value);

@@ -998,44 +998,16 @@ void printTuneHelp(std::ostream& out) {
          "A tune run again into its folder replays the evaluations it finished (DIR/.partial/).\n"
          "\n"
          "options:\n";
-  for (const OptionSpec& o : tuneOptions())
-    if (std::string(o.name) != "--help") writeOptionHelp(out, o, o.help, 17, false);
+  writeOptionsHelp(out, tuneOptions(), 17);
   out << "\n"
          "exit status: 0 done, 2 bad input, 1 anything else. See docs/tuning.md.\n";
 }
 
-/// What the tune's command line says.
-struct TuneArguments {
-  std::string tune_path, out_arg;
-  bool quiet = false;
-  unsigned jobs = 0;
-  long long max_steps = ResourceBudget{}.max_steps;
-};
-
 /// Reads the tune's arguments into `a` (UsageError on a bad one); false after printing --help.
-bool parseTuneArguments(const std::vector<std::string>& args, TuneArguments& a) {
-  auto on_option = [&](const OptionSpec& o, const std::string& v) {
-    const std::string name = o.name;
-    if (name == "--out") {
-      a.out_arg = v;
-      if (a.out_arg.empty()) throw UsageError{"--out: expected a folder"};
-    } else if (name == "--jobs") {
-      a.jobs = parseThreadCount("--jobs", v);
-    } else if (name == "--max-steps") {
-      a.max_steps = parseStepLimit(v);
-    } else if (name == "--quiet") {
-      a.quiet = true;
-    }
-    return true;
-  };
-  auto on_argument = [&](const std::string& v) {
-    if (!a.tune_path.empty())
-      throw UsageError{"tune: more than one tune file given ('" + a.tune_path + "', '" + v + "')"};
-    a.tune_path = v;
-  };
-  if (!parseOptions(args, tuneOptions(), "tune", "formation_sim tune --help", printTuneHelp, on_option, on_argument))
+bool parseTuneArguments(const std::vector<std::string>& args, FolderArguments& a) {
+  if (!parseFolderArguments(args, tuneOptions(), "tune", "tune file", printTuneHelp, a,
+                            [](const OptionSpec&, const std::string&) {}))
     return false;
-  if (a.tune_path.empty()) throw UsageError{"tune: no tune file given (see formation_sim tune --help)"};
   if (!tuneAvailable())
     throw UsageError{"tune: this formation_sim was built without NLopt (Debian's libnlopt-cxx-dev): install it and "
                      "rebuild"};
@@ -1051,13 +1023,13 @@ std::string g4(double x) {
 }  // namespace
 
 int runTuneCommand(const std::vector<std::string>& args) {
-  TuneArguments a;
+  FolderArguments a;
   if (const int status = readArguments([&] { return parseTuneArguments(args, a); }); status >= 0) return status;
 
   TuneSpec spec;
   try {
     std::vector<Warning> warnings;
-    spec = loadTune(a.tune_path, warnings);
+    spec = loadTune(a.input, warnings);
     for (const auto& w : warnings) std::cerr << w.format() << "\n";
     checkTuneBudget(spec, a.max_steps);
   } catch (const InputError& e) {
