@@ -15,6 +15,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <memory>
 #include <stdexcept>
 
@@ -37,6 +38,17 @@ void appendV3(std::string& out, const V3& v) {
 
 // "controller,uav," of a run, built once per run.
 std::string runPrefix(const UavRun& r) { return r.controller + "," + std::to_string(r.uav) + ","; }
+
+/// Appends `values` comma-separated (appendNumber, `nan_empty`), then the row's end.
+void appendRow(std::string& out, std::initializer_list<double> values, bool nan_empty = false) {
+  const char* separator = "";
+  for (const double v : values) {
+    out += separator;
+    appendNumber(out, v, nan_empty);
+    separator = ",";
+  }
+  out += '\n';
+}
 
 void rowPrefix(std::string& out, const std::string& prefix, double t) {
   out += prefix;
@@ -109,19 +121,9 @@ std::string statesCsv(const std::vector<UavRun>& runs) { return traceCsv(runs, k
 std::string summaryCsv(const std::vector<UavRun>& runs) {
   std::string o = "controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation\n";
   for (const auto& r : runs) {
-    o += r.controller + "," + std::to_string(r.uav) + ",";
-    appendNumber(o, r.metrics.rmse, true);
-    o += ',';
-    appendNumber(o, r.metrics.rmse_settled, true);
-    o += ',';
-    appendNumber(o, r.metrics.max_settled, true);
-    o += ',';
-    appendNumber(o, r.metrics.dhat_rmse_settled, true);
-    o += ',';
-    appendNumber(o, r.metrics.diverged_at, true);
-    o += ',';
-    appendNumber(o, r.metrics.min_separation, true);
-    o += '\n';
+    o += runPrefix(r);
+    const Metrics& m = r.metrics;
+    appendRow(o, {m.rmse, m.rmse_settled, m.max_settled, m.dhat_rmse_settled, m.diverged_at, m.min_separation}, true);
   }
   return o;
 }
@@ -130,10 +132,7 @@ std::string downwashCsv(const std::vector<UavRun>& runs) {
   std::string o = "controller,uav,time_in_wake,peak_force\n";
   for (const auto& r : runs) {
     o += runPrefix(r);
-    appendNumber(o, r.metrics.wake_time);
-    o += ',';
-    appendNumber(o, r.metrics.wake_peak_force);
-    o += '\n';
+    appendRow(o, {r.metrics.wake_time, r.metrics.wake_peak_force});
   }
   return o;
 }
@@ -145,9 +144,7 @@ std::string safetyCsv(const std::vector<UavRun>& runs) {
     appendNumber(o, r.metrics.safety_active_time);
     o += ',';
     appendNumber(o, r.metrics.safety_max_correction);
-    o += ',';
-    o += std::to_string(r.metrics.safety_infeasible_steps);
-    o += '\n';
+    o += ',' + std::to_string(r.metrics.safety_infeasible_steps) + '\n';
   }
   return o;
 }
