@@ -391,18 +391,25 @@ struct NoHandText {
   std::string operator()(const std::string&) const { return {}; }
 };
 
-/// The fields of `s`'s table as a flow mapping's entries (`lambda: 3, gamma: 2`, no braces), in
-/// table order; a field written by hand as `hand(key)` gives it (left out when that is ""); an
-/// echoWhenSet() field only when it is not the struct's default.
-template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& hand = {}) {
-  std::string out;
+/// Calls `write(key, text)` for each field of `s`'s table that the echo writes, in table order:
+/// a field written by hand as `hand(key)` gives it (left out when that is ""); an echoWhenSet()
+/// field only when it is not the struct's default.
+template <class S, class H, class W> void forEachEchoedField(const S& s, H& hand, W&& write) {
   const S defaults{};
   visitFields(s, [&](const auto& f, const auto& value) {
     if (f.echo_when_set && value == defaults.*f.member) return;
     const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
-    if (text.empty()) return;
+    if (!text.empty()) write(f.key, text);
+  });
+}
+
+/// The fields of `s`'s table as a flow mapping's entries (`lambda: 3, gamma: 2`, no braces)
+/// (forEachEchoedField).
+template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& hand = {}) {
+  std::string out;
+  forEachEchoedField(s, hand, [&](const char* key, const std::string& text) {
     if (!out.empty()) out += ", ";
-    out += f.key;
+    out += key;
     out += ": ";
     out += text;
   });
@@ -412,13 +419,9 @@ template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& 
 /// The same as block mapping lines, each `indent` then `key: value` and a newline.
 template <class S, class H = NoHandText> std::string blockFields(const S& s, const std::string& indent, H&& hand = {}) {
   std::string out;
-  const S defaults{};
-  visitFields(s, [&](const auto& f, const auto& value) {
-    if (f.echo_when_set && value == defaults.*f.member) return;
-    const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
-    if (text.empty()) return;
+  forEachEchoedField(s, hand, [&](const char* key, const std::string& text) {
     out += indent;
-    out += f.key;
+    out += key;
     out += ": ";
     out += text;
     out += "\n";
