@@ -20,6 +20,7 @@
 #ifdef FORMATION_SOURCE_DIR_BENCH
 #include "clearance.hpp"
 #include "scenario.hpp"
+#include "scenario_runs.hpp"
 #include "simulation.hpp"
 
 using namespace formation;
@@ -114,14 +115,7 @@ void BM_BridgeRun(benchmark::State& state) {
   sim::Scenario s = bridge();
   s.duration = 20;
   if (state.range(0) == 0) s.scene.clear();
-  sim::RunOptions opt;
-  opt.threads = 1;
-  opt.keep_traces = false;
-  for (auto _ : state) {
-    auto runs = sim::runScenario(s, opt);
-    benchmark::DoNotOptimize(runs.data());
-  }
-  state.SetItemsProcessed(state.iterations() * s.steps() * static_cast<long>(s.uavCount()));
+  formation::bench::benchScenarioRuns(state, s, s.steps() * static_cast<long>(s.uavCount()));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #ifdef FORMATION_SOURCE_DIR_BENCH
 #include "output.hpp"
 #include "scenario.hpp"
+#include "scenario_runs.hpp"
 #include "simulation.hpp"
 #endif
 
@@ -146,14 +147,7 @@ BENCHMARK_CAPTURE(BM_Scenario1, all_four_with_csv, std::vector<std::string>{"rbf
 static void BM_ScenarioFile(benchmark::State& state, std::string file) {
   std::vector<sim::Warning> warnings;
   const sim::Scenario s = sim::loadScenario(FORMATION_SOURCE_DIR_BENCH "/bench/scenarios/" + file, warnings);
-  sim::RunOptions opt;
-  opt.threads = 1;
-  opt.keep_traces = false;
-  for (auto _ : state) {
-    auto runs = sim::runScenario(s, opt);
-    benchmark::DoNotOptimize(runs.data());
-  }
-  state.SetItemsProcessed(state.iterations() * s.steps() * static_cast<long>(s.uavCount() * s.controllers.size()));
+  formation::bench::benchScenarioRuns(state, s, s.steps() * static_cast<long>(s.uavCount() * s.controllers.size()));
 }
 BENCHMARK_CAPTURE(BM_ScenarioFile, ideal_plant, std::string("ideal_actual.yaml"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ScenarioFile, physical_plant_all_features, std::string("physical_all.yaml"))

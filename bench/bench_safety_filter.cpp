@@ -25,6 +25,7 @@
 
 #ifdef FORMATION_SOURCE_DIR_BENCH
 #include "scenario.hpp"
+#include "scenario_runs.hpp"
 #include "simulation.hpp"
 #endif
 
@@ -84,14 +85,7 @@ void BM_SwapRun(benchmark::State& state) {
   sim::Scenario s = sim::loadScenario(FORMATION_SOURCE_DIR_BENCH "/config/missions/swap_six.yaml", warnings);
   s.controllers = {"bsmc"};
   s.has_safety_filter = state.range(0) != 0;
-  sim::RunOptions opt;
-  opt.threads = 1;
-  opt.keep_traces = false;
-  for (auto _ : state) {
-    auto runs = sim::runScenario(s, opt);
-    benchmark::DoNotOptimize(runs.data());
-  }
-  state.SetItemsProcessed(state.iterations() * s.steps() * static_cast<long>(s.uavCount()));
+  formation::bench::benchScenarioRuns(state, s, s.steps() * static_cast<long>(s.uavCount()));
 }
 }  // namespace
 BENCHMARK(BM_SwapRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
