@@ -10,6 +10,33 @@
 using namespace formation;
 using V3 = Vec3<double>;
 
+namespace {
+
+/// The hand tests' network: 3 neurons (centres -15, 0, 15), b = 10, a = 0.2, eta = 0.2,
+/// beta = 0.3, zero initial weights.
+RbfParams<double> handRbf() {
+  RbfParams<double> p;
+  p.neurons = 3;
+  p.b = 10;
+  p.a = 0.2;
+  p.eta = 0.2;
+  p.beta = 0.3;
+  p.initial_weights = RbfInitialWeights::zero;
+  return p;
+}
+
+/// eq. 11's hidden layer of handRbf() at (xi, xi_dot), by hand.
+Eigen::Vector3d handHiddenLayer(const V3& xi, const V3& xi_dot) {
+  Eigen::Vector3d h;
+  for (int j = 0; j < 3; ++j) {
+    const double c = -15.0 + 15.0 * j;
+    h[j] = std::exp(-((xi.array() - c).square().sum() + (xi_dot.array() - c).square().sum()) / 100.0);
+  }
+  return h;
+}
+
+}  // namespace
+
 TEST_CASE("RBF centres are linspace(-r, r, m) on the diagonal", "[rbf]") {
   RbfParams<double> p;
   const auto st = rbfInit<double>(p, 1);
@@ -43,22 +70,12 @@ TEST_CASE("RBF hidden layer (eq. 11) at hand-computed values", "[rbf]") {
 }
 
 TEST_CASE("RBF update (eq. 14 + momentum) matches Algorithm 1 by hand for two steps", "[rbf]") {
-  RbfParams<double> p;
-  p.neurons = 3;
-  p.b = 10;
-  p.a = 0.2;
-  p.eta = 0.2;
-  p.beta = 0.3;
-  p.initial_weights = RbfInitialWeights::zero;
+  RbfParams<double> p = handRbf();
   auto st = rbfInit<double>(p, 1);
   const V3 xi(1, 2, 3), xi_dot(0.5, -0.5, 0), s(0.3, -0.1, 0.2);
   const V3 d1 = rbfUpdate(p, st, xi, xi_dot, s);
   // Hand: h from eq. 11, W = 0 + a h s^T + beta (0 - 0).
-  Eigen::Vector3d h;
-  for (int j = 0; j < 3; ++j) {
-    const double c = -15.0 + 15.0 * j;
-    h[j] = std::exp(-((xi.array() - c).square().sum() + (xi_dot.array() - c).square().sum()) / 100.0);
-  }
+  const Eigen::Vector3d h = handHiddenLayer(xi, xi_dot);
   const Eigen::Matrix3d W_1 = p.a * h * s.transpose();
   CHECK((st.W1 - W_1).norm() < 1e-15);
   CHECK((d1 - W_1.transpose() * h).norm() < 1e-15);
@@ -71,21 +88,11 @@ TEST_CASE("RBF update (eq. 14 + momentum) matches Algorithm 1 by hand for two st
 }
 
 TEST_CASE("RBF per-stage update: three Algorithm 1 updates a step, ode3's weighted estimate", "[rbf]") {
-  RbfParams<double> p;
-  p.neurons = 3;
-  p.b = 10;
-  p.a = 0.2;
-  p.eta = 0.2;
-  p.beta = 0.3;
-  p.initial_weights = RbfInitialWeights::zero;
+  RbfParams<double> p = handRbf();
   p.update = RbfUpdate::per_stage;
   auto st = rbfInit<double>(p, 1);
   const V3 xi(1, 2, 3), xi_dot(0.5, -0.5, 0), s(0.3, -0.1, 0.2);
-  Eigen::Vector3d h;
-  for (int j = 0; j < 3; ++j) {
-    const double c = -15.0 + 15.0 * j;
-    h[j] = std::exp(-((xi.array() - c).square().sum() + (xi_dot.array() - c).square().sum()) / 100.0);
-  }
+  const Eigen::Vector3d h = handHiddenLayer(xi, xi_dot);
   // One step: three stages of W = W1 + a (h s^T - eta |s| W1) + beta (W1 - W2) from W1 = W2 = 0.
   const auto stage = [&](const Eigen::Matrix3d& w1, const Eigen::Matrix3d& w2) -> Eigen::Matrix3d {
     return w1 + p.a * (h * s.transpose() - p.eta * s.norm() * w1) + p.beta * (w1 - w2);

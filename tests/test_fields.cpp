@@ -10,6 +10,8 @@
 
 #include <formation/formation.hpp>
 
+#include "param_error_text.hpp"
+
 #ifdef FORMATION_HAVE_SIM_CORE
 #include "yaml_reader.hpp"
 #endif
@@ -17,11 +19,7 @@
 using namespace formation;
 
 namespace {
-std::string message(const ParamError& e) {
-  char text[256];
-  formatParamError(e, text, sizeof text);
-  return text;
-}
+using testing::message;
 
 /// A struct with one field of each kind the tables hold.
 struct Sample {

@@ -10,6 +10,8 @@
 
 #include <formation/formation.hpp>
 
+#include "param_error_text.hpp"
+
 #ifdef FORMATION_HAVE_SIM_CORE
 #include "scenario.hpp"
 #include "simulation.hpp"
@@ -18,16 +20,8 @@
 using namespace formation;
 
 namespace {
-std::string message(const ParamError& e) {
-  char text[256];
-  formatParamError(e, text, sizeof text);
-  return text;
-}
-std::string key(const ParamError& e) {
-  char text[128];
-  formatParamKey(e, text, sizeof text);
-  return text;
-}
+using testing::message;
+using testing::key;
 }  // namespace
 
 TEST_CASE("every controller's default model passes the checks", "[validate]") {

@@ -75,10 +75,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 small="$here/small.yaml"
 
-fail() { echo "$prog $case_name: FAIL: $*" >&2; exit 1; }
-same() {  # same FILE_A FILE_B
-  cmp -s "$1" "$2" || { diff "$1" "$2" | head -5 >&2; fail "$1 and $2 differ"; }
-}
+# shellcheck source=../support/command_test.sh
+. "$here/../support/command_test.sh"
 same_results() {  # same_results DIR_A DIR_B
   same "$1/runs.csv" "$2/runs.csv"
   same "$1/aggregate.csv" "$2/aggregate.csv"
@@ -93,15 +91,9 @@ other_batch() {  # $work/other/small.yaml: small.yaml with another seed (another
 }
 records() {  # records DIR: the number of run records in DIR/.partial (0 before it exists)
   # Under `set -euo pipefail`, `find` on a folder the batch has not created yet fails the
-  # pipeline, and `n=$(records ...)` then ended the script with exit 1 and no message.
+  # pipeline, and `n=$(records ...)` would end the script with exit 1 and no message.
   [ -d "$1/.partial" ] || { echo 0; return 0; }
   find "$1/.partial" -maxdepth 1 -name '[0-9]*.csv' 2> /dev/null | wc -l || true
-}
-one_error_line() {  # one_error_line STDERR_FILE PATTERN
-  local lines
-  lines=$(wc -l < "$1")
-  [ "$lines" -eq 1 ] || { cat "$1" >&2; fail "expected one line on stderr, got $lines"; }
-  grep -Eq "$2" "$1" || { cat "$1" >&2; fail "stderr does not match /$2/"; }
 }
 
 rm -rf "$work"
@@ -551,23 +543,7 @@ case "$case_name" in
     ;;
 
   bad)
-    file="$here/bad/$arg.yaml"
-    [ -f "$file" ] || fail "no $file"
-    expect=$(sed -n '1s/^# expect: //p' "$file")
-    [ -n "$expect" ] || fail "$file has no '# expect: LINE:COLUMN: TEXT' first line"
-    place="${expect%%: *}"
-    text="${expect#*: }"
-    set +e
-    "$bin" batch "$file" --out "$work/out" 2> "$work/err.txt" > "$work/out.txt"
-    status=$?
-    set -e
-    [ $status -eq 2 ] || { cat "$work/err.txt" >&2; fail "exit $status, expected 2"; }
-    one_error_line "$work/err.txt" "^[^:]+:[0-9]+:[0-9]+: error: "
-    line=$(cat "$work/err.txt")
-    [ "${line%%: error: *}" = "$file:$place" ] || fail "reported at '${line%%: error: *}', expected '$file:$place'"
-    grep -qF -- "$text" "$work/err.txt" || fail "the message '$line' does not contain '$text'"
-    [ ! -e "$work/out" ] || fail "an output folder was written"
-    [ ! -s "$work/out.txt" ] || fail "something was printed on stdout"
+    bad_input batch
     ;;
 
   bad_shard)

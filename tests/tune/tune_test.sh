@@ -42,22 +42,14 @@ arg="${4:-}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 offset="$here/offset.yaml"
 
-fail() { echo "$prog $case_name: FAIL: $*" >&2; exit 1; }
-same() {  # same FILE_A FILE_B
-  cmp -s "$1" "$2" || { diff "$1" "$2" | head -5 >&2; fail "$1 and $2 differ"; }
-}
+# shellcheck source=../support/command_test.sh
+. "$here/../support/command_test.sh"
 same_results() {  # same_results DIR_A DIR_B: the set, evaluations.csv without its wall_time column
   same "$1/tuned.yaml" "$2/tuned.yaml"
   same "$1/validation.csv" "$2/validation.csv"
   sed 's/,[^,]*$//' "$1/evaluations.csv" > "$work/a.csv"
   sed 's/,[^,]*$//' "$2/evaluations.csv" > "$work/b.csv"
   same "$work/a.csv" "$work/b.csv"
-}
-one_error_line() {  # one_error_line STDERR_FILE PATTERN
-  local lines
-  lines=$(wc -l < "$1")
-  [ "$lines" -eq 1 ] || { cat "$1" >&2; fail "expected one line on stderr, got $lines"; }
-  grep -Eq "$2" "$1" || { cat "$1" >&2; fail "stderr does not match /$2/"; }
 }
 value() {  # value FILE QUANTITY COLUMN: a field of validation.csv
   awk -F, -v q="$2" -v c="$3" '$1 == q { print $c }' "$1"
@@ -202,23 +194,7 @@ case "$case_name" in
     ;;
 
   bad)
-    file="$here/bad/$arg.yaml"
-    [ -f "$file" ] || fail "no $file"
-    expect=$(sed -n '1s/^# expect: //p' "$file")
-    [ -n "$expect" ] || fail "$file has no '# expect: LINE:COLUMN: TEXT' first line"
-    place="${expect%%: *}"
-    text="${expect#*: }"
-    set +e
-    "$bin" tune "$file" --out "$work/out" 2> "$work/err.txt" > "$work/out.txt"
-    status=$?
-    set -e
-    [ $status -eq 2 ] || { cat "$work/err.txt" >&2; fail "exit $status, expected 2"; }
-    one_error_line "$work/err.txt" "^[^:]+:[0-9]+:[0-9]+: error: "
-    line=$(cat "$work/err.txt")
-    [ "${line%%: error: *}" = "$file:$place" ] || fail "reported at '${line%%: error: *}', expected '$file:$place'"
-    grep -qF -- "$text" "$work/err.txt" || fail "the message '$line' does not contain '$text'"
-    [ ! -e "$work/out" ] || fail "an output folder was written"
-    [ ! -s "$work/out.txt" ] || fail "something was printed on stdout"
+    bad_input tune
     ;;
 
   *)
