@@ -1061,7 +1061,7 @@ void readWindAndSensors(const Reader& r, const YAML::Node& root, Scenario& s, st
     const double weight = s.vehicle.mass * s.vehicle.gravity;
     double worst = -1e300, when = 0;
     // At every step up to 1e5 steps; beyond, at 1e5 evenly spaced steps, so that loading stays
-    // fast whatever the duration (a 1e8-step scenario took seconds here before it was refused).
+    // fast whatever the duration (walking every step of a 1e8-step scenario takes seconds).
     const long steps = s.steps(), stride = std::max(1L, (steps + 99999) / 100000);
     for (long k = 0; k <= steps; k += stride) {
       const double t = static_cast<double>(k) * s.dt;

@@ -33,7 +33,7 @@ TEST_CASE("rotor fault: a rotor at 60 % gives 60 % of its thrust in the forward 
   CHECK(all[1] == Approx(0.0).margin(1e-15));
   CHECK(all[2] == Approx(0.4 * l).epsilon(1e-12));
   CHECK(all[3] == Approx(-0.4 * c).epsilon(1e-12));
-  // Healthy rotors: the wrench of the mixer's thrusts is the command, as before.
+  // Healthy rotors: the wrench of the mixer's thrusts is the command.
   bool saturated = false;
   const V4 f = healthy.mix(7.0, V3(0.01, -0.02, 0.003), saturated);
   REQUIRE_FALSE(saturated);

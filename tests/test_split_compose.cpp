@@ -43,7 +43,7 @@ long compareWithStep(const UavModel<C>& model, const QuadrotorState<double>& x0,
     const StepReport a = step(model, data, ref, wind, t);
     const testing::CanonicalReport b = testing::canonicalStep(cm, vm, cd, vd, ref, wind, t);
     INFO(C::name << " step " << k);
-    if (!model.has_safety) {  // the step before the split predates the safety filter
+    if (!model.has_safety) {  // the step before the split has no safety filter
       const StepReport c = testing::stepBeforeSplit(model, before, ref, wind, t);
       REQUIRE(sameBits(data.state, before.state));
       REQUIRE(sameBits(data.input.thrust, before.input.thrust));

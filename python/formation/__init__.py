@@ -265,8 +265,8 @@ class ScenarioKey:
 
 
 class _BuilderKey(ScenarioKey):
-    """The keys `leader` and `wind`, which were once the methods leader() and wind(): calling
-    them still builds the trajectory or the wind (deprecated: use leader_trajectory() and
+    """The keys `leader` and `wind`, also callable as the methods leader() and wind(): calling
+    them builds the trajectory or the wind (deprecated: use leader_trajectory() and
     wind_model())."""
 
     __slots__ = ()

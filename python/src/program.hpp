@@ -234,7 +234,7 @@ struct PyScenario {
 
   py::list warningList() const;
 
-  /// `f` absolute against the current folder (as the loader resolves the series files now).
+  /// `f` absolute against the current folder (as the loader resolves the series files).
   static std::string absolutePath(const std::string& f);
 
   // pickle: the text and the edits, replayed on load (validated again, no warnings issued),

@@ -27,7 +27,7 @@ def test_wind_and_leader_are_keys(sc):
     assert sc.leader.type == "spiral" and sc.leader.radius == 5
     with pytest.raises(IndexError):
         sc.wind[len(sc.get("wind"))]
-    # the builders under names of their own, the old calls still working (deprecated)
+    # the builders under names of their own, the calls leader() and wind() working too (deprecated)
     assert isinstance(sc.wind_model(), formation.Wind) and isinstance(sc.leader_trajectory(), formation.SpiralTrajectory)
     with pytest.warns(DeprecationWarning, match="wind_model"):
         w = sc.wind()
