@@ -66,17 +66,11 @@
 set -euo pipefail
 
 prog=batch_test.sh
-[ $# -ge 3 ] || { echo "usage: $prog CASE FORMATION_SIM WORK_DIR [ARG]" >&2; exit 2; }
-case_name="$1"
-bin="$2"
-work="$3"
-arg="${4:-}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# shellcheck source=../support/command_test.sh
+. "$here/../support/command_test.sh"  # case_name, bin, work, arg: the arguments
 root="$(cd "$here/../.." && pwd)"
 small="$here/small.yaml"
-
-# shellcheck source=../support/command_test.sh
-. "$here/../support/command_test.sh"
 same_results() {  # same_results DIR_A DIR_B
   same "$1/runs.csv" "$2/runs.csv"
   same "$1/aggregate.csv" "$2/aggregate.csv"

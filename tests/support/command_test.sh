@@ -1,6 +1,13 @@
 # What the ctest drivers of formation_sim's subcommands share (tests/batch/batch_test.sh,
-# tests/tune/tune_test.sh), sourced by them after they set prog, case_name, bin, work, here
-# and arg.
+# tests/tune/tune_test.sh), sourced by them after they set prog (the script's name) and here
+# (its folder): their arguments `CASE FORMATION_SIM WORK_DIR [ARG]` read into case_name, bin,
+# work and arg, and the helpers below.
+
+[ $# -ge 3 ] || { echo "usage: $prog CASE FORMATION_SIM WORK_DIR [ARG]" >&2; exit 2; }
+case_name="$1"
+bin="$2"
+work="$3"
+arg="${4:-}"
 
 fail() { echo "$prog $case_name: FAIL: $*" >&2; exit 1; }
 same() {  # same FILE_A FILE_B

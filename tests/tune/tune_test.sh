@@ -34,16 +34,10 @@
 set -euo pipefail
 
 prog=tune_test.sh
-[ $# -ge 3 ] || { echo "usage: $prog CASE FORMATION_SIM WORK_DIR [ARG]" >&2; exit 2; }
-case_name="$1"
-bin="$2"
-work="$3"
-arg="${4:-}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-offset="$here/offset.yaml"
-
 # shellcheck source=../support/command_test.sh
-. "$here/../support/command_test.sh"
+. "$here/../support/command_test.sh"  # case_name, bin, work, arg: the arguments
+offset="$here/offset.yaml"
 same_results() {  # same_results DIR_A DIR_B: the set, evaluations.csv without its wall_time column
   same "$1/tuned.yaml" "$2/tuned.yaml"
   same "$1/validation.csv" "$2/validation.csv"
