@@ -336,20 +336,29 @@ _core.Scenario.__dir__ = _scenario_dir
 
 
 # ---- signatures: inspect.signature and help() for the compiled functions ---------------------------
-def _split_top(text, sep=","):
-    """`text` split at `sep` outside brackets and quotes."""
-    parts, depth, quote, start = [], 0, None, 0
+def _outside_quotes(text):
+    """(index, character, bracket depth after it) of each character of `text` outside quotes
+    (the quotes' own marks left out)."""
+    depth, quote = 0, None
     for i, ch in enumerate(text):
         if quote:
             if ch == quote and text[i - 1] != "\\":
                 quote = None
         elif ch in "'\"":
             quote = ch
-        elif ch in "([{":
-            depth += 1
-        elif ch in ")]}":
-            depth -= 1
-        elif depth == 0 and text.startswith(sep, i):
+        else:
+            if ch in "([{":
+                depth += 1
+            elif ch in ")]}":
+                depth -= 1
+            yield i, ch, depth
+
+
+def _split_top(text, sep=","):
+    """`text` split at `sep` outside brackets and quotes."""
+    parts, start = [], 0
+    for i, ch, depth in _outside_quotes(text):
+        if depth == 0 and ch not in "([{)]}" and text.startswith(sep, i):
             parts.append(text[start:i])
             start = i + len(sep)
     parts.append(text[start:])
@@ -358,19 +367,9 @@ def _split_top(text, sep=","):
 
 def _parenthesised(text):
     """What is inside the parentheses `text` starts with (brackets and quotes skipped), or None."""
-    depth, quote = 0, None
-    for i, ch in enumerate(text):
-        if quote:
-            if ch == quote and text[i - 1] != "\\":
-                quote = None
-        elif ch in "'\"":
-            quote = ch
-        elif ch in "([{":
-            depth += 1
-        elif ch in ")]}":
-            depth -= 1
-            if depth == 0:
-                return text[1:i]
+    for i, ch, depth in _outside_quotes(text):
+        if depth == 0 and ch in ")]}":
+            return text[1:i]
     return None
 
 
