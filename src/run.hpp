@@ -3,6 +3,7 @@
 // streams its samples, and the format of the trace files. Below the runner (simulation.hpp),
 // the separation and the output writers, which all read runs.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -77,6 +78,26 @@ struct PhaseMetrics {
   double max() const { return samples ? max_e : std::nan(""); }
 };
 
+/// One link kind's counters as network.csv reports them for a receiving UAV (the leader link,
+/// or its neighbour links summed over the senders the runner kept for it).
+struct LinkMetrics {
+  bool present = false;  ///< the scenario has this link (network.leader, network.neighbours)
+  long sent = 0, received = 0, lost = 0;
+  long uses = 0;        ///< steps the information was used, a message in hand (per sender)
+  double age_sum = 0;   ///< [s] the sum of the ages at those uses
+  double max_age = 0;   ///< [s]
+  /// The mean age of the information used [s]; NaN before any use.
+  double meanAge() const { return uses > 0 ? age_sum / static_cast<double>(uses) : std::nan(""); }
+  template <class Counters> void add(const Counters& c) {
+    sent += c.sent;
+    received += c.received;
+    lost += c.lost;
+    uses += c.uses;
+    age_sum += c.age_sum;
+    max_age = std::max(max_age, c.max_age);
+  }
+};
+
 struct Metrics {
   double rmse = 0;              ///< sqrt(mean |e|^2) over all samples [m]
   double rmse_settled = 0;      ///< over t >= settle_time [m]
@@ -98,6 +119,15 @@ struct Metrics {
   double safety_active_time = 0;       ///< [s] safety.filter: steps whose command it changed, times dt (safety.csv)
   double safety_max_correction = 0;    ///< [m/s^2] safety.filter: the largest |U - U_law| (safety.csv)
   long safety_infeasible_steps = 0;    ///< safety.filter: steps with no command satisfying every row (safety.csv)
+  LinkMetrics leader_link;     ///< network.leader: the UAV's link from the ground station (network.csv)
+  LinkMetrics neighbour_link;  ///< network.neighbours: what it received from the others (network.csv)
+  /// [m] formation.csv: the shape error |(p_j - p_i) - (Delta_j - Delta_i)| over the partners j
+  /// still flying and the output samples, RMS and largest; NaN without a partner.
+  double shape_rmse = std::numeric_limits<double>::quiet_NaN();
+  double shape_max = std::numeric_limits<double>::quiet_NaN();
+  double lost_at = std::numeric_limits<double>::quiet_NaN();        ///< [s] faults: lost; NaN: not lost
+  double reassigned_at = std::numeric_limits<double>::quiet_NaN();  ///< [s] close_ranks: adopted a new slot; NaN: never
+  int final_slot = 0;  ///< the slot it flew last, from 1 (its own index unless close_ranks moved it)
 };
 
 struct UavRun {

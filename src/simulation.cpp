@@ -1,5 +1,6 @@
 #include "simulation.hpp"
 
+#include "formation_network.hpp"
 #include "run_recorder.hpp"
 #include "separation.hpp"
 
@@ -69,12 +70,20 @@ class SafetyNeighbours {
     for (const SceneBox& b : s.scene) boxes_.push_back(AxisBox<double>{b.min, b.max});
   }
   template <class Data>
-  SafetyScene<double> scene(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i) {
+  SafetyScene<double> scene(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i,
+                            FormationNetwork& net, double t) {
     SafetyScene<double> sc;
     if (!on_) return sc;
     const V3& p = data[i].state.position;
     int m = 0;
-    for (std::size_t j = 0; j < data.size(); ++j) {
+    if (net.neighbours())  // network.neighbours: what it heard of the others, held or extrapolated
+      net.forEachHeard(i, t, flying, [&](const V3& q, const V3& v) {
+        if ((q - p).squaredNorm() > horizon_ * horizon_) return;
+        others_[m].position = q;
+        others_[m].velocity = v;
+        ++m;
+      });
+    for (std::size_t j = 0; j < data.size() && !net.neighbours(); ++j) {
       if (j == i || !flying[j] || (data[j].state.position - p).squaredNorm() > horizon_ * horizon_) continue;
       others_[m].position = data[j].state.position;
       others_[m].velocity = data[j].state.velocity;
@@ -142,31 +151,49 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
   std::vector<double> peak(n, 0.0);
   DownwashField<double> field(n);
   SafetyNeighbours safety(s);  // safety.filter: what each UAV avoids
+  FormationNetwork net(s, leader, schedule);  // a network, coupling or faults (off without)
+  const auto state_of = [&](std::size_t j) -> const QuadrotorState<double>& { return *measured[j]; };
   const long steps = s.steps(), stride = s.outputStride();
   for (long k = 0; k < steps; ++k) {
     if (stop && stop->load(std::memory_order_relaxed)) break;
     const double t = static_cast<double>(k) * s.dt;
     bool any = false;
-    // The position loop of every UAV still flying.
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!flying[i]) continue;
-      ref[i] = followerReference(evaluate(leader, t), schedule.offset(i, t));
-      if (!rec[i].beforeStep(t, data[i].state, ref[i])) {
-        flying[i] = 0;
-        continue;
-      }
-      any = true;
-      VehicleData<double>& vd = vehicleData(data[i]);
+    // The faults due, the leader link and each UAV's reference; a UAV lost now stops here.
+    net.beginStep(
+        t, flying, [&](std::size_t i) { return data[i].state.position; }, [](std::size_t) {},
+        [&](std::size_t i, int rotor, double efficiency) { vm[i].plant.rotors.efficiency[rotor] = efficiency; });
+    // The position loop of every UAV still flying; with a network, coupling or faults its
+    // command waits for every UAV's measurement and the neighbour links' exchange.
+    const auto control = [&](std::size_t i) {
+      net.couple(i, t, flying, state_of);
       ControllerData<C>& cd = controllerData(data[i]);
       StepReport& rep = report[i];
-      rep = StepReport{};
-      measured[i] = &measure(vm[i], vd);
-      const AttitudeSetpoint<double> sp = positionControl(cm, cd, *measured[i], ref[i], t, safety.scene(data, flying, i));
+      const AttitudeSetpoint<double> sp =
+          positionControl(cm, cd, *measured[i], net.flown(i), t, safety.scene(data, flying, i, net, t));
       rep.control = sp.control;
       rep.converter = sp.converter;
       rep.tilt_limited = sp.tilt_limited;
       rep.thrust_limited = sp.thrust_limited;
       commanded[i] = sp.commandedEuler();
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!flying[i]) continue;
+      ref[i] = net.plan(i);
+      if (!rec[i].beforeStep(t, data[i].state, ref[i])) {
+        flying[i] = 0;
+        continue;
+      }
+      any = true;
+      report[i] = StepReport{};
+      measured[i] = &measure(vm[i], vehicleData(data[i]));
+      if (!net.on()) control(i);
+    }
+    if (net.on()) {
+      if (k % stride == 0) net.sampleShape(flying);
+      net.exchange(t, flying, state_of);
+      net.rebuildGraph(flying, state_of);
+      for (std::size_t i = 0; i < n; ++i)
+        if (flying[i]) control(i);
     }
     if (!any) break;
     for (int sub = 0; sub < substeps; ++sub) {
@@ -214,6 +241,7 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
     runs[i] = rec[i].finish();
     runs[i].metrics.wake_time = static_cast<double>(wake_substeps[i]) * h;
     runs[i].metrics.wake_peak_force = peak[i];
+    net.finish(i, runs[i].metrics);
     if (s.has_safety_filter) {
       const SafetyData<double>& sd = controllerData(data[i]).safety;
       runs[i].metrics.safety_active_time = static_cast<double>(sd.active_calls) * s.dt;
