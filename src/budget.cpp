@@ -303,6 +303,14 @@ ResourceEstimate estimateResources(const Scenario& s, TraceFormat format, bool s
     for (const auto& c : s.controllers) name = std::max(name, c.size());
     e.output_bytes += 59 + e.runs * static_cast<long long>(name + 8 + 2 * 25 + 20);
   }
+  // network.csv and formation.csv (a network, coupling or faults): per run at most two link rows
+  // of "controller,uav,neighbours," three counts of at most 19 digits and two numbers of at most
+  // 24 characters, and one formation row of four numbers, after headers of 57 and 59 characters.
+  if (s.hasNetworkOutputs()) {
+    std::size_t name = 1;
+    for (const auto& c : s.controllers) name = std::max(name, c.size());
+    e.output_bytes += 57 + 59 + e.runs * static_cast<long long>(2 * (name + 8 + 11 + 3 * 20 + 2 * 25) + name + 8 + 4 * 25);
+  }
   e.clearance_bytes = clearanceCsvBytes(s);  // at most; 0 without scene.boxes
   e.output_bytes += e.clearance_bytes;
   return e;

@@ -246,11 +246,12 @@ void printWritten(std::ostream& out, const std::filesystem::path& dir, const Sce
   if (a.format == TraceFormat::npy)
     out << "wrote " << dir.string() << "/{errors,disturbance,states}.npy, {summary,phases"
         << (a.separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "")
-        << (s.has_safety_filter ? ",safety" : "") << clearance << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "") << "\n";
+        << (s.has_safety_filter ? ",safety" : "") << (s.hasNetworkOutputs() ? ",network,formation" : "") << clearance
+        << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "") << "\n";
   else
     out << "wrote " << dir.string() << "/{errors,disturbance,states,summary,phases" << (a.separation ? ",separation" : "")
-        << (s.has_downwash ? ",downwash" : "") << (s.has_safety_filter ? ",safety" : "") << clearance
-        << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "")
+        << (s.has_downwash ? ",downwash" : "") << (s.has_safety_filter ? ",safety" : "")
+        << (s.hasNetworkOutputs() ? ",network,formation" : "") << clearance << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "")
         << "\n";
 }
 

@@ -152,6 +152,43 @@ std::string safetyCsv(const std::vector<UavRun>& runs) {
   return o;
 }
 
+namespace {
+void appendLinkRow(std::string& o, const UavRun& r, const char* link, const LinkMetrics& l) {
+  o += runPrefix(r);
+  o += link;
+  o += ',' + std::to_string(l.sent) + ',' + std::to_string(l.received) + ',' + std::to_string(l.lost) + ',';
+  appendNumber(o, l.meanAge(), true);
+  o += ',';
+  appendNumber(o, l.uses > 0 ? l.max_age : std::nan(""), true);
+  o += '\n';
+}
+}  // namespace
+
+std::string networkCsv(const std::vector<UavRun>& runs) {
+  std::string o = "controller,uav,link,sent,received,lost,mean_age,max_age\n";
+  for (const auto& r : runs) {
+    if (r.metrics.leader_link.present) appendLinkRow(o, r, "leader", r.metrics.leader_link);
+    if (r.metrics.neighbour_link.present) appendLinkRow(o, r, "neighbours", r.metrics.neighbour_link);
+  }
+  return o;
+}
+
+std::string formationCsv(const std::vector<UavRun>& runs) {
+  std::string o = "controller,uav,shape_rmse,shape_max,lost_at,reassigned_at\n";
+  for (const auto& r : runs) {
+    o += runPrefix(r);
+    appendNumber(o, r.metrics.shape_rmse, true);
+    o += ',';
+    appendNumber(o, r.metrics.shape_max, true);
+    o += ',';
+    appendNumber(o, r.metrics.lost_at, true);
+    o += ',';
+    appendNumber(o, r.metrics.reassigned_at, true);
+    o += '\n';
+  }
+  return o;
+}
+
 std::vector<std::pair<std::string, std::string>> traceCsvs(const std::vector<UavRun>& runs) {
   return {{"errors.csv", errorsCsv(runs)}, {"disturbance.csv", disturbanceCsv(runs)}, {"states.csv", statesCsv(runs)}};
 }
@@ -303,7 +340,7 @@ const std::vector<std::string>& outputFileNames() {
   static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",    "summary.csv",
                                                  "phases.csv",  "scenario.yaml",   "separation.csv", "errors.npy",
                                                  "disturbance.npy", "states.npy", "downwash.csv", "clearance.csv",
-                                                 "flight.html", "safety.csv"};
+                                                 "flight.html", "safety.csv", "network.csv", "formation.csv"};
   return names;
 }
 
@@ -769,6 +806,10 @@ void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>
   }
   if (s.has_downwash) set.write("downwash.csv", downwashCsv(runs));
   if (s.has_safety_filter) set.write("safety.csv", safetyCsv(runs));
+  if (s.hasNetworkOutputs()) {
+    set.write("network.csv", networkCsv(runs));
+    set.write("formation.csv", formationCsv(runs));
+  }
   if (!s.scene.empty()) {  // streamed as separation.csv is (1000 UAVs x 10,000 boxes give 388 MB)
     File out(set.staging() / "clearance.csv", "wb");
     clearanceCsv(s, runs, [&out](const std::string& part) { put(out.f, part, out.path); });

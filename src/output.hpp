@@ -115,7 +115,8 @@ void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std
 
 /// The files of the set that follow from the runs' metrics: summary.csv, phases.csv,
 /// scenario.yaml, separation.csv when `separation`, downwash.csv with plant.downwash,
-/// safety.csv with safety.filter, clearance.csv when the scene has boxes (a new one: add it here).
+/// safety.csv with safety.filter, network.csv and formation.csv with a network, coupling or
+/// faults (Scenario::hasNetworkOutputs), clearance.csv when the scene has boxes (a new one: add it here).
 void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs, bool separation = false);
 
 /// The phases.csv text: per controller, UAV and phase (Scenario::phases()), its times and the
@@ -166,6 +167,17 @@ std::string downwashCsv(const std::vector<UavRun>& runs);
 /// filter changed the command (steps times dt), the largest correction |U - U_law| [m/s^2] and
 /// the steps with no command satisfying every constraint (the least-violating one flown).
 std::string safetyCsv(const std::vector<UavRun>& runs);
+
+/// The network.csv text (written with a network, coupling or faults): per controller, UAV and
+/// link the scenario has (leader: network.leader; neighbours: network.neighbours, summed over
+/// the senders kept for that UAV), the messages sent, received and lost and the mean and largest
+/// age [s] of the information used (empty before any use).
+std::string networkCsv(const std::vector<UavRun>& runs);
+
+/// The formation.csv text (written with a network, coupling or faults): per controller and UAV,
+/// the shape error's RMS and largest value [m], the time it was lost and the time it adopted a
+/// new slot after a loss (formation.on_loss: close_ranks) [s], each empty when none.
+std::string formationCsv(const std::vector<UavRun>& runs);
 
 /// The summary.csv text (also used by the batch runner and the golden tests).
 std::string summaryCsv(const std::vector<UavRun>& runs);
