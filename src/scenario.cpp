@@ -2,6 +2,7 @@
 // missing required keys, types, ranges, list lengths) and reported as
 // FILE:LINE:COLUMN: error: KEY: WHAT.
 #include "scenario.hpp"
+#include "scenario_network.hpp"
 #include "scenario_safety.hpp"
 #include "series_file.hpp"
 #include "text.hpp"
@@ -845,6 +846,7 @@ ParamError validateScenarioParams(const Scenario& s) {
   if (!(e = validateObserver(s.dob)).ok()) return e;
   if (!(e = validateSmc(s.smc)).ok()) return e;
   if (!(e = validateMpc(s.mpc)).ok()) return e;
+  if (!(e = validateNetworkParams(s)).ok()) return e;
   // Each controller's model as the simulation builds it, its derived defaults filled in: every
   // controller, not only the file's (--controllers may pick another).
   forEachController<double>([&](auto tag) {
@@ -988,7 +990,7 @@ void readLeaderAndFormation(const Reader& r, const YAML::Node& root, Scenario& s
   s.leader = readLeader(r, r.required(root, "", "leader"), s.input_files);
 
   const YAML::Node f = r.required(root, "", "formation");
-  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name"});
+  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name", "coupling", "on_loss"});
   const YAML::Node offsets = r.required(f, "formation", "offsets");
   s.offsets = r.vec3List(offsets, "formation.offsets");
   if (s.offsets.empty()) r.fail(offsets, "formation.offsets: expected at least one UAV");
@@ -1124,7 +1126,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   r.checkMap(root, "",
              {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
               "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains", "safety", "sensors", "scene"});
+              "gains", "safety", "sensors", "scene", "network", "faults"});
   Scenario s;
   s.file = file;
   readTopLevel(r, root, s);
@@ -1132,6 +1134,7 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   readPlant(r, root, s, warnings);
   readLeaderAndFormation(r, root, s, warnings);
   readSafetyAndScene(r, root, s, warnings);
+  readNetworkAndFaults(r, root, s, warnings);
   readWindAndSensors(r, root, s, warnings);
   readControllers(r, root, s);
   readGains(r, root, s);

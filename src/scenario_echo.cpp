@@ -1,6 +1,7 @@
 // The echo: a loaded scenario written back as YAML (scenario.yaml in the output folder), every
 // default filled in, so that it reloads to the same run.
 #include "scenario.hpp"
+#include "scenario_network.hpp"
 #include "scenario_safety.hpp"
 #include "text.hpp"
 #include "yaml_reader.hpp"
@@ -175,6 +176,7 @@ void echoFormation(std::ostream& o, const Scenario& s) {
       for (const auto& d : e.change.offsets) o << "        - " << v3(d) << "\n";
     }
   }
+  echoCoupling(o, s);
   if (s.safety_min_separation > 0 || s.safety_min_clearance > 0 || s.has_safety_filter) o << "safety:\n";
   if (s.safety_min_separation > 0) o << "  min_separation: " << num(s.safety_min_separation) << "\n";
   if (s.safety_min_clearance > 0) o << "  min_clearance: " << num(s.safety_min_clearance) << "\n";
@@ -284,6 +286,7 @@ std::string scenarioToYaml(const Scenario& s) {
   echoTop(o, s);
   echoLeader(o, s.leader);
   echoFormation(o, s);
+  echoNetworkAndFaults(o, s);
   echoWind(o, s);
   echoGains(o, s);
   return o.str();

@@ -154,6 +154,20 @@ class YamlReader {
     return v;
   }
 
+  /// A number key that may also be an infinity (a limit that may be none, NumberRule::infinite):
+  /// YAML's spellings of it (.inf, +.inf, -.inf in any case form) or a number (number()).
+  double numberOrInfinity(const YAML::Node& n, const std::string& key) const {
+    if (n.IsScalar()) {
+      static const char* const plus[] = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF"};
+      static const char* const minus[] = {"-.inf", "-.Inf", "-.INF"};
+      for (const char* w : plus)
+        if (n.Scalar() == w) return std::numeric_limits<double>::infinity();
+      for (const char* w : minus)
+        if (n.Scalar() == w) return -std::numeric_limits<double>::infinity();
+    }
+    return number(n, key);
+  }
+
   double number(const YAML::Node& map, const std::string& path, const std::string& key, double fallback,
                 const char* range = nullptr, const std::function<bool(double)>& ok = {}) const {
     const YAML::Node n = map[key];
@@ -345,7 +359,8 @@ void readField(const YamlReader& r, const YAML::Node& map, const std::string& pa
       if (!f.rule(v[k])) r.fail(n, key + ": expected " + f.expectedText());
     value = v.cast<typename M::Scalar>();
   } else if constexpr (std::is_same_v<Rule, NumberRule>) {
-    value = static_cast<M>(r.checked(n, key, r.number(n, key), f.rule.range, [&f](double x) { return f.rule(x); }));
+    const double x = f.rule.infinite ? r.numberOrInfinity(n, key) : r.number(n, key);
+    value = static_cast<M>(r.checked(n, key, x, f.rule.range, [&f](double v) { return f.rule(v); }));
   } else if constexpr (std::is_same_v<M, bool>) {
     value = r.boolean(map, path, f.key, value);
   }

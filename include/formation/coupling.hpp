@@ -39,6 +39,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "formation/types.hpp"
@@ -71,6 +72,18 @@ template <class Scalar> struct CouplingParams {
   Scalar max_correction = std::numeric_limits<Scalar>::infinity();           ///< [m] the position correction's norm
   Scalar max_velocity_correction = std::numeric_limits<Scalar>::infinity();  ///< [m/s] the velocity correction's norm
 };
+
+/// `formation.coupling`: the keys of CouplingParams (fields.hpp); `graph` beside them (a GraphSpec).
+template <class Scalar> constexpr auto fields(Tag<CouplingParams<Scalar>>) {
+  using S = CouplingParams<Scalar>;
+  return std::make_tuple(
+      field("gain", &S::gain, rules::nonnegative, "", "k: the position correction is k x the summed offset error"),
+      field("velocity_gain", &S::velocity_gain, rules::nonnegative, "",
+            "k_v: the velocity correction is k_v x the summed velocity error"),
+      field("max_correction", &S::max_correction, rules::positive_or_none, "m", "the position correction's norm at most"),
+      field("max_velocity_correction", &S::max_velocity_correction, rules::positive_or_none, "m/s",
+            "the velocity correction's norm at most"));
+}
 
 /// The graph in compressed rows: the neighbours of i are neighbours[offsets[i] .. offsets[i+1]).
 struct Adjacency {

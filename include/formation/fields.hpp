@@ -44,6 +44,7 @@ struct NumberRule {
   const char* range;
   bool (*test)(double);
   const char* expected = nullptr;
+  bool infinite = false;  ///< the loader also reads +infinity (.inf in a file: no limit) and the echo writes it
   bool operator()(double v) const { return test(v); }
 };
 
@@ -64,6 +65,7 @@ inline bool isFinite(double v) { return std::isfinite(v); }
 inline bool isMomentum(double v) { return v >= 0 && v < 1; }
 inline bool isTilt(double v) { return v > 0 && v < M_PI / 2; }
 inline bool isAltitude(double v) { return v > 0 && v <= 304.8; }
+inline bool isPositiveOrInfinite(double v) { return v > 0; }  // NaN: false
 
 inline constexpr NumberRule positive{"> 0", &isPositive, "a number > 0"};
 inline constexpr NumberRule nonnegative{">= 0", &isNonnegative, "a number >= 0"};
@@ -72,6 +74,8 @@ inline constexpr NumberRule momentum{"in [0, 1)", &isMomentum, "a number in [0, 
 inline constexpr NumberRule tilt{"in (0, pi/2) rad", &isTilt, "a number in (0, pi/2) rad"};  ///< vehicle.max_tilt
 inline constexpr NumberRule dryden_altitude{"in (0, 304.8] m (the low-altitude model, h <= 1000 ft)", &isAltitude,
                                             "a number in (0, 304.8] m"};
+/// A limit that may be none: > 0, or +infinity (.inf in a file: no limit).
+inline constexpr NumberRule positive_or_none{"> 0 (.inf: none)", &isPositiveOrInfinite, "a number > 0 (.inf: none)", true};
 
 inline constexpr IntegerRule attitude_substeps{1, 10000, "an integer from 1 to 10000"};
 inline constexpr IntegerRule rbf_neurons{1, 100000, "an integer from 1 to 100000"};  ///< gains.rbf(_robust).neurons

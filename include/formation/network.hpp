@@ -41,6 +41,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "formation/random.hpp"
@@ -332,7 +333,34 @@ template <class Scalar> NeighbourState<Scalar> heard(const Received<NeighbourSta
 namespace rules {
 inline bool isProbability(double v) { return v >= 0 && v <= 1; }
 inline bool isRange(double v) { return v > 0; }  // +infinity: no limit
+inline constexpr NumberRule probability{"in [0, 1]", &isProbability, "a probability in [0, 1]"};
 }  // namespace rules
+
+/// `network.leader.burst`, `network.neighbours.burst`: the keys of BurstChannel (fields.hpp).
+constexpr auto fields(Tag<BurstChannel>) {
+  using S = BurstChannel;
+  return std::make_tuple(
+      field("p_enter", &S::p_enter, rules::probability, "", "good -> bad, per message sent"),
+      field("p_leave", &S::p_leave, rules::probability, "", "bad -> good, per message sent"),
+      field("loss", &S::loss, rules::probability, "", "the probability that a message sent in the bad state is lost"));
+}
+
+/// `network.leader`, `network.neighbours`: the keys of LinkModel (fields.hpp), and `burst` (a
+/// BurstChannel) beside them. `loss` is read by hand (one of it and `burst`), `origin` too (the
+/// leader link's only).
+constexpr auto fields(Tag<LinkModel>) {
+  using S = LinkModel;
+  return std::make_tuple(
+      field("rate", &S::rate, rules::positive, "Hz", "messages sent per second (at most one a step)"),
+      field("latency", &S::latency, rules::nonnegative, "s", "the fixed part of the delay"),
+      field("jitter", &S::jitter, rules::nonnegative, "s", "extra delay, uniform in [0, jitter)"),
+      field("loss", &S::loss, rules::probability, "", "the probability that a message is lost, independently (or burst)")
+          .byHand(),
+      field("range", &S::range, rules::positive_or_none, "m",
+            "nothing arrives beyond it (leader: from origin; neighbours: between the two UAVs)"),
+      field("origin", &S::origin, rules::finite, "m", "the ground station the leader link's range is from (leader only)")
+          .byHand());
+}
 
 /// A link's parameters, `section` its key ("network.leader", "network.neighbours"): rate > 0,
 /// latency and jitter >= 0, probabilities in [0, 1], range > 0 (infinity: none), origin finite,

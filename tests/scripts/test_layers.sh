@@ -10,6 +10,7 @@ rank() {
   local m=$1 i
   [[ $m == batch_run || $m == batch_merge || $m == batch_folder ]] && m=batch
   [[ $m == scenario_safety ]] && m=scenario
+  [[ $m == scenario_network ]] && m=scenario
   [[ $m == scenario_echo ]] && m=scenario
   for i in "${!order[@]}"; do [[ ${order[$i]} == "$m" ]] && { echo "$i"; return; }; done
   echo -1
