@@ -38,9 +38,12 @@ std::size_t readUavNumber(const YamlReader& r, const YAML::Node& n, const std::s
 
 /// A library error about a link or the coupling, at the node of its key (the section's when the
 /// file does not give it).
+/// The value as the file writes it when the key is there (as validateLoaded does).
 [[noreturn]] void failAt(const YamlReader& r, const YAML::Node& section, const ParamError& e) {
   const YAML::Node own = section.IsMap() ? section[e.key] : YAML::Node();
-  r.fail(own ? own : section, paramErrorMessage(e));
+  std::string message = paramErrorMessage(e);
+  if (own && own.IsScalar()) message = message.substr(0, message.rfind(", got ")) + ", got " + YamlReader::shortText(own.Scalar());
+  r.fail(own ? own : section, message);
 }
 
 /// network.leader or network.neighbours: LinkModel's table, `loss` or `burst`, `origin` (leader).

@@ -84,6 +84,14 @@ foreach(f ${CLI_PHYSICAL})
   cli_test(threads_${n} threads ${f})
 endforeach()
 
+# ---- the network, coupling and faults keys: every key echoed, the echo reloading to itself
+file(GLOB CLI_NETWORK CONFIGURE_DEPENDS ${CLI_DIR}/network/*.yaml)
+foreach(f ${CLI_NETWORK})
+  stem(n ${f})
+  cli_test(echo_${n} echo ${f})
+endforeach()
+cli_test(network_echo network_echo ${CLI_DIR}/network/network_keys.yaml)
+
 # ---- input errors: one file each, and the file-level ones -----------------------------------
 file(GLOB CLI_BAD CONFIGURE_DEPENDS ${CLI_DIR}/bad/*.yaml)
 foreach(f ${CLI_BAD})

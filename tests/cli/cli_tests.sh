@@ -680,6 +680,25 @@ case_echo() {
   done
 }
 
+# The network, coupling and faults keys in the echo: scenario.yaml has every section given, each
+# key written in the loader's form, and the echo run again writes the same scenario.yaml.
+case_network_echo() {
+  local echo=$WORK/first/scenario.yaml line
+  run "$1" --out "$WORK/first" --quiet
+  expect_status 0
+  [[ -f $echo ]] || { fail "no scenario.yaml written"; return; }
+  for line in "network:" "  leader:" "    burst: {p_enter: 0.01, p_leave: 0.2, loss: 0.9}" "    origin: [1.0, 2.0, 3.0]" \
+              "  neighbours:" "    range: .inf" "  prediction: extrapolate" "  coupling:" \
+              "    graph: {edges: [[1, 2], [3, 2]]}" "  on_loss: close_ranks" "faults:" \
+              "  - {uav: 1, at: 1.0, type: rotor, rotor: 3, efficiency: 0.6}"; do
+    grep -qxF -- "$line" "$echo" || fail "scenario.yaml has no line '$line'"
+  done
+  run "$echo" --out "$WORK/second" --quiet
+  expect_status 0
+  expect_empty_stderr
+  cmp -s "$echo" "$WORK/second/scenario.yaml" || fail "the echo of the echoed scenario.yaml differs from it"
+}
+
 # The result does not depend on the thread count.
 case_threads() {
   local n
@@ -1187,7 +1206,7 @@ case "$CASE" in
   bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
     kill_at_rename | bad_out | budget | streaming | golden | compare | separation | npy | npy_diverge | echo_names | \
     metrics_finite | separation_budget | downwash | safety | clearance | staging_namespaces | write_errors | set | notes | \
-    test_controller)
+    test_controller | network_echo)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac

@@ -1,0 +1,13 @@
+# expect: 13:15 network.prediction: unknown value 'predict'
+# What a UAV does between messages: hold or extrapolate.
+name: bad
+duration: 3.0
+dt: 0.01
+controllers: [bsmc]
+leader: {type: hover, position: [0, 0, 2]}
+formation:
+  offsets: [[-1, 0, 0], [1, 0, 0], [0, 1, 0]]
+  initial_positions: [[-1, 0, 2], [1, 0, 2], [0, 1, 2]]
+network:
+  leader: {rate: 10}
+  prediction: predict
