@@ -5,7 +5,7 @@
 set(BATCH_TEST ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.sh)
 
 foreach(case jobs shards slurm slurm_gapped slurm_resubmit slurm_header parallel resume interrupt records_missing traces traces_npy kill_at_rename merge_errors merge_fields
-             jitter_ground concurrent_traces series_identity)
+             jitter_ground concurrent_traces series_identity network_shards)
   add_test(NAME batch_${case}
     COMMAND bash ${BATCH_TEST} ${case} $<TARGET_FILE:formation_sim> ${CMAKE_CURRENT_BINARY_DIR}/work_${case})
   set_tests_properties(batch_${case} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -6,6 +6,8 @@
 # CASE:
 #   jobs        --jobs 1 and --jobs 2 give byte-identical runs.csv and aggregate.csv
 #   shards      --shard 1/3, 2/3, 3/3 merged == the single-machine run, byte for byte
+#   network_shards  a batch of a scenario with a network, coupling and a loss (network.yaml):
+#               --shard 1/3, 2/3, 3/3 merged == the single-machine run at --jobs 1, byte for byte
 #   slurm       scripts/slurm_batch.sh as three array tasks (SLURM_ARRAY_* set by hand, ids 4..6)
 #               plus its --merge step == the single-machine run
 #   slurm_gapped  a gapped array (--array=1,5,9: ids 1, 5, 9 with MIN 1, MAX 9, STEP 1, COUNT 3)
@@ -142,6 +144,17 @@ case "$case_name" in
     same_results "$work" "$work/single"
     "$bin" merge "$work"/shard-* --out "$work/merged" --quiet
     same_results "$work/merged" "$work/single"
+    ;;
+
+  network_shards)
+    network="$here/network.yaml"
+    "$bin" batch "$network" --out "$work/single" --jobs 1 --quiet || fail "the single-machine run failed"
+    for i in 1 2 3; do
+      "$bin" batch "$network" --shard "$i/3" --out "$work/shard-$i" --jobs 2 --quiet
+    done
+    "$bin" merge "$work"/shard-* --out "$work/merged" --quiet
+    same_results "$work/merged" "$work/single"
+    [ "$(wc -l < "$work/single/runs.csv")" -eq 37 ] || fail "runs.csv: expected 1 + 6 runs x 2 controllers x 3 UAVs lines"
     ;;
 
   slurm)
