@@ -83,6 +83,7 @@ TEST_CASE("streamed outputs are byte-identical to the in-memory writer's on ever
       if (name == "downwash.csv" && !s.has_downwash) continue;  // only with plant.downwash
       if (name == "clearance.csv" && s.scene.empty()) continue;  // only with scene.boxes
       if (name == "safety.csv" && !s.has_safety_filter) continue;  // only with safety.filter
+      if ((name == "network.csv" || name == "formation.csv") && !s.hasNetworkOutputs()) continue;  // a network, coupling or faults
       if (name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0) continue;  // only with --format npy
       INFO(name);
       const std::string x = slurp(a / name), y = slurp(b / name);

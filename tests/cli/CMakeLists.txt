@@ -91,6 +91,7 @@ foreach(f ${CLI_NETWORK})
   cli_test(echo_${n} echo ${f})
 endforeach()
 cli_test(network_echo network_echo ${CLI_DIR}/network/network_keys.yaml)
+cli_test(network_run network_run ${CLI_DIR}/network/network_keys.yaml)
 
 # ---- input errors: one file each, and the file-level ones -----------------------------------
 file(GLOB CLI_BAD CONFIGURE_DEPENDS ${CLI_DIR}/bad/*.yaml)

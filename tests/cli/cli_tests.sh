@@ -55,6 +55,8 @@ declare -A HEADER=(
   [downwash.csv]="controller,uav,time_in_wake,peak_force"
   [clearance.csv]="controller,uav,box,min_clearance,t_min"
   [safety.csv]="controller,uav,active_time,max_correction,infeasible_steps"
+  [network.csv]="controller,uav,link,sent,received,lost,mean_age,max_age"
+  [formation.csv]="controller,uav,shape_rmse,shape_max,lost_at,reassigned_at"
 )
 OUTPUTS="errors.csv disturbance.csv states.csv summary.csv phases.csv scenario.yaml"
 TRACES="errors.csv disturbance.csv states.csv"
@@ -699,6 +701,39 @@ case_network_echo() {
   cmp -s "$echo" "$WORK/second/scenario.yaml" || fail "the echo of the echoed scenario.yaml differs from it"
 }
 
+# A run with a network, coupling and faults: network.csv and formation.csv written (and named on
+# stdout), every file the same at --threads 1 and 2 and from the echo, a row per link the
+# scenario has, UAV 2 lost at its fault's time and not diverged, sent = received + lost + in
+# flight; the same scenario without those keys writes neither file.
+case_network_run() {
+  local f problems
+  run "$1" --out "$WORK/threads_1" --threads 1
+  expect_status 0
+  grep -q ',network,formation}.csv' "$OUT" || fail "stdout does not name network.csv and formation.csv"
+  run "$1" --out "$WORK/threads_2" --quiet --threads 2
+  expect_status 0
+  expect_outputs "$WORK/threads_1" "network.csv formation.csv"
+  for f in $OUTPUTS network.csv formation.csv; do
+    cmp -s "$WORK/threads_1/$f" "$WORK/threads_2/$f" || fail "$f differs between --threads 1 and --threads 2"
+  done
+  run "$WORK/threads_1/scenario.yaml" --out "$WORK/echo" --quiet
+  expect_status 0
+  for f in $OUTPUTS network.csv formation.csv; do
+    cmp -s "$WORK/threads_1/$f" "$WORK/echo/$f" || fail "$f differs when the echoed scenario.yaml is run"
+  done
+  [[ $(tail -n +2 "$WORK/threads_1/network.csv" | cut -d, -f1-3 | tr '\n' ' ') ==
+     "bsmc,1,leader bsmc,1,neighbours bsmc,2,leader bsmc,2,neighbours bsmc,3,leader bsmc,3,neighbours " ]] ||
+    fail "network.csv's rows are not one per UAV and link"
+  problems=$(awk -F, 'NR > 1 && (NF != 8 || $5 + $6 > $4 || $4 - $5 - $6 > 3) { print "line " NR ": " $0 }' "$WORK/threads_1/network.csv")
+  [[ -z $problems ]] || fail "network.csv: $problems"
+  [[ $(sed -n 3p "$WORK/threads_1/formation.csv" | cut -d, -f1,2,5) == "bsmc,2,1.5" ]] || fail "formation.csv: UAV 2 not lost at 1.5 s"
+  [[ $(sed -n 3p "$WORK/threads_1/summary.csv" | cut -d, -f7) == "" ]] || fail "summary.csv: the lost UAV is counted as diverged"
+  grep -v '^network:\|^  leader:\|^  neighbours:\|^    \|^  prediction:\|^  coupling:\|^faults:\|^  - {uav' "$1" > "$WORK/plain.yaml"
+  run "$WORK/plain.yaml" --out "$WORK/plain" --quiet
+  expect_status 0
+  expect_outputs "$WORK/plain"
+}
+
 # The result does not depend on the thread count.
 case_threads() {
   local n
@@ -1206,7 +1241,7 @@ case "$CASE" in
   bad | file | help | version | e2e | controllers | quiet | default_out | warn | diverge | echo | threads | atomic | \
     kill_at_rename | bad_out | budget | streaming | golden | compare | separation | npy | npy_diverge | echo_names | \
     metrics_finite | separation_budget | downwash | safety | clearance | staging_namespaces | write_errors | set | notes | \
-    test_controller | network_echo)
+    test_controller | network_echo | network_run)
     "case_$CASE" "$@" ;;
   *) fail "unknown case '$CASE'" ;;
 esac
