@@ -243,7 +243,7 @@ class FormationNetwork {
       msg.velocity = measured(j).velocity;
       for (const int p : tx_[j]) {
         PairLink& pl = pairs_[static_cast<std::size_t>(p)];
-        if (!flying[pl.receiver]) continue;
+        if (!flying[pl.receiver] || down_[pl.receiver]) continue;  // its radio down: nothing more to it
         send(m, pl.link, t, msg, (position_[j] - position_[pl.receiver]).norm());
       }
       ++sends_[j];
