@@ -279,6 +279,9 @@ struct VehicleCore {
     v.schedule = s->formationSchedule();
     v.dt = s->dt;
     v.n = s->plant.attitude_substeps;
+    v.has_leader_link = s->has_network && s->network.has_leader;
+    if (v.has_leader_link)
+      v.leader_link = makeLinkData<LeaderSample<double>>(s->network.leader, s->dt, linkSeed(s->seed, LinkKind::leader, 0, i));
     return v;
   }
 
@@ -290,6 +293,28 @@ struct VehicleCore {
 
   FollowerReference<double> reference(double t) const {
     return followerReference(evaluate(leader, t), schedule.offset(uav, t));
+  }
+
+  /// network.leader: the UAV's link from the ground station (its stream as formation_sim's).
+  bool has_leader_link = false;
+  LinkData<LeaderSample<double>> leader_link;
+
+  /// The reference the UAV flies at t (once per step): reference(t) without network.leader;
+  /// with it, the leader's state heard over the link (held or extrapolated), a hover at the
+  /// start before the first message, as formation_sim's lockstep runner flies it.
+  FollowerReference<double> flown(double t) {
+    if (!has_leader_link) return reference(t);
+    const sim::NetworkSpec& net = scenario->network;
+    if (sendDue(net.leader, leader_link, t))
+      send(net.leader, leader_link, t, evaluate(leader, t), leaderDistance(net.leader, vd.state.position));
+    receive(leader_link, t);
+    if (!recordUse(leader_link, t)) {
+      FollowerReference<double> hover;
+      hover.translation.position = scenario->initial_positions[uav];
+      hover.yaw = scenario->initial_yaws[uav];
+      return hover;
+    }
+    return followerReference(heard(leader_link.rx, t, net.prediction), schedule.offset(uav, t));
   }
 
   bool rigidBody() const { return vm.plant.rotational == RotationalModel::rigid_body; }
@@ -453,11 +478,12 @@ sim::UavRun flyLoop(const sim::Scenario& s, VehicleCore& v, Policy& c, sim::Samp
       next_check = Clock::now() + kSignalPeriod;
     }
     const double t = static_cast<double>(k) * s.dt;
-    const FollowerReference<double> ref = v.reference(t);
+    const FollowerReference<double> ref = v.reference(t);  // the plan: the tracking error's reference
+    const FollowerReference<double> flown = v.flown(t);
     if (!rec.beforeStep(t, v.vd.state, ref)) break;
     StepReport report;
     const QuadrotorState<double>& y = measure(v.vm, v.vd);
-    c.position(y, ref, t, report);
+    c.position(y, flown, t, report);
     V3 felt = V3::Zero();
     for (int j = 0; j < n; ++j) {
       const double tj = t + h * static_cast<double>(j);
@@ -482,7 +508,12 @@ sim::UavRun flyLoop(const sim::Scenario& s, VehicleCore& v, Policy& c, sim::Samp
     const V3 d = physical ? felt : V3(v.wind(t));
     rec.sample(t, ref, d, c.dhat(), v.vd.input);
   }
-  return rec.finish();
+  sim::UavRun run = rec.finish();
+  if (v.has_leader_link) {
+    run.metrics.leader_link.present = true;
+    run.metrics.leader_link.add(v.leader_link.counters);
+  }
+  return run;
 }
 
 /// A Python object with position(measured, t, reference=...) and attitude(measured, t) methods
@@ -595,6 +626,12 @@ py::object fly(py::handle scenario, py::handle controller, const py::object& uav
   if (s->has_safety_filter)
     throw py::value_error("fly: with safety.filter the UAVs of a controller fly together (each avoids the others); "
                           "fly flies one UAV alone: use formation.run, or set safety.filter.type to none");
+  if (s->has_coupling)
+    throw py::value_error("fly: with formation.coupling each UAV's reference depends on the others' states; fly "
+                          "flies one UAV alone: use formation.run, or remove formation.coupling");
+  if (!s->faults.empty())
+    throw py::value_error("fly: faults act on a formation flown together; fly flies one UAV alone: use "
+                          "formation.run, or remove faults");
   // formation_sim's default budget (--max-steps, --max-output), on this run's steps and the
   // memory of its traces, before anything is made.
   const sim::ResourceBudget budget;

@@ -165,6 +165,22 @@ std::vector<sim::Sample> samplesFromBytes(const py::handle& b) {
   return out;
 }
 
+py::tuple linkState(const sim::LinkMetrics& l) {
+  return py::make_tuple(l.present, l.sent, l.received, l.lost, l.uses, l.age_sum, l.max_age);
+}
+sim::LinkMetrics linkFromState(const py::tuple& t) {
+  if (t.size() != 7) throw py::value_error("formation.Result: a corrupt pickle");
+  sim::LinkMetrics l;
+  l.present = t[0].cast<bool>();
+  l.sent = t[1].cast<long>();
+  l.received = t[2].cast<long>();
+  l.lost = t[3].cast<long>();
+  l.uses = t[4].cast<long>();
+  l.age_sum = t[5].cast<double>();
+  l.max_age = t[6].cast<double>();
+  return l;
+}
+
 py::tuple metricsState(const sim::Metrics& m) {
   py::list phases;
   for (const auto& ph : m.phases)
@@ -173,11 +189,12 @@ py::tuple metricsState(const sim::Metrics& m) {
                         m.settled_samples, m.converter_singular_steps, m.thrust_limited_steps, m.solver_warning_steps,
                         m.divergence_reason, m.min_separation, phases, m.tilt_limited_steps, m.rotor_saturated_steps,
                         m.wake_time, m.wake_peak_force, m.safety_active_time, m.safety_max_correction,
-                        m.safety_infeasible_steps);
+                        m.safety_infeasible_steps, linkState(m.leader_link), linkState(m.neighbour_link), m.shape_rmse,
+                        m.shape_max, m.lost_at, m.reassigned_at, m.final_slot);
 }
 
 sim::Metrics metricsFromState(const py::tuple& t) {
-  if (t.size() != 20) throw py::value_error("formation.Result: a corrupt pickle");
+  if (t.size() != 20 && t.size() != 27) throw py::value_error("formation.Result: a corrupt pickle");  // 20: before the network
   sim::Metrics m;
   m.rmse = t[0].cast<double>();
   m.rmse_settled = t[1].cast<double>();
@@ -210,6 +227,14 @@ sim::Metrics metricsFromState(const py::tuple& t) {
   m.safety_active_time = t[17].cast<double>();
   m.safety_max_correction = t[18].cast<double>();
   m.safety_infeasible_steps = t[19].cast<long>();
+  if (t.size() == 20) return m;
+  m.leader_link = linkFromState(t[20].cast<py::tuple>());
+  m.neighbour_link = linkFromState(t[21].cast<py::tuple>());
+  m.shape_rmse = t[22].cast<double>();
+  m.shape_max = t[23].cast<double>();
+  m.lost_at = t[24].cast<double>();
+  m.reassigned_at = t[25].cast<double>();
+  m.final_slot = t[26].cast<int>();
   return m;
 }
 
@@ -280,6 +305,8 @@ struct PyResult {
     if (name == "clearance.csv" && !scenario.scene.empty()) return sim::clearanceCsv(scenario, *runs);
     if (name == "downwash.csv" && scenario.has_downwash) return sim::downwashCsv(*runs);
     if (name == "safety.csv" && scenario.has_safety_filter) return sim::safetyCsv(*runs);
+    if (name == "network.csv" && scenario.hasNetworkOutputs()) return sim::networkCsv(*runs);
+    if (name == "formation.csv" && scenario.hasNetworkOutputs()) return sim::formationCsv(*runs);
     if (name == "scenario.yaml") return sim::scenarioToYaml(scenario);
     for (auto& [n, text] : sim::traceCsvs(*runs))
       if (n == name) return text;
@@ -303,6 +330,24 @@ struct PyResult {
       d["safety_active_time"] = m.safety_active_time;
       d["safety_max_correction"] = m.safety_max_correction;
       d["safety_infeasible_steps"] = m.safety_infeasible_steps;
+    }
+    if (scenario.hasNetworkOutputs()) {  // network.csv's and formation.csv's numbers
+      const auto link = [](const sim::LinkMetrics& l) {
+        py::dict x;
+        x["sent"] = l.sent;
+        x["received"] = l.received;
+        x["lost"] = l.lost;
+        x["mean_age"] = l.meanAge();
+        x["max_age"] = l.uses > 0 ? l.max_age : std::nan("");
+        return x;
+      };
+      if (m.leader_link.present) d["leader_link"] = link(m.leader_link);
+      if (m.neighbour_link.present) d["neighbour_link"] = link(m.neighbour_link);
+      d["shape_rmse"] = m.shape_rmse;
+      d["shape_max"] = m.shape_max;
+      d["lost_at"] = m.lost_at;
+      d["reassigned_at"] = m.reassigned_at;
+      d["slot"] = m.final_slot;
     }
     return d;
   }
@@ -451,7 +496,8 @@ void bindResults(py::module_& m) {
       .def("csv", &PyResult::csv, py::arg("name"),
            "The text of one output file as formation_sim writes it: errors.csv, disturbance.csv,\n"
            "states.csv, summary.csv, phases.csv, separation.csv, scenario.yaml, downwash.csv (with\n"
-           "plant.downwash), safety.csv (with safety.filter), or clearance.csv (a scene with boxes).")
+           "plant.downwash), safety.csv (with safety.filter), network.csv and formation.csv (with a network,\n"
+           "coupling or faults), or clearance.csv (a scene with boxes).")
       .def_property_readonly("phases", [](const PyResult& r) { return toDict(csvColumns(sim::phasesCsv(r.scenario, *r.runs))); },
                              "phases.csv as a dict: column -> numpy array (per controller, UAV and phase).")
       .def("write", [](const PyResult& r, const py::object& dir, bool separation) {
