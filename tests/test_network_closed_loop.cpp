@@ -303,3 +303,45 @@ TEST_CASE("a rotor at 60 % changes the run; at 100 % it is the run without the f
   CHECK(c[0].metrics.max_settled > a[0].metrics.max_settled);
   for (std::size_t i = 1; i < a.size(); ++i) CHECK(c[i].metrics.rmse == a[i].metrics.rmse);  // only UAV 1's rotor
 }
+
+TEST_CASE("a neighbour pair first met late has the stream it would have had from the start", "[network][closed_loop]") {
+  // UAVs 1 and 3 start 1.2 m apart, beyond the 0.7 m range, and come within it as the schedule
+  // moves UAV 3: without coupling their links are made when first in range, with a complete graph
+  // of gain 0 at the start. The counts, the ages and the run are the same to the bit.
+  Scenario lazy = fromText(threeUavs("[[0, 0, 2], [0.6, 0, 2], [1.2, 0, 2]]", "3.0", "[bsmc]") +
+                           "  schedule:\n    - {start: 0.5, transition: 1.0, offsets: [[0, 0, 0], [0.6, 0, 0], [0.3, 0.4, 0]]}\n");
+  lazy.has_network = true;
+  lazy.network.has_neighbours = true;
+  lazy.network.neighbours = link(20, 0.02, 0.3, 0.01);
+  lazy.network.neighbours.range = 0.7;
+  Scenario upfront = lazy;
+  upfront.has_coupling = true;  // gains 0: no correction, only the graph's pairs made at the start
+  const LeaderTrajectory<double> leader = lazy.leader.build();
+  const FormationSchedule<double> schedule = lazy.formationSchedule();
+  CHECK(FormationNetwork(lazy, leader, schedule).pairCount() == 0);
+  CHECK(FormationNetwork(upfront, leader, schedule).pairCount() == 6);
+  const std::vector<UavRun> a = runScenario(lazy, RunOptions{}), b = runScenario(upfront, RunOptions{});
+  CHECK(networkCsv(a) == networkCsv(b));
+  CHECK(summaryCsv(a) == summaryCsv(b));
+  CHECK(formationCsv(a) == formationCsv(b));
+  CHECK(a[0].metrics.neighbour_link.received > 0);
+  CHECK(a[0].metrics.neighbour_link.lost > 20);  // UAV 3's messages beyond range before they met
+}
+
+TEST_CASE("neighbour links past the memory limit are refused before the run", "[network][closed_loop]") {
+  // 2000 UAVs, an unlimited range and no coupling: every one of the 3,998,000 pairs would be kept.
+  Scenario s = fromText(oneUav());
+  s.offsets.assign(2000, V3::Zero());
+  for (std::size_t i = 0; i < 2000; ++i) s.offsets[i] = V3(static_cast<double>(i), 0, 0);
+  s.initial_positions = s.offsets;
+  s.initial_yaws.assign(2000, 0.0);
+  s.has_network = true;
+  s.network.has_neighbours = true;
+  const LeaderTrajectory<double> leader = s.leader.build();
+  const FormationSchedule<double> schedule = s.formationSchedule();
+  CHECK_THROWS_WITH(FormationNetwork(s, leader, schedule),
+                    Catch::Matchers::StartsWith("network.neighbours: 3998000 links between the UAVs would need ") &&
+                        Catch::Matchers::Contains("more than the limit of 1024 MiB"));
+  s.network.neighbours.range = 5.0;  // finite: the pairs within range, made as they are met
+  CHECK(FormationNetwork(s, leader, schedule).pairCount() == 0);
+}
