@@ -345,3 +345,33 @@ TEST_CASE("neighbour links past the memory limit are refused before the run", "[
   s.network.neighbours.range = 5.0;  // finite: the pairs within range, made as they are met
   CHECK(FormationNetwork(s, leader, schedule).pairCount() == 0);
 }
+
+TEST_CASE("with network.neighbours the safety filter avoids what each UAV heard of the others", "[network][closed_loop][safety]") {
+  // The head-on pair of the safety filter's tests: over an exact link (every step, no delay,
+  // exact sensors) the filter sees what it sees without a network, to the bit; when every
+  // message is lost it sees no one and never acts.
+  const std::string pair =
+      "name: pair\nduration: 8.0\ndt: 0.01\nattitude_substeps: 10\noutput_dt: 0.01\ncontrollers: [bsmc, smc]\n"
+      "leader: {type: hover, position: [0, 0, 2]}\n"
+      "formation:\n  offsets: [[-3, 0, 0], [3, 0, 0]]\n  initial_positions: [[-3, 0, 2], [3, 0, 2]]\n"
+      "  schedule:\n    - {start: 1.0, transition: 5.0, offsets: [[3, 0, 0], [-3, 0, 0]]}\n"
+      "safety:\n  filter: {min_separation: 0.6, tie_break_angle: 0.05}\n";
+  const Scenario plain = fromText(pair);
+  Scenario exact = plain;
+  exact.has_network = true;
+  exact.network.has_neighbours = true;
+  exact.network.neighbours = link(100, 0);
+  Scenario deaf = exact;
+  deaf.network.neighbours.loss = 1.0;
+  const std::vector<UavRun> a = runScenario(plain, RunOptions{}), b = runScenario(exact, RunOptions{}),
+                            c = runScenario(deaf, RunOptions{});
+  CHECK(summaryCsv(a) == summaryCsv(b));
+  CHECK(safetyCsv(a) == safetyCsv(b));
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    INFO(a[k].controller << " UAV " << a[k].uav);
+    CHECK(a[k].metrics.safety_active_time > 0);
+    CHECK(c[k].metrics.safety_active_time == 0);
+    CHECK(c[k].metrics.min_separation < 0.6);
+    CHECK(b[k].metrics.neighbour_link.received == 800);
+  }
+}
