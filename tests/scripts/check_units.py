@@ -6,7 +6,8 @@
 Runs formation_sim into a scratch folder on scenarios that together write every output file
 (tests/cli/physical/downwash_stack.yaml with --separation: downwash.csv and separation.csv;
 tests/cli/clearance_pass.yaml: clearance.csv, and again with --format npy;
-tests/cli/safety/head_on_pair.yaml: safety.csv; the batch
+tests/cli/safety/head_on_pair.yaml: safety.csv; tests/cli/network/network_keys.yaml:
+network.csv and formation.csv; the batch
 tests/batch/small.yaml: runs.csv and aggregate.csv), reads the header of each CSV file and the
 field names of each .npy file, and checks that
   - every column of every file written has a row of the table for that file, with a unit cell
@@ -84,6 +85,7 @@ def main(argv):
             [sim, os.path.join(src, "tests/cli/physical/downwash_stack.yaml"), "--separation", "--out", "dw"],
             [sim, os.path.join(src, "tests/cli/clearance_pass.yaml"), "--out", "cl"],
             [sim, os.path.join(src, "tests/cli/safety/head_on_pair.yaml"), "--out", "sf"],
+            [sim, os.path.join(src, "tests/cli/network/network_keys.yaml"), "--out", "net"],
             [sim, os.path.join(src, "tests/cli/clearance_pass.yaml"), "--format", "npy", "--out", "npy"],
             [sim, "batch", os.path.join(src, "tests/batch/small.yaml"), "--out", "batch"],
         ]
@@ -93,7 +95,7 @@ def main(argv):
                 print("FAIL: %s exited %d: %s" % (" ".join(cmd), r.returncode, r.stderr.decode().strip()))
                 return 1
         files = {}
-        for folder in ("dw", "cl", "sf", "npy", "batch"):
+        for folder in ("dw", "cl", "sf", "net", "npy", "batch"):
             for name, columns in written(os.path.join(work, folder)).items():
                 files.setdefault(name, set()).update(columns)
     documented = set()
