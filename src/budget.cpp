@@ -142,6 +142,9 @@ long long csvTraceBytes(const Scenario& s, bool separation, long long& separatio
         p.controllers = {c};
         p.has_downwash = false;  // alone: with the downwash the pilot would fly every UAV of the formation
         p.has_safety_filter = false;  // likewise with the filter (its corrections are not in the pilot)
+        p.has_network = false;  // and with a network, coupling or faults (each other's messages)
+        p.has_coupling = false;
+        p.faults.clear();
         p.duration = static_cast<double>(pilot * stride) * s.dt;
         const UavRun run = runUav(p, c, i, sink);
         positions.push_back(run.positions);
@@ -225,11 +228,27 @@ long double safetyWork(const Scenario& s) {
          (kSafetyStepSteps + looked_at * kSafetyNeighbourSteps);
 }
 
+long double networkMessages(const Scenario& s) {
+  if (!s.has_network) return 0;
+  const long double n = static_cast<long double>(s.uavCount());
+  const long double steps = static_cast<long double>(s.steps());
+  // One message a step at most: min(rate x duration, steps) per channel.
+  const auto perChannel = [&](const LinkModel& m) {
+    return std::min(static_cast<long double>(m.rate) * static_cast<long double>(s.duration), steps);
+  };
+  long double per_controller = 0;
+  if (s.network.has_leader) per_controller += perChannel(s.network.leader) * n;
+  if (s.network.has_neighbours) per_controller += perChannel(s.network.neighbours) * n * (n - 1);
+  return static_cast<long double>(s.controllers.size()) * per_controller;
+}
+
+long double messageWork(const Scenario& s) { return networkMessages(s) * kMessageSteps; }
+
 long double scenarioWork(const Scenario& s) {
   long double work = 0;
   const long double per_controller = static_cast<long double>(s.steps()) * static_cast<long double>(s.uavCount());
   for (const auto& c : s.controllers) work += per_controller * controllerCost(s, c).step_weight;
-  return work + boxWork(s) + pairWork(s) + safetyWork(s);
+  return work + boxWork(s) + pairWork(s) + safetyWork(s) + messageWork(s);
 }
 
 std::string workParts(const Scenario& s, const ResourceEstimate& e) {
@@ -257,6 +276,10 @@ std::string workParts(const Scenario& s, const ResourceEstimate& e) {
                   e.safety_work, s.uavCount() - 1, s.scene.size());
     add(b);
   }
+  if (e.message_work > 0) {
+    std::snprintf(b, sizeof b, "%.3Lg for network: %.3Lg messages of its links, flown in lockstep", e.message_work, e.messages);
+    add(b);
+  }
   return parts;
 }
 
@@ -280,6 +303,8 @@ ResourceEstimate estimateResources(const Scenario& s, TraceFormat format, bool s
   e.box_work = boxWork(s);
   e.pair_work = pairWork(s);
   e.safety_work = safetyWork(s);
+  e.messages = networkMessages(s);
+  e.message_work = messageWork(s);
   e.samples = e.runs * ((steps + stride - 1) / stride);
   e.trace_memory = e.samples * static_cast<long long>(sizeof(Sample));
   e.separation = separation;
@@ -369,6 +394,7 @@ void checkBudget(const Scenario& s, const ResourceEstimate& e, const ResourceBud
     if (e.box_work > 0) advice += "use fewer scene.boxes or attitude_substeps, ";
     if (e.pair_work > 0) advice += "fly fewer UAVs with plant.downwash, ";
     if (e.safety_work > 0) advice += "fly fewer UAVs with safety.filter, ";
+    if (e.message_work > 0) advice += "fly fewer UAVs or lower the rates of network's links, ";
     std::snprintf(what, sizeof what,
                   "duration: the run takes %lld steps (%lld runs x %lld), about %.3Lg weighted (%s), above the budget of "
                   "%lld steps (--max-steps); %sor raise it with --max-steps N",

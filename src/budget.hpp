@@ -31,12 +31,14 @@ struct ResourceEstimate {
   TraceFormat format = TraceFormat::csv;  ///< of the trace files counted in output_bytes
   /// Position-loop steps weighted by their worst-case cost (the budget --max-steps counts these):
   /// 1 per step, an mpc step mpcStepWeight(gains.mpc) (its QP's iteration cap x horizon^3),
-  /// plus box_work, pair_work and safety_work.
+  /// plus box_work, pair_work, safety_work and message_work.
   long double work = 0;
   long double mpc_weight = 1;   ///< mpcStepWeight of the scenario's mpc (when it runs mpc)
   long double box_work = 0;     ///< scene.boxes: boxWork(s), in steps (part of work)
   long double pair_work = 0;    ///< plant.downwash: pairWork(s), in steps (part of work)
   long double safety_work = 0;  ///< safety.filter: safetyWork(s), in steps (part of work)
+  long double messages = 0;      ///< network: networkMessages(s), the messages of every link of every run
+  long double message_work = 0;  ///< network: messageWork(s), in steps (part of work)
   bool separation = false;      ///< separation.csv counted in output_bytes
   long long separation_bytes = 0;  ///< its estimate (part of output_bytes)
 };
@@ -90,6 +92,19 @@ constexpr long double kPairSubstepSteps = 0.05L;
 constexpr long double kSafetyStepSteps = 3.0L;
 constexpr long double kSafetyNeighbourSteps = 0.01L;
 
+/// What a message of a network link costs, in position-loop steps (its channel step: three draws,
+/// a slot of the ring, the receiver's look at it), as the safety filter's look at a neighbour.
+constexpr long double kMessageSteps = 0.01L;
+
+/// The messages the links of `network:` send in a run of `s`, every controller: per controller
+/// the leader link's rate x duration x UAVs and the neighbours link's rate x duration x UAVs x
+/// (UAVs - 1) (each ordered pair of UAVs a channel), a rate above the step's counted as one
+/// message a step (0 without a network).
+long double networkMessages(const Scenario& s);
+
+/// The network's work of one run of `s` in steps: networkMessages(s) x kMessageSteps.
+long double messageWork(const Scenario& s);
+
 /// The safety filter's work of one run of `s` in steps: controllers x steps x UAVs x
 /// (kSafetyStepSteps + (UAVs - 1 + boxes) x kSafetyNeighbourSteps) (0 without safety.filter).
 long double safetyWork(const Scenario& s);
@@ -103,7 +118,7 @@ long double boxWork(const Scenario& s);
 long double pairWork(const Scenario& s);
 
 /// The weighted position-loop steps of one run of `s` (every controller of s.controllers and UAV):
-/// the steps (an mpc step at mpcStepWeight), boxWork and pairWork.
+/// the steps (an mpc step at mpcStepWeight), boxWork, pairWork, safetyWork and messageWork.
 long double scenarioWork(const Scenario& s);
 
 /// The parts of `e.work` beyond one per step, for a message: "each mpc step counted as 321

@@ -403,6 +403,7 @@ PyResult runScenario(const PyScenario& ps, const py::object& controllers, const 
     if (e.box_work > 0) advice += "use fewer scene.boxes or attitude_substeps, ";
     if (e.pair_work > 0) advice += "fly fewer UAVs with plant.downwash, ";
     if (e.safety_work > 0) advice += "fly fewer UAVs with safety.filter, ";
+    if (e.message_work > 0) advice += "fly fewer UAVs or lower the rates of network's links, ";
     throw py::value_error("run: the runs take " + std::to_string(e.steps) + " steps (" + shape + "), " + work + " " +
                           sim::workParts(res.scenario, e) + ", above the budget of " +
                           std::to_string(budget.max_steps) + " steps (" + advice + "or give a shorter duration)");
