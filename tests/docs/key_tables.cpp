@@ -87,6 +87,9 @@ std::string tables() {
   table<ObserverParams<double>>(o, "gains.dob");
   table<SmcPositionController<double>::Params>(o, "gains.smc");
   table<MpcPositionController<double>::Params>(o, "gains.mpc");
+  table<LinkModel>(o, "network.leader, network.neighbours");
+  table<BurstChannel>(o, "network.leader.burst, network.neighbours.burst");
+  table<CouplingParams<double>>(o, "formation.coupling");
   o << "\n" << kEnd;
   return o.str();
 }
