@@ -121,12 +121,12 @@ class FormationNetwork {
            static_cast<double>(linkCapacity(m, dt)) * static_cast<double>(sizeof(InFlight<Neighbour>));
   }
 
-  /// The step at t begins: the faults due (lost: `on_lost(i)`, whose caller stops flying it;
-  /// rotor: `on_rotor(i, rotor, efficiency)`; link_down), the assignment after a loss, the
-  /// leader link's sends and receipts, and each UAV's reference: flown(i), plan(i).
-  /// `flying`: the UAVs still flying; `positions(i)`: UAV i's true position.
-  template <class Positions, class OnLost, class OnRotor>
-  void beginStep(double t, std::vector<char>& flying, Positions&& positions, OnLost&& on_lost, OnRotor&& on_rotor) {
+  /// The step at t begins: the faults due (lost: its `flying` flag cleared; rotor:
+  /// `on_rotor(i, rotor, efficiency)`; link_down), the assignment after a loss, the leader
+  /// link's sends and receipts, and each UAV's reference: flown(i), plan(i). `flying`: the UAVs
+  /// still flying; `positions(i)`: UAV i's true position.
+  template <class Positions, class OnRotor>
+  void beginStep(double t, std::vector<char>& flying, Positions&& positions, OnRotor&& on_rotor) {
     const LeaderSample<double> exact = evaluate(leader_, t);
     if (!on_) {
       for (std::size_t i = 0; i < n_; ++i)
@@ -148,7 +148,6 @@ class FormationNetwork {
           flying[fs.uav] = 0;
           lost_at_[fs.uav] = t;
           loss = true;
-          on_lost(fs.uav);
           break;
         case FaultType::rotor:
           on_rotor(fs.uav, fs.rotor, fs.efficiency);
@@ -187,7 +186,7 @@ class FormationNetwork {
         flown_[i].yaw = s_.initial_yaws[i];
       }
     }
-    if (on_) exact_ = exact;
+    exact_ = exact;
   }
 
   /// The reference UAV i flies this step (before the coupling's correction).

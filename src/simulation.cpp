@@ -110,6 +110,10 @@ class SafetyNeighbours {
 // UAV i's run goes to runs[i]; its samples are kept when keep[i], or sent to sinks[i] when set.
 // `stop` (RunOptions::stop), when set and true, ends the flight at the next step: one job holds
 // every UAV of a controller for the whole duration, so it is checked per step, not per job.
+// With a network, coupling or faults (FormationNetwork, formation_network.hpp) each step starts
+// with the faults and the leader link, and every UAV's command waits for every UAV's
+// measurement and the neighbour links' exchange; without them each UAV's command follows its
+// own measurement, as it always has.
 template <class C>
 void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::vector<SampleSink*>& sinks,
                  UavRun* runs, const std::atomic<bool>* stop) {
@@ -160,7 +164,7 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
     bool any = false;
     // The faults due, the leader link and each UAV's reference; a UAV lost now stops here.
     net.beginStep(
-        t, flying, [&](std::size_t i) { return data[i].state.position; }, [](std::size_t) {},
+        t, flying, [&](std::size_t i) { return data[i].state.position; },
         [&](std::size_t i, int rotor, double efficiency) { vm[i].plant.rotors.efficiency[rotor] = efficiency; });
     // The position loop of every UAV still flying; with a network, coupling or faults its
     // command waits for every UAV's measurement and the neighbour links' exchange.
@@ -254,7 +258,8 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
 }  // namespace
 
 namespace {
-// Every UAV of `controller` flown together (plant.downwash, safety.filter); see flyTogether.
+// Every UAV of `controller` flown together (plant.downwash, safety.filter, a network, coupling or
+// faults); see flyTogether.
 void dispatchTogether(const Scenario& s, const std::string& controller, const std::vector<char>& keep,
                       const std::vector<SampleSink*>& sinks, UavRun* runs, const std::atomic<bool>* stop = nullptr) {
   const bool known = visitController<double>(controller.c_str(), [&](auto tag) {

@@ -157,7 +157,7 @@ TEST_CASE("the consensus term of three UAVs in a run's first step, by hand", "[n
   std::vector<char> flying(3, 1);
   std::vector<QuadrotorState<double>> x(3);
   for (std::size_t i = 0; i < 3; ++i) x[i].position = s.initial_positions[i];
-  net.beginStep(0.0, flying, [&](std::size_t i) { return x[i].position; }, [](std::size_t) {}, [](std::size_t, int, double) {});
+  net.beginStep(0.0, flying, [&](std::size_t i) { return x[i].position; }, [](std::size_t, int, double) {});
   const auto measured = [&](std::size_t j) -> const QuadrotorState<double>& { return x[j]; };
   net.exchange(0.0, flying, measured);
   // e_i = p_i - Delta_i - leader: (0, 0.3, 0), (0, 0, 0), (-0.2, 0, 0.1)
