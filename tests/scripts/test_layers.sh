@@ -4,7 +4,7 @@
 # back up, and each file whose layer is not in the list (a new file must be placed in it).
 set -u
 src=${1:?usage: test_layers.sh SRC_DIR}
-order=(text diagnostics npy yaml_reader series_file scenario clearance run separation run_recorder
+order=(text diagnostics npy yaml_reader series_file scenario clearance run separation run_recorder formation_network
        simulation output flight_view budget options batch tune cli)
 rank() {
   local m=$1 i
