@@ -67,7 +67,7 @@ struct SceneBox {
   V3 min = V3::Zero(), max = V3::Zero();
 };
 
-/// `network:` (INTERFACES.md "Network"): the links a UAV hears the leader and its neighbours
+/// `network:` (INTERFACES.md "Network, coupling and faults"): the links a UAV hears the leader and its neighbours
 /// over (include/formation/network.hpp). A link not given is exact and instantaneous: the
 /// receiver reads the sender's state of this very step, as without a network.
 struct NetworkSpec {

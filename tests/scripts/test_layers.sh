@@ -4,12 +4,13 @@
 # back up, and each file whose layer is not in the list (a new file must be placed in it).
 set -u
 src=${1:?usage: test_layers.sh SRC_DIR}
-order=(text diagnostics npy yaml_reader series_file scenario clearance run separation run_recorder
+order=(text diagnostics npy yaml_reader series_file scenario clearance run separation run_recorder formation_network
        simulation output flight_view budget options batch tune cli)
 rank() {
   local m=$1 i
   [[ $m == batch_run || $m == batch_merge || $m == batch_folder ]] && m=batch
   [[ $m == scenario_safety ]] && m=scenario
+  [[ $m == scenario_network ]] && m=scenario
   [[ $m == scenario_echo ]] && m=scenario
   for i in "${!order[@]}"; do [[ ${order[$i]} == "$m" ]] && { echo "$i"; return; }; done
   echo -1
