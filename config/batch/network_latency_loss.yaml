@@ -1,7 +1,8 @@
 # What the virtual leader's radio link costs each controller, on the realistic plant
-# (config/realistic/figure8_4ms.yaml: a 2 m/s figure-8 flown by three UAVs in a 4 m/s mean wind
-# with moderate Dryden turbulence; rigid-body attitude, RotorS Hummingbird rotors with lag, drag,
-# a 15 % heavier true vehicle, noisy sensors 10 ms old, the saturation-aware inner loop).
+# (config/realistic/figure8_4ms_network.yaml: figure8_4ms.yaml with a leader link; a 2 m/s
+# figure-8 flown by three UAVs in a 4 m/s mean wind with moderate Dryden turbulence; rigid-body
+# attitude, RotorS Hummingbird rotors with lag, drag, a 15 % heavier true vehicle, noisy
+# sensors 10 ms old, the saturation-aware inner loop).
 # Every UAV receives the leader's state over its own link (network.leader: 50 Hz, the default
 # rate; no jitter; independent losses), late by network.leader.latency and lost with probability
 # network.leader.loss, and fills the gaps between messages with network.prediction (hold: the
@@ -15,7 +16,7 @@
 #   formation_sim batch config/batch/network_latency_loss.yaml --traces --format npy
 #   /usr/bin/python3 scripts/plot_network.py results/network_latency_loss --out docs/figures
 name: network_latency_loss
-scenario: ../realistic/figure8_4ms.yaml
+scenario: ../realistic/figure8_4ms_network.yaml
 seed: 27
 controllers: [bsmc, rbf_bsmc_robust, bsmc_dob]
 grid:
