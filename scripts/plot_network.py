@@ -7,18 +7,21 @@ BATCH_DIR is the output folder of `formation_sim batch ... --traces` of a campai
 varies network.leader.latency and network.leader.loss (config/batch/network_latency_loss.yaml),
 and possibly other keys (network.prediction): each value (or combination of values) of those
 gets its own row of panels. It reads runs.csv (the tracking error: rmse_settled, and
-diverged_at) and each run's runs/RUN_ID/formation.csv (the shape error: shape_rmse, each UAV's
-position relative to the others against the desired relative positions, RMS over its partners
-and the run), and draws one PNG, FIG_DIR/NAME.png (NAME default: the folder's name), with a
-grid of heatmaps, loss across and latency up: for each controller (columns) and each value of
-the other keys, the median over the (run, UAV) pairs that did not diverge of the settled
-tracking error and of the shape error, in mm (the number in each cell; a shared logarithmic
-colour scale per quantity; a cell where pairs diverged says how many, e.g. "2/12 div").
-Also writes FIG_DIR/NAME.csv with every cell (the other keys, latency, loss, controller,
-pairs, diverged, median_rmse_settled_m, median_shape_rmse_m).
+diverged_at) and each run's traces runs/RUN_ID/errors.npy or errors.csv with its scenario.yaml's
+settle_time, for the settled shape error of each UAV: the RMS over its partners j and the
+samples at t >= settle_time of |e_j - e_i| = |(p_j - p_i) - (Delta_j - Delta_i)|, its position
+relative to the others against the desired relative position (formation.csv's shape_rmse is the
+same over the whole run, the initial transient included). It draws one PNG, FIG_DIR/NAME.png
+(NAME default: the folder's name), with a grid of heatmaps, loss across and latency up: for
+each controller (columns) and each value of the other keys, the median over the (run, UAV)
+pairs that did not diverge of the settled tracking error and of the settled shape error, in mm
+(the number in each cell; a shared logarithmic colour scale per quantity; a cell where pairs
+diverged says how many, e.g. "2/12 div"). Also writes FIG_DIR/NAME.csv with every cell (the
+other keys, latency, loss, controller, pairs, diverged, median_rmse_settled_m,
+median_shape_settled_m).
 
 Exit status: 0 done; 2 bad input (no runs.csv, a campaign that does not vary the two keys, a
-run without its formation.csv); 1 anything else. Every error is one line on stderr. Needs
+run without its traces); 1 anything else. Every error is one line on stderr. Needs
 matplotlib and numpy (Debian's /usr/bin/python3; the script re-runs itself there when the
 python3 on PATH lacks them).
 """
@@ -51,7 +54,7 @@ def number(path, line, column, text):
 
 def read_campaign(folder):
     """(rows, facet keys): one dict per (run, controller, UAV) with the grid's values, the
-    tracking error, whether it diverged and the shape error from the run's formation.csv."""
+    tracking error and whether it diverged; each run's traces checked to be there."""
     path = os.path.join(folder, "runs.csv")
     if not os.path.isfile(path):
         raise InputError(f"{path}: no such file (expected a formation_sim batch output folder)")
@@ -64,31 +67,74 @@ def read_campaign(folder):
         raise InputError(f"{path}:1: expected a campaign whose grid varies {LATENCY} and {LOSS}, got {varied}")
     facets = [k for k in varied if k not in (LATENCY, LOSS, "wind_scale")]
     rows = []
-    shapes = {}
     for line, r in read_csv(path, ["run_id"] + varied + TAIL):
-        run = r["run_id"]
-        if run not in shapes:
-            fpath = os.path.join(folder, "runs", run, "formation.csv")
-            if not os.path.isfile(fpath):
-                raise InputError(f"{fpath}: no such file (run the batch with --traces, on a scenario "
-                                 "with a network: formation.csv is written only then)")
-            shapes[run] = {(s["controller"], s["uav"]): s["shape_rmse"]
-                           for _, s in read_csv(fpath, ["controller", "uav", "shape_rmse"])}
-        shape = shapes[run].get((r["controller"], r["uav"]))
-        if shape is None:
-            raise InputError(f"{path}:{line}: run {run}: no row for {r['controller']} UAV {r['uav']} in its formation.csv")
         rows.append({
+            "run": r["run_id"],
+            "uav": r["uav"],
             "facet": tuple(r[k] for k in facets),
             "latency": number(path, line, LATENCY, r[LATENCY]),
             "loss": number(path, line, LOSS, r[LOSS]),
             "controller": r["controller"],
             "diverged": r["diverged_at"] != "",
             "rmse": number(path, line, "rmse_settled", r["rmse_settled"]) if r["rmse_settled"] != "" else None,
-            "shape": number(path, line, "shape_rmse", shape) if shape != "" else None,
         })
+    for run in dict.fromkeys(r["run"] for r in rows):
+        folder_run = os.path.join(folder, "runs", run)
+        if not any(os.path.isfile(os.path.join(folder_run, f)) for f in ("errors.npy", "errors.csv")):
+            raise InputError(f"{os.path.join(folder_run, 'errors.npy')}: no such file, nor errors.csv "
+                             "(run the batch with --traces)")
+        if not os.path.isfile(os.path.join(folder_run, "scenario.yaml")):
+            raise InputError(f"{os.path.join(folder_run, 'scenario.yaml')}: no such file")
     if not rows:
         raise InputError(f"{path}: no runs")
     return rows, facets
+
+
+def settle_time(path):
+    """The settle_time of the echoed scenario.yaml `path` (a top-level key of its own line)."""
+    with open(path, encoding="utf-8") as f:
+        for line, text in enumerate(f, start=1):
+            if text.startswith("settle_time:"):
+                return number(path, line, "settle_time", text.split(":", 1)[1].strip())
+    raise InputError(f"{path}: no settle_time")
+
+
+def settled_shapes(folder_run, np):
+    """{(controller, uav): the settled shape error} of one run from its errors traces."""
+    npy = os.path.join(folder_run, "errors.npy")
+    if os.path.isfile(npy):
+        a = np.load(npy)
+        ctl = [c.decode() for c in a["controller"]]
+        uav, t, e = a["uav"], a["t"], np.stack([a["ex"], a["ey"], a["ez"]], axis=1)
+    else:
+        path = os.path.join(folder_run, "errors.csv")
+        got = [(r["controller"], int(r["uav"]), *(number(path, line, c, r[c]) for c in ("t", "ex", "ey", "ez")))
+               for line, r in read_csv(path, ["controller", "uav", "t", "ex", "ey", "ez"])]
+        ctl = [g[0] for g in got]
+        uav = np.array([g[1] for g in got])
+        t = np.array([g[2] for g in got])
+        e = np.array([g[3:] for g in got]).reshape(-1, 3)
+    settle = settle_time(os.path.join(folder_run, "scenario.yaml"))
+    out = {}
+    ctl = np.array(ctl)
+    for c in dict.fromkeys(ctl.tolist()):
+        sel = (ctl == c) & (t >= settle - 1e-9)
+        series = {}
+        for u in dict.fromkeys(uav[sel].tolist()):
+            k = sel & (uav == u)
+            series[u] = dict(zip(np.round(t[k], 9).tolist(), e[k]))
+        for i, si in series.items():
+            total, count = 0.0, 0
+            for j, sj in series.items():
+                if j == i:
+                    continue
+                common = [tt for tt in si if tt in sj]
+                if common:
+                    d = np.array([sj[tt] - si[tt] for tt in common])
+                    total += float((d * d).sum())
+                    count += len(common)
+            out[(c, str(i))] = (total / count) ** 0.5 if count else None
+    return out
 
 
 def median(v):
@@ -130,6 +176,14 @@ def main():
     from matplotlib.colors import LogNorm
     import numpy as np
 
+    shapes = {}
+    try:
+        for r in rows:
+            if r["run"] not in shapes:
+                shapes[r["run"]] = settled_shapes(os.path.join(args.folder, "runs", r["run"]), np)
+            r["shape"] = shapes[r["run"]].get((r["controller"], r["uav"]))
+    except InputError as e:
+        fail(e)
     name = args.name or os.path.basename(os.path.normpath(args.folder))
     out = args.out or os.path.join(args.folder, "figures")
     controllers = list(dict.fromkeys(r["controller"] for r in rows))
@@ -150,7 +204,7 @@ def main():
         if r["shape"] is not None:
             c["shape"].append(r["shape"])
     lines = [",".join(facets + ["latency_s", "loss", "controller", "pairs", "diverged", "median_rmse_settled_m",
-                                "median_shape_rmse_m"])]
+                                "median_shape_settled_m"])]
     grids = {}
     for (fv, ctl, lat, loss), c in cells.items():
         mr, ms = median(c["rmse"]), median(c["shape"])
@@ -165,7 +219,7 @@ def main():
             g["div"][i, j] = c["diverged"]
             g["pairs"][i, j] = c["pairs"]
 
-    quantities = (("rmse", "tracking error (settled RMS)"), ("shape", "shape error (RMS)"))
+    quantities = (("rmse", "tracking error (settled RMS)"), ("shape", "shape error (settled RMS)"))
     norms = {}
     for q, _ in quantities:
         vals = np.concatenate([g["med"].ravel() for (fv, ctl, qq), g in grids.items() if qq == q])

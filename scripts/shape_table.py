@@ -6,7 +6,7 @@ usage: shape_table.py RESULTS_DIR --from T [--threshold M] [--hold H] [--out FIL
 
 Reads RESULTS_DIR/errors.csv (the CSV traces: run formation_sim without --format npy),
 summary.csv and formation.csv (written for a scenario with a network, coupling or faults;
-INTERFACES.md "Network, coupling and faults"), and prints one row per controller over the
+without it no UAV was lost), and prints one row per controller over the
 samples at t >= T of the UAVs still flying at the end (formation.csv's lost_at empty):
   - tracking: the RMS and the largest |e| (the UAV's position against its reference, the
     virtual leader's exact state plus its slot's offset), mm;
@@ -52,7 +52,7 @@ def read(folder):
         diverged.setdefault(r["controller"], {})[r["uav"]] = number(path, line, r["diverged_at"]) if r["diverged_at"] else None
     lost = {}
     path = os.path.join(folder, "formation.csv")
-    for _, r in formation_py.read_csv(path, ["controller", "uav", "lost_at"]):
+    for _, r in (formation_py.read_csv(path, ["controller", "uav", "lost_at"]) if os.path.exists(path) else []):
         lost.setdefault(r["controller"], set())
         if r["lost_at"]:
             lost[r["controller"]].add(r["uav"])

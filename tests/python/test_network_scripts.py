@@ -1,6 +1,7 @@
 """scripts/shape_table.py and scripts/plot_network.py on generated output folders: the shape error
-from errors.csv against its value by hand (a lost UAV left out), the time to re-form, the
-heatmaps' cells (medians over the pairs that did not diverge) and the one-line errors."""
+from errors.csv against its value by hand (a lost UAV left out; the samples before the settle
+time left out), the time to re-form, the heatmaps' cells (medians over the pairs that did not
+diverge) and the one-line errors."""
 import math
 import subprocess
 import sys
@@ -72,24 +73,32 @@ def test_shape_table_bad_input_is_one_line(tmp_path):
 
 
 def write_campaign(folder):
-    """runs.csv and each run's formation.csv: 2 latencies x 2 losses x 2 runs, 2 controllers,
-    2 UAVs; the tracking error is 1 + 10 latency + loss + run / 100, the shape error 2 loss +
-    uav / 1000; run 7's bsmc UAV 1 diverged."""
+    """runs.csv and each run's traces (errors.csv, scenario.yaml with settle_time 1): 2 latencies x
+    2 losses x 2 runs, 2 controllers, 3 UAVs; the tracking error is 1 + 10 latency + loss +
+    run / 100; UAV 2 is off its slot by s = 2 loss + run / 10 along x from t = 1 s on (and by 5 m
+    before: the transient, left out), the others on theirs, so the settled shape error is s for
+    UAV 2 (|e_2 - e_1| = |e_2 - e_3| = s) and s / sqrt(2) for UAVs 1 and 3 (partners s and 0);
+    run 7's bsmc UAV 1 diverged."""
     header = ("run_id,network.leader.latency,network.leader.loss,controller,uav,rmse,rmse_settled,max_settled,"
               "dhat_rmse_settled,diverged_at,min_separation")
     rows, rid = [header], 0
     for lat in (0, 0.2):
         for loss in (0, 0.5):
             for r in range(2):
-                (folder / "runs" / str(rid)).mkdir(parents=True)
-                shape = ["controller,uav,shape_rmse,shape_max,lost_at,reassigned_at"]
+                run = folder / "runs" / str(rid)
+                run.mkdir(parents=True)
+                (run / "scenario.yaml").write_text("name: x\nsettle_time: 1\n")
+                errors = ["controller,uav,t,ex,ey,ez,norm"]
                 for c in ("bsmc", "bsmc_dob"):
-                    for u in (1, 2):
+                    for u in (1, 2, 3):
                         e = 1 + 10 * lat + loss + r / 100
                         div = "3.5" if (rid, c, u) == (7, "bsmc", 1) else ""
                         rows.append(f"{rid},{lat},{loss},{c},{u},{e!r},{e!r},{e!r},,{div},1")
-                        shape.append(f"{c},{u},{2 * loss + u / 1000!r},1,,")
-                (folder / "runs" / str(rid) / "formation.csv").write_text("\n".join(shape) + "\n")
+                        for k in range(6):
+                            t = 0.5 * k
+                            x = 0.0 if u != 2 else (5.0 if t < 1 else 2 * loss + r / 10)
+                            errors.append(f"{c},{u},{t!r},{x!r},0,0,{abs(x)!r}")
+                (run / "errors.csv").write_text("\n".join(errors) + "\n")
                 rid += 1
     (folder / "runs.csv").write_text("\n".join(rows) + "\n")
 
@@ -101,27 +110,26 @@ def test_plot_network_cells(tmp_path):
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "fig" / "nl.png").stat().st_size > 10000
     lines = (tmp_path / "fig" / "nl.csv").read_text().splitlines()
-    assert lines[0] == "latency_s,loss,controller,pairs,diverged,median_rmse_settled_m,median_shape_rmse_m"
+    assert lines[0] == "latency_s,loss,controller,pairs,diverged,median_rmse_settled_m,median_shape_settled_m"
     cells = {(float(f[0]), float(f[1]), f[2]): f[3:] for f in (line.split(",") for line in lines[1:])}
     assert len(cells) == 8
+    med = lambda v: v[len(v) // 2] if len(v) % 2 else (v[len(v) // 2 - 1] + v[len(v) // 2]) / 2  # noqa: E731
     for (lat, loss, c), (pairs, diverged, rmse, shape) in cells.items():
         div = int(lat == 0.2 and loss == 0.5 and c == "bsmc")
-        assert (int(pairs), int(diverged)) == (4, div)
-        # the median over the pairs left: runs 0 and 1 (1 + 10 lat + loss + 0 or 0.01, twice each)
-        kept = sorted([1 + 10 * lat + loss + r / 100 for r in (0, 1) for _ in (1, 2)])
-        kept_shape = sorted([2 * loss + u / 1000 for _ in (0, 1) for u in (1, 2)])
+        assert (int(pairs), int(diverged)) == (6, div)
+        # the medians over the pairs left: runs r = 0 and 1 of the cell, UAVs 1 to 3
+        kept = {(r, u): 1 + 10 * lat + loss + r / 100 for r in (0, 1) for u in (1, 2, 3)}
+        kept_shape = {(r, u): (2 * loss + r / 10) / (1 if u == 2 else math.sqrt(2)) for r in (0, 1) for u in (1, 2, 3)}
         if div:  # run 7 (r = 1) UAV 1 left out
-            kept.remove(1 + 10 * lat + loss + 0.01)
-            kept_shape.remove(2 * loss + 1 / 1000)
-        med = lambda v: v[len(v) // 2] if len(v) % 2 else (v[len(v) // 2 - 1] + v[len(v) // 2]) / 2  # noqa: E731
-        assert float(rmse) == pytest.approx(med(kept), rel=1e-12)
-        assert float(shape) == pytest.approx(med(kept_shape), rel=1e-12)
+            del kept[(1, 1)], kept_shape[(1, 1)]
+        assert float(rmse) == pytest.approx(med(sorted(kept.values())), rel=1e-12)
+        assert float(shape) == pytest.approx(med(sorted(kept_shape.values())), rel=1e-12)
 
 
 def test_plot_network_needs_the_traces(tmp_path):
     write_campaign(tmp_path / "camp")
-    (tmp_path / "camp" / "runs" / "3" / "formation.csv").unlink()
+    (tmp_path / "camp" / "runs" / "3" / "errors.csv").unlink()
     p = run(PLOT_NETWORK, tmp_path / "camp", "--out", tmp_path / "fig")
     assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
-    assert "runs/3/formation.csv: no such file" in p.stderr and "--traces" in p.stderr
+    assert "runs/3/errors.npy: no such file, nor errors.csv" in p.stderr and "--traces" in p.stderr
     assert not (tmp_path / "fig").exists()
