@@ -137,6 +137,12 @@ expect_outputs() {
 # scene_files FILE: the output files a scenario adds by its keys: clearance.csv when it has a
 # scene (its boxes).
 scene_files() { if grep -q '^scene:' "$1"; then echo clearance.csv; fi; }
+# network_files FILE: the output files a scenario adds by network, formation.coupling or faults
+# (network.csv and formation.csv), once the runner writes them (their headers are in HEADER).
+network_files() {
+  [[ -n ${HEADER[network.csv]:-} ]] || return 0
+  if grep -qE '^(network|faults):|^  coupling:' "$1"; then echo network.csv formation.csv; fi
+}
 # yaml_value FILE KEY: the value of a top-level `KEY: value` line.
 yaml_value() { sed -n "s/^$2: *//p" "$1" | head -n 1; }
 # header_value FILE KEY: the text after `# KEY: ` in the file's comments.
@@ -625,7 +631,7 @@ case_warn() {
   run "$file" --out "$WORK/out" --quiet
   expect_status "${status:-0}"
   expect_one_stderr_line "$file:$place: warning: " "$text"
-  expect_outputs "$WORK/out" "$(header_value "$file" outputs)"  # '# outputs: FILE': one its keys add
+  expect_outputs "$WORK/out" "$(header_value "$file" outputs) $(network_files "$file")"  # '# outputs: FILE': one its keys add
 }
 
 # A scenario of tests/cli/diverge/ that diverges: exit 3; the traces are written up to the
