@@ -727,7 +727,7 @@ case_network_run() {
   for f in $OUTPUTS network.csv formation.csv; do
     cmp -s "$WORK/threads_1/$f" "$WORK/echo/$f" || fail "$f differs when the echoed scenario.yaml is run"
   done
-  [[ $(tail -n +2 "$WORK/threads_1/network.csv" | cut -d, -f1-3 | tr '\n' ' ') ==
+  [[ $(tail -n +2 "$WORK/threads_1/network.csv" | cut -d, -f1-3 | tr '\n' ' ') == \
      "bsmc,1,leader bsmc,1,neighbours bsmc,2,leader bsmc,2,neighbours bsmc,3,leader bsmc,3,neighbours " ]] ||
     fail "network.csv's rows are not one per UAV and link"
   problems=$(awk -F, 'NR > 1 && (NF != 8 || $5 + $6 > $4 || $4 - $5 - $6 > 3) { print "line " NR ": " $0 }' "$WORK/threads_1/network.csv")
