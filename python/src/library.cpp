@@ -2,6 +2,7 @@
 // Vectors are numpy arrays of 3 floats; defaults and doc strings are the headers' (units,
 // equation numbers of Bui & Phung 2024).
 #include "common.hpp"
+#include "scenario.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -536,6 +537,56 @@ void bindFormulas(py::module_& m) {
 
 }  // namespace
 
+/// A link's and the coupling's parameters (network.hpp, coupling.hpp): the scenario's
+/// `network.leader`, `network.neighbours` and `formation.coupling`, from their field tables.
+void bindNetwork(py::module_& m) {
+  py::enum_<Prediction>(m, "Prediction", "What a receiver does with its last message until the next (`network.prediction`).")
+      .value("hold", Prediction::hold, "uses it as it is")
+      .value("extrapolate", Prediction::extrapolate,
+             "the leader's state at constant acceleration, a neighbour's at constant velocity");
+  {
+    using T = BurstChannel;
+    py::class_<T> c(m, "BurstChannel",
+                    "A Gilbert-Elliott two-state channel (`network.leader.burst`, network.hpp): per message sent\n"
+                    "good -> bad with p_enter, bad -> good with p_leave; a message sent in the bad state is lost with loss.");
+    const std::vector<std::string> names = bindFields(c);
+    c.def("stationary_loss", &T::stationaryLoss, "The long-run fraction of messages lost: p_enter / (p_enter + p_leave) * loss.");
+    withFields(c, names);
+  }
+  {
+    using T = LinkModel;
+    py::class_<T> c(m, "LinkModel",
+                    "A radio link's parameters (`network.leader`, `network.neighbours`, network.hpp). Defaults: 50 Hz,\n"
+                    "no delay, nothing lost, no range limit.");
+    std::vector<std::string> names = bindFields(c);
+    c.def_readwrite("has_burst", &T::has_burst, "use burst instead of loss (default False)")
+        .def_readwrite("burst", &T::burst, "BurstChannel, used when has_burst")
+        .def("max_delay", &T::maxDelay, "latency + jitter [s]: the longest delay a message can take")
+        .def("channel_loss", &T::channelLoss, "The long-run fraction of messages the channel loses (in range).")
+        .def("validate", [](const T& t, double step, const std::string& section) {
+          const ParamError e = validateLink(t, section.c_str(), step);
+          if (!e.ok()) throw py::value_error(sim::paramErrorMessage(e));
+        }, py::arg("step"), py::arg("section") = "network.leader",
+             "Checks the link with formation_sim's rules (rates > 0, delays >= 0, probabilities in [0, 1],\n"
+             "range > 0, at most 65536 messages in flight at `step` [s]); raises ValueError naming SECTION.KEY.");
+    names.emplace_back("has_burst");
+    names.emplace_back("burst");
+    withFields(c, names);
+  }
+  {
+    using T = CouplingParams<double>;
+    py::class_<T> c(m, "CouplingParams",
+                    "Formation keeping from neighbours (`formation.coupling`, coupling.hpp): the corrections of a UAV's\n"
+                    "reference toward its offsets from what it heard of its neighbours. Defaults: no correction.");
+    const std::vector<std::string> names = bindFields(c);
+    c.def("validate", [](const T& t) {
+      const ParamError e = validateCoupling(t);
+      if (!e.ok()) throw py::value_error(sim::paramErrorMessage(e));
+    }, "Checks the gains with formation_sim's rules; raises ValueError naming formation.coupling.KEY.");
+    withFields(c, names);
+  }
+}
+
 void bindLibrary(py::module_& m) {
   bindEnums(m);
   bindVehicleAndPlant(m);
@@ -544,6 +595,7 @@ void bindLibrary(py::module_& m) {
   bindScheduleAndGround(m);
   bindWind(m);
   bindFormulas(m);
+  bindNetwork(m);
 }
 
 }  // namespace formation::python
