@@ -13,8 +13,8 @@
 # 5 latencies x 5 losses x 2 predictions x 4 runs = 200 runs of 3 controllers; each run has its
 # own scenario seed (its own turbulence, sensor noise and link draws). Every controller at its
 # defaults; nothing tuned. The step budget counts 5.4e6 steps (`--max-steps 1` prints it); 72 s
-# wall time with --traces on a shared 2-core machine at a load of 15, 26 s at a load of 8. docs/network.md "What the network does to
-# each controller":
+# wall time with --traces on a shared 2-core machine at a load of 15, 26 s at a load of 8.
+# docs/network.md "What the network does to each controller":
 #   formation_sim batch config/batch/network_latency_loss.yaml --traces --format npy
 #   /usr/bin/python3 scripts/plot_network.py results/network_latency_loss --out docs/figures
 name: network_latency_loss
