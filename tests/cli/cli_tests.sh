@@ -139,6 +139,12 @@ expect_outputs() {
 # scene_files FILE: the output files a scenario adds by its keys: clearance.csv when it has a
 # scene (its boxes).
 scene_files() { if grep -q '^scene:' "$1"; then echo clearance.csv; fi; }
+# network_files FILE: the output files a scenario adds by network, formation.coupling or faults
+# (network.csv and formation.csv), once the runner writes them (their headers are in HEADER).
+network_files() {
+  [[ -n ${HEADER[network.csv]:-} ]] || return 0
+  if grep -qE '^(network|faults):|^  coupling:' "$1"; then echo network.csv formation.csv; fi
+}
 # yaml_value FILE KEY: the value of a top-level `KEY: value` line.
 yaml_value() { sed -n "s/^$2: *//p" "$1" | head -n 1; }
 # header_value FILE KEY: the text after `# KEY: ` in the file's comments.
@@ -627,7 +633,7 @@ case_warn() {
   run "$file" --out "$WORK/out" --quiet
   expect_status "${status:-0}"
   expect_one_stderr_line "$file:$place: warning: " "$text"
-  expect_outputs "$WORK/out" "$(header_value "$file" outputs)"  # '# outputs: FILE': one its keys add
+  expect_outputs "$WORK/out" "$(header_value "$file" outputs) $(network_files "$file")"  # '# outputs: FILE': one its keys add
 }
 
 # A scenario of tests/cli/diverge/ that diverges: exit 3; the traces are written up to the
@@ -721,7 +727,7 @@ case_network_run() {
   for f in $OUTPUTS network.csv formation.csv; do
     cmp -s "$WORK/threads_1/$f" "$WORK/echo/$f" || fail "$f differs when the echoed scenario.yaml is run"
   done
-  [[ $(tail -n +2 "$WORK/threads_1/network.csv" | cut -d, -f1-3 | tr '\n' ' ') ==
+  [[ $(tail -n +2 "$WORK/threads_1/network.csv" | cut -d, -f1-3 | tr '\n' ' ') == \
      "bsmc,1,leader bsmc,1,neighbours bsmc,2,leader bsmc,2,neighbours bsmc,3,leader bsmc,3,neighbours " ]] ||
     fail "network.csv's rows are not one per UAV and link"
   problems=$(awk -F, 'NR > 1 && (NF != 8 || $5 + $6 > $4 || $4 - $5 - $6 > 3) { print "line " NR ": " $0 }' "$WORK/threads_1/network.csv")
