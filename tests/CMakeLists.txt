@@ -197,6 +197,14 @@ endif()
 # ---- src/ one way: no file includes a header of a layer above its own -------------------------
 add_test(NAME src_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_layers.sh ${PROJECT_SOURCE_DIR}/src)
 
+# ---- every shell script parses: at some syntax errors (a newline inside [[ ]]) bash stops reading
+# with status 0, `bash -n` too, so a driver whose later case does not parse would pass every case
+# unrun. What `bash -n` prints is the test ----
+file(GLOB_RECURSE FORMATION_SHELL_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*.sh
+     ${PROJECT_SOURCE_DIR}/scripts/*.sh ${PROJECT_SOURCE_DIR}/.ci/run)
+add_test(NAME shell_scripts_parse COMMAND bash -c "for f in \"$@\"; do e=$(bash -n \"$f\" 2>&1); [[ -z $e ]] || { echo \"$e\"; exit 1; }; done" parse
+         ${FORMATION_SHELL_SCRIPTS})
+
 # ---- docs/INTERFACES.md's key tables, generated from the field tables (formation/fields.hpp) ----
 # Regenerate: build/tests/formation_key_tables --write docs/INTERFACES.md. The second test checks
 # that a changed cell is found.
