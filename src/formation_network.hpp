@@ -399,8 +399,9 @@ class FormationNetwork {
     rx_[static_cast<std::size_t>(receiver)].push_back(p);
   }
 
-  // The ground station's assignment after a loss at t: the remaining UAVs (their true
-  // positions) to every slot of the formation (the plan's positions at t), announced.
+  // The ground station's assignment after a loss at t: the m UAVs still flying (their true
+  // positions) to the formation's first m slots (the plan's positions at t; the slots in the
+  // order of formation.offsets, the last ones left empty), announced.
   void closeRanksAt(double t, const LeaderSample<double>& exact, const std::vector<char>& flying) {
     int m = 0;
     for (std::size_t i = 0; i < n_; ++i)
@@ -409,8 +410,10 @@ class FormationNetwork {
         remaining_uav_[static_cast<std::size_t>(m)] = static_cast<int>(i);
         ++m;
       }
-    for (std::size_t k = 0; k < n_; ++k) slots_[k] = followerReference(exact, schedule_.offset(k, t)).translation.position;
-    const AssignmentResult r = closeRanks(solver_, remaining_.data(), m, slots_.data(), static_cast<int>(n_), slot_of_.data());
+    for (int k = 0; k < m; ++k)
+      slots_[static_cast<std::size_t>(k)] =
+          followerReference(exact, schedule_.offset(static_cast<std::size_t>(k), t)).translation.position;
+    const AssignmentResult r = closeRanks(solver_, remaining_.data(), m, slots_.data(), m, slot_of_.data(), s_.close_ranks_cost);
     if (!r.ok) return;  // (not reached: as many slots as UAVs, finite positions)
     for (int k = 0; k < m; ++k) pending_[static_cast<std::size_t>(remaining_uav_[static_cast<std::size_t>(k)])] = slot_of_[static_cast<std::size_t>(k)];
     announced_ = t;

@@ -990,7 +990,7 @@ void readLeaderAndFormation(const Reader& r, const YAML::Node& root, Scenario& s
   s.leader = readLeader(r, r.required(root, "", "leader"), s.input_files);
 
   const YAML::Node f = r.required(root, "", "formation");
-  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name", "coupling", "on_loss"});
+  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name", "coupling", "on_loss", "close_ranks_cost"});
   const YAML::Node offsets = r.required(f, "formation", "offsets");
   s.offsets = r.vec3List(offsets, "formation.offsets");
   if (s.offsets.empty()) r.fail(offsets, "formation.offsets: expected at least one UAV");

@@ -139,6 +139,8 @@ struct Scenario {
   CouplingSpec coupling;                       ///< used when has_coupling
   std::vector<FaultSpec> faults;               ///< `faults:`, in the file's order
   OnLoss on_loss = OnLoss::keep;               ///< formation.on_loss
+  /// formation.close_ranks_cost: distance (the least total travel) | squared_distance
+  AssignmentCost close_ranks_cost = AssignmentCost::distance;
   std::vector<SceneBox> scene;                 ///< scene.boxes
   bool scene_solid = false;                    ///< scene.solid: touching a box is a crash
   /// vehicle.radius [m] as given; < 0: not given (vehicleRadius() derives it).

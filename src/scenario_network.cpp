@@ -235,6 +235,13 @@ void readNetworkAndFaults(const YamlReader& r, const YAML::Node& root, Scenario&
     if (s.on_loss == OnLoss::close_ranks && !lost)
       r.warn(o, "formation.on_loss: close_ranks with no UAV lost (no fault of type lost): nothing to close", warnings);
   }
+  if (const YAML::Node c = f["close_ranks_cost"]) {
+    s.close_ranks_cost = r.choice(c, "formation.close_ranks_cost", {"distance", "squared_distance"}) == "squared_distance"
+                             ? AssignmentCost::squared_distance
+                             : AssignmentCost::distance;
+    if (s.on_loss != OnLoss::close_ranks)
+      r.warn(c, "formation.close_ranks_cost without formation.on_loss: close_ranks: unused", warnings);
+  }
 }
 
 ParamError validateNetworkParams(const Scenario& s) {
@@ -285,6 +292,9 @@ void echoCoupling(std::ostream& o, const Scenario& s) {
   if (s.has_coupling)
     o << "  coupling:\n" << blockFields(s.coupling.params, "    ") << "    graph: " << graphText(s.coupling.graph) << "\n";
   if (s.hasNetworkOutputs() || s.on_loss != OnLoss::keep) o << "  on_loss: " << onLossName(s.on_loss) << "\n";
+  if (s.on_loss == OnLoss::close_ranks)
+    o << "  close_ranks_cost: "
+      << (s.close_ranks_cost == AssignmentCost::squared_distance ? "squared_distance" : "distance") << "\n";
 }
 
 void echoNetworkAndFaults(std::ostream& o, const Scenario& s) {

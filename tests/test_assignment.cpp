@@ -127,11 +127,13 @@ TEST_CASE("assignment: closing ranks after a loss moves the fewest metres", "[as
   CHECK(slot_of == std::vector<int>{0, 1, 3, 4});
   CHECK(r.total == 0.0);
   // Four slots for four UAVs (the shape of four, 2 m apart, from x = 0): shifting the two on the
-  // right in by one slot each (2 + 2 m) and moving the last one across (4 m) both total 4 m.
+  // right in by one slot each (2 + 2 m) and moving the last one across (4 m, through the place of
+  // the one at x = 6) both total 4 m; the tie goes to the shift (8 m^2 against 16 m^2).
   std::vector<V3> four(slots.begin(), slots.begin() + 4);
   r = closeRanks(solver, uavs.data(), 4, four.data(), 4, slot_of.data());
   REQUIRE(r.ok);
   CHECK(r.total == Approx(4.0).epsilon(1e-15));
+  CHECK(slot_of == std::vector<int>{0, 1, 2, 3});
   // UAVs at a square's corners, each slot near the next corner round: each UAV goes to the slot
   // near it (0.14 m each), none across the square.
   const std::vector<V3> square = {V3(0, 0, 0), V3(1, 0, 0), V3(1, 1, 0), V3(0, 1, 0)};
@@ -139,6 +141,24 @@ TEST_CASE("assignment: closing ranks after a loss moves the fewest metres", "[as
   r = closeRanks(solver, square.data(), 4, targets.data(), 4, slot_of.data());
   REQUIRE(r.ok);
   CHECK(slot_of == std::vector<int>{1, 2, 3, 0});
+}
+
+TEST_CASE("assignment: on a line the least travel may send a UAV through another's place; the least squares does not", "[assignment]") {
+  // Slots at x = 0, 2, 4, 6; UAVs at 0, 2, 6 and 8 (the last 1 cm off the line). The least travel
+  // sends the UAV at 8 to x = 4 through the place of the one at 6 (4.0000125 m against
+  // 4.000025 m for the shift); the least sum of squares shifts the two (8 m^2 against 16 m^2).
+  const std::vector<V3> slots = {V3(0, 0, 5), V3(2, 0, 5), V3(4, 0, 5), V3(6, 0, 5)};
+  const std::vector<V3> uavs = {V3(0, 0, 5), V3(2, 0, 5), V3(6, 0, 5), V3(8, 0.01, 5)};
+  AssignmentSolver solver(4);
+  std::vector<int> slot_of(4);
+  AssignmentResult r = closeRanks(solver, uavs.data(), 4, slots.data(), 4, slot_of.data());
+  REQUIRE(r.ok);
+  CHECK(slot_of == std::vector<int>{0, 1, 3, 2});
+  CHECK(r.total == Approx(std::sqrt(16 + 1e-4)).epsilon(1e-12));
+  r = closeRanks(solver, uavs.data(), 4, slots.data(), 4, slot_of.data(), AssignmentCost::squared_distance);
+  REQUIRE(r.ok);
+  CHECK(slot_of == std::vector<int>{0, 1, 2, 3});
+  CHECK(r.total == Approx(2 + std::sqrt(4 + 1e-4)).epsilon(1e-12));  // the travel, not the squares
 }
 
 TEST_CASE("assignment: more UAVs than slots, past the capacity or a non-finite cost: refused, nothing written", "[assignment]") {

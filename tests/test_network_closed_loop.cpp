@@ -236,36 +236,43 @@ std::vector<int> bruteForce(const std::vector<V3>& uavs, const std::vector<V3>& 
 }
 }  // namespace
 
-TEST_CASE("close_ranks reassigns the remaining UAVs to brute force's optimum, late over a leader link", "[network][closed_loop][faults]") {
-  // The UAVs start with slots 1 and 3 swapped; UAV 2 is lost at 0.2 s, before they have crossed:
-  // the optimum sends UAV 1 to slot 3 and UAV 3 to slot 1.
+TEST_CASE("close_ranks reassigns the remaining UAVs to the first slots by brute force's optimum, late over a leader link", "[network][closed_loop][faults]") {
+  // The UAVs start with slots 1 and 3 swapped; UAV 2 is lost at 0.2 s, before they have crossed.
+  // The two left fly the first two slots (x = 0 and 0.6): the optimum sends UAV 1 (near x = 1.2)
+  // to slot 2 and UAV 3 (near x = 0) to slot 1; slot 3 stays empty.
   Scenario s = fromText(threeUavs("[[1.2, 0.1, 2], [0.6, 0, 2], [0, -0.1, 2]]", "3.0"));
   s.faults.push_back(fault(FaultType::lost, 1, 0.2));
   s.on_loss = OnLoss::close_ranks;
   Scenario late = s;
   withLeaderLink(late, link(10, 0.15));
+  Scenario keep = s;
+  keep.on_loss = OnLoss::keep;
   RunOptions opt;
   opt.keep_traces = true;
-  const std::vector<UavRun> now = runScenario(s, opt), delayed = runScenario(late, opt);
+  const std::vector<UavRun> now = runScenario(s, opt), delayed = runScenario(late, opt), kept = runScenario(keep, opt);
   std::vector<V3> at_loss;
   for (std::size_t i : {std::size_t(0), std::size_t(2)}) at_loss.push_back(now[i].samples[20].state.position);
   const std::vector<V3> slots = {V3(0, 0, 2), V3(0.6, 0, 2), V3(1.2, 0, 2)};
-  const std::vector<int> best = bruteForce(at_loss, slots);
+  const std::vector<int> best = bruteForce(at_loss, {slots[0], slots[1]});
+  CHECK(best[0] == 1);
+  CHECK(best[1] == 0);
   CHECK(now[0].metrics.final_slot == best[0] + 1);
   CHECK(now[2].metrics.final_slot == best[1] + 1);
-  CHECK(best[0] == 2);
-  CHECK(best[1] == 0);
   CHECK(now[0].metrics.reassigned_at == Approx(0.2).margin(1e-12));  // without a leader link: at once
   CHECK(now[2].metrics.reassigned_at == Approx(0.2).margin(1e-12));
   // Over the leader link: the first message sent at or after 0.2 s (0.2 s) arrives at 0.35 s.
   CHECK(delayed[0].metrics.reassigned_at == Approx(0.35).margin(1e-9));
   CHECK(delayed[2].metrics.reassigned_at == Approx(0.35).margin(1e-9));
-  CHECK(delayed[0].metrics.final_slot == 3);
+  CHECK(delayed[0].metrics.final_slot == 2);
   CHECK(std::isnan(now[1].metrics.reassigned_at));
   CHECK(now[1].metrics.lost_at == Approx(0.2).margin(1e-12));
-  // Each ends at its new slot.
-  CHECK((now[0].samples.back().state.position - slots[2]).norm() < 0.1);
+  // Each ends at its new slot; with `keep` each ends at its own (slots 1 and 3), never reassigned.
+  CHECK((now[0].samples.back().state.position - slots[1]).norm() < 0.1);
   CHECK((now[2].samples.back().state.position - slots[0]).norm() < 0.1);
+  CHECK(kept[0].metrics.final_slot == 1);
+  CHECK(kept[2].metrics.final_slot == 3);
+  CHECK(std::isnan(kept[0].metrics.reassigned_at));
+  CHECK((kept[0].samples.back().state.position - slots[0]).norm() < 0.1);
 }
 
 TEST_CASE("a link going down stops its counters at `at`", "[network][closed_loop][faults]") {

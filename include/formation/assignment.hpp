@@ -11,7 +11,10 @@
 /// distances |p_i - s_slot(i)| (not squared: the quantity asked for is the distance flown, and
 /// in the plane an optimal assignment of this cost has no two crossing paths, since uncrossing
 /// two crossing segments shortens their sum by the triangle inequality; the sum of squares would
-/// instead favour evening out the longest moves).
+/// instead favour evening out the longest moves). Ties between equal travels (UAVs and slots on
+/// a line: shifting two UAVs one slot each or moving one two slots) go to the least sum of
+/// squared distances, by a term close_ranks_tie_break x |p - s|^2 added to each cost: the shift,
+/// in which no UAV's path runs through another's place. `total` is the travel alone.
 ///
 /// Ties: the method takes the rows in index order and, among columns of equal reduced cost, the
 /// lowest index, so equal-cost optima resolve the same way on every run and platform (all costs
@@ -134,14 +137,38 @@ class AssignmentSolver {
   std::vector<char> used_;
 };
 
+/// What closeRanks minimises.
+enum class AssignmentCost {
+  distance,          ///< the total travel, the sum of |p_i - s_slot(i)| [m]
+  squared_distance,  ///< the sum of |p_i - s_slot(i)|^2 [m^2]: for UAVs moving in straight lines
+                     ///< at the same time (as in Turpin, Michael & Kumar's CAPT, 2014), no path
+                     ///< runs through another UAV's place, where the least travel may send one
+                     ///< through another when they stand in a line (equal or nearly equal travels)
+};
+
+/// The weight [1/m] of the squared distance in closeRanks' cost: it only breaks ties (at 100 m a
+/// move's cost grows by 1e-5 m).
+inline constexpr double close_ranks_tie_break = 1e-9;
+
 /// The n remaining UAVs at `uavs` to the m >= n formation slots at `slots` (world frame, the same
-/// instant), the least total straight-line travel; slot_of[i] receives UAV i's slot. Allocates
-/// nothing (solver from AssignmentSolver(m) or larger).
+/// instant), the least total straight-line travel (ties: the least sum of squares), or with
+/// AssignmentCost::squared_distance the least sum of squared distances; slot_of[i] receives UAV
+/// i's slot, `total` the travel [m] either way. Allocates nothing (solver from
+/// AssignmentSolver(m) or larger).
 template <class Scalar>
 AssignmentResult closeRanks(AssignmentSolver& solver, const Vec3<Scalar>* uavs, int n, const Vec3<Scalar>* slots, int m,
-                            int* slot_of) {
-  return solver.solve(
-      n, m, [&](int i, int j) { return (uavs[i] - slots[j]).template cast<double>().norm(); }, slot_of);
+                            int* slot_of, AssignmentCost cost = AssignmentCost::distance) {
+  AssignmentResult r = solver.solve(
+      n, m,
+      [&](int i, int j) {
+        const double d = (uavs[i] - slots[j]).template cast<double>().norm();
+        return cost == AssignmentCost::squared_distance ? d * d : d + close_ranks_tie_break * d * d;
+      },
+      slot_of);
+  if (!r.ok) return r;
+  r.total = 0;
+  for (int i = 0; i < n; ++i) r.total += (uavs[i] - slots[slot_of[i]]).template cast<double>().norm();
+  return r;
 }
 
 }  // namespace formation
