@@ -362,20 +362,14 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario
   if (type == "series") {
     readSeriesLeader(r, n, spec, files);
   } else if (type == "spiral") {
-    r.checkMap(n, path, {"type", "center", "radius", "period", "climb_rate", "phase", "yaw_offset"});
+    r.checkMap(n, path, fieldKeys<SpiralTrajectory<double>>({"type"}, true));
     spec.type = LeaderType::spiral;
-    auto& s = spec.spiral;
-    s.center = r.vec3(r.required(n, path, "center"), "leader.center");
-    s.radius = r.requiredNumber(n, path, "radius", rules::nonnegative);
-    s.period = r.requiredNumber(n, path, "period", rules::positive);
-    s.climb_rate = r.requiredNumber(n, path, "climb_rate");
-    s.phase = r.number(n, path, "phase", 0.0);
-    s.yaw_offset = r.number(n, path, "yaw_offset", 0.0);
+    readFields(r, n, path, spec.spiral);
   } else if (type == "harmonic") {
-    r.checkMap(n, path, {"type", "offset", "x", "y", "z", "yaw"});
+    r.checkMap(n, path, fieldKeys<HarmonicTrajectory<double>>({"type"}, true));
     spec.type = LeaderType::harmonic;
     auto& h = spec.harmonic;
-    h.offset = r.vec3(r.required(n, path, "offset"), "leader.offset");
+    readFields(r, n, path, h);  // offset; the axes' terms and the yaw by hand
     const char* axes[3] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k) {
       const YAML::Node terms = n[axes[k]];
@@ -384,11 +378,9 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario
       if (!terms.IsSequence()) r.fail(terms, key + ": expected a list of {amplitude, angular_frequency, phase}");
       for (std::size_t i = 0; i < terms.size(); ++i) {
         const std::string tk = key + "[" + std::to_string(i) + "]";
-        r.checkMap(terms[i], tk, {"amplitude", "angular_frequency", "phase"});
+        r.checkMap(terms[i], tk, fieldKeys<HarmonicTerm<double>>());
         HarmonicTerm<double> term;
-        term.amplitude = r.requiredNumber(terms[i], tk, "amplitude");
-        term.angular_frequency = r.requiredNumber(terms[i], tk, "angular_frequency");
-        term.phase = r.number(terms[i], tk, "phase", 0.0);
+        readFields(r, terms[i], tk, term);
         h.axis[k].push_back(term);
       }
     }
@@ -396,20 +388,18 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario
     spec.yaw = h.yaw;
     checkHarmonicDerivatives(r, n, h);
   } else if (type == "waypoints") {
-    r.checkMap(n, path, {"type", "points", "speed", "yaw", "turn_rate"});
+    r.checkMap(n, path, fieldKeys<LeaderSpec>({"type"}, true));
     spec.type = LeaderType::waypoints;
-    const YAML::Node pts = r.required(n, path, "points");
+    const YAML::Node pts = r.required(n, path, "points");  // points and yaw by hand beside LeaderSpec's table
     spec.waypoints = r.vec3List(pts, "leader.points");
     if (spec.waypoints.size() < 2)
       r.fail(pts, "leader.points: expected at least 2 waypoints, got " + std::to_string(spec.waypoints.size()));
-    spec.speed = r.requiredNumber(n, path, "speed", rules::positive);
-    spec.turn_rate = r.number(n, path, "turn_rate", 1.0, rules::positive);
+    readFields(r, n, path, spec);  // speed, turn_rate
     spec.yaw = readYaw(r, n["yaw"], "leader.yaw");
   } else {
-    r.checkMap(n, path, {"type", "position", "yaw"});
+    r.checkMap(n, path, fieldKeys<HoverTrajectory<double>>({"type"}, true));
     spec.type = LeaderType::hover;
-    spec.hover.position = r.vec3(r.required(n, path, "position"), "leader.position");
-    spec.hover.yaw = r.number(n, path, "yaw", 0.0);
+    readFields(r, n, path, spec.hover);
   }
   return spec;
 }
@@ -568,12 +558,14 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
   return w;
 }
 
+/// plant.ground and plant.ground_crash_speed (GroundParams' table); the rule that ties them,
+/// no crash speed without the ground, is written here.
 void readGround(const Reader& r, const YAML::Node& plant, GroundParams<double>& g) {
-  g.enabled = r.boolean(plant, "plant", "ground", false);
+  readNamedField(r, plant, "plant", g, "ground");
   if (plant["ground_crash_speed"]) {
     if (!g.enabled)
       r.fail(plant["ground_crash_speed"], "plant.ground_crash_speed: has no effect without plant.ground: true");
-    g.crash_speed = r.number(plant, "plant", "ground_crash_speed", g.crash_speed, rules::positive);
+    readNamedField(r, plant, "plant", g, "ground_crash_speed");
   }
 }
 
@@ -742,15 +734,7 @@ void readPhysicalPlant(const Reader& r, const YAML::Node& plant, Scenario& s) {
     s.plant.has_rotors = true;
     s.plant.rotors = readRotors(r, plant["rotors"], "plant.rotors", s.vehicle.arm_length);
   }
-  if (plant["drag"]) {
-    s.plant.drag = r.vec3(plant["drag"], "plant.drag");
-    if (!(s.plant.drag.minCoeff() >= 0)) r.fail(plant["drag"], "plant.drag: expected 3 numbers >= 0 (N s/m)");
-  }
-  if (plant["mass"]) s.plant.mass = r.number(plant, "plant", "mass", 0.0, rules::positive);
-  if (plant["inertia"]) {
-    s.plant.inertia = r.vec3(plant["inertia"], "plant.inertia");
-    if (!(s.plant.inertia.minCoeff() > 0)) r.fail(plant["inertia"], "plant.inertia: expected 3 numbers > 0");
-  }
+  readFields(r, plant, "plant", s.plant);  // drag, mass, inertia: PlantOptions' table
 }
 
 /// plant.downwash: true (the defaults), false, or a mapping of the model's parameters
@@ -910,32 +894,32 @@ void readTopLevel(const Reader& r, const YAML::Node& root, Scenario& s) {
   const YAML::Node name = r.required(root, "", "name");
   s.name = r.plainName(name, "name");
   if (root["description"]) s.description = r.string(root["description"], "description");
-  s.duration = r.requiredNumber(root, "", "duration", rules::positive);
+  readNamedField(r, root, "", s, "duration");  // the numbers from the top-level table, in its order
   {
     const YAML::Mark m = r.placeOf(root["duration"]);
     s.duration_line = m.line >= 0 ? m.line + 1 : 1;
     s.duration_column = m.column >= 0 ? m.column + 1 : 1;
   }
-  s.dt = r.requiredNumber(root, "", "dt", rules::positive);
+  readNamedField(r, root, "", s, "dt");
   if (s.dt > s.duration) r.fail(root["dt"], "dt: must not exceed duration (" + formatDouble(s.duration) + " s)");
   if (!isWholeMultiple(s.duration, s.dt))
     r.fail(root["duration"], "duration: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
   if (s.duration / s.dt > 1e8) r.fail(root["duration"], "duration: more than 1e8 steps of dt");
   s.plant.attitude_substeps = r.integer(root, "", "attitude_substeps", 1, rules::attitude_substeps);
-  s.output_dt = r.number(root, "", "output_dt", s.dt, rules::positive);
+  s.output_dt = s.dt;  // the default
+  readNamedField(r, root, "", s, "output_dt");
   if (!isWholeMultiple(s.output_dt, s.dt))
     r.fail(root["output_dt"], "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
-  // 63 bits: the echo (and a batch run's scenario.yaml) writes it as a signed 64-bit value.
-  if (const YAML::Node seed = root["seed"])
-    s.seed = r.checkedInteger<std::uint64_t>(seed, "seed", 0, static_cast<std::uint64_t>(kMaxScenarioSeed));
-  s.settle_time = r.number(root, "", "settle_time", 2.0, rules::nonnegative);
+  // seed: 63 bits, the echo (and a batch run's scenario.yaml) writes it as a signed 64-bit value.
+  readNamedField(r, root, "", s, "seed");
+  readNamedField(r, root, "", s, "settle_time");
   if (s.settle_time >= s.duration) {
     if (root["settle_time"])
       r.fail(root["settle_time"], "settle_time: must be below duration (" + formatDouble(s.duration) + " s)");
     r.fail(root["duration"], "duration: must exceed settle_time (default " + formatDouble(s.settle_time) +
                                  " s); give a smaller settle_time");
   }
-  s.divergence_limit = r.number(root, "", "divergence_limit", 1000.0, rules::positive);
+  readNamedField(r, root, "", s, "divergence_limit");
   if (root["integrator"])
     s.plant.integrator = r.choice(root["integrator"], "integrator", {"rk4", "euler"}) == "euler" ? Integrator::euler
                                                                                         : Integrator::rk4;
@@ -956,8 +940,7 @@ void readVehicle(const Reader& r, const YAML::Node& root, Scenario& s) {
 void readPlant(const Reader& r, const YAML::Node& root, Scenario& s, std::vector<Warning>& warnings) {
   const YAML::Node plant = root["plant"];
   if (plant) {
-    r.checkMap(plant, "plant", {"attitude_coupling", "thrust_limits", "rotational", "rotors", "drag", "mass",
-                                "inertia", "ground", "ground_crash_speed", "downwash"});
+    r.checkMap(plant, "plant", fieldKeys<PlantOptions<double>>(fieldKeys<GroundParams<double>>({"downwash"})));
     readGround(r, plant, s.ground);
     readPhysicalPlant(r, plant, s);
     if (plant["downwash"]) readDownwash(r, plant["downwash"], s);
@@ -966,6 +949,7 @@ void readPlant(const Reader& r, const YAML::Node& root, Scenario& s, std::vector
           r.choice(plant["attitude_coupling"], "plant.attitude_coupling", {"actual", "commanded"}) == "commanded"
               ? AttitudeCoupling::commanded
               : AttitudeCoupling::actual;
+    // thrust_limits: a pair, by hand beside PlantOptions' table (its order ties the two numbers).
     if (const YAML::Node tl = plant["thrust_limits"]) {
       if (!tl.IsSequence() || tl.size() != 2) r.fail(tl, "plant.thrust_limits: expected [min, max] in N");
       s.plant.limit_thrust = true;
@@ -1122,9 +1106,8 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
   if (!root || root.IsNull()) throw InputError(file, 1, 1, "the file is empty; expected a scenario mapping");
   r.indexEmptyValues(root);
   r.checkMap(root, "",
-             {"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed", "settle_time",
-              "divergence_limit", "integrator", "vehicle", "plant", "leader", "formation", "wind", "controllers",
-              "gains", "safety", "sensors", "scene"});
+             fieldKeys<Scenario>({"vehicle", "plant", "leader", "formation", "wind", "controllers", "gains", "safety",
+                                  "sensors", "scene"}));
   Scenario s;
   s.file = file;
   readTopLevel(r, root, s);

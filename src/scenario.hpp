@@ -43,6 +43,24 @@ struct LeaderSpec {
   LeaderTrajectory<double> build() const;
 };
 
+/// `leader` (type: waypoints): the keys of LeaderSpec (formation/fields.hpp). The points (a
+/// list, at least 2) and the yaw (heading or a number) are read and written by hand beside the
+/// table (scenario.cpp); the echo writes yaw last.
+constexpr auto fields(Tag<LeaderSpec>) {
+  using S = LeaderSpec;
+  return std::make_tuple(
+      field("points", &S::waypoints, "m", "the waypoints, at least 2")
+          .expecting("a list of [x, y, z]")
+          .byHand()
+          .requiredKey(),
+      field("speed", &S::speed, rules::positive, "m/s", "the peak speed of each leg").requiredKey(),
+      field("yaw", &S::yaw, "rad", "heading: face each leg, turning in place; a number: that angle")
+          .expecting("heading or a number")
+          .byHand()
+          .echoAfter("turn_rate"),
+      field("turn_rate", &S::turn_rate, rules::positive, "rad/s", "the peak rate of each turn in place"));
+}
+
 /// A named formation change (formation.schedule entry); the library's FormationChange plus a name.
 struct ScheduleEntry {
   FormationChange<double> change;
@@ -185,6 +203,35 @@ struct Scenario {
   /// approach without), then each formation and each transition, clipped to the run.
   std::vector<PhaseSpec> phases() const;
 };
+
+/// The rule of `seed`: 0 to kMaxScenarioSeed.
+inline constexpr IntegerRule kScenarioSeedRule{0, kMaxScenarioSeed, "an integer from 0 to 9223372036854775807"};
+
+/// The scenario file's top-level keys (formation/fields.hpp), in the file's order; the sections
+/// (vehicle, plant, ...) follow them. Read and written by hand beside the table (scenario.cpp,
+/// scenario_echo.cpp): name and description (text), attitude_substeps and integrator
+/// (PlantOptions' members: rules::attitude_substeps, rk4 or euler), and the rules that tie the
+/// times together (dt <= duration, duration and output_dt whole multiples of dt, settle_time
+/// below duration). output_dt's default is dt.
+constexpr auto fields(Tag<Scenario>) {
+  using S = Scenario;
+  return std::make_tuple(
+      field("name", &S::name, "", "names the output folder")
+          .expecting("letters, digits, '_' or '-'")
+          .byHand()
+          .requiredKey(),
+      field("description", &S::description, "", "free text").expecting("a string").byHand(),
+      field("duration", &S::duration, rules::positive, "s", "the run's length, a whole multiple of dt").requiredKey(),
+      field("dt", &S::dt, rules::positive, "s", "the position loop's step").requiredKey(),
+      field("attitude_substeps", &S::plant, "", "attitude loop and plant at dt / attitude_substeps")
+          .expecting("an integer from 1 to 10000")
+          .byHand(),
+      field("output_dt", &S::output_dt, rules::positive, "s", "the traces' step, a whole multiple of dt; default dt"),
+      field("seed", &S::seed, kScenarioSeedRule, "", "the seed of every random draw"),
+      field("settle_time", &S::settle_time, rules::nonnegative, "s", "the first phase; the metrics start after it"),
+      field("divergence_limit", &S::divergence_limit, rules::positive, "m", "a position error beyond it is a divergence"),
+      field("integrator", &S::plant, "", "the plant's fixed-step integrator").expecting("rk4 or euler").byHand());
+}
 
 /// The default controller set, in order (a scenario that names no controllers runs these):
 /// the paper's four. The controllers added later run only when named.

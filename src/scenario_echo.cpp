@@ -72,82 +72,77 @@ std::string uavsText(const WindComponent<double>& w) {
 std::string kindText(const WindComponent<double>& w) {
   return (w.kind == WindKind::force ? "" : ", kind: " + kindName(w.kind)) + uavsText(w);
 }
-// The physical-plant keys, each only when set, so that the echo of a scenario without them is unchanged.
-void echoPhysicalPlant(std::ostream& o, const PlantOptions<double>& p) {
-  if (p.rotational == RotationalModel::rigid_body) o << "  rotational: rigid_body\n";
-  if (p.has_rotors) {
+// The plant section: PlantOptions' table, each physical-plant key only when set (so that the
+// echo of a scenario without them is unchanged), then the ground when it is on.
+std::string plantText(const Scenario& s) {
+  const PlantOptions<double>& p = s.plant;
+  std::string out = blockFields(p, "  ", [&](const std::string& key) -> std::string {
+    if (key == "attitude_coupling") return p.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual";
+    if (key == "thrust_limits")
+      return p.limit_thrust ? "[" + formatDouble(p.thrust_min) + ", " + formatDouble(p.thrust_max) + "]" : "";
+    if (key == "rotational") return p.rotational == RotationalModel::rigid_body ? "rigid_body" : "";
+    if (!p.has_rotors) return "";  // rotors: a nested block
     const auto& r = p.rotors;
-    o << "  rotors:\n" << blockFields(r, "    ", [&](const std::string& key) {
-      return key == "configuration" ? std::string(r.configuration == RotorConfiguration::x ? "x" : "plus")
-                                    : formatDouble(r.max_thrust);
+    const std::string block = blockFields(r, "    ", [&](const std::string& rotor_key) {
+      return rotor_key == "configuration" ? std::string(r.configuration == RotorConfiguration::x ? "x" : "plus")
+                                          : formatDouble(r.max_thrust);
     });
-  }
-  if (p.drag.any()) o << "  drag: " << v3(p.drag) << "\n";
-  if (p.mass > 0) o << "  mass: " << formatDouble(p.mass) << "\n";
-  if (p.inertia.any()) o << "  inertia: " << v3(p.inertia) << "\n";
+    return "\n" + block.substr(0, block.size() - 1);
+  });
+  if (s.ground.enabled) out += blockFields(s.ground, "  ");
+  return out;
 }
 std::string num(double x) { return formatDouble(x); }
 
 /// The top-level keys, vehicle and plant.
 void echoTop(std::ostream& o, const Scenario& s) {
   o << "# The scenario as it was run by formation_sim, every default filled in.\n";
-  o << "name: " << nameText(s.name) << "\n";
-  o << "description: " << quoted(s.description) << "\n";
-  o << "duration: " << num(s.duration) << "\n";
-  o << "dt: " << num(s.dt) << "\n";
-  o << "attitude_substeps: " << s.plant.attitude_substeps << "\n";
-  o << "output_dt: " << num(s.output_dt) << "\n";
-  o << "seed: " << s.seed << "\n";
-  o << "settle_time: " << num(s.settle_time) << "\n";
-  o << "divergence_limit: " << num(s.divergence_limit) << "\n";
-  o << "integrator: " << (s.plant.integrator == Integrator::rk4 ? "rk4" : "euler") << "\n";
+  o << blockFields(s, "", [&](const std::string& key) -> std::string {
+    if (key == "name") return nameText(s.name);
+    if (key == "description") return quoted(s.description);
+    if (key == "attitude_substeps") return std::to_string(s.plant.attitude_substeps);
+    return s.plant.integrator == Integrator::rk4 ? "rk4" : "euler";
+  });
   o << "vehicle:\n" << blockFields(s.vehicle, "  ", [&](const std::string&) {
     return s.vehicle.hasTiltLimit() ? num(s.vehicle.max_tilt) : std::string();  // max_tilt: absent, none
   });
   if (!s.scene.empty() || s.has_safety_filter) o << "  radius: " << num(s.vehicleRadius()) << "\n";  // what the clearance (and the filter) is of
-  o << "plant:\n  attitude_coupling: "
-    << (s.plant.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual") << "\n";
-  if (s.plant.limit_thrust)
-    o << "  thrust_limits: [" << num(s.plant.thrust_min) << ", " << num(s.plant.thrust_max) << "]\n";
-  echoPhysicalPlant(o, s.plant);
-  if (s.ground.enabled) o << "  ground: true\n  ground_crash_speed: " << num(s.ground.crash_speed) << "\n";
+  o << "plant:\n" << plantText(s);
   if (s.has_downwash) {
     o << "  downwash:\n" << blockFields(s.downwash, "    ");
   }
 }
 
-/// leader: every key of its type.
+/// A list of [x, y, z] points as a nested block (blockFields): `\n    - [x, y, z]` each.
+std::string pointsBlock(const std::vector<V3>& points) {
+  std::string out;
+  for (const auto& p : points) out += "\n    - " + v3(p);
+  return out;
+}
+
+/// leader: every key of its type, from its table.
 void echoLeader(std::ostream& o, const LeaderSpec& l) {
   o << "leader:\n";
   switch (l.type) {
-    case LeaderType::spiral:
-      o << "  type: spiral\n  center: " << v3(l.spiral.center) << "\n  radius: " << num(l.spiral.radius)
-        << "\n  period: " << num(l.spiral.period) << "\n  climb_rate: " << num(l.spiral.climb_rate)
-        << "\n  phase: " << num(l.spiral.phase) << "\n  yaw_offset: " << num(l.spiral.yaw_offset) << "\n";
-      break;
+    case LeaderType::spiral: o << "  type: spiral\n" << blockFields(l.spiral, "  "); break;
     case LeaderType::harmonic: {
-      o << "  type: harmonic\n  offset: " << v3(l.harmonic.offset) << "\n";
-      const char* axes[3] = {"x", "y", "z"};
-      for (int k = 0; k < 3; ++k) {
-        o << "  " << axes[k] << ":";
-        if (l.harmonic.axis[k].empty()) o << " []";
-        o << "\n";
-        for (const auto& t : l.harmonic.axis[k])
-          o << "    - {amplitude: " << num(t.amplitude) << ", angular_frequency: " << num(t.angular_frequency)
-            << ", phase: " << num(t.phase) << "}\n";
-      }
-      o << "  yaw: " << yawText(l.harmonic.yaw) << "\n";
+      const auto& h = l.harmonic;
+      o << "  type: harmonic\n" << blockFields(h, "  ", [&](const std::string& key) {
+        if (key == "yaw") return yawText(h.yaw);
+        const auto& terms = h.axis[key == "x" ? 0 : key == "y" ? 1 : 2];
+        if (terms.empty()) return std::string("[]");
+        std::string out;
+        for (const auto& t : terms) out += "\n    - {" + flowFields(t) + "}";
+        return out;
+      });
       break;
     }
     case LeaderType::waypoints:
-      o << "  type: waypoints\n  points:\n";
-      for (const auto& p : l.waypoints) o << "    - " << v3(p) << "\n";
-      o << "  speed: " << num(l.speed) << "\n  turn_rate: " << num(l.turn_rate) << "\n  yaw: " << yawText(l.yaw)
-        << "\n";
+      o << "  type: waypoints\n" << blockFields(l, "  ", [&](const std::string& key) {
+        return key == "points" ? pointsBlock(l.waypoints) : yawText(l.yaw);
+      });
       break;
-    case LeaderType::hover:
-      o << "  type: hover\n  position: " << v3(l.hover.position) << "\n  yaw: " << num(l.hover.yaw) << "\n";
-      break;
+    case LeaderType::hover: o << "  type: hover\n" << blockFields(l.hover, "  "); break;
     case LeaderType::series:
       o << "  type: series\n  file: " << quoted(l.series_file) << "\n";
       if (!l.series_yaw) o << "  yaw: " << yawText(l.yaw) << "\n";
@@ -256,22 +251,20 @@ void echoGains(std::ostream& o, const Scenario& s) {
   const auto autoText = [&](double x) { return x > 0 ? num(x) : std::string("auto"); };
   const auto boundText = [&](const V3& b) { return b.minCoeff() > 0 ? v3(b) : std::string("auto"); };
   const auto& rr = s.rbf_robust;
-  // rbf_robust and dob: written by hand, in the order the echo has always had (boundary_layer
-  // beside dead_zone and bandwidth; the tables keep the loader's key order, which its messages list).
-  o << "  rbf_robust:\n    neurons: " << rr.neurons << "\n    b: " << num(rr.b)
-    << "\n    center_range: " << num(rr.center_range) << "\n    bandwidth: " << autoText(rr.bandwidth)
-    << "\n    leakage: " << (rr.leakage >= 0 ? num(rr.leakage) : std::string("auto"))
-    << "\n    dead_zone: " << num(rr.dead_zone) << "\n    boundary_layer: " << autoText(rr.boundary_layer)
-    << "\n    bound: " << boundText(rr.bound)
-    << "\n    use_bound: " << (rr.use_bound ? "true" : "false")
-    << "\n    anti_windup: " << (rr.anti_windup ? "true" : "false")
-    << "\n    initial_weights: " << (rr.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform")
-    << "\n    learning: "
-    << (rr.learning == RbfLearning::tracking ? "tracking"
-                                             : (rr.learning == RbfLearning::composite ? "composite" : "prediction"))
-    << "\n";
-  o << "  dob: {bandwidth: " << autoText(s.dob.bandwidth) << ", boundary_layer: " << autoText(s.dob.boundary_layer) << ", bound: " << boundText(s.dob.bound)
-    << ", use_bound: " << (s.dob.use_bound ? "true" : "false") << "}\n";
+  o << "  rbf_robust:\n" << blockFields(rr, "    ", [&](const std::string& key) -> std::string {
+    if (key == "bandwidth") return autoText(rr.bandwidth);
+    if (key == "leakage") return rr.leakage >= 0 ? num(rr.leakage) : std::string("auto");
+    if (key == "boundary_layer") return autoText(rr.boundary_layer);
+    if (key == "bound") return boundText(rr.bound);
+    if (key == "initial_weights") return rr.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform";
+    return rr.learning == RbfLearning::tracking ? "tracking"
+                                                : (rr.learning == RbfLearning::composite ? "composite" : "prediction");
+  });
+  const auto& d = s.dob;
+  o << "  dob: {" << flowFields(d, [&](const std::string& key) {
+    if (key == "bound") return boundText(d.bound);
+    return autoText(key == "bandwidth" ? d.bandwidth : d.boundary_layer);
+  }) << "}\n";
   o << "  smc: {" << flowFields(s.smc) << "}\n";
   const auto& m = s.mpc;
   o << "  mpc:\n" << blockFields(m, "    ", [&](const std::string& key) { return v3(key == "u_min" ? m.u_min : m.u_max); });

@@ -318,13 +318,15 @@ class YamlReader {
 
 // ---- field tables (formation/fields.hpp) ----------------------------------------------------
 
-/// The keys of the table of `S` (every field, those read by hand too), then `extra`: the key
-/// list of checkMap, which suggests the nearest for an unknown key.
-template <class S> std::vector<std::string> fieldKeys(std::vector<std::string> extra = {}) {
+/// The keys of the table of `S` (every field, those read by hand too), then `extra` (with
+/// `extra_first`, before them: a section's `type`): the key list of checkMap, which suggests
+/// the nearest for an unknown key.
+template <class S>
+std::vector<std::string> fieldKeys(std::vector<std::string> extra = {}, bool extra_first = false) {
   std::vector<std::string> keys;
   keys.reserve(fieldCount<S>() + extra.size());
   forEachField(Tag<S>{}, [&](const auto& f) { keys.emplace_back(f.key); });
-  keys.insert(keys.end(), extra.begin(), extra.end());
+  keys.insert(extra_first ? keys.begin() : keys.end(), extra.begin(), extra.end());
   return keys;
 }
 
@@ -370,7 +372,8 @@ void readNamedField(const YamlReader& r, const YAML::Node& map, const std::strin
 }
 
 /// One value of a field as the echo writes it: a number in shortest round-trip form, an
-/// integer in decimal, a flag as true or false, a 3-vector as [x, y, z].
+/// integer in decimal, a flag as true or false, a 3-vector as [x, y, z]; "" for anything else
+/// (a choice, a list or a struct: written by hand).
 template <class M> std::string fieldText(const M& value) {
   if constexpr (std::is_same_v<M, bool>) {
     return value ? "true" : "false";
@@ -379,8 +382,8 @@ template <class M> std::string fieldText(const M& value) {
            formatDouble(static_cast<double>(value[2])) + "]";
   } else if constexpr (std::is_integral_v<M>) {
     return std::to_string(value);
-  } else if constexpr (std::is_enum_v<M>) {
-    return std::to_string(static_cast<long long>(value));  // a choice is written by hand; this is never used
+  } else if constexpr (!std::is_floating_point_v<M>) {
+    return {};  // a choice, a list or a struct: written by hand (its field is byHand())
   } else {
     return formatDouble(static_cast<double>(value));
   }
@@ -391,35 +394,50 @@ struct NoHandText {
   std::string operator()(const std::string&) const { return {}; }
 };
 
+/// Calls `emit(key, text)` for each field of `s`'s table the echo writes, in the echo's order:
+/// table order, an echoAfter(KEY) field right after KEY. The text is the field's (fieldText) or,
+/// for one written by hand, `hand(key)`; a field whose text is "" is left out, and so is an
+/// echoWhenSet() field whose value is the struct's default.
+template <class S, class H, class E> void echoFieldTexts(const S& s, H& hand, E&& emit) {
+  const S defaults{};
+  const auto one = [&](const auto& f, const auto& value) {
+    using M = std::decay_t<decltype(value)>;
+    if constexpr (kComparableField<M>)
+      if (f.echo_when_set && value == defaults.*f.member) return;
+    const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
+    if (!text.empty()) emit(f.key, text);
+  };
+  visitFields(s, [&](const auto& f, const auto& value) {
+    if (f.echo_after) return;
+    one(f, value);
+    visitFields(s, [&](const auto& g, const auto& after) {
+      if (g.echo_after && std::string(g.echo_after) == f.key) one(g, after);
+    });
+  });
+}
+
 /// The fields of `s`'s table as a flow mapping's entries (`lambda: 3, gamma: 2`, no braces), in
-/// table order; a field written by hand as `hand(key)` gives it (left out when that is ""); an
-/// echoWhenSet() field only when it is not the struct's default.
+/// the echo's order (echoFieldTexts); a field written by hand as `hand(key)` gives it.
 template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& hand = {}) {
   std::string out;
-  const S defaults{};
-  visitFields(s, [&](const auto& f, const auto& value) {
-    if (f.echo_when_set && value == defaults.*f.member) return;
-    const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
-    if (text.empty()) return;
+  echoFieldTexts(s, hand, [&](const char* key, const std::string& text) {
     if (!out.empty()) out += ", ";
-    out += f.key;
+    out += key;
     out += ": ";
     out += text;
   });
   return out;
 }
 
-/// The same as block mapping lines, each `indent` then `key: value` and a newline.
+/// The same as block mapping lines, each `indent` then `key: value` and a newline. A text
+/// written by hand that starts with a newline is a nested block (`key:` then the text: its
+/// lines, each with its own indent, the last without a newline).
 template <class S, class H = NoHandText> std::string blockFields(const S& s, const std::string& indent, H&& hand = {}) {
   std::string out;
-  const S defaults{};
-  visitFields(s, [&](const auto& f, const auto& value) {
-    if (f.echo_when_set && value == defaults.*f.member) return;
-    const std::string text = f.by_hand ? std::string(hand(std::string(f.key))) : fieldText(value);
-    if (text.empty()) return;
+  echoFieldTexts(s, hand, [&](const char* key, const std::string& text) {
     out += indent;
-    out += f.key;
-    out += ": ";
+    out += key;
+    out += text[0] == '\n' ? ":" : ": ";
     out += text;
     out += "\n";
   });

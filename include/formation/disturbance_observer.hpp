@@ -47,7 +47,7 @@ template <class Scalar> struct ObserverParams {
 };
 
 /// `gains.dob`: the keys of ObserverParams (fields.hpp); the `auto` values are read, written
-/// and checked by hand.
+/// and checked by hand. The echo writes boundary_layer after bandwidth.
 template <class Scalar> constexpr auto fields(Tag<ObserverParams<Scalar>>) {
   using S = ObserverParams<Scalar>;
   return std::make_tuple(
@@ -58,7 +58,8 @@ template <class Scalar> constexpr auto fields(Tag<ObserverParams<Scalar>>) {
       field("use_bound", &S::use_bound, "", "clamp the estimate to the bound"),
       field("boundary_layer", &S::boundary_layer, rules::nonnegative, "m/s",
             "the position loop's epsilon, replaces gains.position.epsilon; auto: the rule")
-          .byHand());
+          .byHand()
+          .echoAfter("bandwidth"));
 }
 
 template <class Scalar> struct ObserverState {

@@ -22,7 +22,8 @@
 ///
 /// A key added to a section after others should be marked `.echoWhenSet()`: the echo then
 /// writes it only when it differs from the struct's default, so every existing scenario's echo
-/// stays byte-identical.
+/// stays byte-identical. `.echoAfter(KEY)` moves a key in the echo (only there) to right after
+/// KEY; `.named(NAME)` gives a member whose name is not its key (Python binds it as NAME).
 ///
 /// A field marked `.byHand()` (a choice, an `auto` value, a key whose presence or rule depends
 /// on another key) is listed (keys, docs, Python) but read, written and checked by code written
@@ -99,6 +100,9 @@ template <class S, class M, class Rule> struct Field {
   bool required = false;    ///< the loader refuses a section without it
   bool per_axis = false;    ///< a 3-vector that may also be given as one number for all three axes
   bool echo_when_set = false;  ///< the echo writes it only when it differs from the struct's default
+  const char* attribute = nullptr;   ///< the C++ member's and Python attribute's name when it is not the key
+  const char* echo_after = nullptr;  ///< the echo writes it right after this key rather than in table order
+  bool unset_default = false;  ///< the struct's default means "not set": validate.hpp passes it, the echo leaves it out
 
   /// The same field with validate.hpp's text for a bad value ("3 numbers >= 0 (N s/m)").
   constexpr Field expecting(const char* text) const {
@@ -131,6 +135,32 @@ template <class S, class M, class Rule> struct Field {
     f.echo_when_set = true;
     return f;
   }
+  /// The same field, whose member (and Python attribute) is `member_name` rather than its key
+  /// (plant.ground is GroundParams::enabled).
+  constexpr Field named(const char* member_name) const {
+    Field f = *this;
+    f.attribute = member_name;
+    return f;
+  }
+  /// The same field, written by the echo right after the key `key` of the same table: the
+  /// echo's order where it differs from the table's (the loader's key list, which its messages
+  /// give, keeps the table's).
+  constexpr Field echoAfter(const char* previous) const {
+    Field f = *this;
+    f.echo_after = previous;
+    return f;
+  }
+  /// The same field, whose struct default means "not set" (plant.mass 0: the vehicle's):
+  /// validate.hpp checks the rule only on another value, the echo writes it only when set
+  /// (echoWhenSet), and the loader holds a value given in the file to the rule (0 is refused).
+  constexpr Field unsetByDefault() const {
+    Field f = *this;
+    f.unset_default = true;
+    f.echo_when_set = true;
+    return f;
+  }
+  /// The name of the C++ member and Python attribute: `attribute` when set, else the key.
+  constexpr const char* name() const { return attribute ? attribute : key; }
   /// validate.hpp's text for a bad value.
   constexpr const char* expectedText() const {
     if (expected) return expected;
@@ -177,5 +207,10 @@ template <class S, class V> void visitFields(S& s, V&& visit) {
 template <class M, class = void> struct IsFieldVector : std::false_type {};
 template <class M>
 struct IsFieldVector<M, std::enable_if_t<M::RowsAtCompileTime == 3 && M::ColsAtCompileTime == 1>> : std::true_type {};
+
+/// Whether a member is a value the glue compares with its default (a number, a flag, a choice or
+/// a 3-vector); a list or a struct (a field written by hand) is not.
+template <class M>
+inline constexpr bool kComparableField = std::is_arithmetic_v<M> || std::is_enum_v<M> || IsFieldVector<M>::value;
 
 }  // namespace formation

@@ -9,6 +9,7 @@
 /// Reaching the plane faster than `crash_speed` is a crash: reported, and the run stops there
 /// as on a divergence.
 
+#include "formation/fields.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
@@ -17,6 +18,19 @@ template <class Scalar> struct GroundParams {
   bool enabled = false;             ///< off: no ground, as in the paper's model
   Scalar crash_speed = Scalar(1);   ///< [m/s] a touch-down faster than this is a crash
 };
+
+/// `plant.ground` and `plant.ground_crash_speed`: the keys of GroundParams (fields.hpp), in the
+/// `plant` section beside PlantOptions'. Written by hand beside the table (src/scenario.cpp):
+/// ground_crash_speed is refused without ground: true, and checked only when the ground is on.
+template <class Scalar> constexpr auto fields(Tag<GroundParams<Scalar>>) {
+  using S = GroundParams<Scalar>;
+  return std::make_tuple(
+      field("ground", &S::enabled, "", "the plane z = 0 stops a UAV; off: no ground, as in the paper's model")
+          .named("enabled"),
+      field("ground_crash_speed", &S::crash_speed, rules::positive, "m/s",
+            "a touch-down faster than this is a crash (only with ground: true)")
+          .named("crash_speed"));
+}
 
 /// What the ground did in one substep.
 template <class Scalar> struct GroundContact {

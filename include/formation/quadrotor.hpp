@@ -165,6 +165,32 @@ template <class Scalar> struct PlantOptions {
   Scalar clampThrust(Scalar ft) const { return limit_thrust ? std::clamp(ft, thrust_min, thrust_max) : ft; }
 };
 
+/// `plant`: the keys of PlantOptions in that section (fields.hpp; attitude_substeps and
+/// integrator are top-level keys, the scenario's top-level table). The choices, thrust_limits
+/// (a pair whose order, min < max, ties its two numbers) and the rotors (their own table,
+/// RotorParams) are read, written and checked by hand beside the table (src/scenario.cpp,
+/// validatePlant); drag, mass and inertia are unset at 0 (the vehicle's, no drag).
+template <class Scalar> constexpr auto fields(Tag<PlantOptions<Scalar>>) {
+  using S = PlantOptions<Scalar>;
+  return std::make_tuple(
+      field("attitude_coupling", &S::attitude_coupling, "", "actual or commanded (the converter's angles drive the translation)")
+          .byHand(),
+      field("thrust_limits", &S::limit_thrust, "N", "[min, max]: the collective thrust clamped to it; absent: no limits")
+          .expecting("[min, max] finite, min < max (N)")
+          .byHand(),
+      field("rotational", &S::rotational, "", "euler (eq. 2 as printed) or rigid_body").byHand(),
+      field("rotors", &S::has_rotors, "", "the rotors (plant.rotors); absent: none").expecting("a mapping").byHand(),
+      field("drag", &S::drag, rules::nonnegative, "N s/m", "linear drag, world frame: F = drag * (v_air - v); 0: none")
+          .expecting("3 numbers >= 0 (N s/m)")
+          .unsetByDefault(),
+      field("mass", &S::mass, rules::positive, "kg", "true mass when it differs from the vehicle's; 0: the same")
+          .expecting("a number > 0 (0: the vehicle's)")
+          .unsetByDefault(),
+      field("inertia", &S::inertia, rules::positive, "kg m^2", "true Ix, Iy, Iz; 0: the vehicle's")
+          .expecting("3 numbers > 0")
+          .unsetByDefault());
+}
+
 /// Time derivative of the state. `translational_euler` is the attitude that drives the
 /// translational dynamics: the state's own angles (actual coupling) or the commanded ones.
 template <class Scalar>

@@ -85,7 +85,7 @@ template <class Scalar> struct RobustRbfParams {
 
 /// `gains.rbf_robust`: the keys of RobustRbfParams (fields.hpp). The `auto` values (bandwidth,
 /// leakage, boundary_layer, bound) and the choices are read, written and checked by hand;
-/// delta is no scenario key.
+/// delta is no scenario key. The echo writes boundary_layer after dead_zone.
 template <class Scalar> constexpr auto fields(Tag<RobustRbfParams<Scalar>>) {
   using S = RobustRbfParams<Scalar>;
   return std::make_tuple(
@@ -104,7 +104,8 @@ template <class Scalar> constexpr auto fields(Tag<RobustRbfParams<Scalar>>) {
       field("learning", &S::learning, "", "prediction, tracking or composite").byHand(),
       field("boundary_layer", &S::boundary_layer, rules::nonnegative, "m/s",
             "the position loop's epsilon, replaces gains.position.epsilon; auto: the rule")
-          .byHand());
+          .byHand()
+          .echoAfter("dead_zone"));
 }
 
 template <class Scalar, int Neurons = Eigen::Dynamic> struct RobustRbfState {

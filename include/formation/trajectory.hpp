@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "formation/fields.hpp"
 #include "formation/series.hpp"
 #include "formation/types.hpp"
 
@@ -49,12 +50,33 @@ template <class Scalar> struct SpiralTrajectory {
   }
 };
 
+/// `leader` (type: spiral): the keys of SpiralTrajectory (fields.hpp).
+template <class Scalar> constexpr auto fields(Tag<SpiralTrajectory<Scalar>>) {
+  using S = SpiralTrajectory<Scalar>;
+  return std::make_tuple(field("center", &S::center, rules::finite, "m", "c: the spiral's axis at t = 0")
+                             .expecting("3 finite numbers")
+                             .requiredKey(),
+                         field("radius", &S::radius, rules::nonnegative, "m", "r").requiredKey(),
+                         field("period", &S::period, rules::positive, "s", "one turn: w = 2 pi / period").requiredKey(),
+                         field("climb_rate", &S::climb_rate, rules::finite, "m/s", "z = cz + climb_rate t").requiredKey(),
+                         field("phase", &S::phase, rules::finite, "rad", "the angle at t = 0"),
+                         field("yaw_offset", &S::yaw_offset, rules::finite, "rad", "psi = w t + phase + yaw_offset"));
+}
+
 /// One term `amplitude * sin(angular_frequency * t + phase)`.
 template <class Scalar> struct HarmonicTerm {
   Scalar amplitude = 0;          ///< [m]
   Scalar angular_frequency = 0;  ///< [rad/s]
   Scalar phase = 0;              ///< [rad]
 };
+
+/// `leader.x[i]` (and y, z) of a harmonic leader: the keys of HarmonicTerm (fields.hpp).
+template <class Scalar> constexpr auto fields(Tag<HarmonicTerm<Scalar>>) {
+  using S = HarmonicTerm<Scalar>;
+  return std::make_tuple(field("amplitude", &S::amplitude, rules::finite, "m", "A").requiredKey(),
+                         field("angular_frequency", &S::angular_frequency, rules::finite, "rad/s", "w").requiredKey(),
+                         field("phase", &S::phase, rules::finite, "rad", "A sin(w t + phase)"));
+}
 
 /// Yaw of the leader: the heading of the horizontal velocity, or a fixed angle.
 template <class Scalar> struct YawMode {
@@ -135,6 +157,22 @@ template <class Scalar> struct HarmonicTrajectory {
     return h;
   }
 };
+
+/// `leader` (type: harmonic): the keys of HarmonicTrajectory (fields.hpp). The axes' lists of
+/// terms (each term HarmonicTerm's table) and the yaw (heading or a number) are read, written
+/// and checked by hand beside the table.
+template <class Scalar> constexpr auto fields(Tag<HarmonicTrajectory<Scalar>>) {
+  using S = HarmonicTrajectory<Scalar>;
+  return std::make_tuple(field("offset", &S::offset, rules::finite, "m", "each axis is offset + its terms")
+                             .expecting("3 finite numbers")
+                             .requiredKey(),
+                         field("x", &S::axis, "", "the terms of x").expecting("a list of terms").byHand(),
+                         field("y", &S::axis, "", "the terms of y").expecting("a list of terms").byHand(),
+                         field("z", &S::axis, "", "the terms of z").expecting("a list of terms").byHand(),
+                         field("yaw", &S::yaw, "rad", "heading: of the horizontal velocity; a number: that angle")
+                             .expecting("heading or a number")
+                             .byHand());
+}
 
 /// Piecewise path through points. Each leg moves from one point to the next along the straight
 /// line with the minimum-jerk profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, so the leader
@@ -268,6 +306,15 @@ template <class Scalar> struct HoverTrajectory {
     return out;
   }
 };
+
+/// `leader` (type: hover): the keys of HoverTrajectory (fields.hpp).
+template <class Scalar> constexpr auto fields(Tag<HoverTrajectory<Scalar>>) {
+  using S = HoverTrajectory<Scalar>;
+  return std::make_tuple(field("position", &S::position, rules::finite, "m", "the fixed position")
+                             .expecting("3 finite numbers")
+                             .requiredKey(),
+                         field("yaw", &S::yaw, rules::finite, "rad", "the fixed yaw"));
+}
 
 /// A sampled path (a logged reference, a planner's output): the C2 not-a-knot cubic spline
 /// through samples of x, y, z and, when given, yaw (series.hpp, CubicSpline with 3 or 4

@@ -112,10 +112,18 @@ template <class F, class M> ParamError validateField(const char* section, const 
 
 /// Every field of `s`'s table (fields.hpp) against its rule, in table order: the first bad one
 /// as `section.key` (`section[index].key` for a list entry), or ok().
+/// A field marked unsetByDefault() passes at the struct's default value.
 template <class S> ParamError validateFields(const char* section, const S& s, int index = -1) {
   ParamError e;
   visitFields(s, [&](const auto& f, const auto& value) {
-    if (e.ok() && !f.by_hand) e = detail::validateField(section, f, value, index);
+    if (!e.ok() || f.by_hand) return;
+    if constexpr (kComparableField<std::decay_t<decltype(value)>>) {
+      if (f.unset_default) {
+        const S defaults{};
+        if (value == defaults.*f.member) return;
+      }
+    }
+    e = detail::validateField(section, f, value, index);
   });
   return e;
 }
@@ -198,11 +206,7 @@ template <class Scalar> ParamError validatePlant(const PlantOptions<Scalar>& p) 
       return detail::paramError("plant", "thrust_limits", "[min, max] with min < max (N)", static_cast<double>(p.thrust_max));
   }
   if (p.has_rotors) FORMATION_CHECK_OK(validateRotors(p.rotors));
-  FORMATION_CHECK_VEC("plant", "drag", p.drag, rules::nonnegative, "3 numbers >= 0 (N s/m)");
-  FORMATION_CHECK_NUMBER("plant", "mass", p.mass, rules::nonnegative, "a number > 0 (0: the vehicle's)");
-  if (p.inertia.any()) FORMATION_CHECK_VEC("plant", "inertia", p.inertia, rules::positive, "3 numbers > 0");
-  else FORMATION_CHECK_VEC("plant", "inertia", p.inertia, rules::finite, "3 numbers > 0");
-  return {};
+  return validateFields("plant", p);  // drag, mass, inertia (each unset at 0)
 }
 
 /// `dt` > 0 and the substep dt / attitude_substeps finite and > 0 (not underflowed).
@@ -334,7 +338,7 @@ template <class MpcParams> ParamError validateMpc(const MpcParams& p) {
 
 /// `plant.ground_crash_speed` > 0 when the ground is on.
 template <class Scalar> ParamError validateGround(const GroundParams<Scalar>& g) {
-  if (g.enabled) FORMATION_CHECK_NUMBER("plant", "ground_crash_speed", g.crash_speed, rules::positive, "a number > 0");
+  if (g.enabled) return validateFields("plant", g);  // ground_crash_speed: only with the ground on (by hand)
   return {};
 }
 

@@ -75,7 +75,7 @@ std::vector<std::string> bindFields(py::class_<T, Extra...>& cls, const std::vec
   const T defaults{};
   visitFields(defaults, [&](const auto& f, const auto& value) {
     using M = std::decay_t<decltype(value)>;
-    names.push_back(attributeName(f.key));
+    names.push_back(attributeName(f.name()));
     if (std::find(by_hand.begin(), by_hand.end(), f.key) != by_hand.end()) return;
     std::string doc = f.description;
     if (*f.unit) doc += std::string(" [") + f.unit + "]";
@@ -207,14 +207,10 @@ void bindVehicleAndPlant(py::module_& m) {
         .def_readwrite("rotational", &T::rotational, "RotationalModel (default euler: eq. 2 as printed)")
         .def_readwrite("has_rotors", &T::has_rotors, "rotors with limits and lag, `rotors` (default False)")
         .def_readwrite("rotors", &T::rotors, "RotorParams, used when has_rotors")
-        .def_property("drag", vget(&T::drag), vset(&T::drag),
-                      "linear drag [N s/m], world frame: F = drag * (v_air - v) (default 0)")
-        .def_readwrite("mass", &T::mass, "true mass [kg] when it differs from the vehicle's (default 0: the same)")
-        .def_property("inertia", vget(&T::inertia), vset(&T::inertia),
-                      "true Ix, Iy, Iz [kg m^2] (default 0: the vehicle's)")
         .def("physical", &T::physical, "Whether any physical-plant feature is set.")
         .def("thrust_ceiling", &T::thrustCeiling, "The largest total thrust the plant can give [N] (inf if none).")
         .def("clamp_thrust", &T::clampThrust, py::arg("ft"), "ft clamped to the limits when limit_thrust [N]");
+    bindFields(c, {"attitude_coupling", "thrust_limits", "rotational", "rotors"});  // drag, mass, inertia
     withFields(c, {"attitude_coupling", "limit_thrust", "thrust_min", "thrust_max", "attitude_substeps", "integrator",
                    "rotational", "has_rotors", "rotors", "drag", "mass", "inertia"});
   }
@@ -360,22 +356,14 @@ void bindReferences(py::module_& m) {
     py::class_<T> c(m, "SpiralTrajectory",
                     "Scenario 1 of the paper (eq. 30): x = cx + r cos(w t + phase), y = cy + r sin(w t + phase),\n"
                     "z = cz + climb_rate t, psi = w t + phase + yaw_offset, w = 2 pi / period.");
-    c.def_property("center", vget(&T::center), vset(&T::center), "[m] (default [0, 0, 5])")
-        .def_readwrite("radius", &T::radius, "[m] (default 5)")
-        .def_readwrite("period", &T::period, "[s] (default 20)")
-        .def_readwrite("climb_rate", &T::climb_rate, "[m/s] (default 0.5)")
-        .def_readwrite("phase", &T::phase, "[rad] (default 0)")
-        .def_readwrite("yaw_offset", &T::yaw_offset, "[rad] (default 0)")
-        .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
-    withFields(c, {"center", "radius", "period", "climb_rate", "phase", "yaw_offset"});
+    const std::vector<std::string> names = bindFields(c);
+    c.def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
+    withFields(c, names);
   }
   {
     using T = HarmonicTerm<double>;
     py::class_<T> c(m, "HarmonicTerm", "One term amplitude * sin(angular_frequency * t + phase).");
-    c.def_readwrite("amplitude", &T::amplitude, "[m]")
-        .def_readwrite("angular_frequency", &T::angular_frequency, "[rad/s]")
-        .def_readwrite("phase", &T::phase, "[rad]");
-    withFields(c, {"amplitude", "angular_frequency", "phase"});
+    withFields(c, bindFields(c));
   }
   {
     using T = YawMode<double>;
@@ -416,10 +404,9 @@ void bindReferences(py::module_& m) {
   {
     using T = HoverTrajectory<double>;
     py::class_<T> c(m, "HoverTrajectory", "A fixed pose.");
-    c.def_property("position", vget(&T::position), vset(&T::position), "[m]")
-        .def_readwrite("yaw", &T::yaw, "[rad]")
-        .def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
-    withFields(c, {"position", "yaw"});
+    const std::vector<std::string> names = bindFields(c);
+    c.def("__call__", &T::operator(), py::arg("t"), "The LeaderSample at time t [s].");
+    withFields(c, names);
   }
   {
     using T = SeriesTrajectory<double>;
@@ -470,9 +457,7 @@ void bindScheduleAndGround(py::module_& m) {
   {
     using T = GroundParams<double>;
     py::class_<T> c(m, "GroundParams", "Ground contact: the plane z = 0 stops a UAV (off by default).");
-    c.def_readwrite("enabled", &T::enabled, "off: no ground, as in the paper's model")
-        .def_readwrite("crash_speed", &T::crash_speed, "[m/s] a touch-down faster than this is a crash (default 1)");
-    withFields(c, {"enabled", "crash_speed"});
+    withFields(c, bindFields(c));  // enabled (plant.ground), crash_speed (plant.ground_crash_speed)
   }
 }
 
