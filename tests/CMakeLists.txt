@@ -201,7 +201,7 @@ add_test(NAME src_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_l
 # Regenerate: build/tests/formation_key_tables --write docs/INTERFACES.md. The second test checks
 # that a changed cell is found.
 add_executable(formation_key_tables docs/key_tables.cpp)
-target_link_libraries(formation_key_tables PRIVATE formation::formation formation_warnings)
+target_link_libraries(formation_key_tables PRIVATE formation::formation formation_sim_core formation_warnings)
 add_test(NAME docs_key_tables COMMAND formation_key_tables --check ${PROJECT_SOURCE_DIR}/docs/INTERFACES.md)
 add_test(NAME docs_key_tables_detects_change COMMAND bash -c
   "sed 's/switching gain, eq. 13 |/switching gain, eq. 14 |/' \"$1\" > \"$2\" && ! cmp -s \"$1\" \"$2\" && ! \"$0\" --check \"$2\""

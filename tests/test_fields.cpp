@@ -11,6 +11,7 @@
 #include <formation/formation.hpp>
 
 #ifdef FORMATION_HAVE_SIM_CORE
+#include "scenario.hpp"
 #include "yaml_reader.hpp"
 #endif
 
@@ -96,6 +97,30 @@ TEST_CASE("fields: validateFields checks numbers, 64-bit integers and each compo
   CHECK(message(validateFields("wind", s, 2)) == "wind[2].spread: expected 3 numbers >= 0 (m), got -0.5");
 }
 
+TEST_CASE("fields: validatePlant and validateGround check drag, mass, inertia and the crash speed from their tables") {
+  PlantOptions<double> p;
+  CHECK(validatePlant(p).ok());  // drag, mass and inertia unset at 0
+  p.drag = Vec3<double>(0.1, -1, 0);
+  CHECK(message(validatePlant(p)) == "plant.drag: expected 3 numbers >= 0 (N s/m), got -1");
+  p.drag = Vec3<double>(0.1, 0.1, 0.2);
+  p.mass = -1;
+  CHECK(message(validatePlant(p)) == "plant.mass: expected a number > 0 (0: the vehicle's), got -1");
+  p.mass = std::nan("");
+  CHECK(message(validatePlant(p)) == "plant.mass: expected a number > 0 (0: the vehicle's), got nan");
+  p.mass = 0.7;
+  p.inertia = Vec3<double>(0.01, 0, 0.01);  // 0 only as a whole: the vehicle's
+  CHECK(message(validatePlant(p)) == "plant.inertia: expected 3 numbers > 0, got 0");
+  p.inertia = Vec3<double>(0.01, 0.01, 0.02);
+  CHECK(validatePlant(p).ok());
+  GroundParams<double> g;
+  g.crash_speed = 0;
+  CHECK(validateGround(g).ok());  // checked only with the ground on
+  g.enabled = true;
+  CHECK(message(validateGround(g)) == "plant.ground_crash_speed: expected a number > 0, got 0");
+  g.crash_speed = 2;
+  CHECK(validateGround(g).ok());
+}
+
 #ifdef FORMATION_HAVE_SIM_CORE
 namespace {
 std::string loadError(const std::string& text) {
@@ -153,5 +178,134 @@ TEST_CASE("fields: the echo writes a table's keys in table order, in the loader'
   CHECK(sim::flowFields(s) == "gain: 0.1, count: 4, spread: [0.0, 1e-300, 2.5], on: false, extra: 0.5");
   sim::readFields(sim::YamlReader("echo.yaml"), YAML::Load("{" + sim::flowFields(s) + "}"), "sample", back);
   CHECK(back.extra == 0.5);
+}
+namespace {
+/// A small hover scenario; `top` replaces or adds top-level lines ("duration: 0"; a bare key
+/// removes it), `plant` is the plant section's lines, `leader` replaces the leader.
+std::string tableScenario(const std::string& top, const std::string& plant, const std::string& leader) {
+  std::vector<std::pair<std::string, std::string>> base = {{"duration", "4"}, {"dt", "0.01"}};
+  std::string extra;
+  std::size_t pos = 0;
+  while (pos < top.size()) {
+    const std::size_t end = top.find('\n', pos);
+    const std::string line = top.substr(pos, end - pos);
+    pos = end + 1;
+    const std::size_t colon = line.find(": ");
+    const std::string key = colon == std::string::npos ? line : line.substr(0, colon);
+    bool replaced = false;
+    for (auto it = base.begin(); it != base.end(); ++it)
+      if (it->first == key) {
+        if (colon == std::string::npos) base.erase(it);
+        else it->second = line.substr(colon + 2);
+        replaced = true;
+        break;
+      }
+    if (!replaced) extra += line + "\n";
+  }
+  std::string text = "name: t\n";
+  for (const auto& [k, v] : base) text += k + ": " + v + "\n";
+  text += extra + (leader.empty() ? "leader: {type: hover, position: [0, 0, 1]}\n" : leader) +
+          "formation: {offsets: [[0, 0, 0]], initial_positions: [[0, 0, 1]]}\n" + (plant.empty() ? "" : "plant:\n" + plant) +
+          "controllers: [bsmc]\n";
+  return text;
+}
+}  // namespace
+
+TEST_CASE("fields: the top-level, plant, ground and leader tables' rules refuse what the loader refused, with the same messages") {
+  struct Case {
+    const char* top;
+    const char* plant;
+    const char* leader;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"duration: 0\n", "", "",
+       "t.yaml:2:11: error: duration: expected a number > 0, got 0"},
+      {"duration\n", "", "",
+       "t.yaml:1:1: error: missing required key 'duration'"},
+      {"dt: -1\n", "", "",
+       "t.yaml:3:5: error: dt: expected a number > 0, got -1"},
+      {"output_dt: 0\n", "", "",
+       "t.yaml:4:12: error: output_dt: expected a number > 0, got 0"},
+      {"seed: -1\n", "", "",
+       "t.yaml:4:7: error: seed: expected an integer from 0 to 9223372036854775807, got -1"},
+      {"seed: 9223372036854775808\n", "", "",
+       "t.yaml:4:7: error: seed: expected an integer from 0 to 9223372036854775807, got 9223372036854775808"},
+      {"settle_time: -1\n", "", "",
+       "t.yaml:4:14: error: settle_time: expected a number >= 0, got -1"},
+      {"divergence_limit: 0\n", "", "",
+       "t.yaml:4:19: error: divergence_limit: expected a number > 0, got 0"},
+      {"durations: 3\n", "", "",
+       "t.yaml:4:1: error: unknown key 'durations' (did you mean 'duration'?); expected one of: name, description, duration, dt, attitude_substeps, output_dt, seed, settle_time, divergence_limit, integrator, vehicle, plant, leader, formation, wind, controllers, gains, safety, sensors, scene"},
+      {"", "  drag: [0, -1, 0]\n", "",
+       "t.yaml:7:9: error: plant.drag: expected 3 numbers >= 0 (N s/m)"},
+      {"", "  mass: 0\n", "",
+       "t.yaml:7:9: error: plant.mass: expected a number > 0, got 0"},
+      {"", "  inertia: [0.01, 0, 0.01]\n", "",
+       "t.yaml:7:12: error: plant.inertia: expected 3 numbers > 0"},
+      {"", "  ground: maybe\n", "",
+       "t.yaml:7:11: error: plant.ground: expected true or false, got 'maybe'"},
+      {"", "  ground: true\n  ground_crash_speed: 0\n", "",
+       "t.yaml:8:23: error: plant.ground_crash_speed: expected a number > 0, got 0"},
+      {"", "  ground_crash_speed: 2\n", "",
+       "t.yaml:7:23: error: plant.ground_crash_speed: has no effect without plant.ground: true"},
+      {"", "  dragg: [1, 1, 1]\n", "",
+       "t.yaml:7:3: error: unknown key 'plant.dragg' (did you mean 'drag'?); expected one of: attitude_coupling, thrust_limits, rotational, rotors, drag, mass, inertia, ground, ground_crash_speed, downwash"},
+      {"", "", "leader: {type: spiral, center: [0, 0, 1], radius: -1, period: 20, climb_rate: 0}\n",
+       "t.yaml:4:51: error: leader.radius: expected a number >= 0, got -1"},
+      {"", "", "leader: {type: spiral, center: [0, 0, 1], radius: 1, period: 0, climb_rate: 0}\n",
+       "t.yaml:4:62: error: leader.period: expected a number > 0, got 0"},
+      {"", "", "leader: {type: spiral, radius: 1, period: 20, climb_rate: 0}\n",
+       "t.yaml:4:9: error: missing required key 'leader.center'"},
+      {"", "", "leader: {type: harmonic, offset: [0, 0, 1], x: [{angular_frequency: 1}]}\n",
+       "t.yaml:4:49: error: missing required key 'leader.x[0].amplitude'"},
+      {"", "", "leader: {type: harmonic, offset: [0, 0, 1], x: [{amplitude: 1, angular_frequncy: 1}]}\n",
+       "t.yaml:4:64: error: unknown key 'leader.x[0].angular_frequncy' (did you mean 'angular_frequency'?); expected one of: amplitude, angular_frequency, phase"},
+      {"", "", "leader: {type: hover, yaw: 0}\n",
+       "t.yaml:4:9: error: missing required key 'leader.position'"},
+      {"", "", "leader: {type: waypoints, points: [[0, 0, 1], [1, 0, 1]], speed: 0}\n",
+       "t.yaml:4:66: error: leader.speed: expected a number > 0, got 0"},
+      {"", "", "leader: {type: waypoints, points: [[0, 0, 1], [1, 0, 1]], speed: 1, turn_rate: -1}\n",
+       "t.yaml:4:80: error: leader.turn_rate: expected a number > 0, got -1"},
+      {"", "", "leader: {type: waypoints, points: [[0, 0, 1], [1, 0, 1]], sped: 1}\n",
+       "t.yaml:4:59: error: unknown key 'leader.sped' (did you mean 'speed'?); expected one of: type, points, speed, yaw, turn_rate"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = tableScenario(c.top, c.plant, c.leader);
+    std::vector<sim::Warning> warnings;
+    std::string got = "OK";
+    try {
+      sim::loadScenarioFromString(text, "t.yaml", warnings);
+    } catch (const sim::InputError& e) {
+      got = e.format();
+    }
+    INFO(text);
+    CHECK(got == c.message);
+  }
+}
+
+TEST_CASE("fields: the top-level, plant, ground and leader tables list the loader's keys in its order") {
+  CHECK(sim::fieldKeys<sim::Scenario>() ==
+        std::vector<std::string>{"name", "description", "duration", "dt", "attitude_substeps", "output_dt", "seed",
+                                 "settle_time", "divergence_limit", "integrator"});
+  CHECK(sim::fieldKeys<PlantOptions<double>>(sim::fieldKeys<GroundParams<double>>({"downwash"})) ==
+        std::vector<std::string>{"attitude_coupling", "thrust_limits", "rotational", "rotors", "drag", "mass", "inertia",
+                                 "ground", "ground_crash_speed", "downwash"});
+  CHECK(sim::fieldKeys<SpiralTrajectory<double>>({"type"}, true) ==
+        std::vector<std::string>{"type", "center", "radius", "period", "climb_rate", "phase", "yaw_offset"});
+  CHECK(sim::fieldKeys<HarmonicTrajectory<double>>({"type"}, true) ==
+        std::vector<std::string>{"type", "offset", "x", "y", "z", "yaw"});
+  CHECK(sim::fieldKeys<sim::LeaderSpec>({"type"}, true) ==
+        std::vector<std::string>{"type", "points", "speed", "yaw", "turn_rate"});
+  CHECK(sim::fieldKeys<HoverTrajectory<double>>({"type"}, true) == std::vector<std::string>{"type", "position", "yaw"});
+}
+
+TEST_CASE("fields: an echoAfter() field is written after its key, a nested block after `key:`") {
+  RobustRbfParams<double> rr;
+  const std::string echo = sim::blockFields(rr, "  ", [](const std::string& key) { return key == "bound" ? "\n    - 1" : "H"; });
+  CHECK(echo.find("  dead_zone: 0.0\n  boundary_layer: H\n  bound:\n    - 1\n  use_bound: true\n") != std::string::npos);
+  ObserverParams<double> d;
+  CHECK(sim::flowFields(d, [](const std::string& key) { return key; }) ==
+        "bandwidth: bandwidth, boundary_layer: boundary_layer, bound: bound, use_bound: true");
 }
 #endif

@@ -19,6 +19,8 @@
 
 #include <formation/formation.hpp>
 
+#include "scenario.hpp"  // the program's tables: the top-level keys, the waypoints leader
+
 using namespace formation;
 
 namespace {
@@ -39,14 +41,25 @@ template <class M> std::string defaultText(const M& v) {
     return "[" + number(static_cast<double>(v[0])) + ", " + number(static_cast<double>(v[1])) + ", " +
            number(static_cast<double>(v[2])) + "]";
   else if constexpr (std::is_enum_v<M>) return "";  // a choice: its values are in the description
+  else if constexpr (!std::is_arithmetic_v<M>) return "";  // a list, text or a struct: written by hand
   else return number(static_cast<double>(v));
 }
 
 template <class F> std::string ruleText(const F& f) {
   using Rule = typename F::RuleType;
   using M = typename F::Member;
-  if constexpr (std::is_same_v<Rule, NoRule>) return std::is_same_v<M, bool> ? "true or false" : "a choice";
-  else return f.expectedText();
+  if constexpr (std::is_same_v<Rule, NoRule>) {
+    if (f.expected) return f.expected;  // a field by hand that says what it takes
+    return std::is_same_v<M, bool> ? "true or false" : "a choice";
+  } else {
+    return f.expectedText();
+  }
+}
+
+/// Whether a field read by hand says what it takes itself (`expecting`): a pair or a mapping
+/// behind a flag, whose struct member's default is no value of the key.
+template <class F> bool handText(const F& f) {
+  return std::is_same_v<typename F::RuleType, NoRule> && f.expected != nullptr;
 }
 
 /// A cell's text with '|' escaped (a description may hold |s|).
@@ -65,20 +78,30 @@ template <class S> void table(std::ostream& o, const char* section) {
   const S defaults{};
   visitFields(defaults, [&](const auto& f, const auto& value) {
     o << "| `" << f.key << "` | " << ruleText(f) << (f.required ? ", required" : "") << (f.by_hand ? " \\*" : "")
-      << " | " << f.unit << " | " << defaultText(value) << " | " << cell(f.description) << " |\n";
+      << " | " << f.unit << " | " << (handText(f) ? std::string() : defaultText(value)) << " | " << cell(f.description)
+      << " |\n";
   });
 }
 
 std::string tables() {
   std::ostringstream o;
   o << kBegin << "\n\nEach section's keys as the loader reads them, from the table beside its struct in\n"
-    << "`include/formation/` (`formation/fields.hpp`). \\* : read and checked by hand beside the table (a\n"
+    << "`include/formation/` (`formation/fields.hpp`; the top level's and the waypoints leader's in the program's\n"
+    << "`src/scenario.hpp`). \\* : read and checked by hand beside the table (a\n"
     << "choice, an `auto` value, or a rule that ties it to another key; the text above gives it).\n"
     << "The default is the struct's (C++ and Python); where a scenario's differs, the text above says so.\n";
+  table<sim::Scenario>(o, "the top level");
   table<QuadrotorParams<double>>(o, "vehicle");
+  table<PlantOptions<double>>(o, "plant");
+  table<GroundParams<double>>(o, "plant (the ground)");
   table<RotorParams<double>>(o, "plant.rotors");
   table<DownwashParams<double>>(o, "plant.downwash");
   table<SensorParams<double>>(o, "sensors");
+  table<SpiralTrajectory<double>>(o, "leader (type: spiral)");
+  table<HarmonicTrajectory<double>>(o, "leader (type: harmonic)");
+  table<HarmonicTerm<double>>(o, "leader.x[i], leader.y[i], leader.z[i] (type: harmonic)");
+  table<sim::LeaderSpec>(o, "leader (type: waypoints)");
+  table<HoverTrajectory<double>>(o, "leader (type: hover)");
   table<DrydenParams<double>>(o, "wind[i] (type: dryden)");
   table<BsmcPositionGains<double>>(o, "gains.position");
   table<AttitudeGains<double>>(o, "gains.attitude");

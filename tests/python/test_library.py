@@ -196,6 +196,24 @@ def test_attributes_come_from_the_field_tables():
     assert formation.RotorParams._fields == ("configuration", "thrust_coefficient", "torque_coefficient",
                                              "max_thrust", "time_constant", "arm_length")
     assert formation.RobustRbfParams._fields[-2:] == ("boundary_layer", "delta")
+    # The plant's, the ground's and the leaders' tables: a member named otherwise than its key
+    # (plant.ground is GroundParams.enabled) keeps its C++ name.
+    assert formation.PlantOptions.mass.__doc__ == \
+        "true mass when it differs from the vehicle's; 0: the same [kg] (default 0)"
+    assert formation.PlantOptions.drag.__doc__.endswith("[N s/m] (default [0, 0, 0])")
+    assert formation.PlantOptions.inertia.__doc__ == "true Ix, Iy, Iz; 0: the vehicle's [kg m^2] (default [0, 0, 0])"
+    assert formation.GroundParams._fields == ("enabled", "crash_speed")
+    assert formation.GroundParams.crash_speed.__doc__ == \
+        "a touch-down faster than this is a crash (only with ground: true) [m/s] (default 1)"
+    assert formation.GroundParams.enabled.__doc__.endswith("(default False)")
+    assert formation.SpiralTrajectory._fields == ("center", "radius", "period", "climb_rate", "phase", "yaw_offset")
+    assert formation.SpiralTrajectory.period.__doc__ == "one turn: w = 2 pi / period [s] (default 20)"
+    assert formation.SpiralTrajectory.center.__doc__.endswith("[m] (default [0, 0, 5])")
+    assert formation.HarmonicTerm._fields == ("amplitude", "angular_frequency", "phase")
+    assert formation.HarmonicTerm.angular_frequency.__doc__ == "w [rad/s] (default 0)"
+    assert formation.HoverTrajectory._fields == ("position", "yaw")
+    assert formation.HoverTrajectory.yaw.__doc__ == "the fixed yaw [rad] (default 0)"
+    assert formation.SpiralTrajectory(radius=2.5).radius == 2.5
     # A vector field reads as a read-only copy and is set whole, as every vector attribute.
     s = formation.SensorParams(position_noise=[0.1, 0.2, 0.3])
     assert s.position_noise.tolist() == [0.1, 0.2, 0.3]
