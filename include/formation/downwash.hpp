@@ -35,6 +35,7 @@
 
 #include "formation/fields.hpp"
 #include "formation/quadrotor.hpp"
+#include "formation/spatial_grid.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
@@ -131,7 +132,19 @@ template <class Scalar> constexpr auto fields(Tag<DownwashParams<Scalar>>) {
 /// The field of n vehicles at one instant: set position, euler (ZYX, for the thrust axis),
 /// thrust (the realised collective thrust [N]) and active (a vehicle that is not active
 /// neither casts nor feels a wake), call compute(), read force [N, world] and speed [m/s, the
-/// summed wake speed each vehicle sits in]. All pairs: O(n^2) per call.
+/// summed wake speed each vehicle sits in].
+///
+/// compute() takes, from `grid_from` vehicles on, only the vehicles whose wake can reach a
+/// vehicle from a uniform grid (spatial_grid.hpp) over the casting vehicles instead of all pairs
+/// (computeGrid(); computeAllPairs() is the all-pairs loop, kept callable): the same terms summed
+/// in the same order, so the same bits. The wake of i reaches j only when dz in (0, range] and
+/// r < radial_cutoff b(dz) <= reach = radial_cutoff max(b(0), b(range)): in coordinates scaled by
+/// reach across and range / 2 along z, a point of that cylinder lies within sqrt(2) of the middle
+/// of the cylinder's axis, range / 2 above j. The grid's range there is sqrt(2) x 17 / 16 (a
+/// margin far above the rounding of the scaled coordinates, at most 2^28 cells x 2^-52 in the
+/// grid's cells of 1.5), so it finds every vehicle the test below accepts; among them the test is
+/// the all-pairs one, in index order (the candidates sorted). Cells of about 1.5 reach across and
+/// 0.75 range high. Nothing allocated per call; the storage is sized by resize().
 template <class Scalar> struct DownwashField {
   std::vector<Vec3<Scalar>> position, euler;
   std::vector<Scalar> thrust;
@@ -139,6 +152,9 @@ template <class Scalar> struct DownwashField {
   std::vector<Vec3<Scalar>> force;
   std::vector<Scalar> speed;
   std::vector<Scalar> slipstream;  ///< 2 v_i per vehicle (work space)
+  /// compute() searches the grid from this many vehicles on, all pairs below (where all pairs is
+  /// the faster: bench/bench_downwash.cpp).
+  std::size_t grid_from = 32;
 
   explicit DownwashField(std::size_t n = 0) { resize(n); }
 
@@ -150,38 +166,108 @@ template <class Scalar> struct DownwashField {
     force.assign(n, Vec3<Scalar>::Zero());
     speed.assign(n, Scalar(0));
     slipstream.assign(n, Scalar(0));
+    grid_.reserve(n);
+    scaled_.assign(n, Vec3<double>::Zero());
+    caster_.assign(n, 0);
+    candidates_.assign(n, 0);
   }
 
   std::size_t size() const { return position.size(); }
 
   /// Fills force and speed from the inputs (nothing allocated). The wake speeds of the vehicles
-  /// above j are summed in index order.
+  /// above j are summed in index order. The grid from grid_from vehicles on, else all pairs:
+  /// the same bits either way.
   void compute(const DownwashParams<Scalar>& p) {
+    if (size() >= grid_from && computeGrid(p)) return;
+    computeAllPairs(p);
+  }
+
+  /// compute() over all pairs: O(n^2).
+  void computeAllPairs(const DownwashParams<Scalar>& p) {
     const std::size_t n = size();
     const Scalar scale = p.jetScale();
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool casts = active[i] && position[i].allFinite();
-      slipstream[i] = casts ? Scalar(2) * p.inducedVelocity(thrust[i]) : Scalar(0);
-    }
+    castSlipstreams(p);
     for (std::size_t j = 0; j < n; ++j) {
       force[j].setZero();
       speed[j] = 0;
       if (!active[j] || !position[j].allFinite()) continue;
       Scalar w = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (i == j || !(slipstream[i] > 0)) continue;
-        const Scalar dz = position[i].z() - position[j].z();
-        const Scalar dx = position[i].x() - position[j].x(), dy = position[i].y() - position[j].y();
-        const Scalar r = std::sqrt(dx * dx + dy * dy);
-        if (!p.inWake(dz, r)) continue;
-        const Scalar b = p.halfWidth(dz);
-        w += slipstream[i] * std::min(Scalar(1), scale / b) * std::exp(-Scalar(M_LN2) * (r * r) / (b * b));
-      }
-      speed[j] = w;
-      const Scalar lost = p.thrustLost(w, thrust[j]);
-      if (lost > 0 && euler[j].allFinite()) force[j] = -lost * thrustDirection(euler[j]);
+      for (std::size_t i = 0; i < n; ++i) addWake(p, scale, i, j, w);
+      finish(p, j, w);
     }
   }
+
+  /// compute() with the grid over the casting vehicles: O(n) for a formation whose vehicles each
+  /// have a bounded number within the wake's reach. False, and nothing computed, when the grid
+  /// cannot hold them (a parameter that gives no finite reach, or a vehicle beyond 2^28 cells:
+  /// the caller then calls computeAllPairs()).
+  bool computeGrid(const DownwashParams<Scalar>& p) {
+    const std::size_t n = size();
+    const double range = static_cast<double>(p.range);
+    const double reach = static_cast<double>(p.radial_cutoff * std::max(p.halfWidth(Scalar(0)), p.halfWidth(p.range)));
+    if (!(range > 0 && reach > 0 && std::isfinite(range) && std::isfinite(reach))) return false;
+    const double half = range / 2;
+    const Scalar scale = p.jetScale();
+    castSlipstreams(p);
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(slipstream[i] > 0)) continue;
+      const Vec3<double> q = position[i].template cast<double>();
+      scaled_[m] = Vec3<double>(q.x() / reach, q.y() / reach, q.z() / half);
+      caster_[m++] = i;
+    }
+    if (!grid_.build(scaled_.data(), m, kGridRange)) return false;
+    for (std::size_t j = 0; j < n; ++j) {
+      force[j].setZero();
+      speed[j] = 0;
+      if (!active[j] || !position[j].allFinite()) continue;
+      const Vec3<double> q = position[j].template cast<double>();
+      // the middle of the wake's reach above j
+      const Vec3<double> mid(q.x() / reach, q.y() / reach, q.z() / half + 1);
+      std::size_t c = 0;
+      const bool in = grid_.forEachWithin(mid, [&](std::size_t k) { candidates_[c++] = k; });
+      Scalar w = 0;
+      if (in) {
+        std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(c));
+        for (std::size_t s = 0; s < c; ++s) addWake(p, scale, caster_[candidates_[s]], j, w);
+      } else {  // j beyond the grid's cells: all of them (the same order)
+        for (std::size_t i = 0; i < n; ++i) addWake(p, scale, i, j, w);
+      }
+      finish(p, j, w);
+    }
+    return true;
+  }
+
+ private:
+  /// The grid's range in the scaled coordinates: sqrt(2) x 17 / 16.
+  static constexpr double kGridRange = 1.4142135623730951 * 17.0 / 16.0;
+
+  void castSlipstreams(const DownwashParams<Scalar>& p) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      const bool casts = active[i] && position[i].allFinite();
+      slipstream[i] = casts ? Scalar(2) * p.inducedVelocity(thrust[i]) : Scalar(0);
+    }
+  }
+  // i's wake speed at j added to w (nothing when j is not in it).
+  void addWake(const DownwashParams<Scalar>& p, Scalar scale, std::size_t i, std::size_t j, Scalar& w) const {
+    if (i == j || !(slipstream[i] > 0)) return;
+    const Scalar dz = position[i].z() - position[j].z();
+    const Scalar dx = position[i].x() - position[j].x(), dy = position[i].y() - position[j].y();
+    const Scalar r = std::sqrt(dx * dx + dy * dy);
+    if (!p.inWake(dz, r)) return;
+    const Scalar b = p.halfWidth(dz);
+    w += slipstream[i] * std::min(Scalar(1), scale / b) * std::exp(-Scalar(M_LN2) * (r * r) / (b * b));
+  }
+  void finish(const DownwashParams<Scalar>& p, std::size_t j, Scalar w) {
+    speed[j] = w;
+    const Scalar lost = p.thrustLost(w, thrust[j]);
+    if (lost > 0 && euler[j].allFinite()) force[j] = -lost * thrustDirection(euler[j]);
+  }
+
+  SpatialGrid<double> grid_;
+  std::vector<Vec3<double>> scaled_;    // the casting vehicles in the grid's coordinates
+  std::vector<std::size_t> caster_;     // grid point -> vehicle (increasing)
+  std::vector<std::size_t> candidates_;  // one vehicle's grid points within the grid's range
 };
 
 using DownwashParamsd = DownwashParams<double>;
