@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "run_recorder.hpp"
+#include "safety_neighbours.hpp"
 #include "separation.hpp"
 
 #include <algorithm>
@@ -58,40 +59,6 @@ struct WakeWind {
   V3 operator()(double t) const { return on ? V3(wind(t) + wake) : V3(wind(t)); }
 };
 
-// What the safety filter (safety.filter) of each UAV flown together avoids: the other UAVs still
-// flying, exact (their true states at the step's start, zero acceleration assumed), those within
-// the filter's horizon, and the scene's boxes. Sized once; scene() allocates nothing.
-class SafetyNeighbours {
- public:
-  explicit SafetyNeighbours(const Scenario& s) : on_(s.has_safety_filter), horizon_(s.safety_filter.horizon) {
-    if (!on_) return;
-    others_.resize(s.uavCount());
-    for (const SceneBox& b : s.scene) boxes_.push_back(AxisBox<double>{b.min, b.max});
-  }
-  template <class Data>
-  SafetyScene<double> scene(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i) {
-    SafetyScene<double> sc;
-    if (!on_) return sc;
-    const V3& p = data[i].state.position;
-    int m = 0;
-    for (std::size_t j = 0; j < data.size(); ++j) {
-      if (j == i || !flying[j] || (data[j].state.position - p).squaredNorm() > horizon_ * horizon_) continue;
-      others_[m].position = data[j].state.position;
-      others_[m].velocity = data[j].state.velocity;
-      ++m;
-    }
-    sc.neighbours = ConstSpan<SafetyAgent<double>>(others_.data(), m);
-    sc.obstacles = ConstSpan<AxisBox<double>>(boxes_.data(), static_cast<int>(boxes_.size()));
-    return sc;
-  }
-
- private:
-  bool on_;
-  double horizon_;
-  std::vector<SafetyAgent<double>> others_;
-  std::vector<AxisBox<double>> boxes_;
-};
-
 // Every UAV of one controller flown together under each other's downwash (plant.downwash): the
 // closed loop of `step`, its position loop written with the calls of controller.hpp and its
 // substeps the same closedLoopSubstep as `step`'s (closed_loop.hpp), so that all UAVs advance
@@ -147,6 +114,7 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
     if (stop && stop->load(std::memory_order_relaxed)) break;
     const double t = static_cast<double>(k) * s.dt;
     bool any = false;
+    safety.locate(data);  // the UAVs' positions at the step's start, for the filter's neighbours
     // The position loop of every UAV still flying.
     for (std::size_t i = 0; i < n; ++i) {
       if (!flying[i]) continue;
