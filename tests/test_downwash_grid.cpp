@@ -51,10 +51,13 @@ DownwashField<double> cloud(std::size_t n, double side, double height, std::uint
   return f;
 }
 
+int g_columns = 0, g_cylinders = 0;  // the grid searches of each kind compare() made
+
 // The field of f by both paths: the number of vehicles that differ; `wakes` the vehicles in a wake.
 int compare(const DownwashField<double>& f, const DownwashParams<double>& p, int* wakes = nullptr) {
   DownwashField<double> grid = f, pairs = f;
   REQUIRE(grid.computeGrid(p));
+  (grid.columns() ? g_columns : g_cylinders) += 1;
   pairs.computeAllPairs(p);
   if (wakes)
     for (double s : pairs.speed) *wakes += s > 0;
@@ -80,6 +83,9 @@ TEST_CASE("downwash grid: the same bits as all pairs on random clouds of 2 to 30
   // The clouds put most vehicles in some wake (the comparison is of sums, not of zeros).
   CHECK(wakes > 3000);
   CHECK(clouds == 120);
+  // Both searches: columns (a formation at most 3 ranges high) and cylinders (taller).
+  CHECK(g_columns >= 60);
+  CHECK(g_cylinders >= 20);
 }
 
 TEST_CASE("downwash grid: other wake parameters, vehicles at the wake's edges, the sum's order", "[downwash][spatial_grid]") {

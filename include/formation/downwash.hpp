@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "formation/fields.hpp"
@@ -138,13 +139,16 @@ template <class Scalar> constexpr auto fields(Tag<DownwashParams<Scalar>>) {
 /// vehicle from a uniform grid (spatial_grid.hpp) over the casting vehicles instead of all pairs
 /// (computeGrid(); computeAllPairs() is the all-pairs loop, kept callable): the same terms summed
 /// in the same order, so the same bits. The wake of i reaches j only when dz in (0, range] and
-/// r < radial_cutoff b(dz) <= reach = radial_cutoff max(b(0), b(range)): in coordinates scaled by
-/// reach across and range / 2 along z, a point of that cylinder lies within sqrt(2) of the middle
-/// of the cylinder's axis, range / 2 above j. The grid's range there is sqrt(2) x 17 / 16 (a
-/// margin far above the rounding of the scaled coordinates, at most 2^28 cells x 2^-52 in the
-/// grid's cells of 1.5), so it finds every vehicle the test below accepts; among them the test is
-/// the all-pairs one, in index order (the candidates sorted). Cells of about 1.5 reach across and
-/// 0.75 range high. Nothing allocated per call; the storage is sized by resize().
+/// r < radial_cutoff b(dz) <= reach = radial_cutoff max(b(0), b(range)). When the casting
+/// vehicles span at most 3 ranges in height (a formation), the grid holds their positions
+/// projected on the ground, scaled by reach: columns of about reach a side; j's candidates are
+/// the vehicles within (17 / 16) reach of its vertical, then those dz in (0, range] above it.
+/// Taller, it holds them scaled by reach across and range / 2 along z, where a point of the
+/// wake's cylinder lies within sqrt(2) of the middle of its axis, range / 2 above j; the grid's
+/// range there is sqrt(2) x 17 / 16. Either margin is far above the rounding of the scaled
+/// coordinates (at most 2^28 cells x 2^-52), so the grid finds every vehicle the test below
+/// accepts; among them the test is the all-pairs one, in index order (the candidates sorted).
+/// Nothing allocated per call; the storage is sized by resize().
 template <class Scalar> struct DownwashField {
   std::vector<Vec3<Scalar>> position, euler;
   std::vector<Scalar> thrust;
@@ -209,23 +213,34 @@ template <class Scalar> struct DownwashField {
     const double half = range / 2;
     const Scalar scale = p.jetScale();
     castSlipstreams(p);
+    double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+    for (std::size_t i = 0; i < n; ++i)
+      if (slipstream[i] > 0) {
+        z_lo = std::min(z_lo, static_cast<double>(position[i].z()));
+        z_hi = std::max(z_hi, static_cast<double>(position[i].z()));
+      }
+    const bool flat = !(z_hi - z_lo > 3 * range);  // a formation's height: columns
+    columns_ = flat;
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (!(slipstream[i] > 0)) continue;
       const Vec3<double> q = position[i].template cast<double>();
-      scaled_[m] = Vec3<double>(q.x() / reach, q.y() / reach, q.z() / half);
+      scaled_[m] = Vec3<double>(q.x() / reach, q.y() / reach, flat ? 0.0 : q.z() / half);
       caster_[m++] = i;
     }
-    if (!grid_.build(scaled_.data(), m, kGridRange)) return false;
+    if (!grid_.build(scaled_.data(), m, flat ? kColumnRange : kGridRange)) return false;
     for (std::size_t j = 0; j < n; ++j) {
       force[j].setZero();
       speed[j] = 0;
       if (!active[j] || !position[j].allFinite()) continue;
       const Vec3<double> q = position[j].template cast<double>();
-      // the middle of the wake's reach above j
-      const Vec3<double> mid(q.x() / reach, q.y() / reach, q.z() / half + 1);
+      // j's vertical on the ground, or the middle of the wake's reach above j
+      const Vec3<double> at(q.x() / reach, q.y() / reach, flat ? 0.0 : q.z() / half + 1);
       std::size_t c = 0;
-      const bool in = grid_.forEachWithin(mid, [&](std::size_t k) { candidates_[c++] = k; });
+      const bool in = grid_.forEachWithin(at, [&](std::size_t k) {
+        const Scalar dz = position[caster_[k]].z() - position[j].z();  // as addWake computes it
+        if (dz > 0 && dz <= p.range) candidates_[c++] = k;
+      });
       Scalar w = 0;
       if (in) {
         std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(c));
@@ -238,9 +253,15 @@ template <class Scalar> struct DownwashField {
     return true;
   }
 
+  /// Whether the last computeGrid() searched columns (the casting vehicles at most 3 ranges
+  /// high) rather than the wake's cylinders in 3-D.
+  bool columns() const { return columns_; }
+
  private:
   /// The grid's range in the scaled coordinates: sqrt(2) x 17 / 16.
   static constexpr double kGridRange = 1.4142135623730951 * 17.0 / 16.0;
+  /// The grid's range in the columns' coordinates: 17 / 16.
+  static constexpr double kColumnRange = 17.0 / 16.0;
 
   void castSlipstreams(const DownwashParams<Scalar>& p) {
     for (std::size_t i = 0; i < size(); ++i) {
@@ -268,6 +289,7 @@ template <class Scalar> struct DownwashField {
   std::vector<Vec3<double>> scaled_;    // the casting vehicles in the grid's coordinates
   std::vector<std::size_t> caster_;     // grid point -> vehicle (increasing)
   std::vector<std::size_t> candidates_;  // one vehicle's grid points within the grid's range
+  bool columns_ = false;
 };
 
 using DownwashParamsd = DownwashParams<double>;
