@@ -151,3 +151,26 @@ TEST_CASE("downwash grid: refused beyond its cells, a query beyond them, and com
   inf.range = std::numeric_limits<double>::infinity();
   CHECK_FALSE(a.computeGrid(inf));
 }
+
+TEST_CASE("downwash grid: float vehicles, the same bits as all pairs", "[downwash][spatial_grid][float]") {
+  Random rng(3);
+  int bad = 0, wakes = 0;
+  const DownwashParams<float> p;
+  for (int rep = 0; rep < 20; ++rep) {
+    DownwashField<float> grid(200);
+    for (std::size_t i = 0; i < 200; ++i) {
+      grid.position[i] = Vec3<float>(float(rng.uniform(-3, 3)), float(rng.uniform(-3, 3)), float(rng.uniform(0, 12)));
+      grid.thrust[i] = float(rng.uniform(5, 9));
+    }
+    DownwashField<float> pairs = grid;
+    REQUIRE(grid.computeGrid(p));
+    pairs.computeAllPairs(p);
+    for (std::size_t j = 0; j < 200; ++j) {
+      bad += !(std::memcmp(&grid.speed[j], &pairs.speed[j], sizeof(float)) == 0 &&
+               std::memcmp(grid.force[j].data(), pairs.force[j].data(), 3 * sizeof(float)) == 0);
+      wakes += pairs.speed[j] > 0;
+    }
+  }
+  CHECK(bad == 0);
+  CHECK(wakes > 2000);
+}
