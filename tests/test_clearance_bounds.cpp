@@ -112,7 +112,7 @@ TEST_CASE("clearance bounds: a solid scene's contact at the same sample, and not
   CHECK(contacts >= 3);
 }
 
-TEST_CASE("clearance bounds: far from the origin, the same bits; far fewer clearances than the loop", "[clearance]") {
+TEST_CASE("clearance bounds: far from the origin, the same bits, and far fewer clearances than the loop", "[clearance]") {
   // 1e7 m out on every axis (the rounding grows with the coordinates; the margins with it).
   const std::vector<AxisBox<double>> far = boxGrid(100, 3, V3(1e7, -1e7, 1e7));
   ClearanceTracker bounded(far, 0.27, 0.4, true), every(far, 0.27, 0.4, true);
