@@ -142,12 +142,13 @@ template <class Scalar> constexpr auto fields(Tag<DownwashParams<Scalar>>) {
 /// r < radial_cutoff b(dz) <= reach = radial_cutoff max(b(0), b(range)). When the casting
 /// vehicles span at most 3 ranges in height (a formation), the grid holds their positions
 /// projected on the ground, scaled by reach: columns of about reach a side; j's candidates are
-/// the vehicles within (17 / 16) reach of its vertical, then those dz in (0, range] above it.
+/// the vehicles within (17 / 16) reach of its vertical, of which those whose wake is at j.
 /// Taller, it holds them scaled by reach across and range / 2 along z, where a point of the
 /// wake's cylinder lies within sqrt(2) of the middle of its axis, range / 2 above j; the grid's
 /// range there is sqrt(2) x 17 / 16. Either margin is far above the rounding of the scaled
 /// coordinates (at most 2^28 cells x 2^-52), so the grid finds every vehicle the test below
-/// accepts; among them the test is the all-pairs one, in index order (the candidates sorted).
+/// accepts; the all-pairs test picks those whose wake is at j, sorted by index, and their terms
+/// are summed in that order.
 /// Nothing allocated per call; the storage is sized by resize().
 template <class Scalar> struct DownwashField {
   std::vector<Vec3<Scalar>> position, euler;
@@ -238,8 +239,8 @@ template <class Scalar> struct DownwashField {
       const Vec3<double> at(q.x() / reach, q.y() / reach, flat ? 0.0 : q.z() / half + 1);
       std::size_t c = 0;
       const bool in = grid_.forEachWithin(at, [&](std::size_t k) {
-        const Scalar dz = position[caster_[k]].z() - position[j].z();  // as addWake computes it
-        if (dz > 0 && dz <= p.range) candidates_[c++] = k;
+        Scalar dz, r;
+        if (reaches(p, caster_[k], j, dz, r)) candidates_[c++] = k;  // the few whose wake is at j
       });
       Scalar w = 0;
       if (in) {
@@ -269,13 +270,18 @@ template <class Scalar> struct DownwashField {
       slipstream[i] = casts ? Scalar(2) * p.inducedVelocity(thrust[i]) : Scalar(0);
     }
   }
+  // Whether i's wake is at j: dz below i's rotors, r off its axis.
+  bool reaches(const DownwashParams<Scalar>& p, std::size_t i, std::size_t j, Scalar& dz, Scalar& r) const {
+    if (i == j || !(slipstream[i] > 0)) return false;
+    dz = position[i].z() - position[j].z();
+    const Scalar dx = position[i].x() - position[j].x(), dy = position[i].y() - position[j].y();
+    r = std::sqrt(dx * dx + dy * dy);
+    return p.inWake(dz, r);
+  }
   // i's wake speed at j added to w (nothing when j is not in it).
   void addWake(const DownwashParams<Scalar>& p, Scalar scale, std::size_t i, std::size_t j, Scalar& w) const {
-    if (i == j || !(slipstream[i] > 0)) return;
-    const Scalar dz = position[i].z() - position[j].z();
-    const Scalar dx = position[i].x() - position[j].x(), dy = position[i].y() - position[j].y();
-    const Scalar r = std::sqrt(dx * dx + dy * dy);
-    if (!p.inWake(dz, r)) return;
+    Scalar dz = 0, r = 0;
+    if (!reaches(p, i, j, dz, r)) return;
     const Scalar b = p.halfWidth(dz);
     w += slipstream[i] * std::min(Scalar(1), scale / b) * std::exp(-Scalar(M_LN2) * (r * r) / (b * b));
   }
