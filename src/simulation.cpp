@@ -2,6 +2,7 @@
 
 #include "formation_network.hpp"
 #include "run_recorder.hpp"
+#include "safety_neighbours.hpp"
 #include "separation.hpp"
 
 #include <algorithm>
@@ -57,48 +58,6 @@ struct WakeWind {
   const V3& wake;
   bool on;
   V3 operator()(double t) const { return on ? V3(wind(t) + wake) : V3(wind(t)); }
-};
-
-// What the safety filter (safety.filter) of each UAV flown together avoids: the other UAVs still
-// flying, exact (their true states at the step's start, zero acceleration assumed), those within
-// the filter's horizon, and the scene's boxes. Sized once; scene() allocates nothing.
-class SafetyNeighbours {
- public:
-  explicit SafetyNeighbours(const Scenario& s) : on_(s.has_safety_filter), horizon_(s.safety_filter.horizon) {
-    if (!on_) return;
-    others_.resize(s.uavCount());
-    for (const SceneBox& b : s.scene) boxes_.push_back(AxisBox<double>{b.min, b.max});
-  }
-  template <class Data>
-  SafetyScene<double> scene(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i,
-                            FormationNetwork& net, double t) {
-    SafetyScene<double> sc;
-    if (!on_) return sc;
-    const V3& p = data[i].state.position;
-    int m = 0;
-    if (net.neighbours())  // network.neighbours: what it heard of the others, held or extrapolated
-      net.forEachHeard(i, t, flying, [&](const V3& q, const V3& v) {
-        if ((q - p).squaredNorm() > horizon_ * horizon_) return;
-        others_[m].position = q;
-        others_[m].velocity = v;
-        ++m;
-      });
-    for (std::size_t j = 0; j < data.size() && !net.neighbours(); ++j) {
-      if (j == i || !flying[j] || (data[j].state.position - p).squaredNorm() > horizon_ * horizon_) continue;
-      others_[m].position = data[j].state.position;
-      others_[m].velocity = data[j].state.velocity;
-      ++m;
-    }
-    sc.neighbours = ConstSpan<SafetyAgent<double>>(others_.data(), m);
-    sc.obstacles = ConstSpan<AxisBox<double>>(boxes_.data(), static_cast<int>(boxes_.size()));
-    return sc;
-  }
-
- private:
-  bool on_;
-  double horizon_;
-  std::vector<SafetyAgent<double>> others_;
-  std::vector<AxisBox<double>> boxes_;
 };
 
 // Every UAV of one controller flown together under each other's downwash (plant.downwash): the
@@ -162,6 +121,7 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
     if (stop && stop->load(std::memory_order_relaxed)) break;
     const double t = static_cast<double>(k) * s.dt;
     bool any = false;
+    safety.locate(data);  // the UAVs' positions at the step's start, for the filter's neighbours
     // The faults due, the leader link and each UAV's reference; a UAV lost now stops here.
     net.beginStep(
         t, flying, [&](std::size_t i) { return data[i].state.position; },

@@ -31,10 +31,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "formation/fields.hpp"
 #include "formation/quadrotor.hpp"
+#include "formation/spatial_grid.hpp"
 #include "formation/types.hpp"
 
 namespace formation {
@@ -131,7 +133,23 @@ template <class Scalar> constexpr auto fields(Tag<DownwashParams<Scalar>>) {
 /// The field of n vehicles at one instant: set position, euler (ZYX, for the thrust axis),
 /// thrust (the realised collective thrust [N]) and active (a vehicle that is not active
 /// neither casts nor feels a wake), call compute(), read force [N, world] and speed [m/s, the
-/// summed wake speed each vehicle sits in]. All pairs: O(n^2) per call.
+/// summed wake speed each vehicle sits in].
+///
+/// compute() takes, from `grid_from` vehicles on, only the vehicles whose wake can reach a
+/// vehicle from a uniform grid (spatial_grid.hpp) over the casting vehicles instead of all pairs
+/// (computeGrid(); computeAllPairs() is the all-pairs loop, kept callable): the same terms summed
+/// in the same order, so the same bits. The wake of i reaches j only when dz in (0, range] and
+/// r < radial_cutoff b(dz) <= reach = radial_cutoff max(b(0), b(range)). When the casting
+/// vehicles span at most 3 ranges in height (a formation), the grid holds their positions
+/// projected on the ground, scaled by reach: columns of about reach a side; j's candidates are
+/// the vehicles within (17 / 16) reach of its vertical, of which those whose wake is at j.
+/// Taller, it holds them scaled by reach across and range / 2 along z, where a point of the
+/// wake's cylinder lies within sqrt(2) of the middle of its axis, range / 2 above j; the grid's
+/// range there is sqrt(2) x 17 / 16. Either margin is far above the rounding of the scaled
+/// coordinates (at most 2^28 cells x 2^-52), so the grid finds every vehicle the test below
+/// accepts; the all-pairs test picks those whose wake is at j, sorted by index, and their terms
+/// are summed in that order.
+/// Nothing allocated per call; the storage is sized by resize().
 template <class Scalar> struct DownwashField {
   std::vector<Vec3<Scalar>> position, euler;
   std::vector<Scalar> thrust;
@@ -139,6 +157,9 @@ template <class Scalar> struct DownwashField {
   std::vector<Vec3<Scalar>> force;
   std::vector<Scalar> speed;
   std::vector<Scalar> slipstream;  ///< 2 v_i per vehicle (work space)
+  /// compute() searches the grid from this many vehicles on, all pairs below (where all pairs is
+  /// the faster: bench/bench_downwash.cpp).
+  std::size_t grid_from = 32;
 
   explicit DownwashField(std::size_t n = 0) { resize(n); }
 
@@ -150,38 +171,131 @@ template <class Scalar> struct DownwashField {
     force.assign(n, Vec3<Scalar>::Zero());
     speed.assign(n, Scalar(0));
     slipstream.assign(n, Scalar(0));
+    grid_.reserve(n);
+    scaled_.assign(n, Vec3<double>::Zero());
+    caster_.assign(n, 0);
+    candidates_.assign(n, 0);
   }
 
   std::size_t size() const { return position.size(); }
 
   /// Fills force and speed from the inputs (nothing allocated). The wake speeds of the vehicles
-  /// above j are summed in index order.
+  /// above j are summed in index order. The grid from grid_from vehicles on, else all pairs:
+  /// the same bits either way.
   void compute(const DownwashParams<Scalar>& p) {
+    if (size() >= grid_from && computeGrid(p)) return;
+    computeAllPairs(p);
+  }
+
+  /// compute() over all pairs: O(n^2).
+  void computeAllPairs(const DownwashParams<Scalar>& p) {
     const std::size_t n = size();
     const Scalar scale = p.jetScale();
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool casts = active[i] && position[i].allFinite();
-      slipstream[i] = casts ? Scalar(2) * p.inducedVelocity(thrust[i]) : Scalar(0);
-    }
+    castSlipstreams(p);
     for (std::size_t j = 0; j < n; ++j) {
       force[j].setZero();
       speed[j] = 0;
       if (!active[j] || !position[j].allFinite()) continue;
       Scalar w = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (i == j || !(slipstream[i] > 0)) continue;
-        const Scalar dz = position[i].z() - position[j].z();
-        const Scalar dx = position[i].x() - position[j].x(), dy = position[i].y() - position[j].y();
-        const Scalar r = std::sqrt(dx * dx + dy * dy);
-        if (!p.inWake(dz, r)) continue;
-        const Scalar b = p.halfWidth(dz);
-        w += slipstream[i] * std::min(Scalar(1), scale / b) * std::exp(-Scalar(M_LN2) * (r * r) / (b * b));
-      }
-      speed[j] = w;
-      const Scalar lost = p.thrustLost(w, thrust[j]);
-      if (lost > 0 && euler[j].allFinite()) force[j] = -lost * thrustDirection(euler[j]);
+      for (std::size_t i = 0; i < n; ++i) addWake(p, scale, i, j, w);
+      finish(p, j, w);
     }
   }
+
+  /// compute() with the grid over the casting vehicles: O(n) for a formation whose vehicles each
+  /// have a bounded number within the wake's reach. False, and nothing computed, when the grid
+  /// cannot hold them (a parameter that gives no finite reach, or a vehicle beyond 2^28 cells:
+  /// the caller then calls computeAllPairs()).
+  bool computeGrid(const DownwashParams<Scalar>& p) {
+    const std::size_t n = size();
+    const double range = static_cast<double>(p.range);
+    const double reach = static_cast<double>(p.radial_cutoff * std::max(p.halfWidth(Scalar(0)), p.halfWidth(p.range)));
+    if (!(range > 0 && reach > 0 && std::isfinite(range) && std::isfinite(reach))) return false;
+    const double half = range / 2;
+    const Scalar scale = p.jetScale();
+    castSlipstreams(p);
+    double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+    for (std::size_t i = 0; i < n; ++i)
+      if (slipstream[i] > 0) {
+        z_lo = std::min(z_lo, static_cast<double>(position[i].z()));
+        z_hi = std::max(z_hi, static_cast<double>(position[i].z()));
+      }
+    const bool flat = !(z_hi - z_lo > 3 * range);  // a formation's height: columns
+    columns_ = flat;
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(slipstream[i] > 0)) continue;
+      const Vec3<double> q = position[i].template cast<double>();
+      scaled_[m] = Vec3<double>(q.x() / reach, q.y() / reach, flat ? 0.0 : q.z() / half);
+      caster_[m++] = i;
+    }
+    if (!grid_.build(scaled_.data(), m, flat ? kColumnRange : kGridRange)) return false;
+    for (std::size_t j = 0; j < n; ++j) {
+      force[j].setZero();
+      speed[j] = 0;
+      if (!active[j] || !position[j].allFinite()) continue;
+      const Vec3<double> q = position[j].template cast<double>();
+      // j's vertical on the ground, or the middle of the wake's reach above j
+      const Vec3<double> at(q.x() / reach, q.y() / reach, flat ? 0.0 : q.z() / half + 1);
+      std::size_t c = 0;
+      const bool in = grid_.forEachWithin(at, [&](std::size_t k) {
+        Scalar dz, r;
+        if (reaches(p, caster_[k], j, dz, r)) candidates_[c++] = k;  // the few whose wake is at j
+      });
+      Scalar w = 0;
+      if (in) {
+        std::sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(c));
+        for (std::size_t s = 0; s < c; ++s) addWake(p, scale, caster_[candidates_[s]], j, w);
+      } else {  // j beyond the grid's cells: all of them (the same order)
+        for (std::size_t i = 0; i < n; ++i) addWake(p, scale, i, j, w);
+      }
+      finish(p, j, w);
+    }
+    return true;
+  }
+
+  /// Whether the last computeGrid() searched columns (the casting vehicles at most 3 ranges
+  /// high) rather than the wake's cylinders in 3-D.
+  bool columns() const { return columns_; }
+
+ private:
+  /// The grid's range in the scaled coordinates: sqrt(2) x 17 / 16.
+  static constexpr double kGridRange = 1.4142135623730951 * 17.0 / 16.0;
+  /// The grid's range in the columns' coordinates: 17 / 16.
+  static constexpr double kColumnRange = 17.0 / 16.0;
+
+  void castSlipstreams(const DownwashParams<Scalar>& p) {
+    for (std::size_t i = 0; i < size(); ++i) {
+      const bool casts = active[i] && position[i].allFinite();
+      slipstream[i] = casts ? Scalar(2) * p.inducedVelocity(thrust[i]) : Scalar(0);
+    }
+  }
+  // Whether i's wake is at j: dz below i's rotors, r off its axis.
+  bool reaches(const DownwashParams<Scalar>& p, std::size_t i, std::size_t j, Scalar& dz, Scalar& r) const {
+    if (i == j || !(slipstream[i] > 0)) return false;
+    dz = position[i].z() - position[j].z();
+    const Scalar dx = position[i].x() - position[j].x(), dy = position[i].y() - position[j].y();
+    r = std::sqrt(dx * dx + dy * dy);
+    return p.inWake(dz, r);
+  }
+  // i's wake speed at j added to w (nothing when j is not in it).
+  void addWake(const DownwashParams<Scalar>& p, Scalar scale, std::size_t i, std::size_t j, Scalar& w) const {
+    Scalar dz = 0, r = 0;
+    if (!reaches(p, i, j, dz, r)) return;
+    const Scalar b = p.halfWidth(dz);
+    w += slipstream[i] * std::min(Scalar(1), scale / b) * std::exp(-Scalar(M_LN2) * (r * r) / (b * b));
+  }
+  void finish(const DownwashParams<Scalar>& p, std::size_t j, Scalar w) {
+    speed[j] = w;
+    const Scalar lost = p.thrustLost(w, thrust[j]);
+    if (lost > 0 && euler[j].allFinite()) force[j] = -lost * thrustDirection(euler[j]);
+  }
+
+  SpatialGrid<double> grid_;
+  std::vector<Vec3<double>> scaled_;    // the casting vehicles in the grid's coordinates
+  std::vector<std::size_t> caster_;     // grid point -> vehicle (increasing)
+  std::vector<std::size_t> candidates_;  // one vehicle's grid points within the grid's range
+  bool columns_ = false;
 };
 
 using DownwashParamsd = DownwashParams<double>;
