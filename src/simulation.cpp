@@ -73,146 +73,204 @@ struct WakeWind {
 // with the faults and the leader link, and every UAV's command waits for every UAV's
 // measurement and the neighbour links' exchange; without them each UAV's command follows its
 // own measurement, as it always has.
-template <class C>
-void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::vector<SampleSink*>& sinks,
-                 UavRun* runs, const std::atomic<bool>* stop) {
-  const UavModel<C> model = uavModelFor<C>(s);
-  const ControllerModel<C> cm = controllerModel(model);  // the same for every UAV (the air is the vehicle's)
-  const LeaderTrajectory<double> leader = s.leader.build();
-  const FormationSchedule<double> schedule = s.formationSchedule();
-  const std::size_t n = s.uavCount();
-  const int substeps = model.plant.attitude_substeps;
-  const double h = substep(model);
-  // Per UAV, as fly() has them: the wind components acting on it (a series component's samples
-  // shared, not copied; operator() leaves air velocity out) and its vehicle with their air part.
-  std::vector<Wind<double>> wind;
-  std::vector<VehicleModel<double>> vm;
-  std::vector<UavData<C>> data;
-  std::vector<RunRecorder> rec;
-  wind.reserve(n);
-  vm.reserve(n);
-  data.reserve(n);
-  rec.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    UavModel<C> own = model;
-    wind.push_back(Wind<double>{s.wind}.forUav(i));
-    own.air = wind[i].airPart();
-    vm.push_back(vehicleModel(own));
-    QuadrotorState<double> x0;
-    x0.position = s.initial_positions[i];
-    x0.euler.z() = s.initial_yaws[i];
-    data.push_back(makeUavData(own, x0, deriveSeed(s.seed, i)));
-    rec.emplace_back(s, C::name, i, C::has_estimator, keep[i] != 0, sinks[i]);
-    rec[i].observe(data[i].state, 0.0);
+template <class C> class FlightTogether {
+ public:
+  FlightTogether(const Scenario& s, const std::vector<char>& keep, const std::vector<SampleSink*>& sinks)
+      : s_(s),
+        model_(uavModelFor<C>(s)),
+        cm_(controllerModel(model_)),  // the same for every UAV (the air is the vehicle's)
+        leader_(s.leader.build()),
+        schedule_(s.formationSchedule()),
+        n_(s.uavCount()),
+        substeps_(model_.plant.attitude_substeps),
+        h_(substep(model_)),
+        stride_(s.outputStride()),
+        flying_(n_, 1),
+        ref_(n_),
+        report_(n_),
+        measured_(n_, nullptr),
+        commanded_(n_, V3::Zero()),
+        wake_substeps_(n_, 0),
+        peak_(n_, 0.0),
+        field_(n_),
+        safety_(s),                      // safety.filter: what each UAV avoids
+        net_(s, leader_, schedule_) {  // a network, coupling or faults (off without)
+    // Per UAV, as fly() has them: the wind components acting on it (a series component's samples
+    // shared, not copied; operator() leaves air velocity out) and its vehicle with their air part.
+    wind_.reserve(n_);
+    vm_.reserve(n_);
+    data_.reserve(n_);
+    rec_.reserve(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      UavModel<C> own = model_;
+      wind_.push_back(Wind<double>{s.wind}.forUav(i));
+      own.air = wind_[i].airPart();
+      vm_.push_back(vehicleModel(own));
+      QuadrotorState<double> x0;
+      x0.position = s.initial_positions[i];
+      x0.euler.z() = s.initial_yaws[i];
+      data_.push_back(makeUavData(own, x0, deriveSeed(s.seed, i)));
+      rec_.emplace_back(s, C::name, i, C::has_estimator, keep[i] != 0, sinks[i]);
+      rec_[i].observe(data_[i].state, 0.0);
+    }
   }
-  std::vector<char> flying(n, 1);
-  std::vector<FollowerReference<double>> ref(n);
-  std::vector<StepReport> report(n);
-  std::vector<const QuadrotorState<double>*> measured(n, nullptr);
-  std::vector<V3> commanded(n, V3::Zero());
-  std::vector<long> wake_substeps(n, 0);
-  std::vector<double> peak(n, 0.0);
-  DownwashField<double> field(n);
-  SafetyNeighbours safety(s);  // safety.filter: what each UAV avoids
-  FormationNetwork net(s, leader, schedule);  // a network, coupling or faults (off without)
-  const auto state_of = [&](std::size_t j) -> const QuadrotorState<double>& { return *measured[j]; };
-  const long steps = s.steps(), stride = s.outputStride();
-  for (long k = 0; k < steps; ++k) {
-    if (stop && stop->load(std::memory_order_relaxed)) break;
-    const double t = static_cast<double>(k) * s.dt;
+
+  /// Step k at t: the position loop of every UAV still flying, then its substeps and the step's
+  /// end. False when no UAV flies any more.
+  bool step(long k, double t) {
+    if (!positionLoops(k, t)) return false;
+    for (int sub = 0; sub < substeps_; ++sub) advanceSubstep(t, sub);
+    endStep(k, t);
+    return true;
+  }
+
+  /// Every UAV's run into runs[i].
+  void finish(UavRun* runs) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      runs[i] = rec_[i].finish();
+      runs[i].metrics.wake_time = static_cast<double>(wake_substeps_[i]) * h_;
+      runs[i].metrics.wake_peak_force = peak_[i];
+      net_.finish(i, runs[i].metrics);
+      if (s_.has_safety_filter) {
+        const SafetyData<double>& sd = controllerData(data_[i]).safety;
+        runs[i].metrics.safety_active_time = static_cast<double>(sd.active_calls) * s_.dt;
+        runs[i].metrics.safety_max_correction = sd.max_correction;
+        runs[i].metrics.safety_infeasible_steps = sd.infeasible_calls;
+      }
+    }
+  }
+
+ private:
+  const QuadrotorState<double>& stateOf(std::size_t j) const { return *measured_[j]; }
+
+  // UAV i's position loop: its command from its measurement and its flown reference.
+  void control(std::size_t i, double t) {
+    net_.couple(i, t, flying_, [this](std::size_t j) -> const QuadrotorState<double>& { return stateOf(j); });
+    ControllerData<C>& cd = controllerData(data_[i]);
+    StepReport& rep = report_[i];
+    const AttitudeSetpoint<double> sp =
+        positionControl(cm_, cd, *measured_[i], net_.flown(i), t, safety_.scene(data_, flying_, i, net_, t));
+    rep.control = sp.control;
+    rep.converter = sp.converter;
+    rep.tilt_limited = sp.tilt_limited;
+    rep.thrust_limited = sp.thrust_limited;
+    commanded_[i] = sp.commandedEuler();
+  }
+
+  // The step's start: the faults due, the leader link and each UAV's reference (a UAV lost now
+  // stops here), then the position loop of every UAV still flying; with a network, coupling or
+  // faults its command waits for every UAV's measurement and the neighbour links' exchange.
+  bool positionLoops(long k, double t) {
+    const auto state_of = [this](std::size_t j) -> const QuadrotorState<double>& { return stateOf(j); };
     bool any = false;
-    safety.locate(data);  // the UAVs' positions at the step's start, for the filter's neighbours
-    // The faults due, the leader link and each UAV's reference; a UAV lost now stops here.
-    net.beginStep(
-        t, flying, [&](std::size_t i) { return data[i].state.position; },
-        [&](std::size_t i, int rotor, double efficiency) { vm[i].plant.rotors.efficiency[rotor] = efficiency; });
-    // The position loop of every UAV still flying; with a network, coupling or faults its
-    // command waits for every UAV's measurement and the neighbour links' exchange.
-    const auto control = [&](std::size_t i) {
-      net.couple(i, t, flying, state_of);
-      ControllerData<C>& cd = controllerData(data[i]);
-      StepReport& rep = report[i];
-      const AttitudeSetpoint<double> sp =
-          positionControl(cm, cd, *measured[i], net.flown(i), t, safety.scene(data, flying, i, net, t));
-      rep.control = sp.control;
-      rep.converter = sp.converter;
-      rep.tilt_limited = sp.tilt_limited;
-      rep.thrust_limited = sp.thrust_limited;
-      commanded[i] = sp.commandedEuler();
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!flying[i]) continue;
-      ref[i] = net.plan(i);
-      if (!rec[i].beforeStep(t, data[i].state, ref[i])) {
-        flying[i] = 0;
+    safety_.locate(data_);  // the UAVs' positions at the step's start, for the filter's neighbours
+    net_.beginStep(
+        t, flying_, [&](std::size_t i) { return data_[i].state.position; },
+        [&](std::size_t i, int rotor, double efficiency) { vm_[i].plant.rotors.efficiency[rotor] = efficiency; });
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!flying_[i]) continue;
+      ref_[i] = net_.plan(i);
+      if (!rec_[i].beforeStep(t, data_[i].state, ref_[i])) {
+        flying_[i] = 0;
         continue;
       }
       any = true;
-      report[i] = StepReport{};
-      measured[i] = &measure(vm[i], vehicleData(data[i]));
-      if (!net.on()) control(i);
+      report_[i] = StepReport{};
+      measured_[i] = &measure(vm_[i], vehicleData(data_[i]));
+      if (!net_.on()) control(i, t);
     }
-    if (net.on()) {
-      if (k % stride == 0) net.sampleShape(flying);
-      net.exchange(t, flying, state_of);
-      net.rebuildGraph(flying, state_of);
-      for (std::size_t i = 0; i < n; ++i)
-        if (flying[i]) control(i);
+    if (net_.on()) {
+      if (k % stride_ == 0) net_.sampleShape(flying_);
+      net_.exchange(t, flying_, state_of);
+      net_.rebuildGraph(flying_, state_of);
+      for (std::size_t i = 0; i < n_; ++i)
+        if (flying_[i]) control(i, t);
     }
-    if (!any) break;
-    for (int sub = 0; sub < substeps; ++sub) {
-      const double tk = t + h * static_cast<double>(sub);
-      // The field at the substep's start, from every UAV's state and realised thrust.
-      for (std::size_t i = 0; i < n && s.has_downwash; ++i) {
-        field.position[i] = data[i].state.position;
-        field.euler[i] = data[i].state.euler;
-        field.thrust[i] = data[i].input.thrust;
-        field.active[i] = flying[i];
+    return any;
+  }
+
+  // Substep `sub` of the step at t: the wake's field at its start, from every UAV's state and
+  // realised thrust; every UAV's attitude loop and vehicle over it under the wake's force held;
+  // after it every flying UAV is at t + (sub + 1) h: its clearance to the scene.
+  void advanceSubstep(double t, int sub) {
+    const double tk = t + h_ * static_cast<double>(sub);
+    for (std::size_t i = 0; i < n_ && s_.has_downwash; ++i) {
+      field_.position[i] = data_[i].state.position;
+      field_.euler[i] = data_[i].state.euler;
+      field_.thrust[i] = data_[i].input.thrust;
+      field_.active[i] = flying_[i];
+    }
+    if (s_.has_downwash) field_.compute(s_.downwash);  // else no wake: the force stays zero
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!flying_[i]) continue;
+      const bool pushed = field_.force[i].any();
+      detail::closedLoopSubstep(cm_, vm_[i], vehicleData(data_[i]), controllerData(data_[i]), *measured_[i],
+                                commanded_[i], WakeWind{wind_[i], field_.force[i], pushed}, tk, h_, sub, substeps_,
+                                report_[i]);
+      if (field_.speed[i] > 0) {
+        ++wake_substeps_[i];
+        peak_[i] = std::max(peak_[i], field_.force[i].norm());
       }
-      if (s.has_downwash) field.compute(s.downwash);  // else no wake: the force stays zero
-      // Every UAV's attitude loop and vehicle over the substep, under the wake's force held.
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!flying[i]) continue;
-        const bool pushed = field.force[i].any();
-        detail::closedLoopSubstep(cm, vm[i], vehicleData(data[i]), controllerData(data[i]), *measured[i], commanded[i],
-                                  WakeWind{wind[i], field.force[i], pushed}, tk, h, sub, substeps, report[i]);
-        if (field.speed[i] > 0) {
-          ++wake_substeps[i];
-          peak[i] = std::max(peak[i], field.force[i].norm());
-        }
-      }
-      // After the substep: every flying UAV is at t + (sub + 1) h; its clearance to the scene.
-      const double t_end = t + h * static_cast<double>(sub + 1);
-      for (std::size_t i = 0; i < n; ++i)
-        if (flying[i]) rec[i].observe(data[i].state, t_end);
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!flying[i]) continue;
-      StepReport& rep = report[i];
-      const UavData<C>& d = data[i];
+    const double t_end = t + h_ * static_cast<double>(sub + 1);
+    for (std::size_t i = 0; i < n_; ++i)
+      if (flying_[i]) rec_[i].observe(data_[i].state, t_end);
+  }
+
+  // The step's end: each UAV's step checked (a diverged run stops) and, every output stride, sampled.
+  void endStep(long k, double t) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!flying_[i]) continue;
+      StepReport& rep = report_[i];
+      const UavData<C>& d = data_[i];
       rep.finite = d.state.allFinite() && d.position_output.U.allFinite() && d.position_output.D_hat.allFinite() &&
                    std::isfinite(d.input.thrust) && d.input.torque.allFinite();
-      if (!rec[i].afterStep(t, rep)) {
-        flying[i] = 0;
+      if (!rec_[i].afterStep(t, rep)) {
+        flying_[i] = 0;
         continue;
       }
-      if (k % stride != 0) continue;
-      const V3 dhat = C::has_estimator ? V3(s.vehicle.mass * d.position_output.D_hat) : V3::Zero();
-      rec[i].sample(t, ref[i], d.plant.disturbance, dhat, d.input);  // the force felt at t, wake included
+      if (k % stride_ != 0) continue;
+      const V3 dhat = C::has_estimator ? V3(s_.vehicle.mass * d.position_output.D_hat) : V3::Zero();
+      rec_[i].sample(t, ref_[i], d.plant.disturbance, dhat, d.input);  // the force felt at t, wake included
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    runs[i] = rec[i].finish();
-    runs[i].metrics.wake_time = static_cast<double>(wake_substeps[i]) * h;
-    runs[i].metrics.wake_peak_force = peak[i];
-    net.finish(i, runs[i].metrics);
-    if (s.has_safety_filter) {
-      const SafetyData<double>& sd = controllerData(data[i]).safety;
-      runs[i].metrics.safety_active_time = static_cast<double>(sd.active_calls) * s.dt;
-      runs[i].metrics.safety_max_correction = sd.max_correction;
-      runs[i].metrics.safety_infeasible_steps = sd.infeasible_calls;
-    }
+
+  const Scenario& s_;
+  const UavModel<C> model_;
+  const ControllerModel<C> cm_;
+  const LeaderTrajectory<double> leader_;
+  const FormationSchedule<double> schedule_;
+  const std::size_t n_;
+  const int substeps_;
+  const double h_;
+  const long stride_;
+  std::vector<Wind<double>> wind_;
+  std::vector<VehicleModel<double>> vm_;
+  std::vector<UavData<C>> data_;
+  std::vector<RunRecorder> rec_;
+  std::vector<char> flying_;
+  std::vector<FollowerReference<double>> ref_;
+  std::vector<StepReport> report_;
+  std::vector<const QuadrotorState<double>*> measured_;
+  std::vector<V3> commanded_;
+  std::vector<long> wake_substeps_;
+  std::vector<double> peak_;
+  DownwashField<double> field_;
+  SafetyNeighbours safety_;
+  FormationNetwork net_;
+};
+
+template <class C>
+void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::vector<SampleSink*>& sinks,
+                 UavRun* runs, const std::atomic<bool>* stop) {
+  // One flight of a few kilobytes per UAV plus the network's links: on the heap, not the stack.
+  const auto flight = std::make_unique<FlightTogether<C>>(s, keep, sinks);
+  const long steps = s.steps();
+  for (long k = 0; k < steps; ++k) {
+    if (stop && stop->load(std::memory_order_relaxed)) break;
+    if (!flight->step(k, static_cast<double>(k) * s.dt)) break;
   }
+  flight->finish(runs);
 }
 
 }  // namespace
