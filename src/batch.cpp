@@ -59,11 +59,14 @@ long long countNodes(const YAML::Node& n, int depth = 0) {
   if (n.IsSequence())
     for (const auto& x : n) count += countNodes(x, depth + 1);
   else if (n.IsMap())
-    for (auto it = n.begin(); it != n.end(); ++it) count += countNodes(it->first, depth + 1) + countNodes(it->second, depth + 1);
+    for (auto it = n.begin(); it != n.end(); ++it)
+      count += countNodes(it->first, depth + 1) + countNodes(it->second, depth + 1);
   return count;
 }
 
-Place placeOf(const YAML::Mark& m) { return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1}; }
+Place placeOf(const YAML::Mark& m) {
+  return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1};
+}
 Place placeOf(const YAML::Node& n) { return n.IsDefined() ? placeOf(n.Mark()) : Place{}; }
 
 /// Reads the batch file: the scenario loader's strict reader plus batch-only shapes.
@@ -71,10 +74,13 @@ class BatchReader : public YamlReader {
  public:
   explicit BatchReader(std::string file) : YamlReader(std::move(file), "the batch file") {}
   using YamlReader::fail;
-  [[noreturn]] void fail(const Place& p, const std::string& what) const { throw InputError(file(), p.line, p.column, what); }
+  [[noreturn]] void fail(const Place& p, const std::string& what) const {
+    throw InputError(file(), p.line, p.column, what);
+  }
 
   /// A mapping whose keys are dotted scenario keys: returns (key node, value node) pairs in order.
-  std::vector<std::pair<YAML::Node, YAML::Node>> dottedMap(const YAML::Node& node, const std::string& path) const {
+  std::vector<std::pair<YAML::Node, YAML::Node>> dottedMap(const YAML::Node& node,
+                                                           const std::string& path) const {
     if (!node.IsMap() || node.size() == 0)
       fail(node, path + ": expected a mapping of dotted scenario keys (e.g. gains.rbf.a) to " +
                      (path == "grid" ? "lists of values" : "distributions"));
@@ -84,7 +90,9 @@ class BatchReader : public YamlReader {
       if (!it->first.IsScalar()) fail(it->first, path + ": keys must be dotted scenario keys");
       const std::string key = it->first.Scalar();
       if (!isDottedKey(key))
-        fail(it->first, path + ": '" + shortText(key) + "' is not a dotted scenario key (words joined by '.', e.g. gains.rbf.a)");
+        fail(it->first,
+             path + ": '" + shortText(key) +
+                 "' is not a dotted scenario key (words joined by '.', e.g. gains.rbf.a)");
       if (!seen.insert(key).second) fail(it->first, "duplicate key '" + path + "." + key + "'");
       out.emplace_back(it->first, it->second);
     }
@@ -92,8 +100,8 @@ class BatchReader : public YamlReader {
   }
 
   /// An unsigned integer key through the one checked reader (YamlReader::checkedInteger64).
-  std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& key, std::uint64_t min_value,
-                                std::uint64_t max_value) const {
+  std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& key,
+                                std::uint64_t min_value, std::uint64_t max_value) const {
     return checkedInteger<std::uint64_t>(n, key, static_cast<long long>(min_value), max_value);
   }
 };
@@ -141,14 +149,18 @@ std::string csvField(const std::string& s) {
   return out + "\"";
 }
 
-bool startsWith(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
 
 /// Keys the batch runner sets itself: varying them in the batch would be silently overridden.
 std::string reservedKeyMessage(const std::string& key) {
   if (key == "seed")
-    return "'seed' cannot be varied: each run's scenario seed is derived from the batch seed and the run id "
+    return "'seed' cannot be varied: each run's scenario seed is derived from the batch seed and "
+           "the run id "
            "(set the batch's 'seed', or 'scenario_seed' for one fixed scenario seed)";
-  if (key == "controllers") return "'controllers' cannot be varied: list them in the batch's 'controllers'";
+  if (key == "controllers")
+    return "'controllers' cannot be varied: list them in the batch's 'controllers'";
   return "";
 }
 
@@ -157,7 +169,8 @@ Distribution readDistribution(const BatchReader& r, const YAML::Node& n, const s
   if (!n.IsMap() || n.size() != 1)
     r.fail(n, key + ": expected one distribution, {uniform: [lo, hi]} or {normal: [mean, stddev]}");
   const auto it = n.begin();
-  if (!it->first.IsScalar()) r.fail(it->first, key + ": expected {uniform: [lo, hi]} or {normal: [mean, stddev]}");
+  if (!it->first.IsScalar())
+    r.fail(it->first, key + ": expected {uniform: [lo, hi]} or {normal: [mean, stddev]}");
   const std::string kind = it->first.Scalar();
   if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
     r.fail(it->first, key + ": unknown distribution '" + kind + "'" + didYouMean(kind, kinds) +
@@ -165,20 +178,23 @@ Distribution readDistribution(const BatchReader& r, const YAML::Node& n, const s
   const YAML::Node v = it->second;
   const bool uniform = kind == "uniform";
   const std::string what = uniform ? "[lo, hi]" : "[mean, stddev]";
-  if (!v.IsSequence() || v.size() != 2) r.fail(v, key + "." + kind + ": expected a list of 2 numbers " + what);
+  if (!v.IsSequence() || v.size() != 2)
+    r.fail(v, key + "." + kind + ": expected a list of 2 numbers " + what);
   Distribution d;
   d.kind = uniform ? Distribution::Kind::uniform : Distribution::Kind::normal;
   d.a = r.number(v[0], key + "." + kind + "[0]");
   d.b = r.number(v[1], key + "." + kind + "[1]");
   d.place = placeOf(n);
   if (uniform && !(d.a <= d.b))
-    r.fail(v, key + ".uniform: expected lo <= hi, got [" + formatDouble(d.a) + ", " + formatDouble(d.b) + "]");
-  if (!uniform && !(d.b >= 0)) r.fail(v[1], key + ".normal: expected a stddev >= 0, got " + v[1].Scalar());
+    r.fail(v, key + ".uniform: expected lo <= hi, got [" + formatDouble(d.a) + ", " +
+                  formatDouble(d.b) + "]");
+  if (!uniform && !(d.b >= 0))
+    r.fail(v[1], key + ".normal: expected a stddev >= 0, got " + v[1].Scalar());
   // Every draw must be a finite number: hi - lo (uniform) and |mean| + 9 stddev (normal: the
   // largest Box-Muller draw is 8.6 stddev) within the largest double.
   if (!std::isfinite(d.largestDraw()))
-    r.fail(v, key + "." + kind + ": expected a range whose draws are finite numbers, got " + what + " = [" +
-                  formatDouble(d.a) + ", " + formatDouble(d.b) + "] (" +
+    r.fail(v, key + "." + kind + ": expected a range whose draws are finite numbers, got " + what +
+                  " = [" + formatDouble(d.a) + ", " + formatDouble(d.b) + "] (" +
                   (uniform ? "hi - lo" : "|mean| + 9 stddev") + " overflows)");
   return d;
 }
@@ -186,9 +202,11 @@ Distribution readDistribution(const BatchReader& r, const YAML::Node& n, const s
 Jitter readJitter(const BatchReader& r, const YAML::Node& n, const std::string& key) {
   static const std::vector<std::string> kinds = {"normal", "uniform"};
   if (!n.IsMap() || n.size() != 1)
-    r.fail(n, key + ": expected {normal: sigma} or {uniform: half_width} (metres, per UAV and axis)");
+    r.fail(n,
+           key + ": expected {normal: sigma} or {uniform: half_width} (metres, per UAV and axis)");
   const auto it = n.begin();
-  if (!it->first.IsScalar()) r.fail(it->first, key + ": expected {normal: sigma} or {uniform: half_width}");
+  if (!it->first.IsScalar())
+    r.fail(it->first, key + ": expected {normal: sigma} or {uniform: half_width}");
   const std::string kind = it->first.Scalar();
   if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
     r.fail(it->first, key + ": unknown distribution '" + kind + "'" + didYouMean(kind, kinds) +
@@ -197,24 +215,30 @@ Jitter readJitter(const BatchReader& r, const YAML::Node& n, const std::string& 
   j.kind = kind == "normal" ? Distribution::Kind::normal : Distribution::Kind::uniform;
   j.size = r.number(it->second, key + "." + kind);
   if (!(j.size >= 0))
-    r.fail(it->second, key + "." + kind + ": expected a " + (kind == "normal" ? "sigma" : "half width") +
-                           " >= 0 in metres, got " + it->second.Scalar());
+    r.fail(it->second, key + "." + kind + ": expected a " +
+                           (kind == "normal" ? "sigma" : "half width") + " >= 0 in metres, got " +
+                           it->second.Scalar());
   if (!std::isfinite(9 * j.size))  // the largest normal draw is 8.6 sigma
-    r.fail(it->second, key + "." + kind + ": expected a " + (kind == "normal" ? "sigma" : "half width") +
-                           " whose draws are finite (9 sigma within the largest double), got " + it->second.Scalar());
+    r.fail(it->second, key + "." + kind + ": expected a " +
+                           (kind == "normal" ? "sigma" : "half width") +
+                           " whose draws are finite (9 sigma within the largest double), got " +
+                           it->second.Scalar());
   j.place = placeOf(n);
   return j;
 }
 
-std::string readFile(const std::string& path, const std::string& what, const std::function<void(const std::string&)>& fail) {
+std::string readFile(const std::string& path, const std::string& what,
+                     const std::function<void(const std::string&)>& fail) {
   return readInputFile(path, what + " '" + path + "'", fail);
 }
 
 /// Applies a grid point's values (and nothing else) to a clone of `base`.
 YAML::Node gridDocument(const YAML::Node& base, const std::vector<GridAxis>& grid,
-                        const std::vector<std::vector<YAML::Node>>& values, const std::vector<std::size_t>& index) {
+                        const std::vector<std::vector<YAML::Node>>& values,
+                        const std::vector<std::size_t>& index) {
   YAML::Node doc = YAML::Clone(base);
-  for (std::size_t k = 0; k < grid.size(); ++k) setDotted(doc, grid[k].key, YAML::Clone(values[k][index[k]]));
+  for (std::size_t k = 0; k < grid.size(); ++k)
+    setDotted(doc, grid[k].key, YAML::Clone(values[k][index[k]]));
   return doc;
 }
 
@@ -228,7 +252,8 @@ double Distribution::draw(Random& rng) const {
 
 double Distribution::largestDraw() const {
   // Box-Muller's largest |z|: sqrt(-2 ln 2^-53) = 8.57 (Random::normal).
-  if (kind == Kind::uniform) return std::isfinite(b - a) ? std::max(std::abs(a), std::abs(b)) : b - a;
+  if (kind == Kind::uniform)
+    return std::isfinite(b - a) ? std::max(std::abs(a), std::abs(b)) : b - a;
   return std::abs(a) + 9 * b;
 }
 
@@ -242,12 +267,12 @@ std::vector<std::size_t> BatchSpec::gridIndex(long g) const {
   return index;
 }
 
-
 // ---- the loader ---------------------------------------------------------------------------
 
 BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings) {
   BatchReader r(path);
-  const std::string text = readFile(path, "batch file", [&](const std::string& m) { r.fail(Place{}, m); });
+  const std::string text =
+      readFile(path, "batch file", [&](const std::string& m) { r.fail(Place{}, m); });
   return loadBatchFromText(text, path, warnings);
 }
 
@@ -262,7 +287,7 @@ struct BatchLoad {
   YAML::Node base;
   Scenario base_scenario;
   std::set<std::string> base_warnings;
-  std::vector<std::string> varied;                  ///< every dotted key varied anywhere, to catch overlaps
+  std::vector<std::string> varied;  ///< every dotted key varied anywhere, to catch overlaps
   std::vector<std::vector<YAML::Node>> grid_nodes;  ///< each axis's values, as nodes
 
   /// Validates `value` for `key` alone on the base scenario; errors go to the batch file.
@@ -270,7 +295,8 @@ struct BatchLoad {
              const YAML::Node& value, const Place& value_place, const std::string& what) const {
     YAML::Node doc = YAML::Clone(base);
     const std::string path_error = setDotted(doc, key, YAML::Clone(value));
-    if (!path_error.empty()) r.fail(key_node, batch_key + ": not a key of the scenario: " + path_error);
+    if (!path_error.empty())
+      r.fail(key_node, batch_key + ": not a key of the scenario: " + path_error);
     std::vector<Warning> ignored;
     try {
       loadScenarioFromNode(doc, spec.scenario_path, ignored);
@@ -289,7 +315,9 @@ struct BatchLoad {
   void checkOverlap(const YAML::Node& key_node, const std::string& batch_key) {
     const std::string key = key_node.Scalar();
     for (const auto& other : varied) {
-      if (other == key) r.fail(key_node, batch_key + ": '" + key + "' is varied twice (in grid and monte_carlo.draws)");
+      if (other == key)
+        r.fail(key_node,
+               batch_key + ": '" + key + "' is varied twice (in grid and monte_carlo.draws)");
       if (startsWith(key, other + ".") || startsWith(other, key + "."))
         r.fail(key_node, batch_key + ": '" + key + "' overlaps '" + other + "', also varied");
     }
@@ -298,39 +326,50 @@ struct BatchLoad {
 };
 
 /// name, description, seeds.
-void readBatchNames(const BatchReader& r, const YAML::Node& root, const std::string& path, BatchSpec& spec) {
+void readBatchNames(const BatchReader& r, const YAML::Node& root, const std::string& path,
+                    BatchSpec& spec) {
   namespace fs = std::filesystem;
   spec.name = fs::path(path).stem().string();
   if (const YAML::Node n = root["name"]) {
     spec.name = r.string(n, "name");
     if (!isPlainName(spec.name))
-      r.fail(n, "name: expected letters, digits, '_' or '-' only, got '" + YamlReader::shortText(spec.name) + "'");
+      r.fail(n, "name: expected letters, digits, '_' or '-' only, got '" +
+                    YamlReader::shortText(spec.name) + "'");
     r.checkNameLength(n, "name", spec.name);
   } else if (!isPlainName(spec.name) || spec.name.size() > kMaxNameLength) {
-    r.fail(Place{}, "the file name '" + YamlReader::shortText(spec.name) + "' is not a valid batch name (letters, digits, '_', '-', at most " +
+    r.fail(Place{}, "the file name '" + YamlReader::shortText(spec.name) +
+                        "' is not a valid batch name (letters, digits, '_', '-', at most " +
                         std::to_string(kMaxNameLength) + "); add a 'name:'");
   }
   if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
-  if (const YAML::Node n = root["seed"]) spec.seed = r.unsignedInteger(n, "seed", 0, std::numeric_limits<std::uint64_t>::max());
+  if (const YAML::Node n = root["seed"])
+    spec.seed = r.unsignedInteger(n, "seed", 0, std::numeric_limits<std::uint64_t>::max());
   if (const YAML::Node n = root["scenario_seed"]) {
     if (!(n.IsScalar() && n.Scalar() == "derived"))
-      spec.scenario_seed = r.unsignedInteger(n, "scenario_seed", 0, static_cast<std::uint64_t>(std::numeric_limits<long long>::max()));
+      spec.scenario_seed = r.unsignedInteger(
+          n, "scenario_seed", 0, static_cast<std::uint64_t>(std::numeric_limits<long long>::max()));
   }
 }
 
 /// The base scenario: read (relative to the batch file), loaded with its warnings, hashed with
 /// the batch file's `text`.
-void readBaseScenario(BatchLoad& L, const YAML::Node& root, const std::string& text, const std::string& path) {
+void readBaseScenario(BatchLoad& L, const YAML::Node& root, const std::string& text,
+                      const std::string& path) {
   namespace fs = std::filesystem;
   BatchReader& r = L.r;
   BatchSpec& spec = L.spec;
   const YAML::Node sc = root["scenario"];
-  if (!sc) r.fail(root, "missing required key 'scenario' (the base scenario file, relative to the batch file)");
+  if (!sc)
+    r.fail(root,
+           "missing required key 'scenario' (the base scenario file, relative to the batch file)");
   const std::string rel = r.string(sc, "scenario");
   if (rel.empty()) r.fail(sc, "scenario: expected the path of a scenario file");
   const fs::path rel_path(rel);
-  spec.scenario_path = rel_path.is_absolute() ? rel : (fs::path(path).parent_path() / rel_path).lexically_normal().string();
-  spec.base_text = readFile(spec.scenario_path, "base scenario", [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
+  spec.scenario_path = rel_path.is_absolute()
+                           ? rel
+                           : (fs::path(path).parent_path() / rel_path).lexically_normal().string();
+  spec.base_text = readFile(spec.scenario_path, "base scenario",
+                            [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
   spec.hash = fnv1a64Hex(text + '\0' + spec.base_text);
   L.base_scenario = loadScenarioFromString(spec.base_text, spec.scenario_path, L.warnings);
   for (const auto& w : L.warnings) L.base_warnings.insert(w.message);
@@ -339,18 +378,21 @@ void readBaseScenario(BatchLoad& L, const YAML::Node& root, const std::string& t
 }
 
 /// controllers: the batch's list, or the base scenario's.
-void readBatchControllers(const BatchReader& r, const YAML::Node& root, const Scenario& base, BatchSpec& spec) {
+void readBatchControllers(const BatchReader& r, const YAML::Node& root, const Scenario& base,
+                          BatchSpec& spec) {
   spec.controllers = base.controllers;
   const YAML::Node c = root["controllers"];
   if (!c) return;
-  if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
+  if (!c.IsSequence() || c.size() == 0)
+    r.fail(c, "controllers: expected a non-empty list of controller names");
   spec.controllers.clear();
   const auto& known = allControllers();
   for (std::size_t i = 0; i < c.size(); ++i) {
     const std::string key = "controllers[" + std::to_string(i) + "]";
     const std::string name = r.string(c[i], key);
     if (std::find(known.begin(), known.end(), name) == known.end())
-      r.fail(c[i], key + ": unknown controller '" + name + "'" + didYouMean(name, known) + "; expected one of: " + join(known));
+      r.fail(c[i], key + ": unknown controller '" + name + "'" + didYouMean(name, known) +
+                       "; expected one of: " + join(known));
     if (std::find(spec.controllers.begin(), spec.controllers.end(), name) != spec.controllers.end())
       r.fail(c[i], key + ": '" + name + "' is listed twice");
     spec.controllers.push_back(name);
@@ -365,9 +407,10 @@ void checkGridSize(const BatchLoad& L, const YAML::Node& g) {
     if (!list.IsSequence() || list.size() == 0) continue;  // reported by readGrid
     grid_points *= static_cast<long>(std::min<std::size_t>(list.size(), kMaxGridPoints + 1));
     if (grid_points > kMaxGridPoints)
-      r.fail(key_node, "grid: more than " + std::to_string(kMaxGridPoints) + " grid points (at 'grid." +
-                           YamlReader::shortText(key_node.Scalar()) + "'), above the limit of " +
-                           std::to_string(kMaxGridPoints) + "; split the batch or use monte_carlo");
+      r.fail(key_node, "grid: more than " + std::to_string(kMaxGridPoints) +
+                           " grid points (at 'grid." + YamlReader::shortText(key_node.Scalar()) +
+                           "'), above the limit of " + std::to_string(kMaxGridPoints) +
+                           "; split the batch or use monte_carlo");
     grid_points = std::max(1L, grid_points);
   }
   if (static_cast<long long>(grid_points) * L.spec.base_nodes > kMaxGridNodes)
@@ -386,7 +429,8 @@ void readGrid(BatchLoad& L, const YAML::Node& g) {
     const std::string key = key_node.Scalar(), batch_key = "grid." + key;
     L.checkKey(key_node, batch_key);
     L.checkOverlap(key_node, batch_key);
-    if (!list.IsSequence()) r.fail(list, batch_key + ": expected a list of values, e.g. [0.05, 0.1]");
+    if (!list.IsSequence())
+      r.fail(list, batch_key + ": expected a list of values, e.g. [0.05, 0.1]");
     if (list.size() == 0) r.fail(list, batch_key + ": expected a non-empty list of values");
     GridAxis axis;
     axis.key = key;
@@ -402,13 +446,16 @@ void readGrid(BatchLoad& L, const YAML::Node& g) {
       for (char ch : gv.text)
         if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
           r.fail(v, batch_key + ": value " + std::to_string(i + 1) +
-                        " holds a line break or another control character; a grid value is a field of runs.csv "
+                        " holds a line break or another control character; a grid value is a field "
+                        "of runs.csv "
                         "and aggregate.csv (one line per row)");
       YAML::Emitter e;
       e << v;
       gv.yaml = e.c_str();
-      L.check(batch_key, key, key_node, v, gv.place, "value " + std::to_string(i + 1) + " (" + gv.text + ")");
-      if (!seen.insert(gv.text).second) r.fail(v, batch_key + ": the value " + gv.text + " is listed twice");
+      L.check(batch_key, key, key_node, v, gv.place,
+              "value " + std::to_string(i + 1) + " (" + gv.text + ")");
+      if (!seen.insert(gv.text).second)
+        r.fail(v, batch_key + ": the value " + gv.text + " is listed twice");
       axis.values.push_back(gv);
       nodes.push_back(v);
     }
@@ -454,16 +501,23 @@ void readMonteCarlo(BatchLoad& L, const YAML::Node& mc) {
     spec.wind_scale = readDistribution(r, w, "monte_carlo.wind_scale");
     // A scale multiplies the wind's amplitudes: >= 0 (a normal draw below 0 is refused per run).
     if (spec.wind_scale->kind == Distribution::Kind::uniform && !(spec.wind_scale->a >= 0))
-      r.fail(w, "monte_carlo.wind_scale.uniform: expected scales >= 0 (the wind's amplitudes are multiplied by "
-                "them), got [" + formatDouble(spec.wind_scale->a) + ", " + formatDouble(spec.wind_scale->b) + "]");
+      r.fail(w,
+             "monte_carlo.wind_scale.uniform: expected scales >= 0 (the wind's amplitudes are "
+             "multiplied by "
+             "them), got [" +
+                 formatDouble(spec.wind_scale->a) + ", " + formatDouble(spec.wind_scale->b) + "]");
     if (spec.wind_scale->kind == Distribution::Kind::normal && !(spec.wind_scale->a >= 0))
-      r.fail(w, "monte_carlo.wind_scale.normal: expected a mean scale >= 0, got " + formatDouble(spec.wind_scale->a));
+      r.fail(w, "monte_carlo.wind_scale.normal: expected a mean scale >= 0, got " +
+                    formatDouble(spec.wind_scale->a));
   }
   if (const YAML::Node j = mc["initial_position_jitter"]) {
     spec.jitter = readJitter(r, j, "monte_carlo.initial_position_jitter");
     if (L.base_scenario.ground.enabled && spec.jitter->size > 0)
-      r.warn(j, "monte_carlo.initial_position_jitter: the base scenario has plant.ground: true; a jittered start "
-                "below the ground is put on it (z = 0)", L.warnings);
+      r.warn(j,
+             "monte_carlo.initial_position_jitter: the base scenario has plant.ground: true; a "
+             "jittered start "
+             "below the ground is put on it (z = 0)",
+             L.warnings);
   }
 }
 
@@ -472,11 +526,13 @@ void readMonteCarlo(BatchLoad& L, const YAML::Node& mc) {
 void loadGridPoints(BatchLoad& L, const YAML::Node& root, const std::string& path) {
   BatchSpec& spec = L.spec;
   long points = 1;
-  for (const auto& axis : spec.grid) points *= static_cast<long>(axis.values.size());  // <= kMaxGridPoints
+  for (const auto& axis : spec.grid)
+    points *= static_cast<long>(axis.values.size());  // <= kMaxGridPoints
   if (!spec.monte_carlo) spec.runs_place = placeOf(root["grid"]);
   if (points * spec.runs_per_point > kMaxRuns)
-    L.r.fail(root["monte_carlo"]["runs"], "monte_carlo.runs: more than 1e8 runs in all (" + std::to_string(points) +
-                                              " grid points x " + std::to_string(spec.runs_per_point) + ")");
+    L.r.fail(root["monte_carlo"]["runs"], "monte_carlo.runs: more than 1e8 runs in all (" +
+                                              std::to_string(points) + " grid points x " +
+                                              std::to_string(spec.runs_per_point) + ")");
   std::set<std::string> seen_warnings;
   for (long g = 0; g < points; ++g) {
     const std::vector<std::size_t> index = spec.gridIndex(g);
@@ -486,14 +542,17 @@ void loadGridPoints(BatchLoad& L, const YAML::Node& root, const std::string& pat
     std::vector<Warning> point_warnings;
     try {
       spec.grid_scenarios.push_back(
-          loadScenarioFromNode(gridDocument(L.base, spec.grid, L.grid_nodes, index), spec.scenario_path, point_warnings));
+          loadScenarioFromNode(gridDocument(L.base, spec.grid, L.grid_nodes, index),
+                               spec.scenario_path, point_warnings));
     } catch (const InputError& e) {
       L.r.fail(root["grid"], "grid point " + std::to_string(g) + " (" + label + "): " + e.what());
     }
     for (const auto& w : point_warnings)
       if (!L.base_warnings.count(w.message) && seen_warnings.insert(w.message).second) {
         const Place p = placeOf(root["grid"]);
-        L.warnings.push_back({path, p.line, p.column, "grid point " + std::to_string(g) + " (" + label + "): " + w.message});
+        L.warnings.push_back(
+            {path, p.line, p.column,
+             "grid point " + std::to_string(g) + " (" + label + "): " + w.message});
       }
     spec.grid_scenarios.back().controllers = spec.controllers;
   }
@@ -514,17 +573,22 @@ void hashInputFiles(BatchSpec& spec, const std::string& text) {
 
 }  // namespace
 
-BatchSpec loadBatchFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings) {
+BatchSpec loadBatchFromText(const std::string& text, const std::string& path,
+                            std::vector<Warning>& warnings) {
   BatchReader r(path);
   BatchSpec spec;
   spec.file = path;
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) r.fail(Place{}, "the file is empty; expected a batch mapping");
-  const YAML::Node loaded = parseYamlDocument(text, path, "a batch file");  // so that nothing after '---' goes unread
-  const YAML::Node& root = loaded;  // const: look-ups must not insert keys
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    r.fail(Place{}, "the file is empty; expected a batch mapping");
+  const YAML::Node loaded =
+      parseYamlDocument(text, path, "a batch file");  // so that nothing after '---' goes unread
+  const YAML::Node& root = loaded;                    // const: look-ups must not insert keys
   try {
     if (!root || root.IsNull()) r.fail(Place{}, "the file is empty; expected a batch mapping");
     r.indexEmptyValues(root);
-    r.checkMap(root, "", {"name", "description", "scenario", "seed", "scenario_seed", "controllers", "grid", "monte_carlo"});
+    r.checkMap(root, "",
+               {"name", "description", "scenario", "seed", "scenario_seed", "controllers", "grid",
+                "monte_carlo"});
     readBatchNames(r, root, path, spec);
     BatchLoad L{r, spec, warnings, YAML::Node(), Scenario(), {}, {}, {}};
     readBaseScenario(L, root, text, path);
@@ -545,7 +609,8 @@ void checkBatchBudget(const BatchSpec& spec, long long max_steps) {
   // In long double: 1e4 grid points x 1e8 runs x 1e8 steps x 4000 runs overflows 64 bits.
   long double steps = 0, work = 0;
   for (const auto& sc : spec.grid_scenarios) {
-    steps += static_cast<long double>(sc.steps()) * static_cast<long double>(spec.controllers.size() * sc.uavCount());
+    steps += static_cast<long double>(sc.steps()) *
+             static_cast<long double>(spec.controllers.size() * sc.uavCount());
     work += scenarioWork(sc);  // the mpc's steps at their worst-case cost
   }
   steps *= static_cast<long double>(spec.runs_per_point);
@@ -554,34 +619,48 @@ void checkBatchBudget(const BatchSpec& spec, long long max_steps) {
   char what[1000];
   if (steps > static_cast<long double>(max_steps)) {
     std::snprintf(what, sizeof what,
-                  "%s: the batch takes %.3Lg steps (%ld runs of %zu controller(s) x %zu UAV(s)), above the budget of "
+                  "%s: the batch takes %.3Lg steps (%ld runs of %zu controller(s) x %zu UAV(s)), "
+                  "above the budget of "
                   "%lld steps (--max-steps); raise it with --max-steps N",
-                  where, steps, spec.totalRuns(), spec.controllers.size(), spec.uavCount(), max_steps);
+                  where, steps, spec.totalRuns(), spec.controllers.size(), spec.uavCount(),
+                  max_steps);
     throw InputError(spec.file, spec.runs_place.line, spec.runs_place.column, what);
   }
   // Each run's own cost beyond its steps (measured on tests' one-step scenario, 30 YAML nodes:
   // 0.2 ms per run to set up and record, 2 ms with a key draw; a position-loop step 0.4 us).
   // A key draw loads the run's scenario twice, its series files' rows included.
   long double series_rows = 0;  // over the runs
-  for (const auto& sc : spec.grid_scenarios) series_rows += static_cast<long double>(seriesRows(sc));
+  for (const auto& sc : spec.grid_scenarios)
+    series_rows += static_cast<long double>(seriesRows(sc));
   series_rows *= static_cast<long double>(spec.runs_per_point);
   const long double per_run =
-      kRunSetupSteps + (spec.draws.empty() ? 0 : 2 * kRunStepsPerBaseNode * static_cast<long double>(spec.base_nodes));
+      kRunSetupSteps + (spec.draws.empty()
+                            ? 0
+                            : 2 * kRunStepsPerBaseNode * static_cast<long double>(spec.base_nodes));
   const long double series_load = spec.draws.empty() ? 0 : 2 * kRunStepsPerSeriesRow * series_rows;
-  const long double total = work + per_run * static_cast<long double>(spec.totalRuns()) + series_load;
+  const long double total =
+      work + per_run * static_cast<long double>(spec.totalRuns()) + series_load;
   if (total <= static_cast<long double>(max_steps)) return;
-  std::snprintf(what, sizeof what,
-                "%s: the batch takes %.3Lg steps and %ld runs, each costing about %.3Lg steps more to set up and "
-                "record%s%s (%.3Lg in all%s), above the budget of %lld steps (--max-steps); use fewer runs, or raise it "
-                "with --max-steps N",
-                where, steps, spec.totalRuns(), per_run,
-                spec.draws.empty() || series_load > 0 ? "" : " (its key draws reload the base scenario)",
-                series_load > 0 ? (", and " + shortNumber(series_load / static_cast<long double>(spec.totalRuns())) +
-                                   " to parse its series' " +
-                                   shortNumber(series_rows / static_cast<long double>(spec.totalRuns())) + " rows twice")
-                                      .c_str()
-                                : "",
-                total, work > steps ? ", the weighted steps: the mpc's at their worst-case cost, the scene's boxes, the downwash's pairs" : "", max_steps);
+  std::snprintf(
+      what, sizeof what,
+      "%s: the batch takes %.3Lg steps and %ld runs, each costing about %.3Lg steps more to set up "
+      "and "
+      "record%s%s (%.3Lg in all%s), above the budget of %lld steps (--max-steps); use fewer runs, "
+      "or raise it "
+      "with --max-steps N",
+      where, steps, spec.totalRuns(), per_run,
+      spec.draws.empty() || series_load > 0 ? "" : " (its key draws reload the base scenario)",
+      series_load > 0
+          ? (", and " + shortNumber(series_load / static_cast<long double>(spec.totalRuns())) +
+             " to parse its series' " +
+             shortNumber(series_rows / static_cast<long double>(spec.totalRuns())) + " rows twice")
+                .c_str()
+          : "",
+      total,
+      work > steps ? ", the weighted steps: the mpc's at their worst-case cost, the scene's boxes, "
+                     "the downwash's pairs"
+                   : "",
+      max_steps);
   throw InputError(spec.file, spec.runs_place.line, spec.runs_place.column, what);
 }
 
@@ -604,7 +683,8 @@ RunBuilder::RunBuilder(const BatchSpec& spec) : spec_(spec), impl_(nullptr) {
 
 RunBuilder::~RunBuilder() { delete impl_; }
 
-void checkDrawnRuns(const BatchSpec& spec, long first, long step, const std::function<void(std::size_t)>& checked) {
+void checkDrawnRuns(const BatchSpec& spec, long first, long step,
+                    const std::function<void(std::size_t)>& checked) {
   if (!spec.drawsEachRun()) return;
   const RunBuilder builder(spec);
   std::size_t k = 0;
@@ -626,7 +706,8 @@ RunInstance RunBuilder::build(long run_id) const {
     run.scenario = s.grid_scenarios[static_cast<std::size_t>(g)];
   } else {
     YAML::Node doc = gridDocument(impl_->base, s.grid, impl_->values, s.gridIndex(g));
-    for (std::size_t k = 0; k < s.draws.size(); ++k) setDotted(doc, s.draws[k].key, YAML::Node(formatDouble(run.drawn[k])));
+    for (std::size_t k = 0; k < s.draws.size(); ++k)
+      setDotted(doc, s.draws[k].key, YAML::Node(formatDouble(run.drawn[k])));
     std::vector<Warning> ignored;
     try {
       run.scenario = loadScenarioFromNode(doc, s.scenario_path, ignored);
@@ -634,12 +715,14 @@ RunInstance RunBuilder::build(long run_id) const {
       const std::string m = e.what();
       std::size_t culprit = 0;
       for (std::size_t k = 0; k < s.draws.size(); ++k)
-        if (startsWith(m, s.draws[k].key + ":") || m.find("'" + s.draws[k].key + "'") != std::string::npos) culprit = k;
+        if (startsWith(m, s.draws[k].key + ":") ||
+            m.find("'" + s.draws[k].key + "'") != std::string::npos)
+          culprit = k;
       const KeyDraw& d = s.draws[culprit];
       throw InputError(s.file, d.distribution.place.line, d.distribution.place.column,
-                       "monte_carlo.draws." + d.key + ": run " + std::to_string(run_id) + " draws " +
-                           formatDouble(run.drawn[culprit]) + ", which the scenario rejects: " + m +
-                           " (narrow the distribution)");
+                       "monte_carlo.draws." + d.key + ": run " + std::to_string(run_id) +
+                           " draws " + formatDouble(run.drawn[culprit]) +
+                           ", which the scenario rejects: " + m + " (narrow the distribution)");
     }
     run.scenario.controllers = s.controllers;
   }
@@ -648,9 +731,11 @@ RunInstance RunBuilder::build(long run_id) const {
     run.wind_scale = s.wind_scale->draw(rng);
     const Place& p = s.wind_scale->place;
     if (!(run.wind_scale >= 0))
-      throw InputError(s.file, p.line, p.column,
-                       "monte_carlo.wind_scale: run " + std::to_string(run_id) + " draws " + formatDouble(run.wind_scale) +
-                           ", below 0 (a scale multiplies the wind's amplitudes; narrow the distribution)");
+      throw InputError(
+          s.file, p.line, p.column,
+          "monte_carlo.wind_scale: run " + std::to_string(run_id) + " draws " +
+              formatDouble(run.wind_scale) +
+              ", below 0 (a scale multiplies the wind's amplitudes; narrow the distribution)");
     for (auto& w : sc.wind) {
       w.amplitude *= run.wind_scale;
       w.scale *= run.wind_scale;  // a series component's samples
@@ -660,14 +745,16 @@ RunInstance RunBuilder::build(long run_id) const {
     const ParamError e = validateScenarioParams(sc);
     if (!e.ok())
       throw InputError(s.file, p.line, p.column,
-                       "monte_carlo.wind_scale: run " + std::to_string(run_id) + " draws " + formatDouble(run.wind_scale) +
-                           ", which gives " + paramErrorMessage(e) + " (narrow the distribution)");
+                       "monte_carlo.wind_scale: run " + std::to_string(run_id) + " draws " +
+                           formatDouble(run.wind_scale) + ", which gives " + paramErrorMessage(e) +
+                           " (narrow the distribution)");
   }
   if (s.jitter) {
     for (auto& p : sc.initial_positions) {
       for (int k = 0; k < 3; ++k)
-        p[k] += s.jitter->kind == Distribution::Kind::normal ? rng.normal(0.0, s.jitter->size)
-                                                             : rng.uniform(-s.jitter->size, s.jitter->size);
+        p[k] += s.jitter->kind == Distribution::Kind::normal
+                    ? rng.normal(0.0, s.jitter->size)
+                    : rng.uniform(-s.jitter->size, s.jitter->size);
       // With plant.ground a start below the ground is put on it (the loader refuses z < 0 there).
       if (sc.ground.enabled && p.z() < 0) p.z() = 0;
       if (!p.allFinite())
@@ -679,8 +766,9 @@ RunInstance RunBuilder::build(long run_id) const {
     // would crash at t = 0 and count as a divergence): the same check, startTouchingBox.
     if (const auto c = startTouchingBox(sc))
       throw InputError(s.file, s.jitter->place.line, s.jitter->place.column,
-                       "monte_carlo.initial_position_jitter: run " + std::to_string(run_id) + " gives a start where " +
-                           startContactMessage(sc, *c) + " (narrow the distribution, or move the formation clear of it)");
+                       "monte_carlo.initial_position_jitter: run " + std::to_string(run_id) +
+                           " gives a start where " + startContactMessage(sc, *c) +
+                           " (narrow the distribution, or move the formation clear of it)");
   }
   // 63 bits, so that the run's scenario.yaml (with --traces) loads again as a scenario file.
   sc.seed = s.scenario_seed ? *s.scenario_seed : (run_seed >> 1);
@@ -692,14 +780,17 @@ std::string runsHeader(const BatchSpec& spec) {
   for (const auto& a : spec.grid) h += "," + a.key;
   for (const auto& d : spec.draws) h += "," + d.key;
   if (spec.wind_scale) h += ",wind_scale";
-  h += ",controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation\n";
+  h += ",controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_"
+       "separation\n";
   return h;
 }
 
-std::string runRows(const BatchSpec& spec, const RunInstance& run, const std::vector<UavRun>& results) {
+std::string runRows(const BatchSpec& spec, const RunInstance& run,
+                    const std::vector<UavRun>& results) {
   std::string prefix = std::to_string(run.run_id);
   const std::vector<std::size_t> index = spec.gridIndex(run.run_id / spec.runs_per_point);
-  for (std::size_t k = 0; k < spec.grid.size(); ++k) prefix += "," + csvField(spec.grid[k].values[index[k]].text);
+  for (std::size_t k = 0; k < spec.grid.size(); ++k)
+    prefix += "," + csvField(spec.grid[k].values[index[k]].text);
   for (double x : run.drawn) {
     prefix += ',';
     appendNumber(prefix, x);
@@ -741,24 +832,28 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   return fields;
 }
 
-std::vector<RunRow> parseRunRows(const std::string& text, std::size_t columns, const std::string& origin) {
+std::vector<RunRow> parseRunRows(const std::string& text, std::size_t columns,
+                                 const std::string& origin) {
   std::vector<RunRow> rows;
   std::size_t pos = 0, line_no = 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) throw std::runtime_error(origin + ": the last line is incomplete (no newline)");
+    if (end == std::string::npos)
+      throw std::runtime_error(origin + ": the last line is incomplete (no newline)");
     ++line_no;
     RunRow row;
     row.line = text.substr(pos, end - pos);
     pos = end + 1;
     row.fields = splitCsvLine(row.line);
     if (row.fields.size() != columns)
-      throw std::runtime_error(origin + ": row " + std::to_string(line_no) + " has " + std::to_string(row.fields.size()) +
-                               " fields, expected " + std::to_string(columns));
+      throw std::runtime_error(origin + ": row " + std::to_string(line_no) + " has " +
+                               std::to_string(row.fields.size()) + " fields, expected " +
+                               std::to_string(columns));
     const std::string& id = row.fields[0];
     auto r = std::from_chars(id.data(), id.data() + id.size(), row.run_id);
     if (r.ec != std::errc() || r.ptr != id.data() + id.size() || row.run_id < 0)
-      throw std::runtime_error(origin + ": row " + std::to_string(line_no) + ": bad run_id '" + id + "'");
+      throw std::runtime_error(origin + ": row " + std::to_string(line_no) + ": bad run_id '" + id +
+                               "'");
     rows.push_back(std::move(row));
   }
   return rows;
@@ -790,24 +885,28 @@ SummaryStats summarize(const std::vector<double>& values) {
   return st;
 }
 
-std::string aggregateCsv(const std::string& header, const std::vector<RunRow>& rows, const BatchLayout& layout) {
+std::string aggregateCsv(const std::string& header, const std::vector<RunRow>& rows,
+                         const BatchLayout& layout) {
   const std::vector<std::string> names = splitCsvLine(header.substr(0, header.find('\n')));
   auto column = [&](const std::string& n) {
     const auto it = std::find(names.begin(), names.end(), n);
     if (it == names.end()) throw std::runtime_error("runs.csv has no column '" + n + "'");
     return static_cast<std::size_t>(it - names.begin());
   };
-  const std::size_t c_controller = column("controller"), c_rmse = column("rmse_settled"), c_div = column("diverged_at");
+  const std::size_t c_controller = column("controller"), c_rmse = column("rmse_settled"),
+                    c_div = column("diverged_at");
   std::string o;
   for (std::size_t k = 1; k <= layout.grid_columns; ++k) o += names[k] + ",";
-  o += "controller,runs,pairs,diverged,rmse_settled_mean,rmse_settled_std,rmse_settled_median,rmse_settled_p95,"
+  o += "controller,runs,pairs,diverged,rmse_settled_mean,rmse_settled_std,rmse_settled_median,rmse_"
+       "settled_p95,"
        "rmse_settled_max,divergence_rate\n";
   std::size_t i = 0;
   while (i < rows.size()) {
     const long g = rows[i].run_id / layout.runs_per_point;
     std::size_t end = i;
     std::set<long> run_ids;
-    while (end < rows.size() && rows[end].run_id / layout.runs_per_point == g) run_ids.insert(rows[end++].run_id);
+    while (end < rows.size() && rows[end].run_id / layout.runs_per_point == g)
+      run_ids.insert(rows[end++].run_id);
     for (const auto& c : layout.controllers) {
       std::vector<double> values;
       long pairs = 0, diverged = 0;
@@ -826,13 +925,15 @@ std::string aggregateCsv(const std::string& header, const std::vector<RunRow>& r
       }
       const SummaryStats st = summarize(values);
       for (std::size_t k = 1; k <= layout.grid_columns; ++k) o += rows[i].fields[k] + ",";
-      o += c + "," + std::to_string(run_ids.size()) + "," + std::to_string(pairs) + "," + std::to_string(diverged);
+      o += c + "," + std::to_string(run_ids.size()) + "," + std::to_string(pairs) + "," +
+           std::to_string(diverged);
       for (double x : {st.mean, st.std, st.median, st.p95, st.max}) {
         o += ',';
         appendNumber(o, x, true);
       }
       o += ',';
-      appendNumber(o, pairs ? static_cast<double>(diverged) / static_cast<double>(pairs) : kNaN, true);
+      appendNumber(o, pairs ? static_cast<double>(diverged) / static_cast<double>(pairs) : kNaN,
+                   true);
       o += '\n';
     }
     i = end;

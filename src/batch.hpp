@@ -63,15 +63,16 @@ struct Jitter {
 };
 
 struct BatchSpec {
-  std::string file;           ///< the batch file as given
-  std::string name;           ///< `name:` or the file's stem
+  std::string file;  ///< the batch file as given
+  std::string name;  ///< `name:` or the file's stem
   std::string description;
   std::string scenario_path;  ///< resolved against the batch file's folder
   std::string base_text;      ///< the base scenario's text
   long long base_nodes = 0;   ///< its YAML nodes (the cost of loading it, for the limits)
   std::uint64_t seed = 1;     ///< batch seed
   std::optional<std::uint64_t> scenario_seed;  ///< fixed scenario seed; absent: derived per run
-  std::string hash;           ///< 16 hex digits: FNV-1a 64 of the batch file, the base scenario file and the bytes of every file a scenario reads (series files)
+  std::string
+      hash;  ///< 16 hex digits: FNV-1a 64 of the batch file, the base scenario file and the bytes of every file a scenario reads (series files)
   std::vector<GridAxis> grid;
   bool monte_carlo = false;
   long runs_per_point = 1;  ///< monte_carlo.runs, or 1
@@ -80,16 +81,21 @@ struct BatchSpec {
   std::optional<Distribution> wind_scale;
   std::optional<Jitter> jitter;
   std::vector<std::string> controllers;  ///< resolved (batch `controllers:` or the base scenario's)
-  std::vector<Scenario> grid_scenarios;  ///< one per grid point, validated (seed/wind/jitter not yet applied)
+  std::vector<Scenario>
+      grid_scenarios;  ///< one per grid point, validated (seed/wind/jitter not yet applied)
 
   long gridPoints() const { return static_cast<long>(grid_scenarios.size()); }
   long totalRuns() const { return gridPoints() * runs_per_point; }
   /// Whether a run can be refused by what it draws (key draws, a wind scale, a jitter): every
   /// run is then built and checked, in run-id order, before any runs (the CLI and run_batch).
-  bool drawsEachRun() const { return !draws.empty() || wind_scale.has_value() || jitter.has_value(); }
+  bool drawsEachRun() const {
+    return !draws.empty() || wind_scale.has_value() || jitter.has_value();
+  }
   /// Index of each axis's value at grid point `g` (the last axis varies fastest).
   std::vector<std::size_t> gridIndex(long g) const;
-  std::size_t uavCount() const { return grid_scenarios.empty() ? 0 : grid_scenarios.front().uavCount(); }
+  std::size_t uavCount() const {
+    return grid_scenarios.empty() ? 0 : grid_scenarios.front().uavCount();
+  }
 };
 
 /// Loads and validates a batch file: every key, the base scenario, every grid point's scenario,
@@ -97,7 +103,8 @@ struct BatchSpec {
 BatchSpec loadBatch(const std::string& path, std::vector<Warning>& warnings);
 
 /// loadBatch on the batch file's text (`path` names it and locates its base scenario).
-BatchSpec loadBatchFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings);
+BatchSpec loadBatchFromText(const std::string& text, const std::string& path,
+                            std::vector<Warning>& warnings);
 
 /// Checks the position-loop steps of the whole batch (every run, controller and UAV) against
 /// `max_steps` (InputError at monte_carlo.runs, or grid).
@@ -134,11 +141,13 @@ class RunBuilder {
 /// the first refusal (InputError): the lowest bad run, whatever runs them afterwards and on how
 /// many threads. `checked(k)` is called after the k-th run checked (progress). The CLI and
 /// formation.run_batch call it before anything runs.
-void checkDrawnRuns(const BatchSpec& spec, long first, long step, const std::function<void(std::size_t)>& checked = {});
+void checkDrawnRuns(const BatchSpec& spec, long first, long step,
+                    const std::function<void(std::size_t)>& checked = {});
 
 /// runs.csv's header and the rows of one run (the UAV rows of every controller, in order).
 std::string runsHeader(const BatchSpec& spec);
-std::string runRows(const BatchSpec& spec, const RunInstance& run, const std::vector<UavRun>& results);
+std::string runRows(const BatchSpec& spec, const RunInstance& run,
+                    const std::vector<UavRun>& results);
 
 /// Statistics of a sample. Empty input: n = 0 and NaN everywhere. `std` is the sample standard
 /// deviation (n - 1 in the denominator; NaN for n < 2). `median` and `p95` are quantiles by linear
@@ -171,18 +180,20 @@ struct RunRow {
 std::vector<std::string> splitCsvLine(const std::string& line);
 
 /// Parses rows (no header); throws std::runtime_error naming `origin` on a malformed row.
-std::vector<RunRow> parseRunRows(const std::string& text, std::size_t columns, const std::string& origin);
+std::vector<RunRow> parseRunRows(const std::string& text, std::size_t columns,
+                                 const std::string& origin);
 
 /// aggregate.csv from a complete runs table in run-id order: one row per grid point and
 /// controller with runs, pairs, diverged, rmse_settled_{mean,std,median,p95,max}, divergence_rate.
 /// Diverged (run, UAV) pairs count in divergence_rate only; their rmse_settled is left out.
-std::string aggregateCsv(const std::string& header, const std::vector<RunRow>& rows, const BatchLayout& layout);
+std::string aggregateCsv(const std::string& header, const std::vector<RunRow>& rows,
+                         const BatchLayout& layout);
 
 /// What `formation_sim merge` reads of one shard folder, checked: shard.yaml's text and its
 /// runs.csv's (the header, the rows of exactly the listed runs, every field: controller, UAV,
 /// draws, metrics). Throws InputError naming the file, the row's line and the field's column.
-void checkShardInput(const std::string& shard_yaml, const std::string& yaml_file, const std::string& runs_csv,
-                     const std::string& csv_file);
+void checkShardInput(const std::string& shard_yaml, const std::string& yaml_file,
+                     const std::string& runs_csv, const std::string& csv_file);
 
 /// `formation_sim batch ...` and `formation_sim merge ...` (args without the program name and
 /// without the subcommand). Return the exit status.

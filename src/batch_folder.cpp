@@ -31,10 +31,13 @@ void printAggregate(std::ostream& out, const std::string& aggregate) {
   std::string line;
   std::getline(in, line);
   const std::vector<std::string> names = splitCsvLine(line);
-  const std::size_t first_stat = static_cast<std::size_t>(std::find(names.begin(), names.end(), "controller") - names.begin());
+  const std::size_t first_stat =
+      static_cast<std::size_t>(std::find(names.begin(), names.end(), "controller") - names.begin());
   std::vector<std::vector<std::string>> table;
   std::vector<std::string> head(names.begin(), names.begin() + static_cast<long>(first_stat));
-  for (const char* h : {"controller", "runs", "mean[m]", "std[m]", "median[m]", "p95[m]", "max[m]", "diverged"}) head.push_back(h);
+  for (const char* h :
+       {"controller", "runs", "mean[m]", "std[m]", "median[m]", "p95[m]", "max[m]", "diverged"})
+    head.push_back(h);
   table.push_back(head);
   auto g4 = [](const std::string& f) {
     if (f.empty()) return std::string("-");
@@ -82,20 +85,25 @@ void linkPath(const fs::path& from, const fs::path& to, bool hidden) {
   } else if (fs::is_symlink(st)) {
     fs::copy_symlink(from, to);
   } else if (::link(from.c_str(), to.c_str()) != 0) {
-    if (errno != EXDEV && errno != EPERM && errno != EMLINK && errno != ENOTSUP && errno != EOPNOTSUPP)
-      throw std::runtime_error("cannot link " + from.string() + " to " + to.string() + ": " + std::strerror(errno));
+    if (errno != EXDEV && errno != EPERM && errno != EMLINK && errno != ENOTSUP &&
+        errno != EOPNOTSUPP)
+      throw std::runtime_error("cannot link " + from.string() + " to " + to.string() + ": " +
+                               std::strerror(errno));
     fs::copy_file(from, to);
   }
 }
 
-void linkTree(const fs::path& from, const fs::path& to, const std::vector<std::string>& skip, bool hidden) {
+void linkTree(const fs::path& from, const fs::path& to, const std::vector<std::string>& skip,
+              bool hidden) {
   std::error_code ec;
   fs::create_directories(to, ec);
   if (ec) throw std::runtime_error("cannot create " + to.string() + ": " + ec.message());
   fs::directory_iterator it(from, ec);
   for (const fs::directory_iterator end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (name.empty() || (name[0] == '.' && !hidden) || std::find(skip.begin(), skip.end(), name) != skip.end()) continue;
+    if (name.empty() || (name[0] == '.' && !hidden) ||
+        std::find(skip.begin(), skip.end(), name) != skip.end())
+      continue;
     std::error_code e2;
     if (fs::exists(fs::symlink_status(to / name, e2))) continue;
     linkPath(it->path(), to / name, hidden);
@@ -103,7 +111,8 @@ void linkTree(const fs::path& from, const fs::path& to, const std::vector<std::s
   if (ec) throw std::runtime_error("cannot read the folder " + from.string() + ": " + ec.message());
 }
 
-void stageKept(const fs::path& dir, const fs::path& staging, const std::vector<std::string>& names) {
+void stageKept(const fs::path& dir, const fs::path& staging,
+               const std::vector<std::string>& names) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return;
   fs::directory_iterator it(dir, ec);
@@ -112,11 +121,12 @@ void stageKept(const fs::path& dir, const fs::path& staging, const std::vector<s
     if (std::find(names.begin(), names.end(), name) != names.end()) continue;
     std::error_code e2;
     if (fs::exists(fs::symlink_status(staging / name, e2))) continue;
-    if (name == ".partial") linkTree(it->path(), staging / name);
-    else linkPath(it->path(), staging / name, true);
+    if (name == ".partial")
+      linkTree(it->path(), staging / name);
+    else
+      linkPath(it->path(), staging / name, true);
   }
   if (ec) throw std::runtime_error("cannot read the folder " + dir.string() + ": " + ec.message());
 }
-
 
 }  // namespace formation::sim

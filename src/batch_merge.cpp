@@ -40,10 +40,12 @@ ShardInfo readShardYamlText(const std::string& text, const std::string& file) {
     throw InputError(file, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
   };
   if (!root.IsMap()) fail(root, "expected a shard.yaml mapping");
-  static const std::vector<std::string> keys = {"batch",    "name",      "batch_hash", "shard",     "shards",  "total_runs",
-                                                "runs_per_point", "grid_keys", "controllers", "uavs", "runs_done", "run_ids"};
+  static const std::vector<std::string> keys = {
+      "batch",          "name",      "batch_hash",  "shard", "shards",    "total_runs",
+      "runs_per_point", "grid_keys", "controllers", "uavs",  "runs_done", "run_ids"};
   for (auto it = root.begin(); it != root.end(); ++it)
-    if (!it->first.IsScalar() || std::find(keys.begin(), keys.end(), it->first.Scalar()) == keys.end())
+    if (!it->first.IsScalar() ||
+        std::find(keys.begin(), keys.end(), it->first.Scalar()) == keys.end())
       fail(it->first, "unknown key in shard.yaml");
   auto need = [&](const char* k) {
     const YAML::Node n = root[k];
@@ -51,7 +53,8 @@ ShardInfo readShardYamlText(const std::string& text, const std::string& file) {
     return n;
   };
   auto integer = [&](const char* k, long min) {
-    return reader.checkedInteger<long>(need(k), k, min, static_cast<std::uint64_t>(std::numeric_limits<long>::max()));
+    return reader.checkedInteger<long>(
+        need(k), k, min, static_cast<std::uint64_t>(std::numeric_limits<long>::max()));
   };
   auto words = [&](const char* k) {
     const YAML::Node n = need(k);
@@ -80,11 +83,13 @@ ShardInfo readShardYamlText(const std::string& text, const std::string& file) {
   const YAML::Node ids = need("run_ids");
   if (!ids.IsSequence()) fail(ids, "run_ids: expected a list");
   for (const auto& x : ids) {
-    const long v = reader.checkedInteger<long>(x, "run_ids", 0, static_cast<std::uint64_t>(s.total_runs - 1));
+    const long v =
+        reader.checkedInteger<long>(x, "run_ids", 0, static_cast<std::uint64_t>(s.total_runs - 1));
     if (v % s.shards != s.shard - 1) fail(x, "run_ids: run id not in this shard");
     s.run_ids.push_back(v);
   }
-  if (integer("runs_done", 0) != static_cast<long>(s.run_ids.size())) fail(root["runs_done"], "runs_done: disagrees with run_ids");
+  if (integer("runs_done", 0) != static_cast<long>(s.run_ids.size()))
+    fail(root["runs_done"], "runs_done: disagrees with run_ids");
   return s;
 }
 
@@ -92,10 +97,14 @@ ShardInfo readShardYaml(const fs::path& path) {
   const std::string file = fileOf(path);
   std::error_code ec;
   if (!fs::exists(path, ec))
-    throw InputError(file, 1, 1, "not a batch shard folder: no shard.yaml (run 'formation_sim batch ... --shard I/N' into it)");
+    throw InputError(file, 1, 1,
+                     "not a batch shard folder: no shard.yaml (run 'formation_sim batch ... "
+                     "--shard I/N' into it)");
   // Within the same limits as every input file (size, regular file).
-  return readShardYamlText(readInputFile(file, "shard file", [&](const std::string& m) { throw InputError(file, 1, 1, m); }),
-                           file);
+  return readShardYamlText(
+      readInputFile(file, "shard file",
+                    [&](const std::string& m) { throw InputError(file, 1, 1, m); }),
+      file);
 }
 
 /// The characters before each field of a CSV line (as splitCsvLine splits it), for columns in messages.
@@ -109,26 +118,30 @@ std::vector<std::size_t> fieldStarts(const std::string& line) {
   return starts;
 }
 
-
 /// A shard's runs.csv (`text`, the header first), checked against its shard.yaml: the header
 /// (grid keys, the metric columns), the rows of exactly the runs shard.yaml lists, each run's
 /// rows in controller and UAV order, and every field: the controller and UAV expected there,
 /// draws finite, each metric empty or a finite number >= 0. InputError at the row (line) and
 /// the field's column.
-std::pair<std::string, std::vector<RunRow>> readShardRunsText(const std::string& text, const std::string& file,
+std::pair<std::string, std::vector<RunRow>> readShardRunsText(const std::string& text,
+                                                              const std::string& file,
                                                               const ShardInfo& s) {
   const std::size_t nl = text.find('\n');
   if (nl == std::string::npos) throw InputError(file, 1, 1, "no header line");
   const std::string header = text.substr(0, nl + 1);
   const std::vector<std::string> names = splitCsvLine(header.substr(0, nl));
-  static const std::vector<std::string> tail = {"controller", "uav", "rmse", "rmse_settled", "max_settled",
-                                                "dhat_rmse_settled", "diverged_at", "min_separation"};
+  static const std::vector<std::string> tail = {
+      "controller",        "uav",         "rmse",          "rmse_settled", "max_settled",
+      "dhat_rmse_settled", "diverged_at", "min_separation"};
   bool header_ok = names.size() >= 1 + s.grid_keys.size() + tail.size() && names[0] == "run_id";
-  for (std::size_t k = 0; header_ok && k < s.grid_keys.size(); ++k) header_ok = names[1 + k] == s.grid_keys[k];
-  for (std::size_t k = 0; header_ok && k < tail.size(); ++k) header_ok = names[names.size() - tail.size() + k] == tail[k];
+  for (std::size_t k = 0; header_ok && k < s.grid_keys.size(); ++k)
+    header_ok = names[1 + k] == s.grid_keys[k];
+  for (std::size_t k = 0; header_ok && k < tail.size(); ++k)
+    header_ok = names[names.size() - tail.size() + k] == tail[k];
   if (!header_ok)
-    throw InputError(file, 1, 1, "the header is not a batch's runs.csv header for the grid keys of shard.yaml "
-                                 "(run_id, the grid keys, the draws, controller, uav, rmse, ...)");
+    throw InputError(file, 1, 1,
+                     "the header is not a batch's runs.csv header for the grid keys of shard.yaml "
+                     "(run_id, the grid keys, the draws, controller, uav, rmse, ...)");
   std::vector<RunRow> rows;
   try {
     rows = parseRunRows(text.substr(nl + 1), names.size(), file);
@@ -139,11 +152,15 @@ std::pair<std::string, std::vector<RunRow>> readShardRunsText(const std::string&
   const std::size_t per_run = s.controllers.size() * static_cast<std::size_t>(s.uavs);
   std::vector<long> ids;
   for (std::size_t k = 0; k < rows.size(); ++k)
-    if (k % per_run == 0) ids.push_back(rows[k].run_id);
+    if (k % per_run == 0)
+      ids.push_back(rows[k].run_id);
     else if (rows[k].run_id != rows[k - 1].run_id)
-      throw InputError(file, static_cast<int>(k + 2), 1, "run " + std::to_string(rows[k - 1].run_id) + " has too few rows");
+      throw InputError(file, static_cast<int>(k + 2), 1,
+                       "run " + std::to_string(rows[k - 1].run_id) + " has too few rows");
   if (rows.size() % per_run != 0 || ids != s.run_ids)
-    throw InputError(file, 1, 1, "the rows do not match the run ids of shard.yaml (an unfinished or edited shard?)");
+    throw InputError(
+        file, 1, 1,
+        "the rows do not match the run ids of shard.yaml (an unfinished or edited shard?)");
   // Every field.
   const std::size_t c_controller = names.size() - tail.size(), first_draw = 1 + s.grid_keys.size();
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -152,27 +169,34 @@ std::pair<std::string, std::vector<RunRow>> readShardRunsText(const std::string&
     const std::vector<std::size_t> starts = fieldStarts(row.line);
     auto bad = [&](std::size_t c, const std::string& what) {
       throw InputError(file, line, static_cast<int>(starts[c] + 1),
-                       "row of run " + std::to_string(row.run_id) + ", column '" + names[c] + "': expected " + what +
-                           ", got '" + YamlReader::shortText(row.fields[c]) + "'");
+                       "row of run " + std::to_string(row.run_id) + ", column '" + names[c] +
+                           "': expected " + what + ", got '" +
+                           YamlReader::shortText(row.fields[c]) + "'");
     };
     auto number = [&](std::size_t c, bool empty_ok, bool nonnegative) {
       const std::string& f = row.fields[c];
       if (f.empty() && empty_ok) return;
       double v = 0;
       auto r = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (f.empty() || r.ec != std::errc() || r.ptr != f.data() + f.size() || !std::isfinite(v) || (nonnegative && v < 0))
-        bad(c, std::string(nonnegative ? "a number >= 0" : "a finite number") + (empty_ok ? " or nothing" : ""));
+      if (f.empty() || r.ec != std::errc() || r.ptr != f.data() + f.size() || !std::isfinite(v) ||
+          (nonnegative && v < 0))
+        bad(c, std::string(nonnegative ? "a number >= 0" : "a finite number") +
+                   (empty_ok ? " or nothing" : ""));
     };
     const std::size_t within = k % per_run;
     const std::string& controller = s.controllers[within / static_cast<std::size_t>(s.uavs)];
-    if (row.fields[c_controller] != controller) bad(c_controller, "the controller '" + controller + "' (shard.yaml's order)");
+    if (row.fields[c_controller] != controller)
+      bad(c_controller, "the controller '" + controller + "' (shard.yaml's order)");
     const std::string uav = std::to_string(within % static_cast<std::size_t>(s.uavs) + 1);
     if (row.fields[c_controller + 1] != uav) bad(c_controller + 1, "UAV " + uav);
-    for (std::size_t c = first_draw; c < c_controller; ++c) number(c, false, false);  // the draws, wind_scale
-    for (std::size_t c = c_controller + 2; c < names.size(); ++c) number(c, true, true);  // the metrics
-    if (within > 0)  // a run's grid values and draws are the same on each of its rows
+    for (std::size_t c = first_draw; c < c_controller; ++c)
+      number(c, false, false);  // the draws, wind_scale
+    for (std::size_t c = c_controller + 2; c < names.size(); ++c)
+      number(c, true, true);  // the metrics
+    if (within > 0)           // a run's grid values and draws are the same on each of its rows
       for (std::size_t c = 1; c < c_controller; ++c)
-        if (row.fields[c] != rows[k - 1].fields[c]) bad(c, "the value of the run's first row, '" + rows[k - 1].fields[c] + "'");
+        if (row.fields[c] != rows[k - 1].fields[c])
+          bad(c, "the value of the run's first row, '" + rows[k - 1].fields[c] + "'");
   }
   return {header, std::move(rows)};
 }
@@ -180,7 +204,8 @@ std::pair<std::string, std::vector<RunRow>> readShardRunsText(const std::string&
 void printMergeHelp(std::ostream& out) {
   out << "usage: formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "\n"
-         "Combines the shard folders of one batch (every shard 1..N exactly once) into runs.csv and\n"
+         "Combines the shard folders of one batch (every shard 1..N exactly once) into runs.csv "
+         "and\n"
          "aggregate.csv in DIR (default: the folder that holds the first shard folder), the same\n"
          "bytes as a single-machine run.\n";
 }
@@ -188,7 +213,8 @@ void printMergeHelp(std::ostream& out) {
 /// The options of `formation_sim merge` (OptionSpec).
 const std::vector<OptionSpec>& mergeOptions() {
   static const std::vector<OptionSpec> options = {
-      {"--out", "", "DIR", "output folder (default: the folder that holds the first shard folder)", "a folder"},
+      {"--out", "", "DIR", "output folder (default: the folder that holds the first shard folder)",
+       "a folder"},
       {"--quiet", "-q", "", "no table on stdout", ""},
       {"--help", "-h", "", "this text", ""},
   };
@@ -215,9 +241,11 @@ bool parseMergeArguments(const std::vector<std::string>& args, MergeArguments& a
     return true;
   };
   auto on_argument = [&](const std::string& v) { a.dirs.push_back(v); };
-  if (!parseOptions(args, mergeOptions(), "merge", "formation_sim merge --help", printMergeHelp, on_option,
-                    on_argument)) return false;
-  if (a.dirs.empty()) throw UsageError{"merge: no shard folders given (see formation_sim merge --help)"};
+  if (!parseOptions(args, mergeOptions(), "merge", "formation_sim merge --help", printMergeHelp,
+                    on_option, on_argument))
+    return false;
+  if (a.dirs.empty())
+    throw UsageError{"merge: no shard folders given (see formation_sim merge --help)"};
   return true;
 }
 
@@ -250,38 +278,46 @@ MergedShards readShards(const std::vector<std::string>& dirs) {
     } else {
       if (s.hash != first.hash) mismatch("batch_hash '" + s.hash + "'");
       if (s.shards != first.shards) mismatch("shards (" + std::to_string(s.shards) + ")");
-      if (s.total_runs != first.total_runs || s.runs_per_point != first.runs_per_point || s.uavs != first.uavs ||
-          s.grid_keys != first.grid_keys || s.controllers != first.controllers)
+      if (s.total_runs != first.total_runs || s.runs_per_point != first.runs_per_point ||
+          s.uavs != first.uavs || s.grid_keys != first.grid_keys ||
+          s.controllers != first.controllers)
         mismatch("the batch layout");
     }
     if (!seen.emplace(s.shard, dirs[d]).second)
       throw InputError(yaml.string(), 1, 1,
-                       "shard " + std::to_string(s.shard) + "/" + std::to_string(s.shards) + " is given twice (" +
-                           seen[s.shard] + " and " + dirs[d] + ")");
+                       "shard " + std::to_string(s.shard) + "/" + std::to_string(s.shards) +
+                           " is given twice (" + seen[s.shard] + " and " + dirs[d] + ")");
     std::error_code ec;
-    if (!fs::is_regular_file(csv, ec)) throw InputError(csv.string(), 1, 1, "missing: the shard has no runs.csv");
+    if (!fs::is_regular_file(csv, ec))
+      throw InputError(csv.string(), 1, 1, "missing: the shard has no runs.csv");
     // Within the limits of every input file (a regular file; its size bounded by the runs of
     // shard.yaml, itself at most 4 MiB), every field checked.
     auto [h, r] = readShardRunsText(readFileText(csv), csv.string(), s);
-    if (d == 0) header = h;
-    else if (h != header) throw InputError(csv.string(), 1, 1, "the header differs from the first shard's");
+    if (d == 0)
+      header = h;
+    else if (h != header)
+      throw InputError(csv.string(), 1, 1, "the header differs from the first shard's");
     for (auto& x : r) rows.push_back(std::move(x));
   }
   for (long k = 1; k <= first.shards; ++k)
     if (!seen.count(k))
       throw InputError((fs::path(dirs[0]) / "shard.yaml").string(), 1, 1,
-                       "shard " + std::to_string(k) + "/" + std::to_string(first.shards) + " is missing: give every shard folder");
-  std::stable_sort(rows.begin(), rows.end(), [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
+                       "shard " + std::to_string(k) + "/" + std::to_string(first.shards) +
+                           " is missing: give every shard folder");
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
   long expect = 0;
   for (std::size_t k = 0; k < rows.size(); ++k)
     if (k == 0 || rows[k].run_id != rows[k - 1].run_id) {
       if (rows[k].run_id != expect)
-        throw InputError((fs::path(dirs[0]) / "shard.yaml").string(), 1, 1, "run " + std::to_string(expect) + " is in no shard");
+        throw InputError((fs::path(dirs[0]) / "shard.yaml").string(), 1, 1,
+                         "run " + std::to_string(expect) + " is in no shard");
       ++expect;
     }
   if (expect != first.total_runs)
     throw InputError((fs::path(dirs[0]) / "shard.yaml").string(), 1, 1,
-                     "the shards hold " + std::to_string(expect) + " of " + std::to_string(first.total_runs) + " runs");
+                     "the shards hold " + std::to_string(expect) + " of " +
+                         std::to_string(first.total_runs) + " runs");
   return m;
 }
 
@@ -302,7 +338,8 @@ int writeMerge(const MergeArguments& a, const MergedShards& m) {
   std::error_code ec;
   for (const auto& d : dirs)
     if (fs::exists(out, ec) && fs::equivalent(out, d, ec)) {
-      std::cerr << "formation_sim: error: merge: --out " << out.string() << " is one of the shard folders; choose another\n";
+      std::cerr << "formation_sim: error: merge: --out " << out.string()
+                << " is one of the shard folders; choose another\n";
       return exit_input;
     }
   BatchLayout layout;
@@ -315,8 +352,8 @@ int writeMerge(const MergeArguments& a, const MergedShards& m) {
   const std::vector<std::string> names = {"runs.csv", "aggregate.csv"};
   FileLock writer;  // not while a batch writes into the folder
   lockOutputFolder(out, writer, [&](const fs::path& lock) {
-    std::cerr << "formation_sim: merge: another writer is writing into " << printable(out.string()) << " (it holds "
-              << printable(lock.string()) << "): waiting for it to finish\n";
+    std::cerr << "formation_sim: merge: another writer is writing into " << printable(out.string())
+              << " (it holds " << printable(lock.string()) << "): waiting for it to finish\n";
   });
   OutputSet set(out, names);
   stageKept(out, set.staging(), names);
@@ -333,14 +370,15 @@ int writeMerge(const MergeArguments& a, const MergedShards& m) {
 
 }  // namespace
 
-void checkShardInput(const std::string& shard_yaml, const std::string& yaml_file, const std::string& runs_csv,
-                     const std::string& csv_file) {
+void checkShardInput(const std::string& shard_yaml, const std::string& yaml_file,
+                     const std::string& runs_csv, const std::string& csv_file) {
   (void)readShardRunsText(runs_csv, csv_file, readShardYamlText(shard_yaml, yaml_file));
 }
 
 int runMergeCommand(const std::vector<std::string>& args) {
   MergeArguments a;
-  if (const int status = readArguments([&] { return parseMergeArguments(args, a); }); status >= 0) return status;
+  if (const int status = readArguments([&] { return parseMergeArguments(args, a); }); status >= 0)
+    return status;
   MergedShards m;
   try {
     m = readShards(a.dirs);

@@ -74,7 +74,8 @@ class StopSignals {
   StopSignals& operator=(const StopSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 /// The run ids of a shard, computed rather than listed (a batch of 1e7 runs would otherwise
@@ -83,7 +84,9 @@ class RunIds {
  public:
   RunIds() = default;
   RunIds(long first, long step, long total)
-      : first_(first), step_(step), size_(first < total ? static_cast<std::size_t>((total - first + step - 1) / step) : 0) {}
+      : first_(first),
+        step_(step),
+        size_(first < total ? static_cast<std::size_t>((total - first + step - 1) / step) : 0) {}
   std::size_t size() const { return size_; }
   long operator[](std::size_t k) const { return first_ + static_cast<long>(k) * step_; }
   struct iterator {
@@ -119,12 +122,14 @@ struct Shard {
 constexpr long kMaxShards = 1000000;
 
 Shard parseShard(const std::string& text) {
-  const std::string expected = "expected I/N with integers 1 <= I <= N <= " + std::to_string(kMaxShards);
+  const std::string expected =
+      "expected I/N with integers 1 <= I <= N <= " + std::to_string(kMaxShards);
   const std::size_t slash = text.find('/');
   long i = 0, n = 0;
   // A usage error (`formation_sim: error: --shard: ...`), as every bad option value.
   const std::string got = ", got '" + shortened(text, 60) + "'";
-  if (slash == std::string::npos || !parseLong(text.substr(0, slash), i) || !parseLong(text.substr(slash + 1), n))
+  if (slash == std::string::npos || !parseLong(text.substr(0, slash), i) ||
+      !parseLong(text.substr(slash + 1), n))
     throw UsageError{"--shard: " + expected + got};
   if (n < 1 || n > kMaxShards) throw UsageError{"--shard: " + expected + got};
   if (i < 1) throw UsageError{"--shard: " + expected + got + " (shards count from 1)"};
@@ -146,19 +151,26 @@ std::optional<Shard> shardFromSlurm() {
     const char* v = std::getenv(name);
     if (!v) {
       if (required)
-        throw InputError(name, 1, 1, std::string(name) + ": not set although SLURM_ARRAY_TASK_ID is; give --shard I/N");
+        throw InputError(
+            name, 1, 1,
+            std::string(name) + ": not set although SLURM_ARRAY_TASK_ID is; give --shard I/N");
       return fallback;
     }
     long x = 0;
-    if (!parseLong(v, x)) throw InputError(name, 1, 1, std::string(name) + ": expected an integer, got '" + v + "'");
+    if (!parseLong(v, x))
+      throw InputError(name, 1, 1, std::string(name) + ": expected an integer, got '" + v + "'");
     return x;
   };
-  const long id = get("SLURM_ARRAY_TASK_ID", 0, true), count = get("SLURM_ARRAY_TASK_COUNT", 0, true);
+  const long id = get("SLURM_ARRAY_TASK_ID", 0, true),
+             count = get("SLURM_ARRAY_TASK_COUNT", 0, true);
   const long max = get("SLURM_ARRAY_TASK_MAX", 0, true);
-  const long min = get("SLURM_ARRAY_TASK_MIN", 0, false), step = get("SLURM_ARRAY_TASK_STEP", 1, false);
-  const std::string origin = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + " (MIN " + std::to_string(min) + ", MAX " +
-                             std::to_string(max) + ", STEP " + std::to_string(step) + ", COUNT " + std::to_string(count) + ")";
-  const std::string advice = ": use a plain range such as --array=1-N (resubmit the whole range), or pass --shard I/N";
+  const long min = get("SLURM_ARRAY_TASK_MIN", 0, false),
+             step = get("SLURM_ARRAY_TASK_STEP", 1, false);
+  const std::string origin = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + " (MIN " +
+                             std::to_string(min) + ", MAX " + std::to_string(max) + ", STEP " +
+                             std::to_string(step) + ", COUNT " + std::to_string(count) + ")";
+  const std::string advice =
+      ": use a plain range such as --array=1-N (resubmit the whole range), or pass --shard I/N";
   const std::string unmapped = origin + " does not map onto a shard I/N" + advice;
   // Slurm's array indices are >= 0: with 0 <= MIN <= ID, ID - MIN cannot overflow.
   if (count < 1 || count > kMaxShards || step < 1 || step > kMaxShards || min < 0)
@@ -168,11 +180,14 @@ std::optional<Shard> shardFromSlurm() {
   const long span = (count - 1) * step;
   const bool fits = min <= std::numeric_limits<long>::max() - span;
   if (!fits || max != min + span)
-    throw InputError("SLURM_ARRAY_TASK_MAX", 1, 1,
-                     origin + ": the array is not one evenly spaced range (MAX is not MIN + (COUNT - 1) * STEP = " +
-                         (fits ? std::to_string(min + span) : std::string("out of range")) +
-                         "), so its tasks do not map onto shards" + advice);
-  if (id < min || (id - min) % step != 0 || (id - min) / step >= count) throw InputError("SLURM_ARRAY_TASK_ID", 1, 1, unmapped);
+    throw InputError(
+        "SLURM_ARRAY_TASK_MAX", 1, 1,
+        origin +
+            ": the array is not one evenly spaced range (MAX is not MIN + (COUNT - 1) * STEP = " +
+            (fits ? std::to_string(min + span) : std::string("out of range")) +
+            "), so its tasks do not map onto shards" + advice);
+  if (id < min || (id - min) % step != 0 || (id - min) / step >= count)
+    throw InputError("SLURM_ARRAY_TASK_ID", 1, 1, unmapped);
   return Shard{(id - min) / step + 1, count, true, origin};
 }
 
@@ -193,19 +208,22 @@ class Progress {
     if (tty_) {
       const int width = 30, filled = static_cast<int>(width * done / total_);
       std::string bar(static_cast<std::size_t>(filled), '=');
-      if (filled < width) bar += '>' + std::string(static_cast<std::size_t>(width - filled - 1), ' ');
-      std::snprintf(line, sizeof line, "\r[%s] %ld/%ld  %.1f runs/s  %s left\033[K", bar.c_str(), done, total_, rate,
-                    clock(left).c_str());
+      if (filled < width)
+        bar += '>' + std::string(static_cast<std::size_t>(width - filled - 1), ' ');
+      std::snprintf(line, sizeof line, "\r[%s] %ld/%ld  %.1f runs/s  %s left\033[K", bar.c_str(),
+                    done, total_, rate, clock(left).c_str());
       std::cerr << line;
       if (last) std::cerr << "\n";
       std::cerr.flush();
       return;
     }
     const long decile = 10 * done / total_;
-    const bool due = decile > last_decile_ || std::chrono::duration<double>(now - last_line_).count() >= 10.0;
+    const bool due =
+        decile > last_decile_ || std::chrono::duration<double>(now - last_line_).count() >= 10.0;
     if (!(due && done > last_done_) && !(last && done != last_done_)) return;
-    std::snprintf(line, sizeof line, "formation_sim: batch: %ld/%ld runs (%ld%%), %.1f runs/s, %s left\n", done, total_,
-                  100 * done / total_, rate, clock(left).c_str());
+    std::snprintf(line, sizeof line,
+                  "formation_sim: batch: %ld/%ld runs (%ld%%), %.1f runs/s, %s left\n", done,
+                  total_, 100 * done / total_, rate, clock(left).c_str());
     std::cerr << line;
     last_decile_ = decile;
     last_done_ = done;
@@ -239,11 +257,13 @@ std::string yamlQuoted(const std::string& s) {
 
 std::string shardYaml(const ShardInfo& s) {
   std::ostringstream o;
-  o << "# A shard of a formation_sim batch. Combine the shard folders into the single-machine outputs\n"
+  o << "# A shard of a formation_sim batch. Combine the shard folders into the single-machine "
+       "outputs\n"
        "# (runs.csv, aggregate.csv) with: formation_sim merge SHARD_DIR... --out DIR\n";
   o << "batch: " << yamlQuoted(s.batch) << "\n";
   o << "name: " << s.name << "\n";
-  o << "batch_hash: " << yamlQuoted(s.hash) << "   # FNV-1a 64 of the batch file and the base scenario file\n";
+  o << "batch_hash: " << yamlQuoted(s.hash)
+    << "   # FNV-1a 64 of the batch file and the base scenario file\n";
   o << "shard: " << s.shard << "\n";
   o << "shards: " << s.shards << "\n";
   o << "total_runs: " << s.total_runs << "\n";
@@ -261,7 +281,8 @@ std::string shardYaml(const ShardInfo& s) {
 }
 
 /// Rows of a finished run's record, or empty when it is missing or not whole.
-std::vector<RunRow> readRecord(const fs::path& p, long run_id, std::size_t columns, std::size_t rows_per_run) {
+std::vector<RunRow> readRecord(const fs::path& p, long run_id, std::size_t columns,
+                               std::size_t rows_per_run) {
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) return {};
   try {
@@ -279,26 +300,31 @@ std::vector<RunRow> readRecord(const fs::path& p, long run_id, std::size_t colum
 const std::vector<OptionSpec>& batchOptions() {
   static const std::vector<OptionSpec> options = {
       {"--out", "", "DIR", "output folder", "a value"},
-      {"--jobs", "-j", "N", "runs in parallel on N threads (default: the CPUs this process may use)", "a value"},
+      {"--jobs", "-j", "N",
+       "runs in parallel on N threads (default: the CPUs this process may use)", "a value"},
       {"--shard", "", "I/N",
        "run only the run ids with run_id % N == I - 1 (1 <= I <= N); without it,\n"
        "a Slurm array task takes I/N from SLURM_ARRAY_TASK_{ID,MIN,STEP,COUNT}",
        "a value"},
       {"--traces", "", "", "also write each run's traces into DIR/runs/<run_id>/", ""},
-      {"--format", "", "F", "the traces' format with --traces: csv (default) or npy (as formation_sim --format)",
+      {"--format", "", "F",
+       "the traces' format with --traces: csv (default) or npy (as formation_sim --format)",
        "a value"},
       {"--quiet", "-q", "", "no progress on stderr, no table on stdout", ""},
-      {"--max-steps", "", "N", "refuse batches of more than N position-loop steps in all (default 1e10)", "a value"},
+      {"--max-steps", "", "N",
+       "refuse batches of more than N position-loop steps in all (default 1e10)", "a value"},
       {"--help", "-h", "", "this text", ""},
   };
   return options;
 }
 
 void printBatchHelp(std::ostream& out) {
-  out << "usage: formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces [--format csv|npy]]\n"
+  out << "usage: formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces "
+         "[--format csv|npy]]\n"
          "                           [--quiet] [--max-steps N]\n"
          "\n"
-         "Runs every run of the batch (grid points x Monte Carlo draws) with every listed controller\n"
+         "Runs every run of the batch (grid points x Monte Carlo draws) with every listed "
+         "controller\n"
          "and writes runs.csv and aggregate.csv into DIR (default results/<batch name>/;\n"
          "a shard: runs.csv and shard.yaml, default results/<batch name>/shard-I-of-N/).\n"
          "A batch run again into the same folder skips the runs it has finished (DIR/.partial/).\n"
@@ -341,8 +367,11 @@ bool parseBatchArguments(const std::vector<std::string>& args, BatchArguments& a
       a.have_format = true;
     }
   };
-  if (!parseFolderArguments(args, batchOptions(), "batch", "batch file", printBatchHelp, a, on_other)) return false;
-  if (a.have_format && !a.traces) throw UsageError{"batch: --format is the format of the traces: give --traces too"};
+  if (!parseFolderArguments(args, batchOptions(), "batch", "batch file", printBatchHelp, a,
+                            on_other))
+    return false;
+  if (a.have_format && !a.traces)
+    throw UsageError{"batch: --format is the format of the traces: give --traces too"};
   return true;
 }
 
@@ -357,11 +386,14 @@ struct BatchJob {
   std::size_t columns = 0, rows_per_run = 0;
 
   fs::path recordOf(long id) const { return partial / (std::to_string(id) + ".csv"); }
-  std::vector<RunRow> record(long id) const { return readRecord(recordOf(id), id, columns, rows_per_run); }
+  std::vector<RunRow> record(long id) const {
+    return readRecord(recordOf(id), id, columns, rows_per_run);
+  }
   /// Whether `run_dir` holds a run's traces in the batch's format.
   bool tracedIn(const fs::path& run_dir) const {
     std::error_code ec;
-    return fs::exists(run_dir / "summary.csv", ec) && fs::exists(run_dir / traceFileNames(args.format)[2], ec);
+    return fs::exists(run_dir / "summary.csv", ec) &&
+           fs::exists(run_dir / traceFileNames(args.format)[2], ec);
   }
 };
 
@@ -386,9 +418,11 @@ void loadBatchJob(BatchJob& job) {
   checkDrawnRuns(job.spec, job.shard.index - 1, job.shard.count, [&](std::size_t k) {
     if (job.args.quiet || (k & 255) != 0) return;
     const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - start).count() < 2 || (said && std::chrono::duration<double>(now - last).count() < 10))
+    if (std::chrono::duration<double>(now - start).count() < 2 ||
+        (said && std::chrono::duration<double>(now - last).count() < 10))
       return;
-    std::cerr << "formation_sim: batch: checked the draws of " << k << " of " << job.shard_ids.size() << " runs\n";
+    std::cerr << "formation_sim: batch: checked the draws of " << k << " of "
+              << job.shard_ids.size() << " runs\n";
     said = true;
     last = now;
   });
@@ -397,10 +431,12 @@ void loadBatchJob(BatchJob& job) {
 /// The folder and the rows' layout, from the loaded batch and the arguments.
 void placeBatchJob(BatchJob& job) {
   const Shard& shard = job.shard;
-  job.out = !job.args.out_arg.empty() ? fs::path(job.args.out_arg)
-            : shard.sharded ? fs::path("results") / job.spec.name /
-                                  ("shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count))
-                            : fs::path("results") / job.spec.name;
+  job.out =
+      !job.args.out_arg.empty() ? fs::path(job.args.out_arg)
+      : shard.sharded
+          ? fs::path("results") / job.spec.name /
+                ("shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count))
+          : fs::path("results") / job.spec.name;
   job.partial = job.out / ".partial";
   job.header = runsHeader(job.spec);
   job.columns = splitCsvLine(job.header.substr(0, job.header.size() - 1)).size();
@@ -416,9 +452,10 @@ bool sameBatchRecords(const BatchJob& job) {
   while (!old.empty() && (old.back() == '\n' || old.back() == '\r')) old.pop_back();
   if (old == job.spec.hash) return true;
   std::cerr << InputError(hash_file.string(), 1, 1,
-                          "the folder " + job.out.string() + " holds finished runs of another batch (hash " + old +
-                              ", this batch " + job.spec.hash + "): remove " + job.partial.string() +
-                              " or choose another --out")
+                          "the folder " + job.out.string() +
+                              " holds finished runs of another batch (hash " + old +
+                              ", this batch " + job.spec.hash + "): remove " +
+                              job.partial.string() + " or choose another --out")
                    .format()
             << "\n";
   return false;
@@ -434,7 +471,8 @@ std::vector<bool> finishedRuns(const BatchJob& job, std::size_t& todo_count) {
     const long id = job.shard_ids[k];
     const bool recorded = !job.record(id).empty();
     const std::string name = std::to_string(id);
-    const bool traced = !job.args.traces || job.tracedIn(job.partial / "runs" / name) || job.tracedIn(job.out / "runs" / name);
+    const bool traced = !job.args.traces || job.tracedIn(job.partial / "runs" / name) ||
+                        job.tracedIn(job.out / "runs" / name);
     finished[k] = recorded && traced;
     if (!finished[k]) ++todo_count;
   }
@@ -446,13 +484,19 @@ void announceBatch(const BatchJob& job, std::size_t todo_count, unsigned threads
   const BatchSpec& spec = job.spec;
   const Shard& shard = job.shard;
   const long skipped = static_cast<long>(job.shard_ids.size() - todo_count);
-  std::cerr << "formation_sim: batch " << spec.name << ": " << spec.totalRuns() << " runs (" << spec.gridPoints()
-            << " grid point(s) x " << spec.runs_per_point << "), " << spec.controllers.size() << " controller(s) x "
-            << spec.uavCount() << " UAV(s)";
-  if (shard.sharded) std::cerr << "; shard " << shard.index << "/" << shard.count << " (" << shard.origin << "): " << job.shard_ids.size() << " runs";
-  if (todo_count == 0) std::cerr << "; all finished already\n";
-  else std::cerr << "; " << todo_count << " to run on " << threads << " thread(s)\n";
-  if (skipped > 0) std::cerr << "formation_sim: skipped " << skipped << " finished runs (records in " << job.partial.string() << ")\n";
+  std::cerr << "formation_sim: batch " << spec.name << ": " << spec.totalRuns() << " runs ("
+            << spec.gridPoints() << " grid point(s) x " << spec.runs_per_point << "), "
+            << spec.controllers.size() << " controller(s) x " << spec.uavCount() << " UAV(s)";
+  if (shard.sharded)
+    std::cerr << "; shard " << shard.index << "/" << shard.count << " (" << shard.origin
+              << "): " << job.shard_ids.size() << " runs";
+  if (todo_count == 0)
+    std::cerr << "; all finished already\n";
+  else
+    std::cerr << "; " << todo_count << " to run on " << threads << " thread(s)\n";
+  if (skipped > 0)
+    std::cerr << "formation_sim: skipped " << skipped << " finished runs (records in "
+              << job.partial.string() << ")\n";
 }
 
 /// What the worker threads share: the next run to take, the count done, the first error.
@@ -525,13 +569,14 @@ void batchWorker(const BatchJob& job, const std::vector<bool>& finished_runs, Wo
 /// Runs the unfinished runs on `threads` threads, the progress on stderr. Returns exit_ok when
 /// all ran; else the first error's status (said on stderr). A signal keeps the records, says so
 /// and ends the process by that signal (`set`'s staging folder removed first).
-int runPending(const BatchJob& job, const std::vector<bool>& finished_runs, std::size_t todo_count, unsigned threads,
-               std::optional<OutputSet>& set) {
+int runPending(const BatchJob& job, const std::vector<bool>& finished_runs, std::size_t todo_count,
+               unsigned threads, std::optional<OutputSet>& set) {
   StopSignals stop_signals;
   WorkerPool pool;
   Progress progress(static_cast<long>(todo_count), job.args.quiet);
   std::vector<std::thread> workers;
-  for (unsigned k = 0; k < threads; ++k) workers.emplace_back([&] { batchWorker(job, finished_runs, pool); });
+  for (unsigned k = 0; k < threads; ++k)
+    workers.emplace_back([&] { batchWorker(job, finished_runs, pool); });
   {
     std::unique_lock<std::mutex> lock(pool.mutex);
     while (pool.finished < threads) {
@@ -547,8 +592,8 @@ int runPending(const BatchJob& job, const std::vector<bool>& finished_runs, std:
   }
   if (g_signal) {
     const int sig = g_signal;
-    std::cerr << "formation_sim: interrupted (signal " << sig << ") after " << pool.done << " of " << todo_count
-              << " runs; their records are kept in " << job.partial.string()
+    std::cerr << "formation_sim: interrupted (signal " << sig << ") after " << pool.done << " of "
+              << todo_count << " runs; their records are kept in " << job.partial.string()
               << ": run the same command again to resume\n";
     set.reset();  // its staging folder goes (raise() ends the process without destructors)
     std::signal(sig, SIG_DFL);
@@ -563,7 +608,9 @@ std::vector<RunRow> recordedRows(const BatchJob& job) {
   std::vector<RunRow> rows;
   for (long id : job.shard_ids) {
     std::vector<RunRow> r = job.record(id);
-    if (r.empty()) throw std::runtime_error("the record of run " + std::to_string(id) + " is missing or damaged");
+    if (r.empty())
+      throw std::runtime_error("the record of run " + std::to_string(id) +
+                               " is missing or damaged");
     for (auto& x : r) rows.push_back(std::move(x));
   }
   return rows;
@@ -602,7 +649,8 @@ ShardInfo shardInfoOf(const BatchJob& job) {
 
 /// The table of the aggregate (a whole batch), the count of diverged (run, UAV) pairs and the
 /// files written, on stdout.
-void printBatchDone(const BatchJob& job, const std::vector<RunRow>& rows, const std::string& aggregate) {
+void printBatchDone(const BatchJob& job, const std::vector<RunRow>& rows,
+                    const std::string& aggregate) {
   const bool whole = job.shard.count == 1;
   long diverged = 0;
   const std::size_t c_div = job.columns - 2;  // diverged_at, before min_separation (runsHeader)
@@ -610,7 +658,8 @@ void printBatchDone(const BatchJob& job, const std::vector<RunRow>& rows, const 
     if (!r.fields[c_div].empty()) ++diverged;
   if (whole) printAggregate(std::cout, aggregate);
   if (diverged)
-    std::cout << diverged << " of " << rows.size() << " (run, UAV) pairs diverged (counted in divergence_rate)\n";
+    std::cout << diverged << " of " << rows.size()
+              << " (run, UAV) pairs diverged (counted in divergence_rate)\n";
   std::cout << "wrote " << (job.out / "runs.csv").string();
   if (whole) std::cout << ", " << (job.out / "aggregate.csv").string();
   if (job.shard.sharded) std::cout << ", " << (job.out / "shard.yaml").string();
@@ -624,8 +673,8 @@ void printBatchDone(const BatchJob& job, const std::vector<RunRow>& rows, const 
 int runBatchJob(const BatchJob& job) {
   FileLock writer;
   lockOutputFolder(job.out, writer, [&](const fs::path& lock) {
-    std::cerr << "formation_sim: another batch is writing into " << printable(job.out.string()) << " (it holds "
-              << printable(lock.string()) << "): waiting for it to finish\n";
+    std::cerr << "formation_sim: another batch is writing into " << printable(job.out.string())
+              << " (it holds " << printable(lock.string()) << "): waiting for it to finish\n";
   });
   if (!sameBatchRecords(job)) return exit_input;  // another batch's records are not touched
   // The output set, prepared before any run: a bad or unwritable --out is reported now, and
@@ -635,17 +684,22 @@ int runBatchJob(const BatchJob& job) {
   set.emplace(job.out, names);
   std::error_code ec;
   fs::create_directories(job.partial, ec);
-  if (ec) throw std::runtime_error("cannot create the output folder " + job.partial.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create the output folder " + job.partial.string() + ": " +
+                             ec.message());
   const fs::path hash_file = job.partial / "batch.hash";
   if (!fs::exists(hash_file)) writeFileAtomically(hash_file, job.spec.hash + "\n");
 
   std::size_t todo_count = 0;
-  const std::vector<bool> finished_runs = finishedRuns(job, todo_count);  // finished runs are skipped
-  const unsigned threads = static_cast<unsigned>(
-      std::max<std::size_t>(1, std::min<std::size_t>(job.args.jobs ? job.args.jobs : availableCpus(), todo_count)));
+  const std::vector<bool> finished_runs =
+      finishedRuns(job, todo_count);  // finished runs are skipped
+  const unsigned threads = static_cast<unsigned>(std::max<std::size_t>(
+      1, std::min<std::size_t>(job.args.jobs ? job.args.jobs : availableCpus(), todo_count)));
   if (!job.args.quiet) announceBatch(job, todo_count, threads);
   if (todo_count > 0)
-    if (const int status = runPending(job, finished_runs, todo_count, threads, set); status != exit_ok) return status;
+    if (const int status = runPending(job, finished_runs, todo_count, threads, set);
+        status != exit_ok)
+      return status;
 
   // The new set, staged beside the folder: the traces, the records and the rest of the folder
   // as hard links, then the files.
@@ -673,7 +727,8 @@ int runBatchJob(const BatchJob& job) {
 
 int runBatchCommand(const std::vector<std::string>& args) {
   BatchJob job;
-  if (const int status = readArguments([&] { return parseBatchArguments(args, job.args); }); status >= 0)
+  if (const int status = readArguments([&] { return parseBatchArguments(args, job.args); });
+      status >= 0)
     return status;
   try {
     loadBatchJob(job);

@@ -19,14 +19,14 @@ const char* traceFormatName(TraceFormat format);
 
 /// What a run costs, estimated before it runs (INTERFACES.md "Limits").
 struct ResourceEstimate {
-  long long runs = 0;           ///< controllers x UAVs
-  long long steps = 0;          ///< position-loop steps of all runs
-  long long samples = 0;        ///< output samples of all runs (rows of each trace file)
-  long long trace_memory = 0;   ///< bytes the samples take when kept in memory (keep_traces)
-  long long output_bytes = 0;   ///< bytes of the trace files (errors, disturbance, states): about,
-                                ///< for csv; for npy exact (at most, when a run diverges); with
-                                ///< plant.downwash, downwash.csv's bytes at most on top; plus
-                                ///< clearance_bytes
+  long long runs = 0;          ///< controllers x UAVs
+  long long steps = 0;         ///< position-loop steps of all runs
+  long long samples = 0;       ///< output samples of all runs (rows of each trace file)
+  long long trace_memory = 0;  ///< bytes the samples take when kept in memory (keep_traces)
+  long long output_bytes = 0;  ///< bytes of the trace files (errors, disturbance, states): about,
+                               ///< for csv; for npy exact (at most, when a run diverges); with
+                               ///< plant.downwash, downwash.csv's bytes at most on top; plus
+                               ///< clearance_bytes
   long long clearance_bytes = 0;  ///< at most the bytes of clearance.csv (0 without scene.boxes)
   TraceFormat format = TraceFormat::csv;  ///< of the trace files counted in output_bytes
   /// Position-loop steps weighted by their worst-case cost (the budget --max-steps counts these):
@@ -37,16 +37,17 @@ struct ResourceEstimate {
   long double box_work = 0;     ///< scene.boxes: boxWork(s), in steps (part of work)
   long double pair_work = 0;    ///< plant.downwash: pairWork(s), in steps (part of work)
   long double safety_work = 0;  ///< safety.filter: safetyWork(s), in steps (part of work)
-  long double messages = 0;      ///< network: networkMessages(s), the messages of every link of every run
-  long double message_work = 0;  ///< network: messageWork(s), in steps (part of work)
-  bool separation = false;      ///< separation.csv counted in output_bytes
+  long double messages =
+      0;  ///< network: networkMessages(s), the messages of every link of every run
+  long double message_work = 0;    ///< network: messageWork(s), in steps (part of work)
+  bool separation = false;         ///< separation.csv counted in output_bytes
   long long separation_bytes = 0;  ///< its estimate (part of output_bytes)
 };
 /// The csv estimate's pilot flights: at most this many attitude substeps in all (mpc steps at
 /// their worst-case cost; see csvTraceBytes).
 constexpr double kPilotSubsteps = 40000;
-ResourceEstimate estimateResources(const Scenario& s, TraceFormat format = TraceFormat::csv, bool separation = false,
-                                   double pilot_substeps = kPilotSubsteps);
+ResourceEstimate estimateResources(const Scenario& s, TraceFormat format = TraceFormat::csv,
+                                   bool separation = false, double pilot_substeps = kPilotSubsteps);
 
 /// The bytes of the csv trace files of a run of `s` (errors, disturbance, states; and
 /// separation.csv when `separation`, its part also in `separation_bytes`): the row prefixes, the
@@ -132,8 +133,8 @@ long long seriesRows(const Scenario& s);
 
 /// The budget a run must fit unless the user raises it (formation_sim --max-output, --max-steps).
 struct ResourceBudget {
-  long long max_output_bytes = 2LL << 30;          ///< trace files: 2 GiB
-  long long max_steps = 10000000000LL;             ///< position-loop steps of all runs: 1e10
+  long long max_output_bytes = 2LL << 30;  ///< trace files: 2 GiB
+  long long max_steps = 10000000000LL;     ///< position-loop steps of all runs: 1e10
 };
 
 /// Throws InputError at the scenario's `duration` when the estimate is past the budget; the

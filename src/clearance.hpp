@@ -21,15 +21,17 @@ namespace formation::sim {
 
 /// The smallest clearance of one vehicle to one box over a run (clearance.csv's row).
 struct BoxClearance {
-  double min_clearance = std::numeric_limits<double>::infinity();  ///< [m]; < 0: penetration; inf: no sample
-  double t_min = std::numeric_limits<double>::quiet_NaN();         ///< [s] the first time it was that close
+  double min_clearance =
+      std::numeric_limits<double>::infinity();  ///< [m]; < 0: penetration; inf: no sample
+  double t_min =
+      std::numeric_limits<double>::quiet_NaN();  ///< [s] the first time it was that close
 };
 
 /// One moment a vehicle came near a box: the first one closer than safety.min_clearance, or the
 /// contact with a solid box.
 struct ClearanceEvent {
-  int box = -1;  ///< index into Scenario::scene; -1: none
-  double t = std::numeric_limits<double>::quiet_NaN();          ///< [s]
+  int box = -1;                                         ///< index into Scenario::scene; -1: none
+  double t = std::numeric_limits<double>::quiet_NaN();  ///< [s]
   double clearance = std::numeric_limits<double>::quiet_NaN();  ///< [m]
   double speed = std::numeric_limits<double>::quiet_NaN();      ///< |v| then [m/s]
   bool happened() const { return box >= 0; }
@@ -67,8 +69,15 @@ class ClearanceTracker {
 
   /// The boxes, vehicle.radius, safety.min_clearance (<= 0: none) and scene.solid.
   ClearanceTracker(std::vector<AxisBox<double>> boxes, double radius, double warn_below, bool solid)
-      : radius_(radius), warn_below_(warn_below), solid_(solid), boxes_(std::move(boxes)), minima_(boxes_.size()),
-        size_(boxes_.size(), 0.0), due_(boxes_.size()), looked_(boxes_.size(), 0), block_(kBlock) {
+      : radius_(radius),
+        warn_below_(warn_below),
+        solid_(solid),
+        boxes_(std::move(boxes)),
+        minima_(boxes_.size()),
+        size_(boxes_.size(), 0.0),
+        due_(boxes_.size()),
+        looked_(boxes_.size(), 0),
+        block_(kBlock) {
     for (std::size_t k = 0; k < boxes_.size(); ++k) {
       size_[k] = std::max(boxes_[k].min.cwiseAbs().maxCoeff(), boxes_[k].max.cwiseAbs().maxCoeff());
       due_[k] = {-std::numeric_limits<double>::infinity(), k};  // every box at the first sample
@@ -107,8 +116,10 @@ class ClearanceTracker {
         m.min_clearance = c;
         m.t_min = t;
       }
-      if (warn_below_ > 0 && c < warn_below_ && !warning_.happened()) warning_ = {static_cast<int>(k), t, c, velocity.norm()};
-      if (solid_ && c <= 0 && !contact_.happened()) contact_ = {static_cast<int>(k), t, c, velocity.norm()};
+      if (warn_below_ > 0 && c < warn_below_ && !warning_.happened())
+        warning_ = {static_cast<int>(k), t, c, velocity.norm()};
+      if (solid_ && c <= 0 && !contact_.happened())
+        contact_ = {static_cast<int>(k), t, c, velocity.norm()};
     }
     return !contact_.happened();
   }
@@ -117,7 +128,9 @@ class ClearanceTracker {
     flush();
     return minima_;
   }
-  const ClearanceEvent& warning() const { return warning_; }  ///< first closer than safety.min_clearance
+  const ClearanceEvent& warning() const {
+    return warning_;
+  }  ///< first closer than safety.min_clearance
   const ClearanceEvent& contact() const { return contact_; }  ///< first touch of a solid box
   /// The clearances computed so far (a box at a sample; the loop computes boxes x samples).
   long looks() const {
@@ -161,12 +174,15 @@ class ClearanceTracker {
     for (std::size_t s = 0; s < n; ++s) {
       const std::size_t k = looked_[s];
       const double c = sphereClearance(boxes_[k], p, radius_);
-      if (warn && c < warn_below_ && !warning_.happened()) warning_ = {static_cast<int>(k), t, c, v.norm()};
-      if (solid_ && c <= 0 && !contact_.happened()) contact_ = {static_cast<int>(k), t, c, v.norm()};
+      if (warn && c < warn_below_ && !warning_.happened())
+        warning_ = {static_cast<int>(k), t, c, v.norm()};
+      if (solid_ && c <= 0 && !contact_.happened())
+        contact_ = {static_cast<int>(k), t, c, v.norm()};
       // the path the vehicle may fly before it can be within the threshold of box k
       const double margin = 1e-9 * (1 + scale + size_[k] + std::abs(c)) + 1e-6 * path_;
       const double slack = (c - threshold) * (1 - 1e-6) - margin;
-      due_.push_back({slack > 0 ? path_ + slack : path_, k});  // near (or NaN): due at the next sample
+      due_.push_back(
+          {slack > 0 ? path_ + slack : path_, k});  // near (or NaN): due at the next sample
       std::push_heap(due_.begin(), due_.end(), std::greater<Due>());
     }
   }
@@ -199,9 +215,9 @@ class ClearanceTracker {
   bool solid_;
   std::vector<AxisBox<double>> boxes_;
   mutable std::vector<BoxClearance> minima_;
-  std::vector<double> size_;          // each box's largest coordinate (the rounding's scale)
-  std::vector<Due> due_;              // the warning's and contact's boxes by the path they wait for
-  std::vector<std::size_t> looked_;   // the boxes due at a sample
+  std::vector<double> size_;         // each box's largest coordinate (the rounding's scale)
+  std::vector<Due> due_;             // the warning's and contact's boxes by the path they wait for
+  std::vector<std::size_t> looked_;  // the boxes due at a sample
   mutable std::vector<Sample> block_;  // the samples not yet in the minima
   mutable std::size_t pending_ = 0;
   mutable long looks_ = 0;

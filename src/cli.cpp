@@ -41,18 +41,23 @@ const std::vector<OptionSpec>& runOptions() {
       {"--set", "", "KEY=VALUE",
        "set a scenario key: dotted, the value YAML (gains.position.c1=5, name=c1_5,\n"
        "'formation.offsets=[[1, 0, 0]]'), checked as the file's own key; repeatable\n"
-       "(the last of a key wins); the echoed scenario.yaml has the value", "a value"},
+       "(the last of a key wins); the echoed scenario.yaml has the value",
+       "a value"},
       {"--separation", "", "", "also write separation.csv (every pair's distance over time)", ""},
       {"--view", "", "", "also write flight.html: the run's 3-D replay, one offline HTML file", ""},
       {"--quiet", "-q", "", "no summary table on stdout, no notes on stderr", ""},
       {"--verbose", "", "", "the notes for each UAV rather than one line per controller", ""},
-      {"--threads", "", "N", "run on N threads (default: all cores; results do not depend on it)", "a value"},
+      {"--threads", "", "N", "run on N threads (default: all cores; results do not depend on it)",
+       "a value"},
       {"--format", "", "csv|npy",
        "the trace files: csv (default) or npy (errors.npy, disturbance.npy,\n"
        "states.npy: NumPy structured arrays with the CSV's columns, np.load reads\n"
-       "them; summary.csv, phases.csv, scenario.yaml are the same)", "a value"},
-      {"--max-output", "", "SIZE", "refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)", "a value"},
-      {"--max-steps", "", "N", "refuse runs of more than N position-loop steps in all (default 1e10)", "a value"},
+       "them; summary.csv, phases.csv, scenario.yaml are the same)",
+       "a value"},
+      {"--max-output", "", "SIZE",
+       "refuse runs whose trace files would exceed SIZE (default 2G; K, M, G, T)", "a value"},
+      {"--max-steps", "", "N",
+       "refuse runs of more than N position-loop steps in all (default 1e10)", "a value"},
       {"--help", "-h", "", "this text", ""},
       {"--version", "", "", "the version", ""},
   };
@@ -60,7 +65,8 @@ const std::vector<OptionSpec>& runOptions() {
 }
 
 void printHelp(std::ostream& out) {
-  out << "formation_sim " << kVersion << ": multi-quadrotor formation flight under wind, RBF-BSMC and baselines\n"
+  out << "formation_sim " << kVersion
+      << ": multi-quadrotor formation flight under wind, RBF-BSMC and baselines\n"
          "\n"
          "usage:\n";
   // The synopsis: every option of the table but --help and --version, wrapped at 100 columns.
@@ -79,7 +85,8 @@ void printHelp(std::ostream& out) {
     }
   }
   out << line << "\n";
-  out << "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces [--format csv|npy]] [--quiet]\n"
+  out << "  formation_sim batch BATCH.yaml [--out DIR] [--jobs N] [--shard I/N] [--traces "
+         "[--format csv|npy]] [--quiet]\n"
          "  formation_sim merge SHARD_DIR... [--out DIR] [--quiet]\n"
          "  formation_sim tune TUNE.yaml [--out DIR] [--jobs N] [--quiet]\n"
          "  formation_sim --help | --version\n"
@@ -92,12 +99,13 @@ void printHelp(std::ostream& out) {
   for (const OptionSpec& o : runOptions()) {
     std::string help = o.help;
     if (std::string(o.name) == "--controllers")
-      help = "comma-separated subset of: " + join(allControllers(), ",") + "\n(default: the scenario's controllers, else " +
-             join(knownControllers(), ",") + ")";
+      help = "comma-separated subset of: " + join(allControllers(), ",") +
+             "\n(default: the scenario's controllers, else " + join(knownControllers(), ",") + ")";
     writeOptionHelp(out, o, help, 23, true);
   }
   out << "\n"
-         "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all cores\n"
+         "batch runs a parameter grid and/or Monte Carlo campaign over a base scenario on all "
+         "cores\n"
          "(runs.csv, aggregate.csv; resumable, shardable); merge combines shard folders.\n"
          "See formation_sim batch --help and formation_sim merge --help.\n"
          "\n"
@@ -111,14 +119,14 @@ void printNotes(std::ostream& err, const std::vector<UavRun>& runs, bool verbose
     for (const auto& r : runs) {
       const Metrics& m = r.metrics;
       if (m.converter_singular_steps || m.thrust_limited_steps || m.solver_warning_steps)
-        err << "formation_sim: note: " << r.controller << " UAV " << r.uav << ": " << m.thrust_limited_steps
-            << " steps with the thrust clamped to its limits, " << m.converter_singular_steps
-            << " with uz + g = 0 (no thrust direction), " << m.solver_warning_steps
-            << " with the QP stopped at its iteration cap\n";
+        err << "formation_sim: note: " << r.controller << " UAV " << r.uav << ": "
+            << m.thrust_limited_steps << " steps with the thrust clamped to its limits, "
+            << m.converter_singular_steps << " with uz + g = 0 (no thrust direction), "
+            << m.solver_warning_steps << " with the QP stopped at its iteration cap\n";
       if (m.tilt_limited_steps || m.rotor_saturated_steps)
-        err << "formation_sim: note: " << r.controller << " UAV " << r.uav << ": " << m.tilt_limited_steps
-            << " steps with the commanded tilt limited (vehicle.max_tilt), " << m.rotor_saturated_steps
-            << " with a saturated rotor (plant.rotors)\n";
+        err << "formation_sim: note: " << r.controller << " UAV " << r.uav << ": "
+            << m.tilt_limited_steps << " steps with the commanded tilt limited (vehicle.max_tilt), "
+            << m.rotor_saturated_steps << " with a saturated rotor (plant.rotors)\n";
     }
     return;
   }
@@ -137,7 +145,8 @@ void printNotes(std::ostream& err, const std::vector<UavRun>& runs, bool verbose
     bool first = true;
     auto add = [&](long n, const char* what) {
       if (!n) return;
-      counts += (first ? std::to_string(n) + " steps (of dt) " : ", " + std::to_string(n) + " ") + what;
+      counts +=
+          (first ? std::to_string(n) + " steps (of dt) " : ", " + std::to_string(n) + " ") + what;
       first = false;
     };
     add(sum.thrust_limited_steps, "with the thrust clamped to its limits");
@@ -147,8 +156,9 @@ void printNotes(std::ostream& err, const std::vector<UavRun>& runs, bool verbose
     add(sum.rotor_saturated_steps, "with a rotor saturated in a substep (plant.rotors)");
     const std::size_t uavs = j - i;
     if (!counts.empty())
-      err << "formation_sim: note: " << runs[i].controller << ", " << uavs << (uavs == 1 ? " UAV" : " UAVs")
-          << ": " << counts << (uavs == 1 ? "" : "; --verbose: each UAV") << "\n";
+      err << "formation_sim: note: " << runs[i].controller << ", " << uavs
+          << (uavs == 1 ? " UAV" : " UAVs") << ": " << counts
+          << (uavs == 1 ? "" : "; --verbose: each UAV") << "\n";
     i = j;
   }
 }
@@ -201,14 +211,18 @@ bool parseRunArguments(const std::vector<std::string>& args, RunArguments& r) {
   };
   auto on_argument = [&](const std::string& a) {
     if (!r.scenario_path.empty())
-      throw UsageError{"more than one scenario file given ('" + r.scenario_path + "', '" + a + "')"};
+      throw UsageError{"more than one scenario file given ('" + r.scenario_path + "', '" + a +
+                       "')"};
     r.scenario_path = a;
   };
-  if (!parseOptions(args, runOptions(), "", "--help", printHelp, on_option, on_argument)) return false;
+  if (!parseOptions(args, runOptions(), "", "--help", printHelp, on_option, on_argument))
+    return false;
   if (r.scenario_path.empty()) throw UsageError{"no scenario file given (see --help)"};
   if (r.view && !flightViewAvailable())
-    throw UsageError{"--view: this formation_sim was built without three.js (Debian's libjs-three); install it and "
-                     "rebuild, or run scripts/flight_view.py on the output folder"};
+    throw UsageError{
+        "--view: this formation_sim was built without three.js (Debian's libjs-three); install it "
+        "and "
+        "rebuild, or run scripts/flight_view.py on the output folder"};
   return true;
 }
 
@@ -216,15 +230,16 @@ bool parseRunArguments(const std::vector<std::string>& args, RunArguments& r) {
 /// each vehicle came closer than safety.min_clearance to a box.
 void warnSafety(const Scenario& s, const std::vector<UavRun>& runs) {
   for (const auto& v : separationViolations(s, runs))  // safety.min_separation
-    std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and " << v.uav_b
-              << " came within " << shortNumber(v.distance) << " m of each other at t = " << v.t
+    std::cerr << "formation_sim: warning: " << v.controller << ": UAVs " << v.uav_a << " and "
+              << v.uav_b << " came within " << shortNumber(v.distance)
+              << " m of each other at t = " << v.t
               << " s (safety.min_separation: " << shortNumber(s.safety_min_separation) << " m)\n";
   for (const auto& r : runs)  // safety.min_clearance: the first time each vehicle came closer
     if (const ClearanceEvent& c = r.clearance_warning; c.happened())
-      std::cerr << "formation_sim: warning: " << r.controller << ": UAV " << r.uav << " came within "
-                << shortNumber(c.clearance) << " m of the box " << s.scene[static_cast<std::size_t>(c.box)].name
-                << " at t = " << c.t << " s (safety.min_clearance: " << shortNumber(s.safety_min_clearance)
-                << " m)\n";
+      std::cerr << "formation_sim: warning: " << r.controller << ": UAV " << r.uav
+                << " came within " << shortNumber(c.clearance) << " m of the box "
+                << s.scene[static_cast<std::size_t>(c.box)].name << " at t = " << c.t
+                << " s (safety.min_clearance: " << shortNumber(s.safety_min_clearance) << " m)\n";
 }
 
 /// Says on stderr when each diverged UAV diverged; whether any did.
@@ -233,39 +248,45 @@ bool reportDiverged(const std::vector<UavRun>& runs) {
   for (const auto& r : runs)
     if (r.diverged()) {
       diverged = true;
-      std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav << " diverged at t = " << r.metrics.diverged_at
-                << " s" << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
+      std::cerr << "formation_sim: " << r.controller << " UAV " << r.uav
+                << " diverged at t = " << r.metrics.diverged_at << " s"
+                << (r.metrics.divergence_reason.empty() ? "" : ": " + r.metrics.divergence_reason)
                 << " (traces kept up to then)\n";
     }
   return diverged;
 }
 
 /// The line naming the files written.
-void printWritten(std::ostream& out, const std::filesystem::path& dir, const Scenario& s, const RunArguments& a) {
+void printWritten(std::ostream& out, const std::filesystem::path& dir, const Scenario& s,
+                  const RunArguments& a) {
   const char* clearance = s.scene.empty() ? "" : ",clearance";
   if (a.format == TraceFormat::npy)
     out << "wrote " << dir.string() << "/{errors,disturbance,states}.npy, {summary,phases"
         << (a.separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "")
-        << (s.has_safety_filter ? ",safety" : "") << (s.hasNetworkOutputs() ? ",network,formation" : "") << clearance
+        << (s.has_safety_filter ? ",safety" : "")
+        << (s.hasNetworkOutputs() ? ",network,formation" : "") << clearance
         << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "") << "\n";
   else
-    out << "wrote " << dir.string() << "/{errors,disturbance,states,summary,phases" << (a.separation ? ",separation" : "")
-        << (s.has_downwash ? ",downwash" : "") << (s.has_safety_filter ? ",safety" : "")
-        << (s.hasNetworkOutputs() ? ",network,formation" : "") << clearance << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "")
-        << "\n";
+    out << "wrote " << dir.string() << "/{errors,disturbance,states,summary,phases"
+        << (a.separation ? ",separation" : "") << (s.has_downwash ? ",downwash" : "")
+        << (s.has_safety_filter ? ",safety" : "")
+        << (s.hasNetworkOutputs() ? ",network,formation" : "") << clearance
+        << "}.csv, scenario.yaml" << (a.view ? ", flight.html" : "") << "\n";
 }
 
 }  // namespace
 
 int runMain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (!args.empty() && args[0] == "tune") return runTuneCommand(std::vector<std::string>(args.begin() + 1, args.end()));
+  if (!args.empty() && args[0] == "tune")
+    return runTuneCommand(std::vector<std::string>(args.begin() + 1, args.end()));
   if (!args.empty() && (args[0] == "batch" || args[0] == "merge")) {
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     return args[0] == "batch" ? runBatchCommand(rest) : runMergeCommand(rest);
   }
   RunArguments a;
-  if (const int status = readArguments([&] { return parseRunArguments(args, a); }); status >= 0) return status;
+  if (const int status = readArguments([&] { return parseRunArguments(args, a); }); status >= 0)
+    return status;
 
   Scenario s;
   try {
@@ -275,8 +296,10 @@ int runMain(int argc, char** argv) {
     if (a.have_controllers) s.controllers = parseControllerList(a.controllers, "--controllers");
     const ResourceEstimate estimate = estimateResources(s, a.format, a.separation);
     checkBudget(s, estimate, a.budget);
-    if (a.view && estimate.samples > kFlightViewMaxSamples) {  // the page reads every sample into memory
-      std::cerr << "formation_sim: error: --view: " << estimate.samples << " output samples (controllers x UAVs x "
+    if (a.view &&
+        estimate.samples > kFlightViewMaxSamples) {  // the page reads every sample into memory
+      std::cerr << "formation_sim: error: --view: " << estimate.samples
+                << " output samples (controllers x UAVs x "
                 << "samples); the page holds at most " << kFlightViewMaxSamples
                 << ": raise output_dt or run fewer controllers\n";
       return exit_input;
@@ -289,13 +312,16 @@ int runMain(int argc, char** argv) {
     return exit_input;
   }
 
-  const std::filesystem::path out = a.out_dir.empty() ? std::filesystem::path("results") / s.name : std::filesystem::path(a.out_dir);
+  const std::filesystem::path out = a.out_dir.empty() ? std::filesystem::path("results") / s.name
+                                                      : std::filesystem::path(a.out_dir);
   try {
     OutputSet set(out);  // an unwritable --out is reported here, before the simulation
     RunOptions options;
     options.threads = a.threads;
-    const std::vector<UavRun> runs = runIntoOutputs(set, s, options, a.separation, a.format);  // traces streamed to files
-    if (a.view) set.write("flight.html", flightViewHtml(set.staging()));  // read back from the staged files
+    const std::vector<UavRun> runs =
+        runIntoOutputs(set, s, options, a.separation, a.format);  // traces streamed to files
+    if (a.view)
+      set.write("flight.html", flightViewHtml(set.staging()));  // read back from the staged files
     set.commit();
     warnSafety(s, runs);
     if (!a.quiet) printSummary(std::cout, s, runs);

@@ -33,7 +33,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // The fields read from states (x, y, z, phi, theta, psi, x_ref, y_ref, z_ref) and errors (norm).
-const std::vector<std::string> kStateFields = {"x", "y", "z", "phi", "theta", "psi", "x_ref", "y_ref", "z_ref"};
+const std::vector<std::string> kStateFields = {"x",   "y",     "z",     "phi",  "theta",
+                                               "psi", "x_ref", "y_ref", "z_ref"};
 
 struct Traces {
   std::vector<std::string> controller;  // per row
@@ -46,7 +47,8 @@ double parseDouble(const std::string& text, const fs::path& file, std::size_t li
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size())
-    throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": not a number: '" + shortened(text, 40) + "'");
+    throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": not a number: '" +
+                             shortened(text, 40) + "'");
   return v;
 }
 
@@ -84,7 +86,8 @@ Traces readCsv(const fs::path& p, const std::vector<std::string>& fields) {
       if (static_cast<std::size_t>(i) >= cells.size())
         throw std::runtime_error(p.string() + ":" + std::to_string(line) + ": too few columns");
     tr.controller.push_back(cells[static_cast<std::size_t>(index[0])]);
-    tr.uav.push_back(static_cast<int>(parseDouble(cells[static_cast<std::size_t>(index[1])], p, line)));
+    tr.uav.push_back(
+        static_cast<int>(parseDouble(cells[static_cast<std::size_t>(index[1])], p, line)));
     tr.t.push_back(parseDouble(cells[static_cast<std::size_t>(index[2])], p, line));
     for (std::size_t f = 0; f < fields.size(); ++f)
       tr.fields[f].push_back(parseDouble(cells[static_cast<std::size_t>(index[3 + f])], p, line));
@@ -96,7 +99,8 @@ Traces readNpy(const fs::path& p, const std::vector<std::string>& fields) {
   const std::string bytes = readFileText(p);
   const npy::Header h = npy::parseHeader(bytes);
   const std::size_t rec = npy::recordSize(h.fields);
-  if (bytes.size() < h.data_offset + rec * h.rows) throw std::runtime_error(p.string() + ": shorter than its header says");
+  if (bytes.size() < h.data_offset + rec * h.rows)
+    throw std::runtime_error(p.string() + ": shorter than its header says");
   struct Col {
     std::size_t offset = 0, size = 0;
     std::string type;
@@ -109,7 +113,8 @@ Traces readNpy(const fs::path& p, const std::vector<std::string>& fields) {
   }
   auto col = [&](const std::string& name, const char* type) {
     const auto it = cols.find(name);
-    if (it == cols.end() || (type && it->second.type != type)) throw std::runtime_error(p.string() + ": no field " + name);
+    if (it == cols.end() || (type && it->second.type != type))
+      throw std::runtime_error(p.string() + ": no field " + name);
     return it->second;
   };
   const Col c = col("controller", nullptr), u = col("uav", "<i4"), t = col("t", "<f8");
@@ -137,9 +142,12 @@ Traces readNpy(const fs::path& p, const std::vector<std::string>& fields) {
   return tr;
 }
 
-Traces readTraces(const fs::path& folder, const std::string& name, const std::vector<std::string>& fields) {
-  if (fs::is_regular_file(folder / (name + ".npy"))) return readNpy(folder / (name + ".npy"), fields);
-  if (fs::is_regular_file(folder / (name + ".csv"))) return readCsv(folder / (name + ".csv"), fields);
+Traces readTraces(const fs::path& folder, const std::string& name,
+                  const std::vector<std::string>& fields) {
+  if (fs::is_regular_file(folder / (name + ".npy")))
+    return readNpy(folder / (name + ".npy"), fields);
+  if (fs::is_regular_file(folder / (name + ".csv")))
+    return readCsv(folder / (name + ".csv"), fields);
   throw std::runtime_error(folder.string() + ": no " + name + ".csv or " + name + ".npy");
 }
 
@@ -147,12 +155,24 @@ void appendJsonString(std::string& out, const std::string& s) {
   out += '"';
   for (const unsigned char ch : s) {
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      case '/': out += "/"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '/':
+        out += "/";
+        break;
       default:
         if (ch < 0x20) {
           char buf[8];
@@ -200,14 +220,16 @@ void appendBase64(std::string& out, const std::vector<unsigned char>& bytes) {
 /// The values in units of `scale` as little-endian integers of `bytes_per` bytes, rounded half
 /// to even, non-finite values 0, clipped to the type's range (flight_view.py's _ints).
 void appendInts(std::string& out, const std::vector<double>& values, double scale, int bytes_per) {
-  const double lo = bytes_per == 2 ? -32768.0 : -2147483648.0, hi = bytes_per == 2 ? 32767.0 : 2147483647.0;
+  const double lo = bytes_per == 2 ? -32768.0 : -2147483648.0,
+               hi = bytes_per == 2 ? 32767.0 : 2147483647.0;
   std::vector<unsigned char> bytes;
   bytes.reserve(values.size() * static_cast<std::size_t>(bytes_per));
   for (const double x : values) {
     double q = std::isfinite(x) ? std::nearbyint(x / scale) : 0.0;
     q = std::min(std::max(q, lo), hi);
     const auto v = static_cast<std::uint32_t>(static_cast<std::int32_t>(q));
-    for (int b = 0; b < bytes_per; ++b) bytes.push_back(static_cast<unsigned char>((v >> (8 * b)) & 0xff));
+    for (int b = 0; b < bytes_per; ++b)
+      bytes.push_back(static_cast<unsigned char>((v >> (8 * b)) & 0xff));
   }
   appendBase64(out, bytes);
 }
@@ -217,13 +239,16 @@ double number(const YAML::Node& n, double fallback) {
   return n.as<double>();
 }
 
-std::string smallFile(const fs::path& p) { return fs::is_regular_file(p) ? readFileText(p) : std::string(); }
+std::string smallFile(const fs::path& p) {
+  return fs::is_regular_file(p) ? readFileText(p) : std::string();
+}
 
 /// The "runs" object of the page's data: per controller its sample count and the states,
 /// references and errors on the output grid (a UAV whose run stopped early holds its last
 /// sample), as scaled integers. Widens [lo, hi] to every position; `max_n`: the most samples.
-std::string runsJson(const Traces& st, const Traces& er, const std::vector<std::string>& controllers, int nu,
-                     double dt, std::array<double, 3>& lo, std::array<double, 3>& hi, int& max_n) {
+std::string runsJson(const Traces& st, const Traces& er,
+                     const std::vector<std::string>& controllers, int nu, double dt,
+                     std::array<double, 3>& lo, std::array<double, 3>& hi, int& max_n) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::string runs = "{";
   max_n = 0;
@@ -237,14 +262,17 @@ std::string runsJson(const Traces& st, const Traces& er, const std::vector<std::
     std::vector<std::vector<double>> block(kStateFields.size(), std::vector<double>(N * U, nan));
     for (std::size_t r = 0; r < st.t.size(); ++r) {
       if (st.controller[r] != c || st.uav[r] < 1) continue;
-      const std::size_t k = static_cast<std::size_t>(std::lround(st.t[r] / dt)), u = static_cast<std::size_t>(st.uav[r] - 1);
+      const std::size_t k = static_cast<std::size_t>(std::lround(st.t[r] / dt)),
+                        u = static_cast<std::size_t>(st.uav[r] - 1);
       for (std::size_t f = 0; f < kStateFields.size(); ++f) block[f][k * U + u] = st.fields[f][r];
     }
     std::vector<double> err(N * U, nan);
     for (std::size_t r = 0; r < er.t.size(); ++r) {
       if (er.controller[r] != c || er.uav[r] < 1 || er.uav[r] > nu) continue;
       const long k = std::lround(er.t[r] / dt);
-      if (k >= 0 && k < n) err[static_cast<std::size_t>(k) * U + static_cast<std::size_t>(er.uav[r] - 1)] = er.fields[0][r];
+      if (k >= 0 && k < n)
+        err[static_cast<std::size_t>(k) * U + static_cast<std::size_t>(er.uav[r] - 1)] =
+            er.fields[0][r];
     }
     // a UAV whose run stopped early (diverged) holds its last sample
     auto hold = [&](std::vector<double>& a) {
@@ -252,8 +280,10 @@ std::string runsJson(const Traces& st, const Traces& er, const std::vector<std::
         double last = nan;
         for (std::size_t k = 0; k < N; ++k) {
           double& v = a[k * U + u];
-          if (std::isfinite(v)) last = v;
-          else v = last;
+          if (std::isfinite(v))
+            last = v;
+          else
+            v = last;
         }
       }
     };
@@ -267,7 +297,8 @@ std::string runsJson(const Traces& st, const Traces& er, const std::vector<std::
     };
     const std::vector<double> pos = interleave(0), att = interleave(3), ref = interleave(6);
     for (std::size_t i = 0; i < N * U; ++i)
-      if (std::isfinite(pos[i * 3]) && std::isfinite(pos[i * 3 + 1]) && std::isfinite(pos[i * 3 + 2]))
+      if (std::isfinite(pos[i * 3]) && std::isfinite(pos[i * 3 + 1]) &&
+          std::isfinite(pos[i * 3 + 2]))
         for (std::size_t j = 0; j < 3; ++j) {
           lo[j] = std::min(lo[j], pos[i * 3 + j]);
           hi[j] = std::max(hi[j], pos[i * 3 + j]);
@@ -343,8 +374,10 @@ std::string scriptSafe(const std::string& out) {
   std::string safe;
   safe.reserve(out.size());
   for (std::size_t i = 0; i < out.size(); ++i) {
-    if (out[i] == '<' && i + 1 < out.size() && out[i + 1] == '/') safe += "<\\";
-    else safe += out[i];
+    if (out[i] == '<' && i + 1 < out.size() && out[i + 1] == '/')
+      safe += "<\\";
+    else
+      safe += out[i];
   }
   return safe;
 }
@@ -355,14 +388,17 @@ bool flightViewAvailable() { return viewer_assets::kThreeSize > 0; }
 
 std::string flightViewData(const fs::path& folder) {
   const fs::path scenario_path = folder / "scenario.yaml";
-  if (!fs::is_regular_file(scenario_path)) throw std::runtime_error(folder.string() + ": no scenario.yaml");
+  if (!fs::is_regular_file(scenario_path))
+    throw std::runtime_error(folder.string() + ": no scenario.yaml");
   const YAML::Node sc = YAML::LoadFile(scenario_path.string());
   const Traces st = readTraces(folder, "states", kStateFields);
   const Traces er = readTraces(folder, "errors", {"norm"});
   std::vector<std::string> controllers;
   for (const auto& c : st.controller)
-    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end()) controllers.push_back(c);
-  if (controllers.empty()) throw std::runtime_error(folder.string() + ": the traces have no samples");
+    if (std::find(controllers.begin(), controllers.end(), c) == controllers.end())
+      controllers.push_back(c);
+  if (controllers.empty())
+    throw std::runtime_error(folder.string() + ": the traces have no samples");
   int nu = 0;
   for (int u : st.uav) nu = std::max(nu, u);
   const double dt = number(sc["output_dt"], 0.0);
@@ -393,7 +429,8 @@ std::string flightViewData(const fs::path& folder) {
   };
 
   std::string out = "{\"format\":1,\"name\":";
-  appendJsonString(out, sc["name"] ? sc["name"].as<std::string>() : fs::absolute(folder).filename().string());
+  appendJsonString(
+      out, sc["name"] ? sc["name"].as<std::string>() : fs::absolute(folder).filename().string());
   out += ",\"description\":";
   appendJsonString(out, sc["description"] ? sc["description"].as<std::string>() : std::string());
   out += ",\"duration\":";
@@ -437,8 +474,10 @@ std::string flightViewData(const fs::path& folder) {
     first = false;
     appendJsonString(out, name);
     out += ":";
-    if (fs::is_regular_file(folder / name)) appendJsonString(out, smallFile(folder / name));
-    else out += "null";
+    if (fs::is_regular_file(folder / name))
+      appendJsonString(out, smallFile(folder / name));
+    else
+      out += "null";
   }
   out += "},\"runs\":" + runs + "}";
   return scriptSafe(out);
@@ -446,8 +485,9 @@ std::string flightViewData(const fs::path& folder) {
 
 std::string flightViewHtml(const fs::path& folder) {
   if (!flightViewAvailable())
-    throw std::runtime_error("--view: this formation_sim was built without three.js (Debian's libjs-three was not found "
-                             "at build time); install it and rebuild, or use scripts/flight_view.py");
+    throw std::runtime_error(
+        "--view: this formation_sim was built without three.js (Debian's libjs-three was not found "
+        "at build time); install it and rebuild, or use scripts/flight_view.py");
   const std::string page(viewer_assets::kTemplate, viewer_assets::kTemplateSize);
   const std::string three(viewer_assets::kThree, viewer_assets::kThreeSize);
   std::string license(viewer_assets::kLicense, viewer_assets::kLicenseSize);
@@ -456,10 +496,13 @@ std::string flightViewHtml(const fs::path& folder) {
     const auto end = three.find('"', at + 10);
     if (end != std::string::npos) revision = three.substr(at + 10, end - at - 10);
   }
-  if (const auto at = license.find("@THREE_REVISION@"); at != std::string::npos) license.replace(at, 16, revision);
+  if (const auto at = license.find("@THREE_REVISION@"); at != std::string::npos)
+    license.replace(at, 16, revision);
   const auto a = page.find("/*@THREE_JS@*/"), b = page.find("/*@DATA@*/");
-  if (a == std::string::npos || b == std::string::npos || b < a) throw std::runtime_error("the viewer's template has no placeholders");
-  return page.substr(0, a) + license + three + page.substr(a + 14, b - a - 14) + flightViewData(folder) + page.substr(b + 10);
+  if (a == std::string::npos || b == std::string::npos || b < a)
+    throw std::runtime_error("the viewer's template has no placeholders");
+  return page.substr(0, a) + license + three + page.substr(a + 14, b - a - 14) +
+         flightViewData(folder) + page.substr(b + 10);
 }
 
 }  // namespace formation::sim

@@ -37,7 +37,8 @@ class FormationNetwork {
   using Neighbour = NeighbourState<double>;
   using NeighbourLink = LinkData<Neighbour>;
 
-  FormationNetwork(const Scenario& s, const LeaderTrajectory<double>& leader, const FormationSchedule<double>& schedule)
+  FormationNetwork(const Scenario& s, const LeaderTrajectory<double>& leader,
+                   const FormationSchedule<double>& schedule)
       : s_(s), leader_(leader), schedule_(schedule), n_(s.uavCount()), on_(s.hasNetworkOutputs()) {
     flown_.resize(n_);
     if (!on_) return;
@@ -67,16 +68,19 @@ class FormationNetwork {
     remaining_uav_.resize(n);
     slots_.resize(n);
     slot_of_.resize(n);
-    if (!s.faults.empty() && s.on_loss == OnLoss::close_ranks) solver_ = AssignmentSolver(static_cast<int>(n));
+    if (!s.faults.empty() && s.on_loss == OnLoss::close_ranks)
+      solver_ = AssignmentSolver(static_cast<int>(n));
     const NetworkSpec& net = s.network;
     if (s.has_network && net.has_leader) {
       leader_links_.reserve(n);
       for (std::size_t i = 0; i < n; ++i)
-        leader_links_.push_back(makeLinkData<LeaderSample<double>>(net.leader, s.dt, linkSeed(s.seed, LinkKind::leader, 0, i)));
+        leader_links_.push_back(makeLinkData<LeaderSample<double>>(
+            net.leader, s.dt, linkSeed(s.seed, LinkKind::leader, 0, i)));
     }
     if (s.has_coupling) {
       adjacency_ = makeAdjacency<double>(s.coupling.graph, static_cast<int>(n), s.offsets.data());
-      by_positions_ = s.coupling.graph.kind == GraphKind::nearest && s.coupling.graph.by == NearestBy::positions;
+      by_positions_ = s.coupling.graph.kind == GraphKind::nearest &&
+                      s.coupling.graph.by == NearestBy::positions;
     }
     if (neighbours()) {
       next_slot_.assign(n, 0);
@@ -91,8 +95,10 @@ class FormationNetwork {
       by_range_ = !s.has_coupling || by_positions_ || s.has_safety_filter;
       const bool unlimited = !std::isfinite(net.neighbours.range);
       double upfront = 0;
-      if (by_range_ && unlimited) upfront = static_cast<double>(n) * static_cast<double>(n > 0 ? n - 1 : 0);
-      else if (s.has_coupling && !by_positions_) upfront = static_cast<double>(adjacency_.entries);
+      if (by_range_ && unlimited)
+        upfront = static_cast<double>(n) * static_cast<double>(n > 0 ? n - 1 : 0);
+      else if (s.has_coupling && !by_positions_)
+        upfront = static_cast<double>(adjacency_.entries);
       checkMemory(upfront);
       if (by_range_ && unlimited) {
         for (std::size_t j = 0; j < n; ++j)
@@ -118,7 +124,8 @@ class FormationNetwork {
   /// The bytes one neighbour pair takes (its link, its ring, its index entries).
   static double pairBytes(const LinkModel& m, double dt) {
     return static_cast<double>(sizeof(NeighbourLink) + sizeof(PairLink) + 4 * sizeof(int) + 64) +
-           static_cast<double>(linkCapacity(m, dt)) * static_cast<double>(sizeof(InFlight<Neighbour>));
+           static_cast<double>(linkCapacity(m, dt)) *
+               static_cast<double>(sizeof(InFlight<Neighbour>));
   }
 
   /// The step at t begins: the faults due (lost: its `flying` flag cleared; rotor:
@@ -164,7 +171,8 @@ class FormationNetwork {
         if (!down_[i]) {
           if (sendDue(m, d, t)) send(m, d, t, exact, leaderDistance(m, position_[i]));
           receive(d, t);
-          if (pending_[i] >= 0 && d.rx.valid && d.rx.sent + link_time_tolerance >= announced_) adopt(i, t);
+          if (pending_[i] >= 0 && d.rx.valid && d.rx.sent + link_time_tolerance >= announced_)
+            adopt(i, t);
         }
         leader_known_[i] = recordUse(d, t);
         if (leader_known_[i]) leader_held_[i] = heard(d.rx, t, s_.network.prediction);
@@ -174,12 +182,14 @@ class FormationNetwork {
           leader_base_[i] = exact;
           held_t_[i] = t;
         }
-        leader_held_[i] = down_[i] ? predictLeader(leader_base_[i], t - held_t_[i], prediction()) : exact;
+        leader_held_[i] =
+            down_[i] ? predictLeader(leader_base_[i], t - held_t_[i], prediction()) : exact;
         leader_known_[i] = 1;
       }
       plan_[i] = followerReference(exact, schedule_.offset(static_cast<std::size_t>(slot_[i]), t));
       if (leader_known_[i]) {
-        flown_[i] = followerReference(leader_held_[i], schedule_.offset(static_cast<std::size_t>(slot_[i]), t));
+        flown_[i] = followerReference(leader_held_[i],
+                                      schedule_.offset(static_cast<std::size_t>(slot_[i]), t));
       } else {  // before its first message: a hover at its start
         flown_[i] = FollowerReference<double>{};
         flown_[i].translation.position = s_.initial_positions[i];
@@ -196,7 +206,8 @@ class FormationNetwork {
 
   /// The neighbour links' sends and receipts at t, after every flying UAV's measurement:
   /// `measured(j)` its measured state (position, velocity).
-  template <class Measured> void exchange(double t, const std::vector<char>& flying, Measured&& measured) {
+  template <class Measured>
+  void exchange(double t, const std::vector<char>& flying, Measured&& measured) {
     if (!on_) return;
     if (!neighbours()) {  // exact and instantaneous, a UAV whose radio is down held where it was
       for (std::size_t j = 0; j < n_; ++j)
@@ -210,7 +221,8 @@ class FormationNetwork {
     const LinkModel& m = s_.network.neighbours;
     bool any = false;
     for (std::size_t j = 0; j < n_; ++j) {
-      due_[j] = flying[j] && !down_[j] && t + link_time_tolerance >= static_cast<double>(next_slot_[j]) / m.rate;
+      due_[j] = flying[j] && !down_[j] &&
+                t + link_time_tolerance >= static_cast<double>(next_slot_[j]) / m.rate;
       any = any || due_[j];
     }
     const bool gridded = any && by_range_ && grid_.capacity() > 0;
@@ -223,7 +235,8 @@ class FormationNetwork {
         grid_uav_[g++] = j;
       }
       if (!grid_.build(grid_point_.data(), g, m.range))
-        throw std::runtime_error("network.neighbours: UAV " + std::to_string(grid_uav_[std::min(grid_.firstBad(), g - 1)] + 1) +
+        throw std::runtime_error("network.neighbours: UAV " +
+                                 std::to_string(grid_uav_[std::min(grid_.firstBad(), g - 1)] + 1) +
                                  "'s position is too far from the origin for the range grid");
     }
     for (std::size_t j = 0; j < n_; ++j) {
@@ -231,18 +244,22 @@ class FormationNetwork {
       if (gridded)
         grid_.forEachNeighbour(grid_rank_[j], [&](std::size_t g) {
           const std::size_t i = grid_uav_[g];
-          if (flying[i] && index_.find(key(static_cast<int>(j), static_cast<int>(i))) == index_.end())
+          if (flying[i] &&
+              index_.find(key(static_cast<int>(j), static_cast<int>(i))) == index_.end())
             makePair(static_cast<int>(j), static_cast<int>(i));
         });
       if (by_positions_ && adjacency_.n > 0)
-        for (const int* i = adjacency_.begin(static_cast<int>(j)); i != adjacency_.end(static_cast<int>(j)); ++i)
-          if (flying[*i] && index_.find(key(static_cast<int>(j), *i)) == index_.end()) makePair(static_cast<int>(j), *i);
+        for (const int* i = adjacency_.begin(static_cast<int>(j));
+             i != adjacency_.end(static_cast<int>(j)); ++i)
+          if (flying[*i] && index_.find(key(static_cast<int>(j), *i)) == index_.end())
+            makePair(static_cast<int>(j), *i);
       Neighbour msg;
       msg.position = measured(j).position;
       msg.velocity = measured(j).velocity;
       for (const int p : tx_[j]) {
         PairLink& pl = pairs_[static_cast<std::size_t>(p)];
-        if (!flying[pl.receiver] || down_[pl.receiver]) continue;  // its radio down: nothing more to it
+        if (!flying[pl.receiver] || down_[pl.receiver])
+          continue;  // its radio down: nothing more to it
         send(m, pl.link, t, msg, (position_[j] - position_[pl.receiver]).norm());
       }
       ++sends_[j];
@@ -256,8 +273,9 @@ class FormationNetwork {
   }
 
   /// What UAV i heard of UAV j at t (nullptr: nothing, or j no longer flying).
-  template <class Measured>
-  const Neighbour* heardOf(std::size_t i, std::size_t j, double t, const std::vector<char>& flying, Measured&& measured) {
+  template <class Measured> const Neighbour* heardOf(std::size_t i, std::size_t j, double t,
+                                                     const std::vector<char>& flying,
+                                                     Measured&& measured) {
     if (!flying[j]) return nullptr;
     if (neighbours()) {
       const auto it = index_.find(key(static_cast<int>(j), static_cast<int>(i)));
@@ -285,30 +303,35 @@ class FormationNetwork {
     if (!on_ || !s_.has_coupling || !leader_known_[i]) return;
     const LeaderSample<double>& L = leader_held_[i];
     const auto fill = [&](std::size_t j) {
-      const FollowerReference<double> r = followerReference(L, schedule_.offset(static_cast<std::size_t>(slot_[j]), t));
+      const FollowerReference<double> r =
+          followerReference(L, schedule_.offset(static_cast<std::size_t>(slot_[j]), t));
       off_[j] = r.translation.position - L.position;
       offv_[j] = r.translation.velocity - L.velocity;
     };
     fill(i);
     const int ii = static_cast<int>(i);
-    for (const int* j = adjacency_.begin(ii); j != adjacency_.end(ii); ++j) fill(static_cast<std::size_t>(*j));
-    const CouplingCorrection<double> c =
-        couplingCorrection(s_.coupling.params, adjacency_, ii, measured(i), off_.data(), offv_.data(),
-                           [&](int j) { return heardOf(i, static_cast<std::size_t>(j), t, flying, measured); });
+    for (const int* j = adjacency_.begin(ii); j != adjacency_.end(ii); ++j)
+      fill(static_cast<std::size_t>(*j));
+    const CouplingCorrection<double> c = couplingCorrection(
+        s_.coupling.params, adjacency_, ii, measured(i), off_.data(), offv_.data(),
+        [&](int j) { return heardOf(i, static_cast<std::size_t>(j), t, flying, measured); });
     flown_[i].translation.position += c.position;
     flown_[i].translation.velocity += c.velocity;
   }
 
   /// Rebuilds a `nearest` graph by positions from the measured positions (once a step).
-  template <class Measured> void rebuildGraph(const std::vector<char>& flying, Measured&& measured) {
+  template <class Measured>
+  void rebuildGraph(const std::vector<char>& flying, Measured&& measured) {
     if (!on_ || !by_positions_) return;
-    for (std::size_t j = 0; j < n_; ++j) off_[j] = flying[j] ? V3(measured(j).position) : V3::Constant(1e300);
+    for (std::size_t j = 0; j < n_; ++j)
+      off_[j] = flying[j] ? V3(measured(j).position) : V3::Constant(1e300);
     buildNearest(adjacency_, off_.data());
   }
 
   /// The neighbours the safety filter of UAV i sees with network.neighbours: what it heard of each
   /// sender still flying; f(position, velocity) for each.
-  template <class F> void forEachHeard(std::size_t i, double t, const std::vector<char>& flying, F&& f) {
+  template <class F>
+  void forEachHeard(std::size_t i, double t, const std::vector<char>& flying, F&& f) {
     for (const int p : rx_[i]) {
       const PairLink& pl = pairs_[static_cast<std::size_t>(p)];
       if (!flying[pl.sender] || !pl.link.rx.valid) continue;
@@ -344,7 +367,8 @@ class FormationNetwork {
     }
     if (neighbours()) {
       m.neighbour_link.present = true;
-      for (const int p : rx_[i]) m.neighbour_link.add(pairs_[static_cast<std::size_t>(p)].link.counters);
+      for (const int p : rx_[i])
+        m.neighbour_link.add(pairs_[static_cast<std::size_t>(p)].link.counters);
     }
     if (shape_count_[i] > 0) {
       m.shape_rmse = std::sqrt(shape_sum_[i] / static_cast<double>(shape_count_[i]));
@@ -363,9 +387,12 @@ class FormationNetwork {
     NeighbourLink link;
   };
 
-  Prediction prediction() const { return s_.has_network ? s_.network.prediction : Prediction::hold; }
+  Prediction prediction() const {
+    return s_.has_network ? s_.network.prediction : Prediction::hold;
+  }
   static std::uint64_t key(int sender, int receiver) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sender)) << 32) | static_cast<std::uint32_t>(receiver);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sender)) << 32) |
+           static_cast<std::uint32_t>(receiver);
   }
 
   void checkMemory(double pairs) const {
@@ -373,9 +400,10 @@ class FormationNetwork {
     if (bytes <= kMaxNeighbourLinkBytes) return;
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.0f", std::ceil(bytes / (1024.0 * 1024.0)));
-    throw std::runtime_error(std::string("network.neighbours: ") + std::to_string(static_cast<long long>(pairs)) +
-                             " links between the UAVs would need " + buf + " MiB, more than the limit of 1024 MiB: " +
-                             "give the link a finite range, a sparser formation.coupling.graph, or fewer UAVs");
+    throw std::runtime_error(
+        std::string("network.neighbours: ") + std::to_string(static_cast<long long>(pairs)) +
+        " links between the UAVs would need " + buf + " MiB, more than the limit of 1024 MiB: " +
+        "give the link a finite range, a sparser formation.coupling.graph, or fewer UAVs");
   }
 
   // The link from `sender` to `receiver`, its stream advanced by the messages the sender has
@@ -386,8 +414,10 @@ class FormationNetwork {
     PairLink pl;
     pl.sender = sender;
     pl.receiver = receiver;
-    pl.link = makeLinkData<Neighbour>(m, s_.dt, linkSeed(s_.seed, LinkKind::neighbour, static_cast<std::uint64_t>(sender),
-                                                         static_cast<std::uint64_t>(receiver)));
+    pl.link = makeLinkData<Neighbour>(
+        m, s_.dt,
+        linkSeed(s_.seed, LinkKind::neighbour, static_cast<std::uint64_t>(sender),
+                 static_cast<std::uint64_t>(receiver)));
     const Neighbour none;
     for (long k = 0; k < sends_[static_cast<std::size_t>(sender)]; ++k)
       send(m, pl.link, 0.0, none, std::numeric_limits<double>::infinity());
@@ -412,10 +442,14 @@ class FormationNetwork {
       }
     for (int k = 0; k < m; ++k)
       slots_[static_cast<std::size_t>(k)] =
-          followerReference(exact, schedule_.offset(static_cast<std::size_t>(k), t)).translation.position;
-    const AssignmentResult r = closeRanks(solver_, remaining_.data(), m, slots_.data(), m, slot_of_.data(), s_.close_ranks_cost);
+          followerReference(exact, schedule_.offset(static_cast<std::size_t>(k), t))
+              .translation.position;
+    const AssignmentResult r = closeRanks(solver_, remaining_.data(), m, slots_.data(), m,
+                                          slot_of_.data(), s_.close_ranks_cost);
     if (!r.ok) return;  // (not reached: as many slots as UAVs, finite positions)
-    for (int k = 0; k < m; ++k) pending_[static_cast<std::size_t>(remaining_uav_[static_cast<std::size_t>(k)])] = slot_of_[static_cast<std::size_t>(k)];
+    for (int k = 0; k < m; ++k)
+      pending_[static_cast<std::size_t>(remaining_uav_[static_cast<std::size_t>(k)])] =
+          slot_of_[static_cast<std::size_t>(k)];
     announced_ = t;
   }
 

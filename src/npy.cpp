@@ -6,15 +6,16 @@
 
 namespace formation::sim::npy {
 
-static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8, "the npy traces need IEEE 754 doubles");
+static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8,
+              "the npy traces need IEEE 754 doubles");
 static_assert(sizeof(std::int32_t) == 4, "the npy traces need 32-bit integers");
 
 namespace {
 
 constexpr char kMagic[] = "\x93NUMPY";  // 6 bytes, then the version 1 0 and the length
-constexpr std::size_t kPrefix = 10;      // magic, version, uint16 header length
-constexpr std::size_t kAlign = 64;       // numpy.lib.format.ARRAY_ALIGN
-constexpr std::size_t kRowDigits = 21;   // numpy.lib.format.GROWTH_AXIS_MAX_DIGITS
+constexpr std::size_t kPrefix = 10;     // magic, version, uint16 header length
+constexpr std::size_t kAlign = 64;      // numpy.lib.format.ARRAY_ALIGN
+constexpr std::size_t kRowDigits = 21;  // numpy.lib.format.GROWTH_AXIS_MAX_DIGITS
 
 std::string dictionary(const std::vector<Field>& fields, unsigned long long rows) {
   std::string d = "{'descr': [";
@@ -39,7 +40,8 @@ std::size_t typeSize(const std::string& type) {
   if (type.size() >= 3 && type.compare(0, 2, "|S") == 0) {
     std::size_t n = 0;
     for (std::size_t k = 2; k < type.size(); ++k) {
-      if (type[k] < '0' || type[k] > '9' || n > 100000) throw std::invalid_argument("npy: bad type '" + type + "'");
+      if (type[k] < '0' || type[k] > '9' || n > 100000)
+        throw std::invalid_argument("npy: bad type '" + type + "'");
       n = n * 10 + static_cast<std::size_t>(type[k] - '0');
     }
     if (n >= 1 && type[2] != '0') return n;
@@ -59,7 +61,8 @@ std::string header(const std::vector<Field>& fields, unsigned long long rows) {
   // the text ends on a boundary, as numpy does).
   d.append(kAlign - (d.size() + 1 + kPrefix) % kAlign, ' ');
   d += '\n';
-  if (d.size() > 65535) throw std::invalid_argument("npy: the header is past version 1.0's 65535 bytes");
+  if (d.size() > 65535)
+    throw std::invalid_argument("npy: the header is past version 1.0's 65535 bytes");
   std::string h(kMagic, 6);
   h += '\x01';
   h += '\x00';
@@ -121,7 +124,8 @@ struct Reader {
     const std::size_t start = i;
     while (i < s.size() && s[i] >= '0' && s[i] <= '9') {
       const auto digit = static_cast<unsigned long long>(s[i++] - '0');
-      if (v > (std::numeric_limits<unsigned long long>::max() - digit) / 10) fail("the row count is too large");
+      if (v > (std::numeric_limits<unsigned long long>::max() - digit) / 10)
+        fail("the row count is too large");
       v = v * 10 + digit;
     }
     if (i == start) fail("expected an integer");
@@ -134,10 +138,14 @@ struct Reader {
 Header parseHeader(const std::string& bytes) {
   if (bytes.size() < kPrefix || bytes.compare(0, 6, kMagic, 6) != 0)
     throw std::runtime_error("npy header: not an npy file (no \\x93NUMPY magic)");
-  if (bytes[6] != '\x01' || bytes[7] != '\x00') throw std::runtime_error("npy header: not format version 1.0");
-  const std::size_t len = static_cast<unsigned char>(bytes[8]) | (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
-  if (bytes.size() < kPrefix + len) throw std::runtime_error("npy header: shorter than its stated length");
-  if (len == 0 || bytes[kPrefix + len - 1] != '\n') throw std::runtime_error("npy header: does not end with a newline");
+  if (bytes[6] != '\x01' || bytes[7] != '\x00')
+    throw std::runtime_error("npy header: not format version 1.0");
+  const std::size_t len = static_cast<unsigned char>(bytes[8]) |
+                          (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
+  if (bytes.size() < kPrefix + len)
+    throw std::runtime_error("npy header: shorter than its stated length");
+  if (len == 0 || bytes[kPrefix + len - 1] != '\n')
+    throw std::runtime_error("npy header: does not end with a newline");
   const std::string text = bytes.substr(kPrefix, len - 1);
   Header h;
   h.data_offset = kPrefix + len;
@@ -171,9 +179,12 @@ Header parseHeader(const std::string& bytes) {
       if (h.fields.empty()) r.fail("descr lists no field");
     } else if (key == "fortran_order" && !order) {
       order = true;
-      if (r.accept("False")) h.fortran_order = false;
-      else if (r.accept("True")) h.fortran_order = true;
-      else r.fail("fortran_order: expected True or False");
+      if (r.accept("False"))
+        h.fortran_order = false;
+      else if (r.accept("True"))
+        h.fortran_order = true;
+      else
+        r.fail("fortran_order: expected True or False");
     } else if (key == "shape" && !shape) {
       shape = true;
       r.expect("(");
@@ -190,7 +201,8 @@ Header parseHeader(const std::string& bytes) {
   }
   r.spaces();
   if (r.i != text.size()) r.fail("text after the dictionary");
-  if (!descr || !order || !shape) throw std::runtime_error("npy header: descr, fortran_order or shape is missing");
+  if (!descr || !order || !shape)
+    throw std::runtime_error("npy header: descr, fortran_order or shape is missing");
   return h;
 }
 

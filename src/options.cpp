@@ -16,7 +16,8 @@
 namespace formation::sim {
 
 bool parseOptions(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
-                  const std::string& command, const std::string& hint, const std::function<void(std::ostream&)>& help,
+                  const std::string& command, const std::string& hint,
+                  const std::function<void(std::ostream&)>& help,
                   const std::function<bool(const OptionSpec&, const std::string&)>& on_option,
                   const std::function<void(const std::string&)>& on_argument) {
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -26,13 +27,15 @@ bool parseOptions(const std::vector<std::string>& args, const std::vector<Option
       if (a == o.name || (*o.alias && a == o.alias)) found = &o;
     if (!found) {
       if (!a.empty() && a[0] == '-')
-        throw UsageError{(command.empty() ? "" : command + ": ") + "unknown option '" + a + "' (see " + hint + ")"};
+        throw UsageError{(command.empty() ? "" : command + ": ") + "unknown option '" + a +
+                         "' (see " + hint + ")"};
       on_argument(a);
       continue;
     }
     std::string value;
     if (*found->value) {
-      if (i + 1 >= args.size()) throw UsageError{std::string(found->name) + " needs " + found->missing};
+      if (i + 1 >= args.size())
+        throw UsageError{std::string(found->name) + " needs " + found->missing};
       value = args[++i];
     }
     if (std::string(found->name) == "--help") {
@@ -44,10 +47,11 @@ bool parseOptions(const std::vector<std::string>& args, const std::vector<Option
   return true;
 }
 
-bool parseFolderArguments(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
-                          const std::string& command, const std::string& what,
-                          const std::function<void(std::ostream&)>& help, FolderArguments& a,
-                          const std::function<void(const OptionSpec&, const std::string&)>& on_other) {
+bool parseFolderArguments(
+    const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
+    const std::string& command, const std::string& what,
+    const std::function<void(std::ostream&)>& help, FolderArguments& a,
+    const std::function<void(const OptionSpec&, const std::string&)>& on_other) {
   auto on_option = [&](const OptionSpec& o, const std::string& v) {
     const std::string name = o.name;
     if (name == "--out") {
@@ -66,7 +70,8 @@ bool parseFolderArguments(const std::vector<std::string>& args, const std::vecto
   };
   auto on_argument = [&](const std::string& v) {
     if (!a.input.empty())
-      throw UsageError{command + ": more than one " + what + " given ('" + a.input + "', '" + v + "')"};
+      throw UsageError{command + ": more than one " + what + " given ('" + a.input + "', '" + v +
+                       "')"};
     a.input = v;
   };
   const std::string hint = "formation_sim " + command + " --help";
@@ -84,9 +89,10 @@ int readArguments(const std::function<bool()>& read) {
   }
 }
 
-void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help, std::size_t column,
-                     bool alias) {
-  std::string head = std::string("  ") + option.name + (alias && *option.alias ? std::string(", ") + option.alias : "") +
+void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help,
+                     std::size_t column, bool alias) {
+  std::string head = std::string("  ") + option.name +
+                     (alias && *option.alias ? std::string(", ") + option.alias : "") +
                      (*option.value ? std::string(" ") + option.value : "");
   head.resize(std::max<std::size_t>(head.size() + 1, column), ' ');
   out << head;
@@ -99,7 +105,8 @@ void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::str
   }
 }
 
-void writeOptionsHelp(std::ostream& out, const std::vector<OptionSpec>& options, std::size_t column) {
+void writeOptionsHelp(std::ostream& out, const std::vector<OptionSpec>& options,
+                      std::size_t column) {
   for (const OptionSpec& o : options)
     if (std::string(o.name) != "--help") writeOptionHelp(out, o, o.help, column, false);
 }
@@ -138,16 +145,20 @@ int reportException() {
 
 long parseStepLimit(const std::string& value) {
   long n = 0;
-  if (!parseLong(value, n) || n < 1) throw UsageError{"--max-steps: expected an integer >= 1, got '" + value + "'"};
+  if (!parseLong(value, n) || n < 1)
+    throw UsageError{"--max-steps: expected an integer >= 1, got '" + value + "'"};
   return n;
 }
 
 TraceFormat parseFormatOption(const std::string& value) {
   TraceFormat format = TraceFormat::csv;
-  if (!parseTraceFormat(value, format)) throw UsageError{"--format: expected csv or npy, got '" + value + "'"};
+  if (!parseTraceFormat(value, format))
+    throw UsageError{"--format: expected csv or npy, got '" + value + "'"};
   if (format == TraceFormat::npy && !npy::hostIsLittleEndian())
-    throw UsageError{"--format npy: this host is big-endian; the npy traces are written on little-endian hosts only "
-                     "(use --format csv)"};
+    throw UsageError{
+        "--format npy: this host is big-endian; the npy traces are written on little-endian hosts "
+        "only "
+        "(use --format csv)"};
   return format;
 }
 
@@ -162,11 +173,14 @@ ScenarioSet parseSet(const std::string& argument) {
   const std::string shown = "--set " + YamlReader::shortText(argument);
   const std::size_t eq = argument.find('=');
   if (eq == std::string::npos)
-    throw UsageError{shown + ": expected KEY=VALUE, a dotted scenario key and its value (e.g. gains.position.c1=5)"};
+    throw UsageError{
+        shown +
+        ": expected KEY=VALUE, a dotted scenario key and its value (e.g. gains.position.c1=5)"};
   ScenarioSet s{argument, argument.substr(0, eq), YAML::Node()};
   if (!isDottedKey(s.key))
-    throw UsageError{shown + ": '" + YamlReader::shortText(s.key) +
-                     "' is not a dotted scenario key (words joined by '.', e.g. gains.position.c1)"};
+    throw UsageError{
+        shown + ": '" + YamlReader::shortText(s.key) +
+        "' is not a dotted scenario key (words joined by '.', e.g. gains.position.c1)"};
   const std::string text = argument.substr(eq + 1);
   try {
     s.value = parseYamlDocument(text, shown, "a --set value");
@@ -182,14 +196,16 @@ ScenarioSet parseSet(const std::string& argument) {
 Scenario loadScenarioWithSets(const std::string& path, const std::vector<std::string>& sets,
                               std::vector<Warning>& warnings) {
   std::vector<ScenarioSet> parsed;
-  for (const std::string& a : sets) parsed.push_back(parseSet(a));  // usage errors before the file is read
+  for (const std::string& a : sets)
+    parsed.push_back(parseSet(a));  // usage errors before the file is read
   if (parsed.empty()) return loadScenario(path, warnings);
   {
-    std::vector<Warning> ignored;  // the file alone; its warnings are those of the final scenario's load
+    std::vector<Warning>
+        ignored;  // the file alone; its warnings are those of the final scenario's load
     loadScenario(path, ignored);
   }
-  const std::string text =
-      readInputFile(path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
+  const std::string text = readInputFile(
+      path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
   // Each override on the scenario with the ones before it: the first that makes it invalid is
   // the one the error is reported at (all of them are applied together when they load). The
   // file is parsed again for each tree (a clone would lose the places of the warnings).
@@ -197,7 +213,8 @@ Scenario loadScenarioWithSets(const std::string& path, const std::vector<std::st
     YAML::Node doc = parseYamlDocument(text, path, "a scenario file");
     for (std::size_t i = 0; i < n; ++i) {
       const std::string path_error = setDotted(doc, parsed[i].key, YAML::Clone(parsed[i].value));
-      if (!path_error.empty()) throw UsageError{"--set " + YamlReader::shortText(parsed[i].argument) + ": " + path_error};
+      if (!path_error.empty())
+        throw UsageError{"--set " + YamlReader::shortText(parsed[i].argument) + ": " + path_error};
     }
     return doc;
   };
@@ -209,7 +226,8 @@ Scenario loadScenarioWithSets(const std::string& path, const std::vector<std::st
       try {
         loadScenarioFromNode(applied(n), path, ignored);
       } catch (const InputError& e) {
-        throw UsageError{"--set " + YamlReader::shortText(parsed[n - 1].argument) + ": " + e.what()};
+        throw UsageError{"--set " + YamlReader::shortText(parsed[n - 1].argument) + ": " +
+                         e.what()};
       }
     }
     throw UsageError{"--set " + YamlReader::shortText(parsed.back().argument) + ": " + all.what()};

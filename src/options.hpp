@@ -15,7 +15,6 @@ namespace formation::sim {
 /// Exit statuses of the contract.
 enum ExitStatus { exit_ok = 0, exit_other = 1, exit_input = 2, exit_diverged = 3 };
 
-
 /// One option of a command: its spellings, its value's name ("" for a flag) and its help. A
 /// command's table is what its parser accepts (parseOptions) and what its help lists
 /// (writeOptionHelp), so the help names every option there is.
@@ -35,7 +34,8 @@ struct OptionSpec {
 /// leaves out its `COMMAND: `); the rest are passed to `on_argument`, in order. Returns false
 /// when the walk was stopped.
 bool parseOptions(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
-                  const std::string& command, const std::string& hint, const std::function<void(std::ostream&)>& help,
+                  const std::string& command, const std::string& hint,
+                  const std::function<void(std::ostream&)>& help,
                   const std::function<bool(const OptionSpec&, const std::string&)>& on_option,
                   const std::function<void(const std::string&)>& on_argument);
 
@@ -52,10 +52,11 @@ struct FolderArguments {
 /// its one input file, the `what` ("batch file"), into `a`; any other option to `on_other`.
 /// UsageErrors: `COMMAND: more than one WHAT given ('A', 'B')`, `COMMAND: no WHAT given (see
 /// formation_sim COMMAND --help)`. Returns false after printing the help (`help`).
-bool parseFolderArguments(const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
-                          const std::string& command, const std::string& what,
-                          const std::function<void(std::ostream&)>& help, FolderArguments& a,
-                          const std::function<void(const OptionSpec&, const std::string&)>& on_other);
+bool parseFolderArguments(
+    const std::vector<std::string>& args, const std::vector<OptionSpec>& options,
+    const std::string& command, const std::string& what,
+    const std::function<void(std::ostream&)>& help, FolderArguments& a,
+    const std::function<void(const OptionSpec&, const std::string&)>& on_other);
 
 /// Runs a command's reading of its arguments, `read` (true: go on; false: it printed the help
 /// or the version). A UsageError it throws is printed on stderr as `formation_sim: error: WHAT`.
@@ -64,12 +65,13 @@ int readArguments(const std::function<bool()>& read);
 
 /// Writes an option's entry of a help: `  NAME[, ALIAS] [VALUE]` (the alias with `alias`), padded
 /// to `column` (at least one space), then `help`, its later lines indented to `column`.
-void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help, std::size_t column,
-                     bool alias);
+void writeOptionHelp(std::ostream& out, const OptionSpec& option, const std::string& help,
+                     std::size_t column, bool alias);
 
 /// Writes the entries of `options` but --help (writeOptionHelp with each one's own help, no
 /// alias), padded to `column`.
-void writeOptionsHelp(std::ostream& out, const std::vector<OptionSpec>& options, std::size_t column);
+void writeOptionsHelp(std::ostream& out, const std::vector<OptionSpec>& options,
+                      std::size_t column);
 
 /// The value of a thread-count option (`--threads`, `--jobs`): an integer from 1 to 1024.
 unsigned parseThreadCount(const std::string& option, const std::string& value);

@@ -65,7 +65,8 @@ std::size_t csvCapacity(const std::vector<UavRun>& runs, std::size_t columns) {
 const char* const kErrorsHeader = "controller,uav,t,ex,ey,ez,norm\n";
 const char* const kDisturbanceHeader = "controller,uav,t,dx,dy,dz,dhat_x,dhat_y,dhat_z\n";
 const char* const kStatesHeader =
-    "controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,tau_psi\n";
+    "controller,uav,t,x,y,z,vx,vy,vz,phi,theta,psi,x_ref,y_ref,z_ref,psi_ref,ft,tau_phi,tau_theta,"
+    "tau_psi\n";
 
 // One row of each trace file: the in-memory writer and the streaming one share these, so that
 // both give the same bytes.
@@ -100,7 +101,8 @@ void statesRow(std::string& o, const std::string& prefix, const Sample& s) {
 
 using RowFn = void (*)(std::string&, const std::string&, const Sample&);
 
-std::string traceCsv(const std::vector<UavRun>& runs, const char* header, std::size_t columns, RowFn row) {
+std::string traceCsv(const std::vector<UavRun>& runs, const char* header, std::size_t columns,
+                     RowFn row) {
   std::string o = header;
   o.reserve(csvCapacity(runs, columns));
   for (const auto& r : runs) {
@@ -110,20 +112,28 @@ std::string traceCsv(const std::vector<UavRun>& runs, const char* header, std::s
   return o;
 }
 
-std::string errorsCsv(const std::vector<UavRun>& runs) { return traceCsv(runs, kErrorsHeader, 5, errorsRow); }
+std::string errorsCsv(const std::vector<UavRun>& runs) {
+  return traceCsv(runs, kErrorsHeader, 5, errorsRow);
+}
 std::string disturbanceCsv(const std::vector<UavRun>& runs) {
   return traceCsv(runs, kDisturbanceHeader, 7, disturbanceRow);
 }
-std::string statesCsv(const std::vector<UavRun>& runs) { return traceCsv(runs, kStatesHeader, 18, statesRow); }
+std::string statesCsv(const std::vector<UavRun>& runs) {
+  return traceCsv(runs, kStatesHeader, 18, statesRow);
+}
 
 }  // namespace
 
 std::string summaryCsv(const std::vector<UavRun>& runs) {
-  std::string o = "controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation\n";
+  std::string o =
+      "controller,uav,rmse,rmse_settled,max_settled,dhat_rmse_settled,diverged_at,min_separation\n";
   for (const auto& r : runs) {
     o += runPrefix(r);
     const Metrics& m = r.metrics;
-    appendRow(o, {m.rmse, m.rmse_settled, m.max_settled, m.dhat_rmse_settled, m.diverged_at, m.min_separation}, true);
+    appendRow(o,
+              {m.rmse, m.rmse_settled, m.max_settled, m.dhat_rmse_settled, m.diverged_at,
+               m.min_separation},
+              true);
   }
   return o;
 }
@@ -153,7 +163,8 @@ namespace {
 void appendLinkRow(std::string& o, const UavRun& r, const char* link, const LinkMetrics& l) {
   o += runPrefix(r);
   o += link;
-  o += ',' + std::to_string(l.sent) + ',' + std::to_string(l.received) + ',' + std::to_string(l.lost) + ',';
+  o += ',' + std::to_string(l.sent) + ',' + std::to_string(l.received) + ',' +
+       std::to_string(l.lost) + ',';
   appendNumber(o, l.meanAge(), true);
   o += ',';
   appendNumber(o, l.uses > 0 ? l.max_age : std::nan(""), true);
@@ -165,7 +176,8 @@ std::string networkCsv(const std::vector<UavRun>& runs) {
   std::string o = "controller,uav,link,sent,received,lost,mean_age,max_age\n";
   for (const auto& r : runs) {
     if (r.metrics.leader_link.present) appendLinkRow(o, r, "leader", r.metrics.leader_link);
-    if (r.metrics.neighbour_link.present) appendLinkRow(o, r, "neighbours", r.metrics.neighbour_link);
+    if (r.metrics.neighbour_link.present)
+      appendLinkRow(o, r, "neighbours", r.metrics.neighbour_link);
   }
   return o;
 }
@@ -187,7 +199,9 @@ std::string formationCsv(const std::vector<UavRun>& runs) {
 }
 
 std::vector<std::pair<std::string, std::string>> traceCsvs(const std::vector<UavRun>& runs) {
-  return {{"errors.csv", errorsCsv(runs)}, {"disturbance.csv", disturbanceCsv(runs)}, {"states.csv", statesCsv(runs)}};
+  return {{"errors.csv", errorsCsv(runs)},
+          {"disturbance.csv", disturbanceCsv(runs)},
+          {"states.csv", statesCsv(runs)}};
 }
 
 std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs) {
@@ -217,7 +231,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::filesystem::path temporaryName(const std::filesystem::path& path) {
-  return path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  return path.parent_path() /
+         ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
 }
 
 /// Throws OutputError: `what`, ": " and the reason of errno (captured first).
@@ -229,14 +244,16 @@ std::filesystem::path temporaryName(const std::filesystem::path& path) {
 void writeFile(const std::filesystem::path& path, const std::string& content) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throwErrno("cannot write " + path.string());
-  const bool written = content.empty() || std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  const bool written =
+      content.empty() || std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const int err = errno;
   if (!written) {
     std::fclose(f);
     errno = err;
     throwErrno("error while writing " + path.string());
   }
-  if (std::fclose(f) != 0) throwErrno("error while writing " + path.string());  // the buffer's last write
+  if (std::fclose(f) != 0)
+    throwErrno("error while writing " + path.string());  // the buffer's last write
 }
 
 /// Renames `from` to `to` (throws with both names on failure).
@@ -291,9 +308,10 @@ bool FileLock::acquire(const fs::path& path, bool wait) {
       ::unlink(path.c_str());  // no locks on this file system: no file, liveness by the PID alone
       return true;
     }
-    struct stat held {}, named {};
-    if (::fstat(fd, &held) == 0 && ::stat(path.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
-        held.st_ino == named.st_ino) {
+    struct stat held {
+    }, named{};
+    if (::fstat(fd, &held) == 0 && ::stat(path.c_str(), &named) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
       fd_ = fd;
       path_ = path;
       const std::string owner = hostName() + " " + std::to_string(::getpid()) + "\n";
@@ -305,11 +323,14 @@ bool FileLock::acquire(const fs::path& path, bool wait) {
     }
     ::close(fd);
   }
-  throw OutputError("cannot take the lock file " + path.string() + ": it is removed and created again by another writer", 0);
+  throw OutputError("cannot take the lock file " + path.string() +
+                        ": it is removed and created again by another writer",
+                    0);
 }
 
 void FileLock::release() {
-  if (!path_.empty()) ::unlink(path_.c_str());  // before the lock goes: no one takes a lock on a removed file
+  if (!path_.empty())
+    ::unlink(path_.c_str());  // before the lock goes: no one takes a lock on a removed file
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   path_.clear();
@@ -322,9 +343,10 @@ bool lockHeld(const fs::path& path, FileLock& claim) {
   int r;
   while ((r = ::flock(fd, LOCK_EX | LOCK_NB)) != 0 && errno == EINTR) {
   }
-  struct stat held {}, named {};
-  if (r != 0 || ::fstat(fd, &held) != 0 || ::stat(path.c_str(), &named) != 0 || held.st_dev != named.st_dev ||
-      held.st_ino != named.st_ino) {
+  struct stat held {
+  }, named{};
+  if (r != 0 || ::fstat(fd, &held) != 0 || ::stat(path.c_str(), &named) != 0 ||
+      held.st_dev != named.st_dev || held.st_ino != named.st_ino) {
     ::close(fd);  // held (EWOULDBLOCK), no locks here, or removed in between: not a leftover
     return true;
   }
@@ -334,10 +356,11 @@ bool lockHeld(const fs::path& path, FileLock& claim) {
 }
 
 const std::vector<std::string>& outputFileNames() {
-  static const std::vector<std::string> names = {"errors.csv",  "disturbance.csv", "states.csv",    "summary.csv",
-                                                 "phases.csv",  "scenario.yaml",   "separation.csv", "errors.npy",
-                                                 "disturbance.npy", "states.npy", "downwash.csv", "clearance.csv",
-                                                 "flight.html", "safety.csv", "network.csv", "formation.csv"};
+  static const std::vector<std::string> names = {
+      "errors.csv",      "disturbance.csv", "states.csv",     "summary.csv",
+      "phases.csv",      "scenario.yaml",   "separation.csv", "errors.npy",
+      "disturbance.npy", "states.npy",      "downwash.csv",   "clearance.csv",
+      "flight.html",     "safety.csv",      "network.csv",    "formation.csv"};
   return names;
 }
 
@@ -365,17 +388,21 @@ fs::path outputFolder(const fs::path& dir) {
   fs::path d = dir.lexically_normal();
   if (d.filename().empty()) d = d.parent_path();  // "out/" -> "out"
   if (d.empty() || d.filename() == "." || d.filename() == "..")
-    throw std::runtime_error("cannot use " + dir.string() + " as the output folder: name a folder (e.g. results/run1)");
+    throw std::runtime_error("cannot use " + dir.string() +
+                             " as the output folder: name a folder (e.g. results/run1)");
   return d;
 }
 }  // namespace
 
-void lockOutputFolder(const fs::path& dir, FileLock& lock, const std::function<void(const fs::path&)>& waiting) {
+void lockOutputFolder(const fs::path& dir, FileLock& lock,
+                      const std::function<void(const fs::path&)>& waiting) {
   const fs::path d = outputFolder(dir);
   const fs::path parent = d.has_parent_path() ? d.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);
-  if (ec) throw OutputError("cannot create the output folder " + dir.string() + ": " + ec.message(), ec.value());
+  if (ec)
+    throw OutputError("cannot create the output folder " + dir.string() + ": " + ec.message(),
+                      ec.value());
   const fs::path path = parent / ("." + d.filename().string() + ".lock");
   if (lock.acquire(path)) return;
   if (waiting) waiting(path);
@@ -390,10 +417,13 @@ OutputSet::OutputSet(const std::filesystem::path& dir, std::vector<std::string> 
   const std::string name = d.filename().string();
   std::error_code ec;
   fs::create_directories(parent, ec);
-  if (ec) throw OutputError("cannot create the output folder " + dir.string() + ": " + ec.message(), ec.value());
+  if (ec)
+    throw OutputError("cannot create the output folder " + dir.string() + ": " + ec.message(),
+                      ec.value());
   const auto st = fs::symlink_status(d, ec);
   if (fs::exists(st) && !fs::is_directory(fs::status(d, ec)))
-    throw std::runtime_error("cannot create the output folder " + dir.string() + ": it exists and is not a folder");
+    throw std::runtime_error("cannot create the output folder " + dir.string() +
+                             ": it exists and is not a folder");
   recover(parent, name);
   // The staging folder's lock first (so that a folder of ours is never without it): PID, or
   // PID.1, PID.2, ... where a writer of another PID namespace or host holds PID's (or another
@@ -403,13 +433,16 @@ OutputSet::OutputSet(const std::filesystem::path& dir, std::vector<std::string> 
     token_ = k == 0 ? pid : pid + "." + std::to_string(k);
     const fs::path lock = parent / ("." + name + ".staging-" + token_ + ".lock");
     if (lock_.acquire(lock)) break;
-    if (k >= 1000) throw OutputError("cannot create the output folder " + dir.string() + ": " + lock.string() +
-                                         " and 1000 more are held by other writers", 0);
+    if (k >= 1000)
+      throw OutputError("cannot create the output folder " + dir.string() + ": " + lock.string() +
+                            " and 1000 more are held by other writers",
+                        0);
   }
   staging_ = parent / ("." + name + ".staging-" + token_);
   fs::remove_all(staging_, ec);  // a leftover of a writer that had our name (its lock is free)
   if (::mkdir(staging_.c_str(), 0777) != 0)
-    throwErrno("cannot create the output folder " + dir.string() + ": cannot create " + staging_.string());
+    throwErrno("cannot create the output folder " + dir.string() + ": cannot create " +
+               staging_.string());
 }
 
 OutputSet::~OutputSet() {
@@ -440,7 +473,8 @@ void OutputSet::recover(const fs::path& parent, const std::string& name) {
         // A lock without its folders (a writer killed after its set was swapped in): removed
         // when free (the next writer of that name would take it over anyway).
         const std::string owner = token.substr(0, token.size() - 5);
-        if (prefix == staging_prefix && !fs::exists(fs::symlink_status(parent / (staging_prefix + owner), ec)) &&
+        if (prefix == staging_prefix &&
+            !fs::exists(fs::symlink_status(parent / (staging_prefix + owner), ec)) &&
             !fs::exists(fs::symlink_status(parent / (old_prefix + owner), ec))) {
           auto claim = std::make_unique<FileLock>();
           if (!lockHeld(it->path(), *claim)) claims.push_back(std::move(claim));
@@ -508,7 +542,8 @@ void OutputSet::swapIn() {
       fs::remove_all(staging_, ec);
       return;
     }
-    if (errno == ENOENT && round < 16) continue;  // the folder went away in between (another writer's two renames)
+    if (errno == ENOENT && round < 16)
+      continue;  // the folder went away in between (another writer's two renames)
     if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
       throwErrno("cannot replace the output folder " + dir_.string());
     // Two renames: for an instant there is no DIR (never a mix); a later run restores the old
@@ -520,9 +555,11 @@ void OutputSet::swapIn() {
     }
     if (::rename(staging_.c_str(), dir_.c_str()) != 0) {
       const int err = errno;
-      if ((err == ENOTEMPTY || err == EEXIST) && round < 16) {  // another writer's set came in between
-        if (fs::is_directory(dir_, ec)) carryOver(old, dir_, names_);  // the kept entries go to the newer set
-        fs::remove_all(old, ec);                                // the oldest set
+      if ((err == ENOTEMPTY || err == EEXIST) &&
+          round < 16) {  // another writer's set came in between
+        if (fs::is_directory(dir_, ec))
+          carryOver(old, dir_, names_);  // the kept entries go to the newer set
+        fs::remove_all(old, ec);         // the oldest set
         continue;
       }
       ::rename(old.c_str(), dir_.c_str());  // put the old set back
@@ -582,7 +619,8 @@ class CsvChunkSink : public SampleSink {
  public:
   CsvChunkSink(const fs::path& staging, std::size_t job, const std::string& prefix)
       : prefix_(prefix),
-        files_{File(chunkPath(staging, job, "errors.csv"), "wb"), File(chunkPath(staging, job, "disturbance.csv"), "wb"),
+        files_{File(chunkPath(staging, job, "errors.csv"), "wb"),
+               File(chunkPath(staging, job, "disturbance.csv"), "wb"),
                File(chunkPath(staging, job, "states.csv"), "wb")} {
     for (auto& b : buffers_) b.reserve(kFlushBytes + 4096);
   }
@@ -653,13 +691,16 @@ std::size_t controllerWidth(const std::vector<std::string>& controllers) {
 /// of about 1 MiB (nothing allocated per sample).
 class NpyChunkSink : public SampleSink {
  public:
-  NpyChunkSink(const fs::path& staging, std::size_t job, const std::string& controller, std::size_t width, int uav)
+  NpyChunkSink(const fs::path& staging, std::size_t job, const std::string& controller,
+               std::size_t width, int uav)
       : prefix_(width + 4, '\0'),
-        files_{File(chunkPath(staging, job, "errors.npy"), "wb"), File(chunkPath(staging, job, "disturbance.npy"), "wb"),
+        files_{File(chunkPath(staging, job, "errors.npy"), "wb"),
+               File(chunkPath(staging, job, "disturbance.npy"), "wb"),
                File(chunkPath(staging, job, "states.npy"), "wb")} {
     controller.copy(&prefix_[0], std::min(width, controller.size()));  // NUL padded, as numpy's 'S'
     const std::int32_t u = uav;
-    std::memcpy(&prefix_[width], &u, 4);  // little-endian: the caller checks npy::hostIsLittleEndian()
+    std::memcpy(&prefix_[width], &u,
+                4);  // little-endian: the caller checks npy::hostIsLittleEndian()
     for (int k = 0; k < 3; ++k) {
       record_[k] = prefix_.size() + 8 * static_cast<std::size_t>(kNpyNumbers[k]);
       buffers_[k].reset(new char[kFlushBytes + record_[k]]);
@@ -705,10 +746,12 @@ std::vector<npy::Field> npyTraceFields(int file, std::size_t controller_width) {
   static const std::vector<std::string> columns[3] = {
       {"t", "ex", "ey", "ez", "norm"},
       {"t", "dx", "dy", "dz", "dhat_x", "dhat_y", "dhat_z"},
-      {"t", "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "x_ref", "y_ref", "z_ref", "psi_ref", "ft", "tau_phi",
-       "tau_theta", "tau_psi"}};
-  if (file < 0 || file > 2) throw std::invalid_argument("npyTraceFields: no trace file " + std::to_string(file));
-  std::vector<npy::Field> f = {{"controller", "|S" + std::to_string(controller_width)}, {"uav", "<i4"}};
+      {"t", "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "x_ref", "y_ref", "z_ref",
+       "psi_ref", "ft", "tau_phi", "tau_theta", "tau_psi"}};
+  if (file < 0 || file > 2)
+    throw std::invalid_argument("npyTraceFields: no trace file " + std::to_string(file));
+  std::vector<npy::Field> f = {{"controller", "|S" + std::to_string(controller_width)},
+                               {"uav", "<i4"}};
   for (const auto& c : columns[file]) f.push_back({c, "<f8"});
   return f;
 }
@@ -718,39 +761,49 @@ long long npyTraceBytes(const std::vector<std::string>& controllers, long long r
   long long bytes = 0;
   for (int k = 0; k < 3; ++k) {
     const auto fields = npyTraceFields(k, width);
-    bytes += static_cast<long long>(npy::headerSize(fields)) + rows * static_cast<long long>(npy::recordSize(fields));
+    bytes += static_cast<long long>(npy::headerSize(fields)) +
+             rows * static_cast<long long>(npy::recordSize(fields));
   }
   return bytes;
 }
 
-std::unique_ptr<SampleSink> makeTraceSink(const fs::path& staging, std::size_t job, const std::string& controller,
-                                          std::size_t controller_width, int uav, TraceFormat format) {
-  if (format == TraceFormat::npy) return std::make_unique<NpyChunkSink>(staging, job, controller, controller_width, uav);
+std::unique_ptr<SampleSink> makeTraceSink(const fs::path& staging, std::size_t job,
+                                          const std::string& controller,
+                                          std::size_t controller_width, int uav,
+                                          TraceFormat format) {
+  if (format == TraceFormat::npy)
+    return std::make_unique<NpyChunkSink>(staging, job, controller, controller_width, uav);
   return std::make_unique<CsvChunkSink>(staging, job, controller + "," + std::to_string(uav) + ",");
 }
 
-std::size_t traceControllerWidth(const std::vector<std::string>& controllers) { return controllerWidth(controllers); }
+std::size_t traceControllerWidth(const std::vector<std::string>& controllers) {
+  return controllerWidth(controllers);
+}
 
 void traceRowNumbers(int file, const Sample& s, double* out) {
-  if (file < 0 || file > 2) throw std::invalid_argument("traceRowNumbers: no trace file " + std::to_string(file));
+  if (file < 0 || file > 2)
+    throw std::invalid_argument("traceRowNumbers: no trace file " + std::to_string(file));
   kNpyRows[file](s, out);
 }
 
 int traceRowSize(int file) {
-  if (file < 0 || file > 2) throw std::invalid_argument("traceRowSize: no trace file " + std::to_string(file));
+  if (file < 0 || file > 2)
+    throw std::invalid_argument("traceRowSize: no trace file " + std::to_string(file));
   return kNpyNumbers[file];
 }
 
-std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options, bool separation,
-                                   TraceFormat format) {
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options,
+                                   bool separation, TraceFormat format) {
   const fs::path staging = set.staging();
   const std::size_t n_uav = s.uavCount(), n_jobs = s.controllers.size() * n_uav;
   const bool npy = format == TraceFormat::npy;
   if (npy && !npy::hostIsLittleEndian())
-    throw std::runtime_error("the npy traces are written on little-endian hosts only (use the csv format)");
+    throw std::runtime_error(
+        "the npy traces are written on little-endian hosts only (use the csv format)");
   const std::size_t width = controllerWidth(s.controllers);
   options.sink_for = [&](std::size_t j) {
-    return makeTraceSink(staging, j, s.controllers[j / n_uav], width, static_cast<int>(j % n_uav + 1), format);
+    return makeTraceSink(staging, j, s.controllers[j / n_uav], width,
+                         static_cast<int>(j % n_uav + 1), format);
   };
   const std::vector<UavRun> runs = runScenario(s, options);
   // The chunks, in job order (controller, then UAV), after each file's header. An npy header
@@ -767,7 +820,8 @@ std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions
         const fs::path chunk = chunkPath(staging, j, names[k]);
         std::error_code ec;
         const std::uintmax_t size = fs::file_size(chunk, ec);
-        if (ec || size % record != 0) throw std::runtime_error("the trace chunk " + chunk.string() + " is missing or damaged");
+        if (ec || size % record != 0)
+          throw std::runtime_error("the trace chunk " + chunk.string() + " is missing or damaged");
         rows += size / record;
       }
       put(out.f, npy::header(fields, rows), out.path);
@@ -792,7 +846,8 @@ std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions
   return runs;
 }
 
-void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs, bool separation) {
+void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs,
+                    bool separation) {
   set.write("summary.csv", summaryCsv(runs));
   set.write("phases.csv", phasesCsv(s, runs));
   set.write("scenario.yaml", scenarioToYaml(s));
@@ -814,8 +869,8 @@ void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>
   }
 }
 
-void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
-                  bool separation) {
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s,
+                  const std::vector<UavRun>& runs, bool separation) {
   OutputSet set(dir);
   set.write("errors.csv", errorsCsv(runs));
   set.write("disturbance.csv", disturbanceCsv(runs));
@@ -826,10 +881,12 @@ void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std
 
 void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun>& runs) {
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %4s %12s %14s %13s %19s %12s %17s\n", "controller", "uav", "rmse[m]",
-                "rmse_settled[m]", "max_settled[m]", "dhat_rmse_settled[N]", "diverged_at[s]", "min_separation[m]");
-  out << "scenario " << s.name << ": " << s.controllers.size() << " controller(s) x " << s.uavCount()
-      << " UAV(s), " << s.duration << " s, settled from t = " << s.settle_time << " s\n"
+  std::snprintf(line, sizeof line, "%-10s %4s %12s %14s %13s %19s %12s %17s\n", "controller", "uav",
+                "rmse[m]", "rmse_settled[m]", "max_settled[m]", "dhat_rmse_settled[N]",
+                "diverged_at[s]", "min_separation[m]");
+  out << "scenario " << s.name << ": " << s.controllers.size() << " controller(s) x "
+      << s.uavCount() << " UAV(s), " << s.duration << " s, settled from t = " << s.settle_time
+      << " s\n"
       << line;
   auto fmt = [](double x) {
     char b[32];
@@ -838,8 +895,9 @@ void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun
     return std::string(b);
   };
   for (const auto& r : runs) {
-    std::snprintf(line, sizeof line, "%-10s %4d %12s %14s %13s %19s %12s %17s\n", r.controller.c_str(), r.uav,
-                  fmt(r.metrics.rmse).c_str(), fmt(r.metrics.rmse_settled).c_str(), fmt(r.metrics.max_settled).c_str(),
+    std::snprintf(line, sizeof line, "%-10s %4d %12s %14s %13s %19s %12s %17s\n",
+                  r.controller.c_str(), r.uav, fmt(r.metrics.rmse).c_str(),
+                  fmt(r.metrics.rmse_settled).c_str(), fmt(r.metrics.max_settled).c_str(),
                   fmt(r.metrics.dhat_rmse_settled).c_str(), fmt(r.metrics.diverged_at).c_str(),
                   fmt(r.metrics.min_separation).c_str());
     out << line;
@@ -852,8 +910,8 @@ const char* const kClearanceHeader = "controller,uav,box,min_clearance,t_min\n";
 constexpr long long kMaxNumberChars = 24;
 }  // namespace
 
-void clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs, const std::function<void(const std::string&)>& emit,
-                  std::size_t chunk) {
+void clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs,
+                  const std::function<void(const std::string&)>& emit, std::size_t chunk) {
   std::string o = kClearanceHeader;
   o.reserve(chunk + 256);
   for (const auto& r : runs) {
@@ -883,11 +941,13 @@ std::string clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs) {
 long long clearanceCsvBytes(const Scenario& s) {
   if (s.scene.empty()) return 0;
   long long controller = 0, names = 0;
-  for (const auto& c : s.controllers) controller = std::max(controller, static_cast<long long>(c.size()));
+  for (const auto& c : s.controllers)
+    controller = std::max(controller, static_cast<long long>(c.size()));
   for (const auto& b : s.scene) names += static_cast<long long>(b.name.size());
   const long long uav = static_cast<long long>(std::to_string(s.uavCount()).size());
   const long long boxes = static_cast<long long>(s.scene.size());
-  const long long runs = static_cast<long long>(s.controllers.size()) * static_cast<long long>(s.uavCount());
+  const long long runs =
+      static_cast<long long>(s.controllers.size()) * static_cast<long long>(s.uavCount());
   // Per row: controller, uav, box, two numbers, four commas and the newline.
   const long long per_run = boxes * (controller + uav + 2 * kMaxNumberChars + 5) + names;
   return static_cast<long long>(std::char_traits<char>::length(kClearanceHeader)) + runs * per_run;

@@ -83,7 +83,7 @@ class OutputSet {
  public:
   explicit OutputSet(const std::filesystem::path& dir);  ///< throws std::runtime_error
   OutputSet(const std::filesystem::path& dir, std::vector<std::string> names);
-  ~OutputSet();                                          ///< without commit(): the staging folder is removed
+  ~OutputSet();  ///< without commit(): the staging folder is removed
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
   const std::filesystem::path& folder() const { return dir_; }
@@ -110,14 +110,15 @@ const std::vector<std::string>& outputFileNames();
 /// Writes every output file into `dir` (created if needed) as one set (see OutputSet); on
 /// failure nothing changes in `dir` and a std::runtime_error says what failed.
 /// phases.csv is always written; separation.csv when `separation` (the --separation option).
-void writeOutputs(const std::filesystem::path& dir, const Scenario& s, const std::vector<UavRun>& runs,
-                  bool separation = false);
+void writeOutputs(const std::filesystem::path& dir, const Scenario& s,
+                  const std::vector<UavRun>& runs, bool separation = false);
 
 /// The files of the set that follow from the runs' metrics: summary.csv, phases.csv,
 /// scenario.yaml, separation.csv when `separation`, downwash.csv with plant.downwash,
 /// safety.csv with safety.filter, network.csv and formation.csv with a network, coupling or
 /// faults (Scenario::hasNetworkOutputs), clearance.csv when the scene has boxes (a new one: add it here).
-void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs, bool separation = false);
+void writeSummaries(OutputSet& set, const Scenario& s, const std::vector<UavRun>& runs,
+                    bool separation = false);
 
 /// The phases.csv text: per controller, UAV and phase (Scenario::phases()), its times and the
 /// RMS, mean and maximum tracking error over its output samples.
@@ -128,8 +129,8 @@ std::string phasesCsv(const Scenario& s, const std::vector<UavRun>& runs);
 /// With TraceFormat::csv the files are byte for byte those of runScenario() followed by
 /// writeOutputs(); with TraceFormat::npy the traces are errors.npy, disturbance.npy and
 /// states.npy instead (npyTraceFields()), the other files the same.
-std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options = {}, bool separation = false,
-                                   TraceFormat format = TraceFormat::csv);
+std::vector<UavRun> runIntoOutputs(OutputSet& set, const Scenario& s, RunOptions options = {},
+                                   bool separation = false, TraceFormat format = TraceFormat::csv);
 
 /// The trace files' names in `format`: errors, disturbance, states (.csv or .npy).
 std::vector<std::string> traceFileNames(TraceFormat format);
@@ -152,7 +153,8 @@ std::size_t traceControllerWidth(const std::vector<std::string>& controllers);
 /// streams the job's rows of the three trace files in `format` into chunk files `.JOB.NAME.part`
 /// of `staging`, buffered in blocks of about 1 MiB (its sample() allocates nothing).
 std::unique_ptr<SampleSink> makeTraceSink(const std::filesystem::path& staging, std::size_t job,
-                                          const std::string& controller, std::size_t controller_width, int uav,
+                                          const std::string& controller,
+                                          std::size_t controller_width, int uav,
                                           TraceFormat format);
 
 /// The bytes of the three npy trace files of a run of `controllers` with `rows` samples in all
@@ -192,7 +194,6 @@ void printSummary(std::ostream& out, const Scenario& s, const std::vector<UavRun
 /// Writes `content` to `path` atomically (temporary file in the same folder, then rename).
 void writeFileAtomically(const std::filesystem::path& path, const std::string& content);
 
-
 /// clearance.csv (written when the scene has boxes): `controller,uav,box,min_clearance,t_min`,
 /// one row per controller, UAV and box (in the runs' order, then the scene's), over every
 /// substep of the run (up to its end when it diverged).
@@ -200,8 +201,8 @@ std::string clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs);
 
 /// The same text in pieces of about `chunk` bytes, each passed to `emit` in order (the file is
 /// streamed: memory does not grow with the number of rows).
-void clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs, const std::function<void(const std::string&)>& emit,
-                  std::size_t chunk = 1 << 20);
+void clearanceCsv(const Scenario& s, const std::vector<UavRun>& runs,
+                  const std::function<void(const std::string&)>& emit, std::size_t chunk = 1 << 20);
 
 /// At most the bytes clearanceCsv writes for `s` (0 without boxes): every number at its longest.
 long long clearanceCsvBytes(const Scenario& s);

@@ -21,10 +21,10 @@ struct Sample {
   V3 disturbance = V3::Zero();  ///< d [N]
   V3 estimate = V3::Zero();     ///< m D_hat [N]
   QuadrotorState<double> state;
-  V3 reference = V3::Zero();    ///< xi_d [m]
-  double yaw_reference = 0;     ///< psi_d [rad]
-  double thrust = 0;            ///< applied ft [N]
-  V3 torque = V3::Zero();       ///< applied tau [N m]
+  V3 reference = V3::Zero();  ///< xi_d [m]
+  double yaw_reference = 0;   ///< psi_d [rad]
+  double thrust = 0;          ///< applied ft [N]
+  V3 torque = V3::Zero();     ///< applied tau [N m]
 };
 
 /// A sum of squares whose root mean square stays finite for finite terms (an estimate of 1e243
@@ -72,7 +72,8 @@ struct PhaseMetrics {
   SquareSum e2;                             ///< sum_e2 kept finite (rmse() when sum_e2 overflows)
   double rmse() const {
     if (!samples) return std::nan("");
-    return std::isfinite(sum_e2) ? std::sqrt(sum_e2 / static_cast<double>(samples)) : e2.rms(samples);
+    return std::isfinite(sum_e2) ? std::sqrt(sum_e2 / static_cast<double>(samples))
+                                 : e2.rms(samples);
   }
   double mean() const { return samples ? sum_e / static_cast<double>(samples) : std::nan(""); }
   double max() const { return samples ? max_e : std::nan(""); }
@@ -83,9 +84,9 @@ struct PhaseMetrics {
 struct LinkMetrics {
   bool present = false;  ///< the scenario has this link (network.leader, network.neighbours)
   long sent = 0, received = 0, lost = 0;
-  long uses = 0;        ///< steps the information was used, a message in hand (per sender)
-  double age_sum = 0;   ///< [s] the sum of the ages at those uses
-  double max_age = 0;   ///< [s]
+  long uses = 0;       ///< steps the information was used, a message in hand (per sender)
+  double age_sum = 0;  ///< [s] the sum of the ages at those uses
+  double max_age = 0;  ///< [s]
   /// The mean age of the information used [s]; NaN before any use.
   double meanAge() const { return uses > 0 ? age_sum / static_cast<double>(uses) : std::nan(""); }
   template <class Counters> void add(const Counters& c) {
@@ -99,35 +100,45 @@ struct LinkMetrics {
 };
 
 struct Metrics {
-  double rmse = 0;              ///< sqrt(mean |e|^2) over all samples [m]
-  double rmse_settled = 0;      ///< over t >= settle_time [m]
-  double max_settled = 0;       ///< max |e| over t >= settle_time [m]
+  double rmse = 0;          ///< sqrt(mean |e|^2) over all samples [m]
+  double rmse_settled = 0;  ///< over t >= settle_time [m]
+  double max_settled = 0;   ///< max |e| over t >= settle_time [m]
   double dhat_rmse_settled = std::numeric_limits<double>::quiet_NaN();  ///< [N]; NaN: no estimator
-  double diverged_at = std::numeric_limits<double>::quiet_NaN();        ///< [s]; NaN: did not diverge
+  double diverged_at = std::numeric_limits<double>::quiet_NaN();  ///< [s]; NaN: did not diverge
   long samples = 0, settled_samples = 0;
   long converter_singular_steps = 0;  ///< steps where uz + g = 0
   long thrust_limited_steps = 0;      ///< steps where the thrust was clamped
   long solver_warning_steps = 0;      ///< steps where an iterative solver did not report "solved"
   std::string divergence_reason;      ///< why the run stopped early (empty: it did not)
-  double min_separation = std::numeric_limits<double>::quiet_NaN();  ///< [m] to the nearest other UAV of the
-                                      ///< same controller over the common samples; NaN: alone
-  std::vector<PhaseMetrics> phases;   ///< one per Scenario::phases()
-  long tilt_limited_steps = 0;        ///< steps where the converter's tilt limit changed the demand
-  long rotor_saturated_steps = 0;     ///< steps where a rotor saturated (plant.rotors)
-  double wake_time = 0;        ///< [s] plant.downwash: time spent inside another UAV's wake (downwash.csv)
-  double wake_peak_force = 0;  ///< [N] plant.downwash: the largest force the wakes gave it (downwash.csv)
-  double safety_active_time = 0;       ///< [s] safety.filter: steps whose command it changed, times dt (safety.csv)
-  double safety_max_correction = 0;    ///< [m/s^2] safety.filter: the largest |U - U_law| (safety.csv)
-  long safety_infeasible_steps = 0;    ///< safety.filter: steps with no command satisfying every row (safety.csv)
-  LinkMetrics leader_link;     ///< network.leader: the UAV's link from the ground station (network.csv)
-  LinkMetrics neighbour_link;  ///< network.neighbours: what it received from the others (network.csv)
+  double min_separation =
+      std::numeric_limits<double>::quiet_NaN();  ///< [m] to the nearest other UAV of the
+      ///< same controller over the common samples; NaN: alone
+  std::vector<PhaseMetrics> phases;  ///< one per Scenario::phases()
+  long tilt_limited_steps = 0;       ///< steps where the converter's tilt limit changed the demand
+  long rotor_saturated_steps = 0;    ///< steps where a rotor saturated (plant.rotors)
+  double wake_time =
+      0;  ///< [s] plant.downwash: time spent inside another UAV's wake (downwash.csv)
+  double wake_peak_force =
+      0;  ///< [N] plant.downwash: the largest force the wakes gave it (downwash.csv)
+  double safety_active_time =
+      0;  ///< [s] safety.filter: steps whose command it changed, times dt (safety.csv)
+  double safety_max_correction =
+      0;  ///< [m/s^2] safety.filter: the largest |U - U_law| (safety.csv)
+  long safety_infeasible_steps =
+      0;  ///< safety.filter: steps with no command satisfying every row (safety.csv)
+  LinkMetrics
+      leader_link;  ///< network.leader: the UAV's link from the ground station (network.csv)
+  LinkMetrics
+      neighbour_link;  ///< network.neighbours: what it received from the others (network.csv)
   /// [m] formation.csv: the shape error |(p_j - p_i) - (Delta_j - Delta_i)| over the partners j
   /// still flying and the output samples, RMS and largest; NaN without a partner.
   double shape_rmse = std::numeric_limits<double>::quiet_NaN();
   double shape_max = std::numeric_limits<double>::quiet_NaN();
-  double lost_at = std::numeric_limits<double>::quiet_NaN();        ///< [s] faults: lost; NaN: not lost
-  double reassigned_at = std::numeric_limits<double>::quiet_NaN();  ///< [s] close_ranks: adopted a new slot; NaN: never
-  int final_slot = 0;  ///< the slot it flew last, from 1 (its own index unless close_ranks moved it)
+  double lost_at = std::numeric_limits<double>::quiet_NaN();  ///< [s] faults: lost; NaN: not lost
+  double reassigned_at = std::numeric_limits<
+      double>::quiet_NaN();  ///< [s] close_ranks: adopted a new slot; NaN: never
+  int final_slot =
+      0;  ///< the slot it flew last, from 1 (its own index unless close_ranks moved it)
 };
 
 struct UavRun {
@@ -136,9 +147,10 @@ struct UavRun {
   std::vector<Sample> samples;  ///< empty when traces are not kept
   std::vector<V3> positions;    ///< the true position at every output sample (for the separation)
   Metrics metrics;
-  std::vector<BoxClearance> clearance;  ///< per box of Scenario::scene, over every substep (clearance.csv)
-  ClearanceEvent clearance_warning;     ///< the first time closer than safety.min_clearance
-  ClearanceEvent contact;               ///< the contact with a solid box that ended the run
+  std::vector<BoxClearance>
+      clearance;  ///< per box of Scenario::scene, over every substep (clearance.csv)
+  ClearanceEvent clearance_warning;  ///< the first time closer than safety.min_clearance
+  ClearanceEvent contact;            ///< the contact with a solid box that ended the run
   bool diverged() const { return metrics.diverged_at == metrics.diverged_at; }
 };
 

@@ -17,9 +17,13 @@ namespace formation::sim {
 // One (controller, UAV) run's recorder: beforeStep, afterStep and sample per position step, then finish().
 class RunRecorder {
  public:
-  RunRecorder(const Scenario& s, const char* controller, std::size_t i, bool has_estimator, bool keep_traces,
-              SampleSink* sink)
-      : s_(s), has_estimator_(has_estimator), keep_(keep_traces && !sink), sink_(sink), phases_(s.phases()),
+  RunRecorder(const Scenario& s, const char* controller, std::size_t i, bool has_estimator,
+              bool keep_traces, SampleSink* sink)
+      : s_(s),
+        has_estimator_(has_estimator),
+        keep_(keep_traces && !sink),
+        sink_(sink),
+        phases_(s.phases()),
         clearance_(s) {
     run_.controller = controller;
     run_.uav = static_cast<int>(i) + 1;
@@ -31,15 +35,17 @@ class RunRecorder {
 
   /// Before the step at t from `state` towards `ref`: false, the run marked diverged, when the
   /// state is not finite or the tracking error is past divergence_limit.
-  bool beforeStep(double t, const QuadrotorState<double>& state, const FollowerReference<double>& ref) {
+  bool beforeStep(double t, const QuadrotorState<double>& state,
+                  const FollowerReference<double>& ref) {
     before_ = state;
     error_ = state.position - ref.translation.position;
     if (state.allFinite() && error_.norm() <= s_.divergence_limit) return true;
     Metrics& m = run_.metrics;
     m.diverged_at = t;
-    m.divergence_reason = state.allFinite() && error_.allFinite()
-                              ? "the tracking error exceeded divergence_limit (" + approx(s_.divergence_limit) + " m)"
-                              : "the state is not finite";
+    m.divergence_reason =
+        state.allFinite() && error_.allFinite()
+            ? "the tracking error exceeded divergence_limit (" + approx(s_.divergence_limit) + " m)"
+            : "the state is not finite";
     return false;
   }
 
@@ -53,11 +59,13 @@ class RunRecorder {
   /// non-finite value or crashed into the ground; otherwise its report counted.
   bool afterStep(double t, const StepReport& rep) {
     Metrics& m = run_.metrics;
-    if (const ClearanceEvent& c = clearance_.contact(); c.happened()) {  // scene.solid: touched a box
+    if (const ClearanceEvent& c = clearance_.contact();
+        c.happened()) {  // scene.solid: touched a box
       m.diverged_at = t;
-      m.divergence_reason = "touched the box " + s_.scene[static_cast<std::size_t>(c.box)].name + " at t = " +
-                            approx(c.t) + " s at " + approx(c.speed) + " m/s (scene.solid; vehicle.radius " +
-                            approx(s_.vehicleRadius()) + " m)";
+      m.divergence_reason = "touched the box " + s_.scene[static_cast<std::size_t>(c.box)].name +
+                            " at t = " + approx(c.t) + " s at " + approx(c.speed) +
+                            " m/s (scene.solid; vehicle.radius " + approx(s_.vehicleRadius()) +
+                            " m)";
       return false;
     }
     if (!rep.finite) {  // a non-finite control signal or state: diverged in this step
@@ -68,7 +76,8 @@ class RunRecorder {
     if (rep.ground_crash) {  // plant.ground: reached the ground too fast
       m.diverged_at = t;
       m.divergence_reason = "crashed into the ground at " + approx(rep.impact_speed) +
-                            " m/s (plant.ground_crash_speed: " + approx(s_.ground.crash_speed) + " m/s)";
+                            " m/s (plant.ground_crash_speed: " + approx(s_.ground.crash_speed) +
+                            " m/s)";
       return false;
     }
     if (rep.converter == ConverterStatus::vertical_singular) ++m.converter_singular_steps;
@@ -93,7 +102,8 @@ class RunRecorder {
       sum_e2_settled_.add(e2, e_norm);
       m.max_settled = std::max(m.max_settled, e_norm);
       V3 miss = dhat - d;
-      if (!miss.allFinite()) miss = 2 * (0.5 * dhat - 0.5 * d);  // a difference past the largest double
+      if (!miss.allFinite())
+        miss = 2 * (0.5 * dhat - 0.5 * d);  // a difference past the largest double
       const double miss2 = miss.squaredNorm();
       sum_dhat2_settled_.add(miss2, magnitudeOf(miss2, miss));
     }

@@ -30,7 +30,8 @@ class SafetyNeighbours {
   /// scene() takes the grid from this many UAVs on (all pairs below: faster for a handful).
   std::size_t grid_from = 32;
 
-  explicit SafetyNeighbours(const Scenario& s) : SafetyNeighbours(s.has_safety_filter, s.safety_filter.horizon, s.uavCount(), boxesOf(s)) {}
+  explicit SafetyNeighbours(const Scenario& s)
+      : SafetyNeighbours(s.has_safety_filter, s.safety_filter.horizon, s.uavCount(), boxesOf(s)) {}
 
   /// on: safety.filter set (else scene() is empty); horizon [m]; n UAVs; the scene's boxes.
   SafetyNeighbours(bool on, double horizon, std::size_t n, std::vector<AxisBox<double>> boxes)
@@ -55,8 +56,8 @@ class SafetyNeighbours {
   }
 
   /// UAV i's scene: the grid after locate(), else all pairs.
-  template <class Data>
-  SafetyScene<double> scene(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i) {
+  template <class Data> SafetyScene<double> scene(const std::vector<Data>& data,
+                                                  const std::vector<char>& flying, std::size_t i) {
     if (!on_ || !located_) return sceneAllPairs(data, flying, i);
     std::size_t c = 0;
     grid_.forEachNeighbour(i, [&](std::size_t j) {
@@ -73,9 +74,9 @@ class SafetyNeighbours {
   /// UAV i's scene in a run with a network (FormationNetwork, formation_network.hpp): with
   /// network.neighbours what it heard of the others (held or extrapolated to t) within the
   /// horizon, in the order the network gives them; without, scene(data, flying, i).
-  template <class Data, class Net>
-  SafetyScene<double> scene(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i, Net& net,
-                            double t) {
+  template <class Data, class Net> SafetyScene<double> scene(const std::vector<Data>& data,
+                                                             const std::vector<char>& flying,
+                                                             std::size_t i, Net& net, double t) {
     if (!on_ || !net.neighbours()) return scene(data, flying, i);
     const V3& p = data[i].state.position;
     int m = 0;
@@ -89,13 +90,15 @@ class SafetyNeighbours {
   }
 
   /// UAV i's scene over all UAVs: every other one still flying within the horizon.
-  template <class Data>
-  SafetyScene<double> sceneAllPairs(const std::vector<Data>& data, const std::vector<char>& flying, std::size_t i) {
+  template <class Data> SafetyScene<double> sceneAllPairs(const std::vector<Data>& data,
+                                                          const std::vector<char>& flying,
+                                                          std::size_t i) {
     if (!on_) return SafetyScene<double>{};
     const V3& p = data[i].state.position;
     int m = 0;
     for (std::size_t j = 0; j < data.size(); ++j) {
-      if (j == i || !flying[j] || (data[j].state.position - p).squaredNorm() > horizon_ * horizon_) continue;
+      if (j == i || !flying[j] || (data[j].state.position - p).squaredNorm() > horizon_ * horizon_)
+        continue;
       others_[m].position = data[j].state.position;
       others_[m].velocity = data[j].state.velocity;
       ++m;

@@ -66,18 +66,21 @@ FormationSchedule<double> Scenario::formationSchedule() const {
 
 std::vector<PhaseSpec> Scenario::phases() const {
   std::vector<PhaseSpec> all;
-  all.push_back({ground.enabled ? "takeoff" : "approach", ground.enabled ? "takeoff" : "approach", 0.0, settle_time});
+  all.push_back({ground.enabled ? "takeoff" : "approach", ground.enabled ? "takeoff" : "approach",
+                 0.0, settle_time});
   double t = settle_time;
   std::string current = formation_name;
   for (const auto& e : schedule) {
     all.push_back({current, "formation", t, e.change.start});
-    all.push_back({"to_" + e.name, "transition", std::max(t, e.change.start), e.change.start + e.change.transition});
+    all.push_back({"to_" + e.name, "transition", std::max(t, e.change.start),
+                   e.change.start + e.change.transition});
     t = std::max(t, e.change.start + e.change.transition);
     current = e.name;
   }
   all.push_back({current, "formation", t, duration});
   std::vector<PhaseSpec> out;
-  double covered = 0;  // each phase starts where the previous one ended (take-off may overlap a transition)
+  double covered =
+      0;  // each phase starts where the previous one ended (take-off may overlap a transition)
   for (auto p : all) {
     p.start = std::max(p.start, covered);
     p.end = std::min(p.end, duration);
@@ -92,11 +95,16 @@ long Scenario::outputStride() const { return std::lround(output_dt / dt); }
 
 LeaderTrajectory<double> LeaderSpec::build() const {
   switch (type) {
-    case LeaderType::spiral: return spiral;
-    case LeaderType::harmonic: return harmonic;
-    case LeaderType::waypoints: return WaypointTrajectory<double>::make(waypoints, speed, yaw, turn_rate);
-    case LeaderType::hover: return hover;
-    case LeaderType::series: return series;
+    case LeaderType::spiral:
+      return spiral;
+    case LeaderType::harmonic:
+      return harmonic;
+    case LeaderType::waypoints:
+      return WaypointTrajectory<double>::make(waypoints, speed, yaw, turn_rate);
+    case LeaderType::hover:
+      return hover;
+    case LeaderType::series:
+      return series;
   }
   return hover;
 }
@@ -115,7 +123,8 @@ using Reader = YamlReader;
 const auto positive = [](double v) { return rules::isPositive(v); };
 const auto nonnegative = [](double v) { return rules::isNonnegative(v); };
 
-BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n, const std::string& path) {
+BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n,
+                                            const std::string& path) {
   r.checkMap(n, path, fieldKeys<BsmcPositionGains<double>>());
   BsmcPositionGains<double> g;
   readFields(r, n, path, g);
@@ -123,28 +132,33 @@ BsmcPositionGains<double> readPositionGains(const Reader& r, const YAML::Node& n
 }
 
 /// A number > 0, or `auto` (kept as `automatic`: derived later).
-double autoNumber(const Reader& r, const YAML::Node& n, const std::string& path, const char* key, double automatic) {
+double autoNumber(const Reader& r, const YAML::Node& n, const std::string& path, const char* key,
+                  double automatic) {
   const YAML::Node v = n[key];
   if (!v) return automatic;
   if (v.IsScalar() && v.Scalar() == "auto") return automatic;
   return r.number(n, path, key, automatic, "> 0 or 'auto'", positive);
 }
 
-AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n, const std::string& path) {
+AttitudeGains<double> readAttitudeGains(const Reader& r, const YAML::Node& n,
+                                        const std::string& path) {
   r.checkMap(n, path, fieldKeys<AttitudeGains<double>>());
   AttitudeGains<double> g;
   readFields(r, n, path, g);
   if (n["design"])
-    g.design = r.choice(n["design"], path + ".design", {"paper", "robust"}) == "robust" ? AttitudeDesign::robust
-                                                                                     : AttitudeDesign::paper;
+    g.design = r.choice(n["design"], path + ".design", {"paper", "robust"}) == "robust"
+                   ? AttitudeDesign::robust
+                   : AttitudeDesign::paper;
   if (n["bandwidth"] && g.design != AttitudeDesign::robust)
-    r.fail(n["bandwidth"], path + ".bandwidth: only the robust inner loop has a bandwidth (set design: robust)");
+    r.fail(n["bandwidth"],
+           path + ".bandwidth: only the robust inner loop has a bandwidth (set design: robust)");
   g.bandwidth = autoNumber(r, n, path, "bandwidth", 0.0);  // 0: derived (deriveDefaults)
   return g;
 }
 
 /// A per-axis bound: `auto`, one number > 0 (every axis) or [x, y, z] (each > 0).
-Vec3<double> autoBound(const Reader& r, const YAML::Node& n, const std::string& path, const Vec3<double>& automatic) {
+Vec3<double> autoBound(const Reader& r, const YAML::Node& n, const std::string& path,
+                       const Vec3<double>& automatic) {
   const YAML::Node v = n["bound"];
   const std::string key = path + ".bound";
   if (!v) return automatic;
@@ -156,11 +170,13 @@ Vec3<double> autoBound(const Reader& r, const YAML::Node& n, const std::string& 
     const double x = r.number(v, key);
     b = Vec3<double>::Constant(x);
   }
-  if (!(b.minCoeff() > 0) || !b.allFinite()) r.fail(v, key + ": expected 'auto', a number > 0 or [x, y, z] each > 0 (m/s^2)");
+  if (!(b.minCoeff() > 0) || !b.allFinite())
+    r.fail(v, key + ": expected 'auto', a number > 0 or [x, y, z] each > 0 (m/s^2)");
   return b;
 }
 
-RobustRbfParams<double> readRbfRobust(const Reader& r, const YAML::Node& n, const std::string& path) {
+RobustRbfParams<double> readRbfRobust(const Reader& r, const YAML::Node& n,
+                                      const std::string& path) {
   r.checkMap(n, path, fieldKeys<RobustRbfParams<double>>());
   RobustRbfParams<double> p;
   readFields(r, n, path, p);
@@ -170,13 +186,16 @@ RobustRbfParams<double> readRbfRobust(const Reader& r, const YAML::Node& n, cons
   p.boundary_layer = autoNumber(r, n, path, "boundary_layer", p.boundary_layer);
   p.bound = autoBound(r, n, path, p.bound);
   if (n["initial_weights"])
-    p.initial_weights = r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
-                            ? RbfInitialWeights::zero
-                            : RbfInitialWeights::uniform;
+    p.initial_weights =
+        r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
+            ? RbfInitialWeights::zero
+            : RbfInitialWeights::uniform;
   if (n["learning"]) {
-    const std::string l = r.choice(n["learning"], path + ".learning", {"prediction", "tracking", "composite"});
-    p.learning = l == "tracking" ? RbfLearning::tracking
-                                 : (l == "composite" ? RbfLearning::composite : RbfLearning::prediction);
+    const std::string l =
+        r.choice(n["learning"], path + ".learning", {"prediction", "tracking", "composite"});
+    p.learning = l == "tracking"
+                     ? RbfLearning::tracking
+                     : (l == "composite" ? RbfLearning::composite : RbfLearning::prediction);
   }
   return p;
 }
@@ -196,16 +215,19 @@ RbfParams<double> readRbf(const Reader& r, const YAML::Node& n, const std::strin
   RbfParams<double> p;
   readFields(r, n, path, p);
   if (n["initial_weights"])
-    p.initial_weights = r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
-                            ? RbfInitialWeights::zero
-                            : RbfInitialWeights::uniform;
+    p.initial_weights =
+        r.choice(n["initial_weights"], path + ".initial_weights", {"uniform", "zero"}) == "zero"
+            ? RbfInitialWeights::zero
+            : RbfInitialWeights::uniform;
   if (n["update"])
-    p.update = r.choice(n["update"], path + ".update", {"per_step", "per_stage"}) == "per_stage" ? RbfUpdate::per_stage
-                                                                                               : RbfUpdate::per_step;
+    p.update = r.choice(n["update"], path + ".update", {"per_step", "per_stage"}) == "per_stage"
+                   ? RbfUpdate::per_stage
+                   : RbfUpdate::per_step;
   return p;
 }
 
-SmcPositionController<double>::Params readSmc(const Reader& r, const YAML::Node& n, const std::string& path) {
+SmcPositionController<double>::Params readSmc(const Reader& r, const YAML::Node& n,
+                                              const std::string& path) {
   using P = SmcPositionController<double>::Params;
   r.checkMap(n, path, fieldKeys<P>());
   P p;
@@ -213,7 +235,8 @@ SmcPositionController<double>::Params readSmc(const Reader& r, const YAML::Node&
   return p;
 }
 
-MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node& n, const std::string& path) {
+MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node& n,
+                                              const std::string& path) {
   using P = MpcPositionController<double>::Params;
   r.checkMap(n, path, fieldKeys<P>());
   P p;
@@ -222,7 +245,8 @@ MpcPositionController<double>::Params readMpc(const Reader& r, const YAML::Node&
   if (n["u_max"]) p.u_max = r.vec3(n["u_max"], path + ".u_max");
   for (int k = 0; k < 3; ++k)
     if (!(p.u_min[k] < p.u_max[k]))
-      r.fail(n["u_max"] ? n["u_max"] : n["u_min"], path + ": u_min must be below u_max on every axis");
+      r.fail(n["u_max"] ? n["u_max"] : n["u_min"],
+             path + ": u_min must be below u_max on every axis");
   return p;
 }
 
@@ -231,9 +255,11 @@ YawMode<double> readYaw(const Reader& r, const YAML::Node& n, const std::string&
   if (!n) return y;
   if (n.IsScalar() && n.Scalar() == "heading") return y;
   if (!n.IsScalar()) r.fail(n, key + ": expected 'heading' or a number in rad");
-  const NumberText read = parseNumber(n.Scalar(), y.fixed);  // the rule of every number key (text.hpp)
+  const NumberText read =
+      parseNumber(n.Scalar(), y.fixed);  // the rule of every number key (text.hpp)
   if (read == NumberText::not_a_number)
-    r.fail(n, key + ": expected 'heading' or a number in rad, got '" + YamlReader::shortText(n.Scalar()) + "'");
+    r.fail(n, key + ": expected 'heading' or a number in rad, got '" +
+                  YamlReader::shortText(n.Scalar()) + "'");
   if (read == NumberText::not_finite) r.fail(n, key + ": expected a finite number");
   y.heading = false;
   return y;
@@ -267,24 +293,28 @@ SeriesTable readSeriesTable(const Reader& r, const YAML::Node& file, const std::
                             const std::vector<std::vector<std::string>>& headers, SeriesPath& where,
                             std::vector<Scenario::InputFile>& files) {
   where = resolveSeriesPath(r, file, key + ".file");
-  SeriesTable tab = readSeriesFile(where.shown, key, headers, [&](const std::string& m) { r.fail(file, key + ".file: " + m); });
+  SeriesTable tab = readSeriesFile(
+      where.shown, key, headers, [&](const std::string& m) { r.fail(file, key + ".file: " + m); });
   files.push_back({where.absolute, tab.digest});
   return tab;
 }
 
 /// leader: {type: series, file: PATH[, yaw: heading | number]}: the not-a-knot cubic spline
 /// through t,x,y,z[,yaw] (series.hpp); a yaw column is unwrapped (each step the short way round).
-void readSeriesLeader(const Reader& r, const YAML::Node& n, LeaderSpec& spec, std::vector<Scenario::InputFile>& files) {
+void readSeriesLeader(const Reader& r, const YAML::Node& n, LeaderSpec& spec,
+                      std::vector<Scenario::InputFile>& files) {
   const std::string path = "leader";
   r.checkMap(n, path, {"type", "file", "yaw"});
   spec.type = LeaderType::series;
   const YAML::Node file = r.required(n, path, "file");
   SeriesPath where;
-  SeriesTable tab = readSeriesTable(r, file, path, {{"t", "x", "y", "z"}, {"t", "x", "y", "z", "yaw"}}, where, files);
+  SeriesTable tab = readSeriesTable(
+      r, file, path, {{"t", "x", "y", "z"}, {"t", "x", "y", "z", "yaw"}}, where, files);
   const int dims = static_cast<int>(tab.width());
   spec.series_yaw = dims == 4;
   if (spec.series_yaw && n["yaw"])
-    r.fail(n["yaw"], "leader.yaw: the file has a yaw column, which gives the yaw; leave leader.yaw out");
+    r.fail(n["yaw"],
+           "leader.yaw: the file has a yaw column, which gives the yaw; leave leader.yaw out");
   if (spec.series_yaw) {
     double previous = tab.values[3];
     for (std::size_t i = 1; i < tab.rows(); ++i) {
@@ -294,7 +324,8 @@ void readSeriesLeader(const Reader& r, const YAML::Node& n, LeaderSpec& spec, st
     }
   }
   spec.yaw = n["yaw"] ? readYaw(r, n["yaw"], "leader.yaw") : YawMode<double>{false, 0.0};
-  auto spline = std::make_shared<CubicSpline<double>>(CubicSpline<double>::notAKnot(tab.t, tab.values, dims));
+  auto spline =
+      std::make_shared<CubicSpline<double>>(CubicSpline<double>::notAKnot(tab.t, tab.values, dims));
   if (!spline->allFinite())
     r.fail(file, "leader.file: the spline through the samples of '" + where.shown +
                      "' is not finite (samples too close in time for their values?)");
@@ -309,7 +340,8 @@ void readSeriesLeader(const Reader& r, const YAML::Node& n, LeaderSpec& spec, st
 /// by the sum of |amplitude| |angular_frequency|^k, with a factor 4 of room. A finite frequency
 /// such as 1e308 would otherwise give a non-finite reference at t = 0 (a "divergence", exit 3).
 /// Reported at the term whose |amplitude| |angular_frequency|^3 is the largest.
-void checkHarmonicDerivatives(const Reader& r, const YAML::Node& n, const HarmonicTrajectory<double>& h) {
+void checkHarmonicDerivatives(const Reader& r, const YAML::Node& n,
+                              const HarmonicTrajectory<double>& h) {
   const char* axes[3] = {"x", "y", "z"};
   double bound[4] = {0, 0, 0, 0}, horizontal[4] = {0, 0, 0, 0};
   double worst = -1;
@@ -337,29 +369,35 @@ void checkHarmonicDerivatives(const Reader& r, const YAML::Node& n, const Harmon
   if (worst_axis < 0) return;
   bool finite = true;
   for (int j = 0; j < 4; ++j) finite = finite && std::isfinite(4 * bound[j]);
-  if (finite && h.yaw.heading) {  // detail::headingFromMotion: q = |v|^2, n = v x a, n' = v x j, q' = 2 v.a, psi'' = (n' q - n q') / q^2
+  if (finite &&
+      h.yaw
+          .heading) {  // detail::headingFromMotion: q = |v|^2, n = v x a, n' = v x j, q' = 2 v.a, psi'' = (n' q - n q') / q^2
     const double v = 2 * horizontal[1], a = 2 * horizontal[2], j = 2 * horizontal[3];
     const double q = v * v;
-    finite = std::isfinite(q * q) && std::isfinite((v * j) * q) && std::isfinite((v * a) * (2 * v * a));
+    finite =
+        std::isfinite(q * q) && std::isfinite((v * j) * q) && std::isfinite((v * a) * (2 * v * a));
   }
   if (finite) return;
-  const std::string key = std::string("leader.") + axes[worst_axis] + "[" + std::to_string(worst_term) + "]";
+  const std::string key =
+      std::string("leader.") + axes[worst_axis] + "[" + std::to_string(worst_term) + "]";
   const YAML::Node term = n[axes[worst_axis]][worst_term];
   const HarmonicTerm<double>& t = h.axis[worst_axis][worst_term];
   const bool frequency = std::abs(t.angular_frequency) > 1;
   const YAML::Node at = frequency ? term["angular_frequency"] : term["amplitude"];
   r.fail(at, key + (frequency ? ".angular_frequency" : ".amplitude") +
-                 ": expected a term whose path derivatives (amplitude x angular_frequency^k up to the jerk" +
-                 (h.yaw.heading ? ", and the heading yaw's rate and acceleration of them" : "") + ") are finite, got " +
-                 YamlReader::shortText(at.Scalar()));
+                 ": expected a term whose path derivatives (amplitude x angular_frequency^k up to "
+                 "the jerk" +
+                 (h.yaw.heading ? ", and the heading yaw's rate and acceleration of them" : "") +
+                 ") are finite, got " + YamlReader::shortText(at.Scalar()));
 }
 
-LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario::InputFile>& files) {
+LeaderSpec readLeader(const Reader& r, const YAML::Node& n,
+                      std::vector<Scenario::InputFile>& files) {
   const std::string path = "leader";
   if (!n.IsMap()) r.fail(n, "leader: expected a mapping with a 'type'");
   LeaderSpec spec;
-  const std::string type =
-      r.choice(r.required(n, path, "type"), "leader.type", {"spiral", "harmonic", "waypoints", "hover", "series"});
+  const std::string type = r.choice(r.required(n, path, "type"), "leader.type",
+                                    {"spiral", "harmonic", "waypoints", "hover", "series"});
   if (type == "series") {
     readSeriesLeader(r, n, spec, files);
   } else if (type == "spiral") {
@@ -376,7 +414,8 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario
       const YAML::Node terms = n[axes[k]];
       if (!terms) continue;
       const std::string key = std::string("leader.") + axes[k];
-      if (!terms.IsSequence()) r.fail(terms, key + ": expected a list of {amplitude, angular_frequency, phase}");
+      if (!terms.IsSequence())
+        r.fail(terms, key + ": expected a list of {amplitude, angular_frequency, phase}");
       for (std::size_t i = 0; i < terms.size(); ++i) {
         const std::string tk = key + "[" + std::to_string(i) + "]";
         r.checkMap(terms[i], tk, fieldKeys<HarmonicTerm<double>>());
@@ -391,10 +430,12 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario
   } else if (type == "waypoints") {
     r.checkMap(n, path, fieldKeys<LeaderSpec>({"type"}, true));
     spec.type = LeaderType::waypoints;
-    const YAML::Node pts = r.required(n, path, "points");  // points and yaw by hand beside LeaderSpec's table
+    const YAML::Node pts =
+        r.required(n, path, "points");  // points and yaw by hand beside LeaderSpec's table
     spec.waypoints = r.vec3List(pts, "leader.points");
     if (spec.waypoints.size() < 2)
-      r.fail(pts, "leader.points: expected at least 2 waypoints, got " + std::to_string(spec.waypoints.size()));
+      r.fail(pts, "leader.points: expected at least 2 waypoints, got " +
+                      std::to_string(spec.waypoints.size()));
     readFields(r, n, path, spec);  // speed, turn_rate
     spec.yaw = readYaw(r, n["yaw"], "leader.yaw");
   } else {
@@ -407,25 +448,36 @@ LeaderSpec readLeader(const Reader& r, const YAML::Node& n, std::vector<Scenario
 
 /// `type: dryden` (dryden.hpp): intensity + altitude, or sigma + length_scale; airspeed.
 WindComponent<double> readDryden(const Reader& r, const YAML::Node& n, const std::string& path) {
-  r.checkMap(n, path, {"type", "kind", "intensity", "altitude", "sigma", "length_scale", "airspeed", "uavs"});
+  r.checkMap(
+      n, path,
+      {"type", "kind", "intensity", "altitude", "sigma", "length_scale", "airspeed", "uavs"});
   WindComponent<double> w;
   w.type = WindType::dryden;
   w.kind = WindKind::velocity;
-  if (n["kind"] && r.choice(n["kind"], path + ".kind", {"force", "velocity", "acceleration"}) != "velocity")
-    r.fail(n["kind"], path + ".kind: a dryden component is always an air velocity (kind: velocity)");
+  if (n["kind"] &&
+      r.choice(n["kind"], path + ".kind", {"force", "velocity", "acceleration"}) != "velocity")
+    r.fail(n["kind"],
+           path + ".kind: a dryden component is always an air velocity (kind: velocity)");
   auto& d = w.dryden;
   readNamedField(r, n, path, d, "airspeed");
   if (n["intensity"]) {
-    if (n["sigma"]) r.fail(n["sigma"], path + ": give either intensity (with altitude) or sigma and length_scale");
+    if (n["sigma"])
+      r.fail(n["sigma"],
+             path + ": give either intensity (with altitude) or sigma and length_scale");
     if (n["length_scale"])
-      r.fail(n["length_scale"], path + ": give either intensity (with altitude) or sigma and length_scale");
-    const std::string level = r.choice(n["intensity"], path + ".intensity", {"light", "moderate", "severe"});
+      r.fail(n["length_scale"],
+             path + ": give either intensity (with altitude) or sigma and length_scale");
+    const std::string level =
+        r.choice(n["intensity"], path + ".intensity", {"light", "moderate", "severe"});
     const double altitude = r.requiredNumber(n, path, "altitude", rules::dryden_altitude);
-    drydenLowAltitude(level == "light" ? TurbulenceIntensity::light
-                                       : level == "moderate" ? TurbulenceIntensity::moderate : TurbulenceIntensity::severe,
+    drydenLowAltitude(level == "light"      ? TurbulenceIntensity::light
+                      : level == "moderate" ? TurbulenceIntensity::moderate
+                                            : TurbulenceIntensity::severe,
                       altitude, d.sigma, d.length_scale);
   } else {
-    if (!n["sigma"]) r.fail(n, "missing required key '" + path + ".intensity' (or '" + path + ".sigma' and '" + path + ".length_scale')");
+    if (!n["sigma"])
+      r.fail(n, "missing required key '" + path + ".intensity' (or '" + path + ".sigma' and '" +
+                    path + ".length_scale')");
     if (n["altitude"]) r.fail(n["altitude"], path + ".altitude: only used with intensity");
     readNamedField(r, n, path, d, "sigma");
     r.required(n, path, "length_scale");
@@ -436,11 +488,14 @@ WindComponent<double> readDryden(const Reader& r, const YAML::Node& n, const std
 
 WindKind readKind(const Reader& r, const YAML::Node& n, const std::string& key) {
   const std::string k = r.choice(n, key, {"force", "velocity", "acceleration"});
-  return k == "velocity" ? WindKind::velocity : k == "acceleration" ? WindKind::acceleration : WindKind::force;
+  return k == "velocity"       ? WindKind::velocity
+         : k == "acceleration" ? WindKind::acceleration
+                               : WindKind::force;
 }
 
 /// `uavs: [i, ...]`: the UAVs (1-based in the file, 0-based in the component) a component acts on.
-std::vector<std::size_t> readUavs(const Reader& r, const YAML::Node& n, const std::string& path, std::size_t uav_count) {
+std::vector<std::size_t> readUavs(const Reader& r, const YAML::Node& n, const std::string& path,
+                                  std::size_t uav_count) {
   const YAML::Node u = n["uavs"];
   if (!u) return {};
   const std::string key = path + ".uavs";
@@ -457,9 +512,11 @@ std::vector<std::size_t> readUavs(const Reader& r, const YAML::Node& n, const st
     const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
     if (res.ec != std::errc() || res.ptr != text.data() + text.size() || v < 1 ||
         static_cast<unsigned long long>(v) > uav_count)
-      r.fail(item, k + ": expected an integer " + range + " (a UAV of formation.offsets), got " + Reader::shortText(text));
+      r.fail(item, k + ": expected an integer " + range + " (a UAV of formation.offsets), got " +
+                       Reader::shortText(text));
     const std::size_t index = static_cast<std::size_t>(v - 1);
-    if (std::find(out.begin(), out.end(), index) != out.end()) r.fail(item, k + ": UAV " + text + " is listed twice");
+    if (std::find(out.begin(), out.end(), index) != out.end())
+      r.fail(item, k + ": UAV " + text + " is listed twice");
     out.push_back(index);
   }
   return out;
@@ -468,22 +525,27 @@ std::vector<std::size_t> readUavs(const Reader& r, const YAML::Node& n, const st
 /// `type: series` (series.hpp): the samples of `file` (t,x,y,z), their unit given by `kind`.
 WindComponent<double> readSeriesWind(const Reader& r, const YAML::Node& n, const std::string& path,
                                      std::vector<Scenario::InputFile>& files) {
-  r.checkMap(n, path, {"type", "file", "kind", "scale", "time_offset", "interpolation", "outside", "uavs"});
+  r.checkMap(n, path,
+             {"type", "file", "kind", "scale", "time_offset", "interpolation", "outside", "uavs"});
   WindComponent<double> w;
   w.type = WindType::series;
   const YAML::Node kind = n["kind"];
   if (!kind)
-    r.fail(n, "missing required key '" + path + ".kind' (force, acceleration or velocity: the unit of the file's x, y, z)");
+    r.fail(n, "missing required key '" + path +
+                  ".kind' (force, acceleration or velocity: the unit of the file's x, y, z)");
   w.kind = readKind(r, kind, path + ".kind");
   w.scale = r.number(n, path, "scale", 1.0);
   w.time_offset = r.number(n, path, "time_offset", 0.0);
   if (n["interpolation"])
-    w.interpolation = r.choice(n["interpolation"], path + ".interpolation", {"linear", "hold"}) == "hold"
-                          ? SeriesInterpolation::hold
-                          : SeriesInterpolation::linear;
+    w.interpolation =
+        r.choice(n["interpolation"], path + ".interpolation", {"linear", "hold"}) == "hold"
+            ? SeriesInterpolation::hold
+            : SeriesInterpolation::linear;
   if (n["outside"]) {
     const std::string o = r.choice(n["outside"], path + ".outside", {"hold", "zero", "repeat"});
-    w.outside = o == "zero" ? SeriesOutside::zero : o == "repeat" ? SeriesOutside::repeat : SeriesOutside::hold;
+    w.outside = o == "zero"     ? SeriesOutside::zero
+                : o == "repeat" ? SeriesOutside::repeat
+                                : SeriesOutside::hold;
   }
   const YAML::Node file = r.required(n, path, "file");
   SeriesPath where;
@@ -496,19 +558,20 @@ WindComponent<double> readSeriesWind(const Reader& r, const YAML::Node& n, const
     // Linear interpolation takes the difference of neighbouring rows: it must be finite.
     if (i > 0 && !(series->value[i] - series->value[i - 1]).allFinite())
       throw InputError(where.shown, tab.lines[i], 1,
-                       path + ": the change from the previous row (line " + std::to_string(tab.lines[i - 1]) +
-                           ") is not a finite number");
+                       path + ": the change from the previous row (line " +
+                           std::to_string(tab.lines[i - 1]) + ") is not a finite number");
   }
   series->source = where.absolute;
   w.series = std::move(series);
   return w;
 }
 
-WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::string& path, const Scenario& s,
-                               std::vector<Scenario::InputFile>& files) {
+WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::string& path,
+                               const Scenario& s, std::vector<Scenario::InputFile>& files) {
   if (!n.IsMap()) r.fail(n, path + ": expected a mapping with a 'type'");
-  const std::string type = r.choice(r.required(n, path, "type"), path + ".type",
-                                    {"constant", "step", "rectangle", "one_minus_cosine", "sine", "dryden", "series"});
+  const std::string type =
+      r.choice(r.required(n, path, "type"), path + ".type",
+               {"constant", "step", "rectangle", "one_minus_cosine", "sine", "dryden", "series"});
   WindComponent<double> w;
   if (type == "dryden") {
     w = readDryden(r, n, path);
@@ -528,7 +591,8 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
         r.checkMap(n, path, {"type", "kind", "start", "duration", "amplitude", "uavs"});
         w.type = WindType::rectangle;
       } else {
-        r.checkMap(n, path, {"type", "kind", "start", "duration", "amplitude", "wavelength", "uavs"});
+        r.checkMap(n, path,
+                   {"type", "kind", "start", "duration", "amplitude", "wavelength", "uavs"});
         w.type = WindType::one_minus_cosine;
         if (n["wavelength"])
           w.wavelength = r.choice(n["wavelength"], path + ".wavelength", {"full", "half"}) == "half"
@@ -553,8 +617,9 @@ WindComponent<double> readWind(const Reader& r, const YAML::Node& n, const std::
     for (const V3& v : w.series->value) peak = std::max(peak, v.cwiseAbs().maxCoeff());
     const double gain = std::abs(w.scale) * (w.kind == WindKind::acceleration ? w.mass : 1.0);
     if (!std::isfinite(peak * gain))
-      r.fail(n["scale"] ? n["scale"] : n, path + ".scale: the scaled samples (peak " + approx(peak) + " x " +
-                                              approx(gain) + ") are not finite numbers");
+      r.fail(n["scale"] ? n["scale"] : n, path + ".scale: the scaled samples (peak " +
+                                              approx(peak) + " x " + approx(gain) +
+                                              ") are not finite numbers");
   }
   return w;
 }
@@ -565,7 +630,8 @@ void readGround(const Reader& r, const YAML::Node& plant, GroundParams<double>& 
   readNamedField(r, plant, "plant", g, "ground");
   if (plant["ground_crash_speed"]) {
     if (!g.enabled)
-      r.fail(plant["ground_crash_speed"], "plant.ground_crash_speed: has no effect without plant.ground: true");
+      r.fail(plant["ground_crash_speed"],
+             "plant.ground_crash_speed: has no effect without plant.ground: true");
     readNamedField(r, plant, "plant", g, "ground_crash_speed");
   }
 }
@@ -576,11 +642,16 @@ std::string readPhaseName(const Reader& r, const YAML::Node& n, const std::strin
 
 const char* leaderTypeName(LeaderType t) {
   switch (t) {
-    case LeaderType::spiral: return "spiral";
-    case LeaderType::harmonic: return "harmonic";
-    case LeaderType::waypoints: return "waypoints";
-    case LeaderType::hover: return "hover";
-    case LeaderType::series: return "series";
+    case LeaderType::spiral:
+      return "spiral";
+    case LeaderType::harmonic:
+      return "harmonic";
+    case LeaderType::waypoints:
+      return "waypoints";
+    case LeaderType::hover:
+      return "hover";
+    case LeaderType::series:
+      return "series";
   }
   return "?";
 }
@@ -588,42 +659,51 @@ const char* leaderTypeName(LeaderType t) {
 // A schedule entry's start: `start`, or `at_waypoint: K` (the time the leader reaches
 // leader.points[K], from the waypoint path the leader flies) plus `delay`. `start` beside
 // `at_waypoint` (as the echo writes it) must be the time they resolve to, exactly.
-void readScheduleStart(const Reader& r, const YAML::Node& e, const std::string& key, const Scenario& s,
-                       const WaypointTrajectory<double>* path, ScheduleEntry& entry) {
+void readScheduleStart(const Reader& r, const YAML::Node& e, const std::string& key,
+                       const Scenario& s, const WaypointTrajectory<double>* path,
+                       ScheduleEntry& entry) {
   FormationChange<double>& c = entry.change;
   const YAML::Node at = e["at_waypoint"];
   if (!at) {
-    if (e["delay"]) r.fail(e["delay"], key + ".delay: only with at_waypoint (the delay after the leader reaches it)");
-    if (!e["start"]) r.fail(e, "missing required key '" + key + ".start' (or '" + key + ".at_waypoint')");
+    if (e["delay"])
+      r.fail(e["delay"],
+             key + ".delay: only with at_waypoint (the delay after the leader reaches it)");
+    if (!e["start"])
+      r.fail(e, "missing required key '" + key + ".start' (or '" + key + ".at_waypoint')");
     c.start = r.requiredNumber(e, key, "start", ">= 0", nonnegative);
     return;
   }
   if (!path)
-    r.fail(at, key + ".at_waypoint: needs a waypoints leader (leader.type: waypoints), this one is " +
+    r.fail(at, key +
+                   ".at_waypoint: needs a waypoints leader (leader.type: waypoints), this one is " +
                    leaderTypeName(s.leader.type) + "; give start instead");
   const long long count = static_cast<long long>(s.leader.waypoints.size());
   constexpr IntegerRule waypoint_index{0, 2147483647, "an integer from 0 to 2147483647"};
   entry.at_waypoint = r.integer(e, key, "at_waypoint", 0, waypoint_index);
   if (entry.at_waypoint >= count)
-    r.fail(at, key + ".at_waypoint: expected a waypoint from 0 to " + std::to_string(count - 1) + " (leader.points has " +
-                   std::to_string(count) + ", counted from 0), got " + std::to_string(entry.at_waypoint));
+    r.fail(at, key + ".at_waypoint: expected a waypoint from 0 to " + std::to_string(count - 1) +
+                   " (leader.points has " + std::to_string(count) + ", counted from 0), got " +
+                   std::to_string(entry.at_waypoint));
   entry.delay = r.number(e, key, "delay", 0.0);
   const double arrival = path->arrivalTime(static_cast<std::size_t>(entry.at_waypoint));
   const double start = arrival + entry.delay;
   const YAML::Node place = e["delay"] ? e["delay"] : at;
   if (!std::isfinite(start))
-    r.fail(place, key + ".at_waypoint: the leader reaches leader.points[" + std::to_string(entry.at_waypoint) +
-                      "] at " + formatDouble(arrival) + " s; with the delay the start is not finite");
+    r.fail(place, key + ".at_waypoint: the leader reaches leader.points[" +
+                      std::to_string(entry.at_waypoint) + "] at " + formatDouble(arrival) +
+                      " s; with the delay the start is not finite");
   if (start < 0)
-    r.fail(place, key + ".delay: the leader reaches leader.points[" + std::to_string(entry.at_waypoint) + "] at " +
-                      formatDouble(arrival) + " s; with a delay of " + formatDouble(entry.delay) +
+    r.fail(place, key + ".delay: the leader reaches leader.points[" +
+                      std::to_string(entry.at_waypoint) + "] at " + formatDouble(arrival) +
+                      " s; with a delay of " + formatDouble(entry.delay) +
                       " s the start would be " + formatDouble(start) + " s, before 0");
   if (e["start"]) {
     const double given = r.number(e["start"], key + ".start");
     if (given != start)
-      r.fail(e["start"], key + ".start: " + formatDouble(given) + " s is not the time at_waypoint " +
-                             std::to_string(entry.at_waypoint) + " with a delay of " + formatDouble(entry.delay) +
-                             " s resolves to (" + formatDouble(start) + " s); give start or at_waypoint");
+      r.fail(e["start"], key + ".start: " + formatDouble(given) +
+                             " s is not the time at_waypoint " + std::to_string(entry.at_waypoint) +
+                             " with a delay of " + formatDouble(entry.delay) + " s resolves to (" +
+                             formatDouble(start) + " s); give start or at_waypoint");
   }
   c.start = start;
 }
@@ -640,52 +720,63 @@ std::vector<ScheduleEntry> readSchedule(const Reader& r, const YAML::Node& n, co
   // The path the leader flies (LeaderSpec::build), for the times at_waypoint resolves to.
   WaypointTrajectory<double> path;
   if (s.leader.type == LeaderType::waypoints)
-    path = WaypointTrajectory<double>::make(s.leader.waypoints, s.leader.speed, s.leader.yaw, s.leader.turn_rate);
+    path = WaypointTrajectory<double>::make(s.leader.waypoints, s.leader.speed, s.leader.yaw,
+                                            s.leader.turn_rate);
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string key = "formation.schedule[" + std::to_string(i) + "]";
     const YAML::Node e = n[i];
     r.checkMap(e, key, {"start", "offsets", "transition", "name", "at_waypoint", "delay"});
     ScheduleEntry entry;
     FormationChange<double>& c = entry.change;
-    readScheduleStart(r, e, key, s, s.leader.type == LeaderType::waypoints ? &path : nullptr, entry);
+    readScheduleStart(r, e, key, s, s.leader.type == LeaderType::waypoints ? &path : nullptr,
+                      entry);
     const YAML::Node start_node = e["start"] ? e["start"] : e["at_waypoint"];
     c.transition = r.requiredNumber(e, key, "transition", rules::positive);
     const YAML::Node offsets = r.required(e, key, "offsets");
     c.offsets = r.vec3List(offsets, key + ".offsets");
     if (c.offsets.size() != s.offsets.size())
       r.fail(offsets, key + ".offsets: " + std::to_string(c.offsets.size()) + " offsets for " +
-                          std::to_string(s.offsets.size()) + " UAVs (formation.offsets); expected one per UAV");
-    entry.name = e["name"] ? readPhaseName(r, e["name"], key + ".name") : "formation_" + std::to_string(i + 1);
+                          std::to_string(s.offsets.size()) +
+                          " UAVs (formation.offsets); expected one per UAV");
+    entry.name = e["name"] ? readPhaseName(r, e["name"], key + ".name")
+                           : "formation_" + std::to_string(i + 1);
     if (!names.insert(entry.name).second)
-      r.fail(e["name"] ? e["name"] : e, key + ".name: '" + entry.name + "' names an earlier formation too");
+      r.fail(e["name"] ? e["name"] : e,
+             key + ".name: '" + entry.name + "' names an earlier formation too");
     if (!out.empty()) {
       const FormationChange<double>& p = out.back().change;
       if (!(c.start > p.start))
-        r.fail(start_node, key + ".start: " + formatDouble(c.start) + " s is not after the previous start (" +
-                               formatDouble(p.start) + " s); starts must increase");
+        r.fail(start_node, key + ".start: " + formatDouble(c.start) +
+                               " s is not after the previous start (" + formatDouble(p.start) +
+                               " s); starts must increase");
       if (!(p.start + p.transition <= c.start))
         r.fail(start_node, key + ".start: " + formatDouble(c.start) +
-                               " s is before the previous transition ends (" + formatDouble(p.start) + " + " +
-                               formatDouble(p.transition) + " = " + formatDouble(p.start + p.transition) + " s)");
+                               " s is before the previous transition ends (" +
+                               formatDouble(p.start) + " + " + formatDouble(p.transition) + " = " +
+                               formatDouble(p.start + p.transition) + " s)");
     }
     if (c.start >= s.duration)
-      r.warn(start_node, key + ".start: " + formatDouble(c.start) + " s is not before the end of the run (" +
-                             formatDouble(s.duration) + " s): this change has no effect",
+      r.warn(start_node,
+             key + ".start: " + formatDouble(c.start) + " s is not before the end of the run (" +
+                 formatDouble(s.duration) + " s): this change has no effect",
              warnings);
     out.push_back(std::move(entry));
   }
   return out;
 }
 
-RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::string& path, double arm_length) {
+RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::string& path,
+                               double arm_length) {
   std::vector<std::string> keys = fieldKeys<RotorParams<double>>();
-  keys.insert(std::find(keys.begin(), keys.end(), "max_thrust"), "max_speed");  // or max_thrust: k_f max_speed^2
+  keys.insert(std::find(keys.begin(), keys.end(), "max_thrust"),
+              "max_speed");  // or max_thrust: k_f max_speed^2
   r.checkMap(n, path, keys);
   RotorParams<double> p;
   p.arm_length = arm_length;
-  p.configuration = r.choice(r.required(n, path, "configuration"), path + ".configuration", {"x", "plus"}) == "x"
-                        ? RotorConfiguration::x
-                        : RotorConfiguration::plus;
+  p.configuration =
+      r.choice(r.required(n, path, "configuration"), path + ".configuration", {"x", "plus"}) == "x"
+          ? RotorConfiguration::x
+          : RotorConfiguration::plus;
   readNamedField(r, n, path, p, "thrust_coefficient");
   readNamedField(r, n, path, p, "torque_coefficient");
   if (n["max_speed"] && n["max_thrust"])
@@ -695,9 +786,12 @@ RotorParams<double> readRotors(const Reader& r, const YAML::Node& n, const std::
     p.max_thrust = p.thrust_coefficient * w * w;
     // A derived quantity: k_f w^2 overflows to inf (max_speed 1e200) or underflows to 0 (1e-200).
     if (!rules::isPositive(p.max_thrust) || !rules::isPositive(p.maxCollective()))
-      r.fail(n["max_speed"], path + ".max_speed: expected a speed whose max_thrust = thrust_coefficient * max_speed^2 "
-                                    "(and 4 max_thrust) is finite and > 0, got " + YamlReader::shortText(n["max_speed"].Scalar()) +
-                                    " (max_thrust = " + approx(p.max_thrust) + " N)");
+      r.fail(n["max_speed"],
+             path +
+                 ".max_speed: expected a speed whose max_thrust = thrust_coefficient * max_speed^2 "
+                 "(and 4 max_thrust) is finite and > 0, got " +
+                 YamlReader::shortText(n["max_speed"].Scalar()) +
+                 " (max_thrust = " + approx(p.max_thrust) + " N)");
   } else if (n["max_thrust"]) {
     p.max_thrust = r.number(n, path, "max_thrust", 0.0, rules::positive);
   } else {
@@ -714,8 +808,10 @@ SensorParams<double> readSensors(const Reader& r, const YAML::Node& n, double su
   readFields(r, n, path, p);
   const long k = rules::delaySubsteps(p.delay, substep);  // the library's rule (validateSensors)
   if (k < 0)
-    r.fail(n["delay"], "sensors.delay: expected a whole multiple of the substep dt / attitude_substeps (" +
-                           formatDouble(substep) + " s: 1, 2, ... of them) or 0, got " + YamlReader::shortText(n["delay"].Scalar()));
+    r.fail(n["delay"],
+           "sensors.delay: expected a whole multiple of the substep dt / attitude_substeps (" +
+               formatDouble(substep) + " s: 1, 2, ... of them) or 0, got " +
+               YamlReader::shortText(n["delay"].Scalar()));
   if (k > rules::max_delay_substeps) r.fail(n["delay"], "sensors.delay: at most 100000 substeps");
   return p;
 }
@@ -728,9 +824,10 @@ bool isWholeMultiple(double a, double b) {
 /// plant.rotational, plant.rotors, plant.drag, plant.mass, plant.inertia (physical_plant.hpp).
 void readPhysicalPlant(const Reader& r, const YAML::Node& plant, Scenario& s) {
   if (plant["rotational"])
-    s.plant.rotational = r.choice(plant["rotational"], "plant.rotational", {"euler", "rigid_body"}) == "rigid_body"
-                             ? RotationalModel::rigid_body
-                             : RotationalModel::euler;
+    s.plant.rotational =
+        r.choice(plant["rotational"], "plant.rotational", {"euler", "rigid_body"}) == "rigid_body"
+            ? RotationalModel::rigid_body
+            : RotationalModel::euler;
   if (plant["rotors"]) {
     s.plant.has_rotors = true;
     s.plant.rotors = readRotors(r, plant["rotors"], "plant.rotors", s.vehicle.arm_length);
@@ -763,7 +860,8 @@ void readDownwash(const Reader& r, const YAML::Node& n, Scenario& s) {
     r.fail(n, expected);
   }
   if (!(p.wake_radius > 0 && p.wake_radius <= 100))  // the default, from vehicle.arm_length
-    r.fail(n, path + ".wake_radius: its default vehicle.arm_length + rotor_radius = " + approx(p.wake_radius) +
+    r.fail(n, path + ".wake_radius: its default vehicle.arm_length + rotor_radius = " +
+                  approx(p.wake_radius) +
                   " m is not in (0, 100] m; give plant.downwash.wake_radius");
   // What the model derives (disk area, jet scale) is checked by validateDownwash, at the key.
   s.has_downwash = true;
@@ -845,15 +943,17 @@ std::optional<StartContact> startTouchingBox(const Scenario& s) {
   for (std::size_t i = 0; i < s.initial_positions.size(); ++i)
     for (std::size_t k = 0; k < s.scene.size(); ++k) {
       const SceneBox& b = s.scene[k];
-      const double c = sphereClearance(AxisBox<double>{b.min, b.max}, s.initial_positions[i], radius);
+      const double c =
+          sphereClearance(AxisBox<double>{b.min, b.max}, s.initial_positions[i], radius);
       if (c <= 0) return StartContact{i, k, c};
     }
   return std::nullopt;
 }
 
 std::string startContactMessage(const Scenario& s, const StartContact& c) {
-  return "UAV " + std::to_string(c.uav + 1) + " starts touching the box " + s.scene[c.box].name + " (clearance " +
-         approx(c.clearance) + " m with vehicle.radius " + approx(s.vehicleRadius()) + " m) with scene.solid: true";
+  return "UAV " + std::to_string(c.uav + 1) + " starts touching the box " + s.scene[c.box].name +
+         " (clearance " + approx(c.clearance) + " m with vehicle.radius " +
+         approx(s.vehicleRadius()) + " m) with scene.solid: true";
 }
 
 namespace {
@@ -866,9 +966,12 @@ void validateLoaded(const Reader& r, const YAML::Node& root, const Scenario& s) 
     bool own = false;
     const YAML::Node at = nodeOf(root, e, own);
     std::string got;
-    if (own && at.IsScalar() && at.Scalar() != "auto") got = YamlReader::shortText(at.Scalar());  // as written
-    else if (e.integer) got = std::to_string(static_cast<long long>(e.value));
-    else got = std::isfinite(e.value) ? formatDouble(e.value) : approx(e.value);
+    if (own && at.IsScalar() && at.Scalar() != "auto")
+      got = YamlReader::shortText(at.Scalar());  // as written
+    else if (e.integer)
+      got = std::to_string(static_cast<long long>(e.value));
+    else
+      got = std::isfinite(e.value) ? formatDouble(e.value) : approx(e.value);
     r.fail(at, std::string(key) + ": expected " + e.expected + ", got " + got);
   };
   check(validateScenarioParams(s));
@@ -878,16 +981,19 @@ void validateLoaded(const Reader& r, const YAML::Node& root, const Scenario& s) 
 // starts clear of every box.
 void readClearanceChecks(const Reader& r, const YAML::Node& root, const Scenario& s) {
   if (s.scene.empty()) {
-    const bool filter = root["safety"] && root["safety"]["filter"];  // its spheres are vehicle.radius too
+    const bool filter =
+        root["safety"] && root["safety"]["filter"];  // its spheres are vehicle.radius too
     if (const YAML::Node v = root["vehicle"]; v && v["radius"] && !filter)
-      r.fail(v["radius"], "vehicle.radius: has no effect without scene.boxes (the clearance to them)");
+      r.fail(v["radius"],
+             "vehicle.radius: has no effect without scene.boxes (the clearance to them)");
     if (const YAML::Node safety = root["safety"]; safety && safety["min_clearance"])
       r.fail(safety["min_clearance"], "safety.min_clearance: has no effect without scene.boxes");
     return;
   }
   if (const auto c = startTouchingBox(s)) {  // the batch's jittered starts go through it too
     const YAML::Node starts = root["formation"]["initial_positions"];
-    r.fail(starts[c->uav], "formation.initial_positions[" + std::to_string(c->uav) + "]: " + startContactMessage(s, *c));
+    r.fail(starts[c->uav], "formation.initial_positions[" + std::to_string(c->uav) +
+                               "]: " + startContactMessage(s, *c));
   }
 }
 
@@ -903,28 +1009,33 @@ void readTopLevel(const Reader& r, const YAML::Node& root, Scenario& s) {
     s.duration_column = m.column >= 0 ? m.column + 1 : 1;
   }
   readNamedField(r, root, "", s, "dt");
-  if (s.dt > s.duration) r.fail(root["dt"], "dt: must not exceed duration (" + formatDouble(s.duration) + " s)");
+  if (s.dt > s.duration)
+    r.fail(root["dt"], "dt: must not exceed duration (" + formatDouble(s.duration) + " s)");
   if (!isWholeMultiple(s.duration, s.dt))
-    r.fail(root["duration"], "duration: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
+    r.fail(root["duration"],
+           "duration: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
   if (s.duration / s.dt > 1e8) r.fail(root["duration"], "duration: more than 1e8 steps of dt");
   s.plant.attitude_substeps = r.integer(root, "", "attitude_substeps", 1, rules::attitude_substeps);
   s.output_dt = s.dt;  // the default
   readNamedField(r, root, "", s, "output_dt");
   if (!isWholeMultiple(s.output_dt, s.dt))
-    r.fail(root["output_dt"], "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
+    r.fail(root["output_dt"],
+           "output_dt: expected a whole multiple of dt (" + formatDouble(s.dt) + " s)");
   // seed: 63 bits, the echo (and a batch run's scenario.yaml) writes it as a signed 64-bit value.
   readNamedField(r, root, "", s, "seed");
   readNamedField(r, root, "", s, "settle_time");
   if (s.settle_time >= s.duration) {
     if (root["settle_time"])
-      r.fail(root["settle_time"], "settle_time: must be below duration (" + formatDouble(s.duration) + " s)");
-    r.fail(root["duration"], "duration: must exceed settle_time (default " + formatDouble(s.settle_time) +
-                                 " s); give a smaller settle_time");
+      r.fail(root["settle_time"],
+             "settle_time: must be below duration (" + formatDouble(s.duration) + " s)");
+    r.fail(root["duration"], "duration: must exceed settle_time (default " +
+                                 formatDouble(s.settle_time) + " s); give a smaller settle_time");
   }
   readNamedField(r, root, "", s, "divergence_limit");
   if (root["integrator"])
-    s.plant.integrator = r.choice(root["integrator"], "integrator", {"rk4", "euler"}) == "euler" ? Integrator::euler
-                                                                                        : Integrator::rk4;
+    s.plant.integrator = r.choice(root["integrator"], "integrator", {"rk4", "euler"}) == "euler"
+                             ? Integrator::euler
+                             : Integrator::rk4;
 }
 
 /// vehicle: its table (QuadrotorParams), max_tilt and radius.
@@ -932,49 +1043,56 @@ void readVehicle(const Reader& r, const YAML::Node& root, Scenario& s) {
   if (const YAML::Node v = root["vehicle"]) {
     r.checkMap(v, "vehicle", fieldKeys<QuadrotorParams<double>>({"radius"}));
     readFields(r, v, "vehicle", s.vehicle);
-    if (v["max_tilt"])
-      s.vehicle.max_tilt = r.number(v, "vehicle", "max_tilt", 0.0, rules::tilt);
+    if (v["max_tilt"]) s.vehicle.max_tilt = r.number(v, "vehicle", "max_tilt", 0.0, rules::tilt);
     s.vehicle_radius = r.number(v, "vehicle", "radius", -1.0, ">= 0 (m)", nonnegative);
   }
 }
 
 /// plant: ground, the physical plant, downwash, attitude_coupling, thrust_limits.
-void readPlant(const Reader& r, const YAML::Node& root, Scenario& s, std::vector<Warning>& warnings) {
+void readPlant(const Reader& r, const YAML::Node& root, Scenario& s,
+               std::vector<Warning>& warnings) {
   const YAML::Node plant = root["plant"];
   if (plant) {
-    r.checkMap(plant, "plant", fieldKeys<PlantOptions<double>>(fieldKeys<GroundParams<double>>({"downwash"})));
+    r.checkMap(plant, "plant",
+               fieldKeys<PlantOptions<double>>(fieldKeys<GroundParams<double>>({"downwash"})));
     readGround(r, plant, s.ground);
     readPhysicalPlant(r, plant, s);
     if (plant["downwash"]) readDownwash(r, plant["downwash"], s);
     if (plant["attitude_coupling"])
-      s.plant.attitude_coupling =
-          r.choice(plant["attitude_coupling"], "plant.attitude_coupling", {"actual", "commanded"}) == "commanded"
-              ? AttitudeCoupling::commanded
-              : AttitudeCoupling::actual;
+      s.plant.attitude_coupling = r.choice(plant["attitude_coupling"], "plant.attitude_coupling",
+                                           {"actual", "commanded"}) == "commanded"
+                                      ? AttitudeCoupling::commanded
+                                      : AttitudeCoupling::actual;
     // thrust_limits: a pair, by hand beside PlantOptions' table (its order ties the two numbers).
     if (const YAML::Node tl = plant["thrust_limits"]) {
-      if (!tl.IsSequence() || tl.size() != 2) r.fail(tl, "plant.thrust_limits: expected [min, max] in N");
+      if (!tl.IsSequence() || tl.size() != 2)
+        r.fail(tl, "plant.thrust_limits: expected [min, max] in N");
       s.plant.limit_thrust = true;
       s.plant.thrust_min = r.number(tl[0], "plant.thrust_limits[0]");
       s.plant.thrust_max = r.number(tl[1], "plant.thrust_limits[1]");
       if (!(s.plant.thrust_min < s.plant.thrust_max))
-        r.fail(tl, "plant.thrust_limits: expected min < max, got [" + formatDouble(s.plant.thrust_min) + ", " +
-                       formatDouble(s.plant.thrust_max) + "]");
+        r.fail(tl, "plant.thrust_limits: expected min < max, got [" +
+                       formatDouble(s.plant.thrust_min) + ", " + formatDouble(s.plant.thrust_max) +
+                       "]");
       const double weight = s.vehicle.mass * s.vehicle.gravity;
       if (s.plant.thrust_max < weight)
-        r.warn(tl, "plant.thrust_limits: the maximum thrust " + formatDouble(s.plant.thrust_max) +
-                       " N is below the vehicle's weight " + approx(weight) + " N: it cannot hover",
+        r.warn(tl,
+               "plant.thrust_limits: the maximum thrust " + formatDouble(s.plant.thrust_max) +
+                   " N is below the vehicle's weight " + approx(weight) + " N: it cannot hover",
                warnings);
     }
   }
 }
 
 /// leader and formation (offsets, initial state, name, schedule).
-void readLeaderAndFormation(const Reader& r, const YAML::Node& root, Scenario& s, std::vector<Warning>& warnings) {
+void readLeaderAndFormation(const Reader& r, const YAML::Node& root, Scenario& s,
+                            std::vector<Warning>& warnings) {
   s.leader = readLeader(r, r.required(root, "", "leader"), s.input_files);
 
   const YAML::Node f = r.required(root, "", "formation");
-  r.checkMap(f, "formation", {"offsets", "initial_positions", "initial_yaws", "schedule", "name", "coupling", "on_loss", "close_ranks_cost"});
+  r.checkMap(f, "formation",
+             {"offsets", "initial_positions", "initial_yaws", "schedule", "name", "coupling",
+              "on_loss", "close_ranks_cost"});
   const YAML::Node offsets = r.required(f, "formation", "offsets");
   s.offsets = r.vec3List(offsets, "formation.offsets");
   if (s.offsets.empty()) r.fail(offsets, "formation.offsets: expected at least one UAV");
@@ -983,10 +1101,12 @@ void readLeaderAndFormation(const Reader& r, const YAML::Node& root, Scenario& s
   s.initial_positions = r.vec3List(starts, "formation.initial_positions");
   if (s.initial_positions.size() != s.offsets.size())
     r.fail(starts, "formation.initial_positions: " + std::to_string(s.initial_positions.size()) +
-                       " positions for " + std::to_string(s.offsets.size()) + " offsets; expected one per UAV");
+                       " positions for " + std::to_string(s.offsets.size()) +
+                       " offsets; expected one per UAV");
   s.initial_yaws.assign(s.offsets.size(), 0.0);
   if (const YAML::Node yaws = f["initial_yaws"]) {
-    if (!yaws.IsSequence()) r.fail(yaws, "formation.initial_yaws: expected a list of numbers (rad)");
+    if (!yaws.IsSequence())
+      r.fail(yaws, "formation.initial_yaws: expected a list of numbers (rad)");
     if (yaws.size() != s.offsets.size())
       r.fail(yaws, "formation.initial_yaws: " + std::to_string(yaws.size()) + " yaws for " +
                        std::to_string(s.offsets.size()) + " offsets; expected one per UAV");
@@ -997,13 +1117,14 @@ void readLeaderAndFormation(const Reader& r, const YAML::Node& root, Scenario& s
   if (f["name"]) s.formation_name = readPhaseName(r, f["name"], "formation.name");
   for (const auto& p : s.initial_positions)
     if (s.ground.enabled && p.z() < 0)
-      r.fail(starts, "formation.initial_positions: a start below the ground (z = " + formatDouble(p.z()) +
-                         " m) with plant.ground: true; expected z >= 0");
+      r.fail(starts, "formation.initial_positions: a start below the ground (z = " +
+                         formatDouble(p.z()) + " m) with plant.ground: true; expected z >= 0");
   if (const YAML::Node sched = f["schedule"]) s.schedule = readSchedule(r, sched, s, warnings);
 }
 
 /// safety and scene, and the clearance checks of the start.
-void readSafetyAndScene(const Reader& r, const YAML::Node& root, Scenario& s, std::vector<Warning>& warnings) {
+void readSafetyAndScene(const Reader& r, const YAML::Node& root, Scenario& s,
+                        std::vector<Warning>& warnings) {
   if (const YAML::Node safety = root["safety"]) {
     r.checkMap(safety, "safety", {"min_separation", "min_clearance", "filter"});
     s.safety_min_separation = r.number(safety, "safety", "min_separation", 0.0, rules::positive);
@@ -1022,20 +1143,24 @@ void readSafetyAndScene(const Reader& r, const YAML::Node& root, Scenario& s, st
       const std::string key = "scene.boxes[" + std::to_string(i) + "]";
       r.checkMap(boxes[i], key, {"name", "min", "max"});
       SceneBox b;
-      b.name = boxes[i]["name"] ? readPhaseName(r, boxes[i]["name"], key + ".name") : "box_" + std::to_string(i + 1);
+      b.name = boxes[i]["name"] ? readPhaseName(r, boxes[i]["name"], key + ".name")
+                                : "box_" + std::to_string(i + 1);
       b.min = r.vec3(r.required(boxes[i], key, "min"), key + ".min");
       b.max = r.vec3(r.required(boxes[i], key, "max"), key + ".max");
       for (int k = 0; k < 3; ++k)
-        if (!(b.min[k] < b.max[k])) r.fail(boxes[i]["max"], key + ": expected min < max on every axis");
+        if (!(b.min[k] < b.max[k]))
+          r.fail(boxes[i]["max"], key + ": expected min < max on every axis");
       s.scene.push_back(b);
     }
   }
   readClearanceChecks(r, root, s);
-  if (const YAML::Node safety = root["safety"]; safety && safety["filter"]) readSafetyFilter(r, safety["filter"], s, warnings);
+  if (const YAML::Node safety = root["safety"]; safety && safety["filter"])
+    readSafetyFilter(r, safety["filter"], s, warnings);
 }
 
 /// wind (with the warning where it lifts more than the weight) and sensors.
-void readWindAndSensors(const Reader& r, const YAML::Node& root, Scenario& s, std::vector<Warning>& warnings) {
+void readWindAndSensors(const Reader& r, const YAML::Node& root, Scenario& s,
+                        std::vector<Warning>& warnings) {
   if (const YAML::Node wind = root["wind"]) {
     if (!wind.IsSequence()) r.fail(wind, "wind: expected a list of components");
     std::vector<Scenario::InputFile> files;
@@ -1058,18 +1183,20 @@ void readWindAndSensors(const Reader& r, const YAML::Node& root, Scenario& s, st
       }
     }
     if (worst > weight)
-      r.warn(wind, "wind: the vertical wind reaches " + approx(worst) + " N at t = " +
-                       approx(when) + " s, above the vehicle's weight " +
-                       approx(weight) + " N: holding position then needs negative thrust",
+      r.warn(wind,
+             "wind: the vertical wind reaches " + approx(worst) + " N at t = " + approx(when) +
+                 " s, above the vehicle's weight " + approx(weight) +
+                 " N: holding position then needs negative thrust",
              warnings);
   }
 
   if (const YAML::Node wind = root["wind"])
     for (std::size_t i = 0; i < s.wind.size(); ++i)
       if (s.wind[i].kind == WindKind::velocity && !s.plant.drag.any())
-        r.fail(wind[i], "wind[" + std::to_string(i) + "]: an air-velocity component (" +
-                            (s.wind[i].type == WindType::dryden ? "type: dryden" : "kind: velocity") +
-                            ") acts only through drag; set plant.drag");
+        r.fail(wind[i],
+               "wind[" + std::to_string(i) + "]: an air-velocity component (" +
+                   (s.wind[i].type == WindType::dryden ? "type: dryden" : "kind: velocity") +
+                   ") acts only through drag; set plant.drag");
   if (const YAML::Node sn = root["sensors"]) s.sensors = readSensors(r, sn, s.substep());
 }
 
@@ -1077,7 +1204,8 @@ void readWindAndSensors(const Reader& r, const YAML::Node& root, Scenario& s, st
 void readControllers(const Reader& r, const YAML::Node& root, Scenario& s) {
   s.controllers = knownControllers();
   if (const YAML::Node c = root["controllers"]) {
-    if (!c.IsSequence() || c.size() == 0) r.fail(c, "controllers: expected a non-empty list of controller names");
+    if (!c.IsSequence() || c.size() == 0)
+      r.fail(c, "controllers: expected a non-empty list of controller names");
     s.controllers.clear();
     for (std::size_t i = 0; i < c.size(); ++i) {
       const std::string key = "controllers[" + std::to_string(i) + "]";
@@ -1105,11 +1233,12 @@ void readGains(const Reader& r, const YAML::Node& root, Scenario& s) {
 
 Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
   Reader r(file);
-  if (!root || root.IsNull()) throw InputError(file, 1, 1, "the file is empty; expected a scenario mapping");
+  if (!root || root.IsNull())
+    throw InputError(file, 1, 1, "the file is empty; expected a scenario mapping");
   r.indexEmptyValues(root);
   r.checkMap(root, "",
-             fieldKeys<Scenario>({"vehicle", "plant", "leader", "formation", "wind", "controllers", "gains", "safety",
-                                  "sensors", "scene", "network", "faults"}));
+             fieldKeys<Scenario>({"vehicle", "plant", "leader", "formation", "wind", "controllers",
+                                  "gains", "safety", "sensors", "scene", "network", "faults"}));
   Scenario s;
   s.file = file;
   readTopLevel(r, root, s);
@@ -1127,24 +1256,27 @@ Scenario parse(const YAML::Node& root, const std::string& file, std::vector<Warn
 
 }  // namespace
 
-Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings) {
+Scenario loadScenarioFromString(const std::string& text, const std::string& file,
+                                std::vector<Warning>& warnings) {
   // Every document is checked, so that nothing after a '---' goes unread; the limits first.
   return loadScenarioFromNode(parseYamlDocument(text, file, "a scenario file"), file, warnings);
 }
 
-Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings) {
+Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file,
+                              std::vector<Warning>& warnings) {
   try {
     return parse(root, file, warnings);
   } catch (const YAML::Exception& e) {  // anything the schema did not foresee
-    InputError error(file, e.mark.line >= 0 ? e.mark.line + 1 : 1, e.mark.column >= 0 ? e.mark.column + 1 : 1, e.msg);
+    InputError error(file, e.mark.line >= 0 ? e.mark.line + 1 : 1,
+                     e.mark.column >= 0 ? e.mark.column + 1 : 1, e.msg);
     error.placed = markPlaced(e.mark);
     throw error;
   }
 }
 
 Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings) {
-  const std::string text =
-      readInputFile(path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
+  const std::string text = readInputFile(
+      path, "scenario file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, 1, 1, "the file is empty; expected a scenario mapping");
   return loadScenarioFromString(text, path, warnings);
@@ -1155,7 +1287,8 @@ std::vector<std::string> parseControllerList(const std::string& list, const std:
   std::size_t pos = 0;
   while (pos <= list.size()) {
     const std::size_t comma = list.find(',', pos);
-    const std::string item = list.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const std::string item =
+        list.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     const auto& known = allControllers();
     if (item.empty()) throw UsageError{option + ": empty controller name"};
     if (std::find(known.begin(), known.end(), item) == known.end())

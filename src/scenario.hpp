@@ -58,7 +58,8 @@ constexpr auto fields(Tag<LeaderSpec>) {
           .expecting("heading or a number")
           .byHand()
           .echoAfter("turn_rate"),
-      field("turn_rate", &S::turn_rate, rules::positive, "rad/s", "the peak rate of each turn in place"));
+      field("turn_rate", &S::turn_rate, rules::positive, "rad/s",
+            "the peak rate of each turn in place"));
 }
 
 /// A named formation change (formation.schedule entry); the library's FormationChange plus a name.
@@ -108,10 +109,10 @@ enum class FaultType { link_down, lost, rotor };
 /// One entry of `faults:` ({uav, at, type} and, for `rotor`, {rotor, efficiency}).
 struct FaultSpec {
   FaultType type = FaultType::lost;
-  std::size_t uav = 0;     ///< 0-based (the file's `uav` is 1-based)
-  double at = 0;           ///< [s] from then on
-  int rotor = 0;           ///< type rotor: 0-based (the file's `rotor` is 1 to 4)
-  double efficiency = 1;   ///< type rotor: the fraction of its thrust that rotor gives, in [0, 1]
+  std::size_t uav = 0;    ///< 0-based (the file's `uav` is 1-based)
+  double at = 0;          ///< [s] from then on
+  int rotor = 0;          ///< type rotor: 0-based (the file's `rotor` is 1 to 4)
+  double efficiency = 1;  ///< type rotor: the fraction of its thrust that rotor gives, in [0, 1]
 };
 
 /// `formation.on_loss`: what the others do when a UAV is lost.
@@ -139,28 +140,31 @@ struct Scenario {
   double settle_time = 2.0;
   double divergence_limit = 1000.0;
   QuadrotorParams<double> vehicle;
-  PlantOptions<double> plant;  ///< with attitude_substeps and integrator (the file's top-level keys)
+  PlantOptions<double>
+      plant;  ///< with attitude_substeps and integrator (the file's top-level keys)
   LeaderSpec leader;
   std::vector<V3> offsets;
-  std::string formation_name = "formation_0";  ///< formation.name: the name of `offsets` in phases.csv
-  std::vector<ScheduleEntry> schedule;         ///< formation.schedule (empty: fixed offsets)
-  GroundParams<double> ground;                 ///< plant.ground, plant.ground_crash_speed
-  bool has_downwash = false;                   ///< plant.downwash: the UAVs of a controller fly in lockstep
-  DownwashParams<double> downwash;             ///< used when has_downwash (include/formation/downwash.hpp)
-  double safety_min_separation = 0;            ///< safety.min_separation [m]; 0: no check
-  double safety_min_clearance = 0;             ///< safety.min_clearance [m]; 0: no check
-  bool has_safety_filter = false;              ///< safety.filter: every controller's command is filtered
-  SafetyModel<double> safety_filter;           ///< used when has_safety_filter (vehicle_radius: vehicleRadius())
-  bool has_network = false;                    ///< `network:` given
-  NetworkSpec network;                         ///< used when has_network
-  bool has_coupling = false;                   ///< formation.coupling given
-  CouplingSpec coupling;                       ///< used when has_coupling
-  std::vector<FaultSpec> faults;               ///< `faults:`, in the file's order
-  OnLoss on_loss = OnLoss::keep;               ///< formation.on_loss
+  std::string formation_name =
+      "formation_0";                    ///< formation.name: the name of `offsets` in phases.csv
+  std::vector<ScheduleEntry> schedule;  ///< formation.schedule (empty: fixed offsets)
+  GroundParams<double> ground;          ///< plant.ground, plant.ground_crash_speed
+  bool has_downwash = false;         ///< plant.downwash: the UAVs of a controller fly in lockstep
+  DownwashParams<double> downwash;   ///< used when has_downwash (include/formation/downwash.hpp)
+  double safety_min_separation = 0;  ///< safety.min_separation [m]; 0: no check
+  double safety_min_clearance = 0;   ///< safety.min_clearance [m]; 0: no check
+  bool has_safety_filter = false;    ///< safety.filter: every controller's command is filtered
+  SafetyModel<double>
+      safety_filter;              ///< used when has_safety_filter (vehicle_radius: vehicleRadius())
+  bool has_network = false;       ///< `network:` given
+  NetworkSpec network;            ///< used when has_network
+  bool has_coupling = false;      ///< formation.coupling given
+  CouplingSpec coupling;          ///< used when has_coupling
+  std::vector<FaultSpec> faults;  ///< `faults:`, in the file's order
+  OnLoss on_loss = OnLoss::keep;  ///< formation.on_loss
   /// formation.close_ranks_cost: distance (the least total travel) | squared_distance
   AssignmentCost close_ranks_cost = AssignmentCost::distance;
-  std::vector<SceneBox> scene;                 ///< scene.boxes
-  bool scene_solid = false;                    ///< scene.solid: touching a box is a crash
+  std::vector<SceneBox> scene;  ///< scene.boxes
+  bool scene_solid = false;     ///< scene.solid: touching a box is a crash
   /// vehicle.radius [m] as given; < 0: not given (vehicleRadius() derives it).
   double vehicle_radius = -1;
   std::vector<V3> initial_positions;
@@ -171,7 +175,8 @@ struct Scenario {
   BsmcPositionGains<double> position_gains;
   AttitudeGains<double> attitude_gains;
   RbfParams<double> rbf;
-  RobustRbfParams<double> rbf_robust;  ///< derived values left at "derive" (simulation.cpp derives them)
+  RobustRbfParams<double>
+      rbf_robust;  ///< derived values left at "derive" (simulation.cpp derives them)
   ObserverParams<double> dob;
   SmcPositionController<double>::Params smc;
   MpcPositionController<double>::Params mpc;
@@ -184,7 +189,8 @@ struct Scenario {
   };
   std::vector<InputFile> input_files;
 
-  int duration_line = 1, duration_column = 1;  ///< where `duration` is in the file (for budget messages)
+  int duration_line = 1,
+      duration_column = 1;  ///< where `duration` is in the file (for budget messages)
 
   std::size_t uavCount() const { return offsets.size(); }
   /// The UAVs of a controller fly together, step by step (plant.downwash: each other's wakes;
@@ -195,9 +201,11 @@ struct Scenario {
   bool hasNetworkOutputs() const { return has_network || has_coupling || !faults.empty(); }
   /// The radius of the sphere whose clearance to the boxes is measured [m]: vehicle.radius,
   /// default vehicle.arm_length + kDefaultRotorRadius (the rotor discs' reach).
-  double vehicleRadius() const { return vehicle_radius >= 0 ? vehicle_radius : vehicle.arm_length + kDefaultRotorRadius; }
-  long steps() const;          ///< number of position-loop steps
-  long outputStride() const;   ///< output_dt / dt
+  double vehicleRadius() const {
+    return vehicle_radius >= 0 ? vehicle_radius : vehicle.arm_length + kDefaultRotorRadius;
+  }
+  long steps() const;         ///< number of position-loop steps
+  long outputStride() const;  ///< output_dt / dt
   /// The substep h = dt / attitude_substeps [s] (substepOf, quadrotor.hpp).
   double substep() const { return substepOf(dt, plant.attitude_substeps); }
   FormationSchedule<double> formationSchedule() const;  ///< offsets + schedule, for the library
@@ -207,7 +215,8 @@ struct Scenario {
 };
 
 /// The rule of `seed`: 0 to kMaxScenarioSeed.
-inline constexpr IntegerRule kScenarioSeedRule{0, kMaxScenarioSeed, "an integer from 0 to 9223372036854775807"};
+inline constexpr IntegerRule kScenarioSeedRule{0, kMaxScenarioSeed,
+                                               "an integer from 0 to 9223372036854775807"};
 
 /// The scenario file's top-level keys (formation/fields.hpp), in the file's order; the sections
 /// (vehicle, plant, ...) follow them. Read and written by hand beside the table (scenario.cpp,
@@ -223,16 +232,23 @@ constexpr auto fields(Tag<Scenario>) {
           .byHand()
           .requiredKey(),
       field("description", &S::description, "", "free text").expecting("a string").byHand(),
-      field("duration", &S::duration, rules::positive, "s", "the run's length, a whole multiple of dt").requiredKey(),
+      field("duration", &S::duration, rules::positive, "s",
+            "the run's length, a whole multiple of dt")
+          .requiredKey(),
       field("dt", &S::dt, rules::positive, "s", "the position loop's step").requiredKey(),
       field("attitude_substeps", &S::plant, "", "attitude loop and plant at dt / attitude_substeps")
           .expecting("an integer from 1 to 10000")
           .byHand(),
-      field("output_dt", &S::output_dt, rules::positive, "s", "the traces' step, a whole multiple of dt; default dt"),
+      field("output_dt", &S::output_dt, rules::positive, "s",
+            "the traces' step, a whole multiple of dt; default dt"),
       field("seed", &S::seed, kScenarioSeedRule, "", "the seed of every random draw"),
-      field("settle_time", &S::settle_time, rules::nonnegative, "s", "the first phase; the metrics start after it"),
-      field("divergence_limit", &S::divergence_limit, rules::positive, "m", "a position error beyond it is a divergence"),
-      field("integrator", &S::plant, "", "the plant's fixed-step integrator").expecting("rk4 or euler").byHand());
+      field("settle_time", &S::settle_time, rules::nonnegative, "s",
+            "the first phase; the metrics start after it"),
+      field("divergence_limit", &S::divergence_limit, rules::positive, "m",
+            "a position error beyond it is a divergence"),
+      field("integrator", &S::plant, "", "the plant's fixed-step integrator")
+          .expecting("rk4 or euler")
+          .byHand());
 }
 
 /// The default controller set, in order (a scenario that names no controllers runs these):
@@ -247,11 +263,13 @@ const std::vector<std::string>& allControllers();
 Scenario loadScenario(const std::string& path, std::vector<Warning>& warnings);
 
 /// Loads a scenario from YAML text (`file` names it in messages).
-Scenario loadScenarioFromString(const std::string& text, const std::string& file, std::vector<Warning>& warnings);
+Scenario loadScenarioFromString(const std::string& text, const std::string& file,
+                                std::vector<Warning>& warnings);
 
 /// Loads a scenario from an already parsed YAML document (the batch runner edits the base
 /// scenario's tree, then validates it with the same strict rules). `file` names it in messages.
-Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file, std::vector<Warning>& warnings);
+Scenario loadScenarioFromNode(const YAML::Node& root, const std::string& file,
+                              std::vector<Warning>& warnings);
 
 /// Validates a comma-separated controller list; throws UsageError `OPTION: WHAT` (`option`:
 /// "--controllers", or "controllers" for the Python module's argument).

@@ -47,9 +47,10 @@ std::string quoted(const std::string& s) {
 /// (true, yes, on, y, ... in any of YAML 1.1's spellings), a number (1, 1e3, 0x1f, -5, .inf is
 /// not a plain name but 1_000 is a YAML 1.1 int), or text starting with an indicator ('-').
 std::string nameText(const std::string& name) {
-  static const char* const special[] = {"null", "Null", "NULL", "true", "True", "TRUE", "false", "False", "FALSE",
-                                        "yes", "Yes", "YES", "no", "No", "NO", "on", "On", "ON", "off", "Off", "OFF",
-                                        "y", "Y", "n", "N"};
+  static const char* const special[] = {"null",  "Null",  "NULL", "true", "True", "TRUE", "false",
+                                        "False", "FALSE", "yes",  "Yes",  "YES",  "no",   "No",
+                                        "NO",    "on",    "On",   "ON",   "off",  "Off",  "OFF",
+                                        "y",     "Y",     "n",    "N"};
   bool quote = name.empty() || name[0] == '-';
   for (const char* w : special) quote = quote || name == w;
   if (!quote) {  // anything that starts like a number: digits, '+', '.', or 0x / 0o forms
@@ -58,16 +59,21 @@ std::string nameText(const std::string& name) {
   }
   return quote ? quoted(name) : name;
 }
-std::string yawText(const YawMode<double>& y) { return y.heading ? "heading" : formatDouble(y.fixed); }
+std::string yawText(const YawMode<double>& y) {
+  return y.heading ? "heading" : formatDouble(y.fixed);
+}
 std::string kindName(WindKind k) {
-  return k == WindKind::velocity ? "velocity" : k == WindKind::acceleration ? "acceleration" : "force";
+  return k == WindKind::velocity       ? "velocity"
+         : k == WindKind::acceleration ? "acceleration"
+                                       : "force";
 }
 // `, kind: K` unless a force (the default), then `, uavs: [...]` when set: so that the echo of a
 // scenario without them is unchanged.
 std::string uavsText(const WindComponent<double>& w) {
   if (w.uavs.empty()) return "";
   std::string t = ", uavs: [";
-  for (std::size_t i = 0; i < w.uavs.size(); ++i) t += (i ? ", " : "") + std::to_string(w.uavs[i] + 1);
+  for (std::size_t i = 0; i < w.uavs.size(); ++i)
+    t += (i ? ", " : "") + std::to_string(w.uavs[i] + 1);
   return t + "]";
 }
 std::string kindText(const WindComponent<double>& w) {
@@ -78,15 +84,19 @@ std::string kindText(const WindComponent<double>& w) {
 std::string plantText(const Scenario& s) {
   const PlantOptions<double>& p = s.plant;
   std::string out = blockFields(p, "  ", [&](const std::string& key) -> std::string {
-    if (key == "attitude_coupling") return p.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual";
+    if (key == "attitude_coupling")
+      return p.attitude_coupling == AttitudeCoupling::commanded ? "commanded" : "actual";
     if (key == "thrust_limits")
-      return p.limit_thrust ? "[" + formatDouble(p.thrust_min) + ", " + formatDouble(p.thrust_max) + "]" : "";
+      return p.limit_thrust
+                 ? "[" + formatDouble(p.thrust_min) + ", " + formatDouble(p.thrust_max) + "]"
+                 : "";
     if (key == "rotational") return p.rotational == RotationalModel::rigid_body ? "rigid_body" : "";
     if (!p.has_rotors) return "";  // rotors: a nested block
     const auto& r = p.rotors;
     const std::string block = blockFields(r, "    ", [&](const std::string& rotor_key) {
-      return rotor_key == "configuration" ? std::string(r.configuration == RotorConfiguration::x ? "x" : "plus")
-                                          : formatDouble(r.max_thrust);
+      return rotor_key == "configuration"
+                 ? std::string(r.configuration == RotorConfiguration::x ? "x" : "plus")
+                 : formatDouble(r.max_thrust);
     });
     return "\n" + block.substr(0, block.size() - 1);
   });
@@ -104,10 +114,14 @@ void echoTop(std::ostream& o, const Scenario& s) {
     if (key == "attitude_substeps") return std::to_string(s.plant.attitude_substeps);
     return s.plant.integrator == Integrator::rk4 ? "rk4" : "euler";
   });
-  o << "vehicle:\n" << blockFields(s.vehicle, "  ", [&](const std::string&) {
-    return s.vehicle.hasTiltLimit() ? num(s.vehicle.max_tilt) : std::string();  // max_tilt: absent, none
-  });
-  if (!s.scene.empty() || s.has_safety_filter) o << "  radius: " << num(s.vehicleRadius()) << "\n";  // what the clearance (and the filter) is of
+  o << "vehicle:\n"
+    << blockFields(s.vehicle, "  ", [&](const std::string&) {
+         return s.vehicle.hasTiltLimit() ? num(s.vehicle.max_tilt)
+                                         : std::string();  // max_tilt: absent, none
+       });
+  if (!s.scene.empty() || s.has_safety_filter)
+    o << "  radius: " << num(s.vehicleRadius())
+      << "\n";  // what the clearance (and the filter) is of
   o << "plant:\n" << plantText(s);
   if (s.has_downwash) {
     o << "  downwash:\n" << blockFields(s.downwash, "    ");
@@ -125,25 +139,31 @@ std::string pointsBlock(const std::vector<V3>& points) {
 void echoLeader(std::ostream& o, const LeaderSpec& l) {
   o << "leader:\n";
   switch (l.type) {
-    case LeaderType::spiral: o << "  type: spiral\n" << blockFields(l.spiral, "  "); break;
+    case LeaderType::spiral:
+      o << "  type: spiral\n" << blockFields(l.spiral, "  ");
+      break;
     case LeaderType::harmonic: {
       const auto& h = l.harmonic;
-      o << "  type: harmonic\n" << blockFields(h, "  ", [&](const std::string& key) {
-        if (key == "yaw") return yawText(h.yaw);
-        const auto& terms = h.axis[key == "x" ? 0 : key == "y" ? 1 : 2];
-        if (terms.empty()) return std::string("[]");
-        std::string out;
-        for (const auto& t : terms) out += "\n    - {" + flowFields(t) + "}";
-        return out;
-      });
+      o << "  type: harmonic\n"
+        << blockFields(h, "  ", [&](const std::string& key) {
+             if (key == "yaw") return yawText(h.yaw);
+             const auto& terms = h.axis[key == "x" ? 0 : key == "y" ? 1 : 2];
+             if (terms.empty()) return std::string("[]");
+             std::string out;
+             for (const auto& t : terms) out += "\n    - {" + flowFields(t) + "}";
+             return out;
+           });
       break;
     }
     case LeaderType::waypoints:
-      o << "  type: waypoints\n" << blockFields(l, "  ", [&](const std::string& key) {
-        return key == "points" ? pointsBlock(l.waypoints) : yawText(l.yaw);
-      });
+      o << "  type: waypoints\n"
+        << blockFields(l, "  ", [&](const std::string& key) {
+             return key == "points" ? pointsBlock(l.waypoints) : yawText(l.yaw);
+           });
       break;
-    case LeaderType::hover: o << "  type: hover\n" << blockFields(l.hover, "  "); break;
+    case LeaderType::hover:
+      o << "  type: hover\n" << blockFields(l.hover, "  ");
+      break;
     case LeaderType::series:
       o << "  type: series\n  file: " << quoted(l.series_file) << "\n";
       if (!l.series_yaw) o << "  yaw: " << yawText(l.yaw) << "\n";
@@ -158,22 +178,27 @@ void echoFormation(std::ostream& o, const Scenario& s) {
   o << "  initial_positions:\n";
   for (const auto& p : s.initial_positions) o << "    - " << v3(p) << "\n";
   o << "  initial_yaws: [";
-  for (std::size_t i = 0; i < s.initial_yaws.size(); ++i) o << (i ? ", " : "") << num(s.initial_yaws[i]);
+  for (std::size_t i = 0; i < s.initial_yaws.size(); ++i)
+    o << (i ? ", " : "") << num(s.initial_yaws[i]);
   o << "]\n";
-  if (!s.schedule.empty() || s.formation_name != "formation_0") o << "  name: " << nameText(s.formation_name) << "\n";
+  if (!s.schedule.empty() || s.formation_name != "formation_0")
+    o << "  name: " << nameText(s.formation_name) << "\n";
   if (!s.schedule.empty()) {
     o << "  schedule:\n";
     for (const auto& e : s.schedule) {
       o << "    - name: " << nameText(e.name) << "\n";
       if (e.at_waypoint >= 0)  // the resolved start beside it: a reload checks that they agree
         o << "      at_waypoint: " << e.at_waypoint << "\n      delay: " << num(e.delay) << "\n";
-      o << "      start: " << num(e.change.start) << "\n      transition: " << num(e.change.transition) << "\n      offsets:\n";
+      o << "      start: " << num(e.change.start)
+        << "\n      transition: " << num(e.change.transition) << "\n      offsets:\n";
       for (const auto& d : e.change.offsets) o << "        - " << v3(d) << "\n";
     }
   }
   echoCoupling(o, s);
-  if (s.safety_min_separation > 0 || s.safety_min_clearance > 0 || s.has_safety_filter) o << "safety:\n";
-  if (s.safety_min_separation > 0) o << "  min_separation: " << num(s.safety_min_separation) << "\n";
+  if (s.safety_min_separation > 0 || s.safety_min_clearance > 0 || s.has_safety_filter)
+    o << "safety:\n";
+  if (s.safety_min_separation > 0)
+    o << "  min_separation: " << num(s.safety_min_separation) << "\n";
   if (s.safety_min_clearance > 0) o << "  min_clearance: " << num(s.safety_min_clearance) << "\n";
   echoSafetyFilter(o, s);
   if (!s.scene.empty() || s.scene_solid) {
@@ -182,7 +207,9 @@ void echoFormation(std::ostream& o, const Scenario& s) {
     o << "  boxes:";
     if (s.scene.empty()) o << " []";
     o << "\n";
-    for (const auto& b : s.scene) o << "    - {name: " << nameText(b.name) << ", min: " << v3(b.min) << ", max: " << v3(b.max) << "}\n";
+    for (const auto& b : s.scene)
+      o << "    - {name: " << nameText(b.name) << ", min: " << v3(b.min) << ", max: " << v3(b.max)
+        << "}\n";
   }
 }
 
@@ -193,18 +220,22 @@ void echoWind(std::ostream& o, const Scenario& s) {
   o << "\n";
   for (const auto& w : s.wind) {
     switch (w.type) {
-      case WindType::constant: o << "  - {type: constant, amplitude: " << v3(w.amplitude) << kindText(w) << "}\n"; break;
+      case WindType::constant:
+        o << "  - {type: constant, amplitude: " << v3(w.amplitude) << kindText(w) << "}\n";
+        break;
       case WindType::step:
-        o << "  - {type: step, start: " << num(w.start) << ", amplitude: " << v3(w.amplitude) << kindText(w) << "}\n";
+        o << "  - {type: step, start: " << num(w.start) << ", amplitude: " << v3(w.amplitude)
+          << kindText(w) << "}\n";
         break;
       case WindType::rectangle:
         o << "  - {type: rectangle, start: " << num(w.start) << ", duration: " << num(w.duration)
           << ", amplitude: " << v3(w.amplitude) << kindText(w) << "}\n";
         break;
       case WindType::one_minus_cosine:
-        o << "  - {type: one_minus_cosine, start: " << num(w.start) << ", duration: " << num(w.duration)
-          << ", amplitude: " << v3(w.amplitude)
-          << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half") << kindText(w) << "}\n";
+        o << "  - {type: one_minus_cosine, start: " << num(w.start)
+          << ", duration: " << num(w.duration) << ", amplitude: " << v3(w.amplitude)
+          << ", wavelength: " << (w.wavelength == GustWavelength::full ? "full" : "half")
+          << kindText(w) << "}\n";
         break;
       case WindType::dryden:
         o << "  - {type: dryden, " << flowFields(w.dryden) << uavsText(w) << "}\n";
@@ -212,10 +243,12 @@ void echoWind(std::ostream& o, const Scenario& s) {
       case WindType::series: {
         // Every key, the file absolute (the echo reloads the same samples from any folder).
         o << "  - {type: series, file: " << quoted(w.series ? w.series->source : std::string())
-          << ", kind: " << kindName(w.kind) << ", scale: " << num(w.scale) << ", time_offset: " << num(w.time_offset)
-          << ", interpolation: " << (w.interpolation == SeriesInterpolation::hold ? "hold" : "linear")
-          << ", outside: "
-          << (w.outside == SeriesOutside::zero ? "zero" : w.outside == SeriesOutside::repeat ? "repeat" : "hold")
+          << ", kind: " << kindName(w.kind) << ", scale: " << num(w.scale)
+          << ", time_offset: " << num(w.time_offset) << ", interpolation: "
+          << (w.interpolation == SeriesInterpolation::hold ? "hold" : "linear") << ", outside: "
+          << (w.outside == SeriesOutside::zero     ? "zero"
+              : w.outside == SeriesOutside::repeat ? "repeat"
+                                                   : "hold")
           << ", uavs: [";
         for (std::size_t i = 0, n = w.uavs.empty() ? s.uavCount() : w.uavs.size(); i < n; ++i)
           o << (i ? ", " : "") << (w.uavs.empty() ? i + 1 : w.uavs[i] + 1);
@@ -223,8 +256,9 @@ void echoWind(std::ostream& o, const Scenario& s) {
         break;
       }
       case WindType::sine:
-        o << "  - {type: sine, amplitude: " << v3(w.amplitude) << ", angular_frequency: " << num(w.angular_frequency)
-          << ", phase: " << num(w.phase) << kindText(w) << "}\n";
+        o << "  - {type: sine, amplitude: " << v3(w.amplitude)
+          << ", angular_frequency: " << num(w.angular_frequency) << ", phase: " << num(w.phase)
+          << kindText(w) << "}\n";
         break;
     }
   }
@@ -246,22 +280,31 @@ void echoGains(std::ostream& o, const Scenario& s) {
     if (key == "design") return a.design == AttitudeDesign::robust ? "robust" : "paper";
     return a.bandwidth > 0 ? num(a.bandwidth) : std::string();  // bandwidth: left out when derived
   }) << "}\n";
-  o << "  rbf:\n" << blockFields(r, "    ", [&](const std::string& key) -> std::string {
-    if (key == "initial_weights") return r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform";
-    return r.update == RbfUpdate::per_stage ? "per_stage" : "";  // update: per_step, the default, is left out
-  });
+  o << "  rbf:\n"
+    << blockFields(r, "    ", [&](const std::string& key) -> std::string {
+         if (key == "initial_weights")
+           return r.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform";
+         return r.update == RbfUpdate::per_stage
+                    ? "per_stage"
+                    : "";  // update: per_step, the default, is left out
+       });
   const auto autoText = [&](double x) { return x > 0 ? num(x) : std::string("auto"); };
-  const auto boundText = [&](const V3& b) { return b.minCoeff() > 0 ? v3(b) : std::string("auto"); };
+  const auto boundText = [&](const V3& b) {
+    return b.minCoeff() > 0 ? v3(b) : std::string("auto");
+  };
   const auto& rr = s.rbf_robust;
-  o << "  rbf_robust:\n" << blockFields(rr, "    ", [&](const std::string& key) -> std::string {
-    if (key == "bandwidth") return autoText(rr.bandwidth);
-    if (key == "leakage") return rr.leakage >= 0 ? num(rr.leakage) : std::string("auto");
-    if (key == "boundary_layer") return autoText(rr.boundary_layer);
-    if (key == "bound") return boundText(rr.bound);
-    if (key == "initial_weights") return rr.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform";
-    return rr.learning == RbfLearning::tracking ? "tracking"
-                                                : (rr.learning == RbfLearning::composite ? "composite" : "prediction");
-  });
+  o << "  rbf_robust:\n"
+    << blockFields(rr, "    ", [&](const std::string& key) -> std::string {
+         if (key == "bandwidth") return autoText(rr.bandwidth);
+         if (key == "leakage") return rr.leakage >= 0 ? num(rr.leakage) : std::string("auto");
+         if (key == "boundary_layer") return autoText(rr.boundary_layer);
+         if (key == "bound") return boundText(rr.bound);
+         if (key == "initial_weights")
+           return rr.initial_weights == RbfInitialWeights::zero ? "zero" : "uniform";
+         return rr.learning == RbfLearning::tracking
+                    ? "tracking"
+                    : (rr.learning == RbfLearning::composite ? "composite" : "prediction");
+       });
   const auto& d = s.dob;
   o << "  dob: {" << flowFields(d, [&](const std::string& key) {
     if (key == "bound") return boundText(d.bound);
@@ -269,7 +312,9 @@ void echoGains(std::ostream& o, const Scenario& s) {
   }) << "}\n";
   o << "  smc: {" << flowFields(s.smc) << "}\n";
   const auto& m = s.mpc;
-  o << "  mpc:\n" << blockFields(m, "    ", [&](const std::string& key) { return v3(key == "u_min" ? m.u_min : m.u_max); });
+  o << "  mpc:\n"
+    << blockFields(m, "    ",
+                   [&](const std::string& key) { return v3(key == "u_min" ? m.u_min : m.u_max); });
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ namespace formation::sim {
 /// [0, 1], and plant.rotors). Call it once the UAVs, duration, dt and plant are read. Warnings:
 /// a link or a coupling with nothing to act on, a disconnected graph, a link_down fault with no
 /// network nor coupling, close_ranks with no UAV lost.
-void readNetworkAndFaults(const YamlReader& r, const YAML::Node& root, Scenario& s, std::vector<Warning>& warnings);
+void readNetworkAndFaults(const YamlReader& r, const YAML::Node& root, Scenario& s,
+                          std::vector<Warning>& warnings);
 
 /// The library's checks of what readNetworkAndFaults read (validateLink at dt for each link,
 /// validateGraph, validateCoupling): part of validateScenarioParams. The first error or ok.

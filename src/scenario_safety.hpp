@@ -17,7 +17,8 @@ namespace formation::sim {
 /// least 2 vehicle.radius, horizon above min_separation. Call it once the UAVs, vehicle.radius and
 /// scene.boxes are read. A filter with one UAV and no boxes has nothing to avoid: a warning.
 /// `type: none` turns it off (the keys still checked; the run and the echo as without it).
-void readSafetyFilter(const YamlReader& r, const YAML::Node& filter, Scenario& s, std::vector<Warning>& warnings);
+void readSafetyFilter(const YamlReader& r, const YAML::Node& filter, Scenario& s,
+                      std::vector<Warning>& warnings);
 
 /// The echo of `safety.filter` (every key, defaults filled in), under an already written `safety:`;
 /// nothing without a filter.

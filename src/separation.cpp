@@ -14,7 +14,8 @@ namespace {
 // Calls f(a, b) for every pair of runs a < b of the same controller (runs are grouped by controller).
 template <class F> void forEachPair(const std::vector<UavRun>& runs, F&& f) {
   for (std::size_t a = 0; a < runs.size(); ++a)
-    for (std::size_t b = a + 1; b < runs.size() && runs[b].controller == runs[a].controller; ++b) f(a, b);
+    for (std::size_t b = a + 1; b < runs.size() && runs[b].controller == runs[a].controller; ++b)
+      f(a, b);
 }
 
 double sampleTime(const Scenario& s, std::size_t k) {
@@ -40,7 +41,8 @@ void fillMinSeparation(const Scenario&, std::vector<UavRun>& runs) {
   });
 }
 
-std::vector<SeparationEvent> separationViolations(const Scenario& s, const std::vector<UavRun>& runs) {
+std::vector<SeparationEvent> separationViolations(const Scenario& s,
+                                                  const std::vector<UavRun>& runs) {
   std::vector<SeparationEvent> out;
   if (!(s.safety_min_separation > 0)) return out;
   const double limit2 = s.safety_min_separation * s.safety_min_separation;
@@ -60,7 +62,8 @@ std::vector<SeparationEvent> separationViolations(const Scenario& s, const std::
           if (k >= pa.size() || k >= pb.size()) continue;
           const double d2 = (pa[k] - pb[k]).squaredNorm();
           if (d2 < limit2) {
-            out.push_back({runs[a].controller, runs[a].uav, runs[b].uav, sampleTime(s, k), std::sqrt(d2)});
+            out.push_back(
+                {runs[a].controller, runs[a].uav, runs[b].uav, sampleTime(s, k), std::sqrt(d2)});
             found = true;
           }
         }
@@ -69,15 +72,15 @@ std::vector<SeparationEvent> separationViolations(const Scenario& s, const std::
   return out;
 }
 
-void separationCsv(const Scenario& s, const std::vector<UavRun>& runs, const std::function<void(const std::string&)>& emit,
-                   std::size_t chunk) {
+void separationCsv(const Scenario& s, const std::vector<UavRun>& runs,
+                   const std::function<void(const std::string&)>& emit, std::size_t chunk) {
   std::string o = "controller,uav_a,uav_b,t,distance\n";
   o.reserve(chunk + 256);
   forEachPair(runs, [&](std::size_t a, std::size_t b) {
     const auto& pa = runs[a].positions;
     const auto& pb = runs[b].positions;
-    const std::string prefix =
-        runs[a].controller + "," + std::to_string(runs[a].uav) + "," + std::to_string(runs[b].uav) + ",";
+    const std::string prefix = runs[a].controller + "," + std::to_string(runs[a].uav) + "," +
+                               std::to_string(runs[b].uav) + ",";
     const std::size_t n = std::min(pa.size(), pb.size());
     for (std::size_t k = 0; k < n; ++k) {
       o += prefix;

@@ -26,14 +26,16 @@ struct SeparationEvent {
 void fillMinSeparation(const Scenario& s, std::vector<UavRun>& runs);
 
 /// One event per controller whose UAVs came closer than s.safety_min_separation (none when 0).
-std::vector<SeparationEvent> separationViolations(const Scenario& s, const std::vector<UavRun>& runs);
+std::vector<SeparationEvent> separationViolations(const Scenario& s,
+                                                  const std::vector<UavRun>& runs);
 
 /// separation.csv: `controller,uav_a,uav_b,t,distance`, every pair at every common sample.
 std::string separationCsv(const Scenario& s, const std::vector<UavRun>& runs);
 
 /// The same text in pieces of about `chunk` bytes, each passed to `emit` in order (the file is
 /// streamed: memory does not grow with the number of pairs).
-void separationCsv(const Scenario& s, const std::vector<UavRun>& runs, const std::function<void(const std::string&)>& emit,
+void separationCsv(const Scenario& s, const std::vector<UavRun>& runs,
+                   const std::function<void(const std::string&)>& emit,
                    std::size_t chunk = 1 << 20);
 
 }  // namespace formation::sim

@@ -22,17 +22,19 @@ std::string shortField(const std::string& s) { return YamlReader::shortText(s); 
 SeriesTable readSeriesFile(const std::string& path, const std::string& key,
                            const std::vector<std::vector<std::string>>& headers,
                            const std::function<void(const std::string&)>& fail) {
-  const std::string text = readInputFile(path, "series file '" + path + "'", SeriesLimits::max_bytes,
-                                         "64 MiB for a series file", fail);
+  const std::string text = readInputFile(path, "series file '" + path + "'",
+                                         SeriesLimits::max_bytes, "64 MiB for a series file", fail);
   return parseSeriesText(text, path, key, headers);
 }
 
-SeriesTable parseSeriesText(const std::string& text, const std::string& path, const std::string& key,
+SeriesTable parseSeriesText(const std::string& text, const std::string& path,
+                            const std::string& key,
                             const std::vector<std::vector<std::string>>& headers) {
   if (text.size() > SeriesLimits::max_bytes)
-    throw InputError(path, 1, 1, key + ": the series file is " + std::to_string(text.size()) +
-                                     " bytes, above the limit of " + std::to_string(SeriesLimits::max_bytes) +
-                                     " bytes (64 MiB for a series file)");
+    throw InputError(path, 1, 1,
+                     key + ": the series file is " + std::to_string(text.size()) +
+                         " bytes, above the limit of " + std::to_string(SeriesLimits::max_bytes) +
+                         " bytes (64 MiB for a series file)");
   SeriesTable table;
   table.path = path;
   table.digest = fnv1a64Hex(text);
@@ -40,7 +42,8 @@ SeriesTable parseSeriesText(const std::string& text, const std::string& path, co
     throw InputError(path, line, static_cast<int>(column), key + ": " + what);
   };
   std::string expected;
-  for (std::size_t i = 0; i < headers.size(); ++i) expected += (i ? " or " : "") + join(headers[i], ",");
+  for (std::size_t i = 0; i < headers.size(); ++i)
+    expected += (i ? " or " : "") + join(headers[i], ",");
 
   std::size_t pos = 0;
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;  // a UTF-8 byte-order mark
@@ -94,30 +97,37 @@ SeriesTable parseSeriesText(const std::string& text, const std::string& path, co
         }
       if (!match)  // (shortField keeps at most 60 characters: the line is not copied whole)
         error(1, columns.empty() ? 1 : columns[0],
-              "expected the header " + expected + ", got '" + shortField(std::string(text, 0, std::min<std::size_t>(stop, 64))) + "'");
+              "expected the header " + expected + ", got '" +
+                  shortField(std::string(text, 0, std::min<std::size_t>(stop, 64))) + "'");
       width = table.columns.size();
       continue;
     }
     if (blank) continue;
     if (count != width)
       error(line, count < width ? stop - line_start + 1 : columns[width],
-            "expected " + std::to_string(width) + " values (" + join(table.columns, ",") + "), got " +
-                std::to_string(count));
+            "expected " + std::to_string(width) + " values (" + join(table.columns, ",") +
+                "), got " + std::to_string(count));
     if (table.t.size() >= SeriesLimits::max_rows)
-      error(line, 1, "more than " + std::to_string(SeriesLimits::max_rows) + " rows, above the limit of a series file");
+      error(line, 1,
+            "more than " + std::to_string(SeriesLimits::max_rows) +
+                " rows, above the limit of a series file");
     for (std::size_t k = 0; k < width; ++k) {
       const std::string& f = fields[k];
       double v = 0;
       const NumberText read = parseNumber(f, v);  // the YAML reader's rule (text.hpp)
       if (read == NumberText::not_a_number)
-        error(line, columns[k], "column " + table.columns[k] + ": expected a number, got '" + shortField(f) + "'");
+        error(line, columns[k],
+              "column " + table.columns[k] + ": expected a number, got '" + shortField(f) + "'");
       if (read == NumberText::not_finite)
-        error(line, columns[k], "column " + table.columns[k] + ": expected a finite number, got '" + shortField(f) + "'");
+        error(line, columns[k],
+              "column " + table.columns[k] + ": expected a finite number, got '" + shortField(f) +
+                  "'");
       if (k == 0) {
         if (!table.t.empty() && !(v > table.t.back()))
           error(line, columns[k],
-                "column t: " + formatDouble(v) + " s is not after the previous row's " + formatDouble(table.t.back()) +
-                    " s (line " + std::to_string(table.lines.back()) + "); t must increase strictly");
+                "column t: " + formatDouble(v) + " s is not after the previous row's " +
+                    formatDouble(table.t.back()) + " s (line " +
+                    std::to_string(table.lines.back()) + "); t must increase strictly");
         table.t.push_back(v);
         table.lines.push_back(line);
       } else {
@@ -128,8 +138,9 @@ SeriesTable parseSeriesText(const std::string& text, const std::string& path, co
   if (table.t.size() < 2)
     error(line, 1, "expected at least 2 rows of samples, got " + std::to_string(table.t.size()));
   if (!std::isfinite(table.t.back() - table.t.front()))
-    error(table.lines.back(), 1, "column t: the time span " + formatDouble(table.t.front()) + " to " +
-                                     formatDouble(table.t.back()) + " s is not a finite number of seconds");
+    error(table.lines.back(), 1,
+          "column t: the time span " + formatDouble(table.t.front()) + " to " +
+              formatDouble(table.t.back()) + " s is not a finite number of seconds");
   return table;
 }
 

@@ -16,7 +16,7 @@ namespace formation::sim {
 /// Limits of one series file (INTERFACES.md "Limits"), checked before anything is kept.
 struct SeriesLimits {
   static constexpr std::uintmax_t max_bytes = 64u << 20;  ///< 64 MiB
-  static constexpr std::size_t max_rows = 1000000;       ///< data rows
+  static constexpr std::size_t max_rows = 1000000;        ///< data rows
 };
 
 /// The samples of a series file: the header's columns (t first), the data row by row.
@@ -33,7 +33,8 @@ struct SeriesTable {
 
 /// The content of a series file, `text`, read as readSeriesFile reads the file `path` (which
 /// names it in messages; nothing is opened): at most SeriesLimits::max_bytes. The fuzzer's entry.
-SeriesTable parseSeriesText(const std::string& text, const std::string& path, const std::string& key,
+SeriesTable parseSeriesText(const std::string& text, const std::string& path,
+                            const std::string& key,
                             const std::vector<std::vector<std::string>>& headers);
 
 /// Reads the CSV file `path`. Its header must be one of `headers` (each a list of column

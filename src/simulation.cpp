@@ -22,7 +22,8 @@ namespace formation::sim {
 namespace {
 
 // One UAV flown on its own with the closed loop's step.
-template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces, SampleSink* sink) {
+template <class C>
+UavRun fly(const Scenario& s, std::size_t i, bool keep_traces, SampleSink* sink) {
   UavModel<C> model = uavModelFor<C>(s);
   const LeaderTrajectory<double> leader = s.leader.build();
   // The components acting on this UAV (all of them unless a component names its `uavs`); a
@@ -36,15 +37,19 @@ template <class C> UavRun fly(const Scenario& s, std::size_t i, bool keep_traces
   const FormationSchedule<double> schedule = s.formationSchedule();
   RunRecorder rec(s, C::name, i, C::has_estimator, keep_traces, sink);
   rec.observe(data.state, 0.0);
-  const auto after_substep = [&rec](const VehicleData<double>& vd, double t_end) { rec.observe(vd.state, t_end); };
+  const auto after_substep = [&rec](const VehicleData<double>& vd, double t_end) {
+    rec.observe(vd.state, t_end);
+  };
   const long steps = s.steps(), stride = s.outputStride();
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * s.dt;
-    const FollowerReference<double> ref = followerReference(evaluate(leader, t), schedule.offset(i, t));
+    const FollowerReference<double> ref =
+        followerReference(evaluate(leader, t), schedule.offset(i, t));
     if (!rec.beforeStep(t, data.state, ref)) break;
     if (!rec.afterStep(t, step(model, data, ref, wind, t, after_substep))) break;
     if (k % stride != 0) continue;
-    const V3 d = model.physical() ? data.plant.disturbance : wind(t);  // with drag: the force felt at t
+    const V3 d =
+        model.physical() ? data.plant.disturbance : wind(t);  // with drag: the force felt at t
     const V3 dhat = C::has_estimator ? V3(s.vehicle.mass * data.position_output.D_hat) : V3::Zero();
     rec.sample(t, ref, d, dhat, data.input);
   }
@@ -75,7 +80,8 @@ struct WakeWind {
 // own measurement, as it always has.
 template <class C> class FlightTogether {
  public:
-  FlightTogether(const Scenario& s, const std::vector<char>& keep, const std::vector<SampleSink*>& sinks)
+  FlightTogether(const Scenario& s, const std::vector<char>& keep,
+                 const std::vector<SampleSink*>& sinks)
       : s_(s),
         model_(uavModelFor<C>(s)),
         cm_(controllerModel(model_)),  // the same for every UAV (the air is the vehicle's)
@@ -93,7 +99,7 @@ template <class C> class FlightTogether {
         wake_substeps_(n_, 0),
         peak_(n_, 0.0),
         field_(n_),
-        safety_(s),                      // safety.filter: what each UAV avoids
+        safety_(s),                    // safety.filter: what each UAV avoids
         net_(s, leader_, schedule_) {  // a network, coupling or faults (off without)
     // Per UAV, as fly() has them: the wind components acting on it (a series component's samples
     // shared, not copied; operator() leaves air velocity out) and its vehicle with their air part.
@@ -145,11 +151,12 @@ template <class C> class FlightTogether {
 
   // UAV i's position loop: its command from its measurement and its flown reference.
   void control(std::size_t i, double t) {
-    net_.couple(i, t, flying_, [this](std::size_t j) -> const QuadrotorState<double>& { return stateOf(j); });
+    net_.couple(i, t, flying_,
+                [this](std::size_t j) -> const QuadrotorState<double>& { return stateOf(j); });
     ControllerData<C>& cd = controllerData(data_[i]);
     StepReport& rep = report_[i];
-    const AttitudeSetpoint<double> sp =
-        positionControl(cm_, cd, *measured_[i], net_.flown(i), t, safety_.scene(data_, flying_, i, net_, t));
+    const AttitudeSetpoint<double> sp = positionControl(cm_, cd, *measured_[i], net_.flown(i), t,
+                                                        safety_.scene(data_, flying_, i, net_, t));
     rep.control = sp.control;
     rep.converter = sp.converter;
     rep.tilt_limited = sp.tilt_limited;
@@ -161,12 +168,16 @@ template <class C> class FlightTogether {
   // stops here), then the position loop of every UAV still flying; with a network, coupling or
   // faults its command waits for every UAV's measurement and the neighbour links' exchange.
   bool positionLoops(long k, double t) {
-    const auto state_of = [this](std::size_t j) -> const QuadrotorState<double>& { return stateOf(j); };
+    const auto state_of = [this](std::size_t j) -> const QuadrotorState<double>& {
+      return stateOf(j);
+    };
     bool any = false;
     safety_.locate(data_);  // the UAVs' positions at the step's start, for the filter's neighbours
     net_.beginStep(
         t, flying_, [&](std::size_t i) { return data_[i].state.position; },
-        [&](std::size_t i, int rotor, double efficiency) { vm_[i].plant.rotors.efficiency[rotor] = efficiency; });
+        [&](std::size_t i, int rotor, double efficiency) {
+          vm_[i].plant.rotors.efficiency[rotor] = efficiency;
+        });
     for (std::size_t i = 0; i < n_; ++i) {
       if (!flying_[i]) continue;
       ref_[i] = net_.plan(i);
@@ -204,8 +215,9 @@ template <class C> class FlightTogether {
     for (std::size_t i = 0; i < n_; ++i) {
       if (!flying_[i]) continue;
       const bool pushed = field_.force[i].any();
-      detail::closedLoopSubstep(cm_, vm_[i], vehicleData(data_[i]), controllerData(data_[i]), *measured_[i],
-                                commanded_[i], WakeWind{wind_[i], field_.force[i], pushed}, tk, h_, sub, substeps_,
+      detail::closedLoopSubstep(cm_, vm_[i], vehicleData(data_[i]), controllerData(data_[i]),
+                                *measured_[i], commanded_[i],
+                                WakeWind{wind_[i], field_.force[i], pushed}, tk, h_, sub, substeps_,
                                 report_[i]);
       if (field_.speed[i] > 0) {
         ++wake_substeps_[i];
@@ -223,15 +235,17 @@ template <class C> class FlightTogether {
       if (!flying_[i]) continue;
       StepReport& rep = report_[i];
       const UavData<C>& d = data_[i];
-      rep.finite = d.state.allFinite() && d.position_output.U.allFinite() && d.position_output.D_hat.allFinite() &&
-                   std::isfinite(d.input.thrust) && d.input.torque.allFinite();
+      rep.finite = d.state.allFinite() && d.position_output.U.allFinite() &&
+                   d.position_output.D_hat.allFinite() && std::isfinite(d.input.thrust) &&
+                   d.input.torque.allFinite();
       if (!rec_[i].afterStep(t, rep)) {
         flying_[i] = 0;
         continue;
       }
       if (k % stride_ != 0) continue;
       const V3 dhat = C::has_estimator ? V3(s_.vehicle.mass * d.position_output.D_hat) : V3::Zero();
-      rec_[i].sample(t, ref_[i], d.plant.disturbance, dhat, d.input);  // the force felt at t, wake included
+      rec_[i].sample(t, ref_[i], d.plant.disturbance, dhat,
+                     d.input);  // the force felt at t, wake included
     }
   }
 
@@ -260,9 +274,9 @@ template <class C> class FlightTogether {
   FormationNetwork net_;
 };
 
-template <class C>
-void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::vector<SampleSink*>& sinks,
-                 UavRun* runs, const std::atomic<bool>* stop) {
+template <class C> void flyTogether(const Scenario& s, const std::vector<char>& keep,
+                                    const std::vector<SampleSink*>& sinks, UavRun* runs,
+                                    const std::atomic<bool>* stop) {
   // One flight of a few kilobytes per UAV plus the network's links: on the heap, not the stack.
   const auto flight = std::make_unique<FlightTogether<C>>(s, keep, sinks);
   const long steps = s.steps();
@@ -278,15 +292,17 @@ void flyTogether(const Scenario& s, const std::vector<char>& keep, const std::ve
 namespace {
 // Every UAV of `controller` flown together (plant.downwash, safety.filter, a network, coupling or
 // faults); see flyTogether.
-void dispatchTogether(const Scenario& s, const std::string& controller, const std::vector<char>& keep,
-                      const std::vector<SampleSink*>& sinks, UavRun* runs, const std::atomic<bool>* stop = nullptr) {
+void dispatchTogether(const Scenario& s, const std::string& controller,
+                      const std::vector<char>& keep, const std::vector<SampleSink*>& sinks,
+                      UavRun* runs, const std::atomic<bool>* stop = nullptr) {
   const bool known = visitController<double>(controller.c_str(), [&](auto tag) {
     flyTogether<typename decltype(tag)::type>(s, keep, sinks, runs, stop);
   });
   if (!known) throw std::invalid_argument("unknown controller '" + controller + "'");
 }
 
-UavRun dispatch(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces, SampleSink* sink) {
+UavRun dispatch(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces,
+                SampleSink* sink) {
   UavRun run;
   const bool known = visitController<double>(controller.c_str(), [&](auto tag) {
     run = fly<typename decltype(tag)::type>(s, uav, keep_traces, sink);
@@ -298,7 +314,8 @@ UavRun dispatch(const Scenario& s, const std::string& controller, std::size_t ua
 
 namespace {
 // One UAV's run: alone, or with plant.downwash flown with the others (whose runs are dropped).
-UavRun runOne(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces, SampleSink* sink) {
+UavRun runOne(const Scenario& s, const std::string& controller, std::size_t uav, bool keep_traces,
+              SampleSink* sink) {
   if (!s.flownTogether()) return dispatch(s, controller, uav, keep_traces, sink);
   if (uav >= s.uavCount()) throw std::invalid_argument("runUav: no UAV " + std::to_string(uav + 1));
   std::vector<char> keep(s.uavCount(), 0);
@@ -346,7 +363,8 @@ namespace {
 // taking jobs, and it is rethrown here, on the caller's thread, as with one thread. options.stop
 // (when set and true) starts no further job.
 template <class Job> void runJobs(std::size_t n_jobs, const RunOptions& options, const Job& job) {
-  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads =
+      options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, n_jobs));
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
@@ -383,7 +401,8 @@ std::vector<UavRun> runScenario(const Scenario& s, const RunOptions& options) {
   const std::size_t n_uav = s.uavCount();
   std::vector<UavRun> results(s.controllers.size() * n_uav);
   if (s.flownTogether()) {  // one job per controller: its UAVs fly together
-    runJobs(s.controllers.size(), options, [&](std::size_t c) { runTogether(s, options, c, &results[c * n_uav]); });
+    runJobs(s.controllers.size(), options,
+            [&](std::size_t c) { runTogether(s, options, c, &results[c * n_uav]); });
   } else {  // one job per controller and UAV
     runJobs(results.size(), options, [&](std::size_t j) {
       if (options.sink_for) {

@@ -18,7 +18,8 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     std::swap(prev, cur);
   }
   return prev[b.size()];
@@ -53,18 +54,38 @@ std::string printable(const std::string& text) {
       out += static_cast<char>(c);
       continue;
     }
-    if (c == '\n') { out += "\\n"; continue; }
-    if (c == '\t') { out += "\\t"; continue; }
-    if (c == '\r') { out += "\\r"; continue; }
-    if (c == 0x1b) { out += "\\e"; continue; }
-    if (c < 0x80) { hex(c); continue; }
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    if (c == '\t') {
+      out += "\\t";
+      continue;
+    }
+    if (c == '\r') {
+      out += "\\r";
+      continue;
+    }
+    if (c == 0x1b) {
+      out += "\\e";
+      continue;
+    }
+    if (c < 0x80) {
+      hex(c);
+      continue;
+    }
     // UTF-8: a lead byte and its continuation bytes, kept unless it encodes a C1 control.
     std::size_t len = c >= 0xf0 && c < 0xf5 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 && c < 0xe0 ? 2 : 0;
     if (c >= 0xf5) len = 0;
     bool valid = len > 0 && i + len <= text.size();
-    for (std::size_t k = 1; valid && k < len; ++k) valid = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
-    if (valid && len == 2 && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0) valid = false;  // U+0080-U+009F
-    if (!valid) { hex(c); continue; }
+    for (std::size_t k = 1; valid && k < len; ++k)
+      valid = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+    if (valid && len == 2 && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0)
+      valid = false;  // U+0080-U+009F
+    if (!valid) {
+      hex(c);
+      continue;
+    }
     out.append(text, i, len);
     i += len - 1;
   }
@@ -79,16 +100,18 @@ std::string shortened(const std::string& text, std::size_t max) {
 
 NumberText parseNumber(const std::string& text, double& v) {
   // YAML's spellings of the infinities and NaN (yaml-cpp reads them as numbers).
-  static const char* const yaml_special[] = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf",
-                                             "-.Inf", "-.INF", ".nan", ".NaN", ".NAN"};
+  static const char* const yaml_special[] = {".inf",  ".Inf",  ".INF",  "+.inf", "+.Inf", "+.INF",
+                                             "-.inf", "-.Inf", "-.INF", ".nan",  ".NaN",  ".NAN"};
   for (const char* w : yaml_special)
     if (text == w) return NumberText::not_finite;
   const char* first = text.data();
   const char* const end = first + text.size();
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-') ++first;  // "+1.5" (from_chars takes no '+')
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-')
+    ++first;  // "+1.5" (from_chars takes no '+')
   double x = 0;
   const auto r = std::from_chars(first, end, x);
-  if (text.empty() || r.ec == std::errc::invalid_argument || r.ptr != end) return NumberText::not_a_number;
+  if (text.empty() || r.ec == std::errc::invalid_argument || r.ptr != end)
+    return NumberText::not_a_number;
   if (r.ec == std::errc::result_out_of_range) {
     // Beyond the range (1e400) or below the smallest subnormal (1e-400): strtod tells which,
     // and rounds an underflow to its double (the text is a valid number: from_chars read it all).
@@ -109,7 +132,9 @@ bool parseLong(const std::string& s, long& v) {
 bool isPlainName(const std::string& s) {
   if (s.empty()) return false;
   for (char c : s)
-    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-')) return false;
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+          c == '-'))
+      return false;
   return true;
 }
 
@@ -153,7 +178,6 @@ void appendNumber(std::string& out, double x, bool nan_empty) {
   auto r = std::to_chars(buf, buf + sizeof buf, x);
   out.append(buf, r.ptr);
 }
-
 
 std::string formatDouble(double x) {
   if (std::isnan(x)) return ".nan";

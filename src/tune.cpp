@@ -78,44 +78,56 @@ template <class S, class Section>
 void addNumberFields(std::vector<NumericKey>& out, const std::string& prefix, Section section) {
   forEachField(Tag<S>{}, [&](const auto& f) {
     using F = std::decay_t<decltype(f)>;
-    if constexpr (std::is_same_v<typename F::Member, double> && std::is_same_v<typename F::RuleType, NumberRule>) {
+    if constexpr (std::is_same_v<typename F::Member, double> &&
+                  std::is_same_v<typename F::RuleType, NumberRule>) {
       const auto member = f.member;
       const bool derived_when_not_positive = f.by_hand;
-      out.push_back({prefix + "." + f.key, [section, member, derived_when_not_positive](const Scenario& s) {
-                       const double v = section(s).*member;
-                       return derived_when_not_positive && !(v > 0) ? std::nan("") : v;
-                     }});
+      out.push_back(
+          {prefix + "." + f.key, [section, member, derived_when_not_positive](const Scenario& s) {
+             const double v = section(s).*member;
+             return derived_when_not_positive && !(v > 0) ? std::nan("") : v;
+           }});
     }
   });
 }
 
 std::vector<NumericKey> controllerKeys(const std::string& controller) {
   std::vector<NumericKey> keys;
-  const bool bsmc_family = controller == "bsmc" || controller == "rbf_bsmc" || controller == "rbf_bsmc_robust" ||
-                           controller == "bsmc_dob";
+  const bool bsmc_family = controller == "bsmc" || controller == "rbf_bsmc" ||
+                           controller == "rbf_bsmc_robust" || controller == "bsmc_dob";
   if (bsmc_family)
-    addNumberFields<BsmcPositionGains<double>>(keys, "gains.position",
-                                               [](const Scenario& s) -> const BsmcPositionGains<double>& { return s.position_gains; });
+    addNumberFields<BsmcPositionGains<double>>(
+        keys, "gains.position",
+        [](const Scenario& s) -> const BsmcPositionGains<double>& { return s.position_gains; });
   if (controller == "rbf_bsmc")
-    addNumberFields<RbfParams<double>>(keys, "gains.rbf", [](const Scenario& s) -> const RbfParams<double>& { return s.rbf; });
+    addNumberFields<RbfParams<double>>(
+        keys, "gains.rbf", [](const Scenario& s) -> const RbfParams<double>& { return s.rbf; });
   if (controller == "rbf_bsmc_robust")
-    addNumberFields<RobustRbfParams<double>>(keys, "gains.rbf_robust",
-                                             [](const Scenario& s) -> const RobustRbfParams<double>& { return s.rbf_robust; });
+    addNumberFields<RobustRbfParams<double>>(
+        keys, "gains.rbf_robust",
+        [](const Scenario& s) -> const RobustRbfParams<double>& { return s.rbf_robust; });
   if (controller == "bsmc_dob")
-    addNumberFields<ObserverParams<double>>(keys, "gains.dob", [](const Scenario& s) -> const ObserverParams<double>& { return s.dob; });
+    addNumberFields<ObserverParams<double>>(
+        keys, "gains.dob",
+        [](const Scenario& s) -> const ObserverParams<double>& { return s.dob; });
   if (controller == "smc")
     addNumberFields<SmcPositionController<double>::Params>(
-        keys, "gains.smc", [](const Scenario& s) -> const SmcPositionController<double>::Params& { return s.smc; });
+        keys, "gains.smc",
+        [](const Scenario& s) -> const SmcPositionController<double>::Params& { return s.smc; });
   if (controller == "mpc")
     addNumberFields<MpcPositionController<double>::Params>(
-        keys, "gains.mpc", [](const Scenario& s) -> const MpcPositionController<double>::Params& { return s.mpc; });
+        keys, "gains.mpc",
+        [](const Scenario& s) -> const MpcPositionController<double>::Params& { return s.mpc; });
   // The attitude loop every controller flies with.
-  addNumberFields<AttitudeGains<double>>(keys, "gains.attitude",
-                                         [](const Scenario& s) -> const AttitudeGains<double>& { return s.attitude_gains; });
+  addNumberFields<AttitudeGains<double>>(
+      keys, "gains.attitude",
+      [](const Scenario& s) -> const AttitudeGains<double>& { return s.attitude_gains; });
   return keys;
 }
 
-Place placeOf(const YAML::Mark& m) { return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1}; }
+Place placeOf(const YAML::Mark& m) {
+  return {m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1};
+}
 Place placeOf(const YAML::Node& n) { return n.IsDefined() ? placeOf(n.Mark()) : Place{}; }
 
 std::string number(double x) {
@@ -140,7 +152,8 @@ struct PlaceMap {
         add(a->second, b->second, depth + 1);
       }
     } else if (synthetic.IsSequence() && original.IsSequence()) {
-      for (std::size_t i = 0; i < synthetic.size() && i < original.size(); ++i) add(synthetic[i], original[i], depth + 1);
+      for (std::size_t i = 0; i < synthetic.size() && i < original.size(); ++i)
+        add(synthetic[i], original[i], depth + 1);
     }
   }
   Place find(int line, int column) const {
@@ -153,8 +166,8 @@ struct PlaceMap {
 /// The batch file of one Monte Carlo of the tune: its scenario, seed, controller, the
 /// parameters' values as a grid of one point (none: the scenario's own values) and the tune
 /// file's monte_carlo block with `runs`.
-std::string batchText(const TuneSpec& spec, const std::vector<double>* values, std::uint64_t seed, long runs,
-                      const YAML::Node* monte_carlo = nullptr) {
+std::string batchText(const TuneSpec& spec, const std::vector<double>* values, std::uint64_t seed,
+                      long runs, const YAML::Node* monte_carlo = nullptr) {
   YAML::Node mc = monte_carlo ? YAML::Clone(*monte_carlo) : YAML::Load(spec.monte_carlo_yaml);
   mc["runs"] = runs;
   YAML::Emitter e;
@@ -163,12 +176,13 @@ std::string batchText(const TuneSpec& spec, const std::vector<double>* values, s
   e << YAML::Key << "scenario" << YAML::Value << YAML::DoubleQuoted
     << fs::absolute(spec.scenario_path).lexically_normal().string();
   e << YAML::Key << "seed" << YAML::Value << seed;
-  e << YAML::Key << "controllers" << YAML::Value << YAML::Flow << YAML::BeginSeq << spec.controller << YAML::EndSeq;
+  e << YAML::Key << "controllers" << YAML::Value << YAML::Flow << YAML::BeginSeq << spec.controller
+    << YAML::EndSeq;
   if (values) {
     e << YAML::Key << "grid" << YAML::Value << YAML::BeginMap;
     for (std::size_t k = 0; k < spec.parameters.size(); ++k)
-      e << YAML::Key << spec.parameters[k].key << YAML::Value << YAML::Flow << YAML::BeginSeq << number((*values)[k])
-        << YAML::EndSeq;
+      e << YAML::Key << spec.parameters[k].key << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << number((*values)[k]) << YAML::EndSeq;
     e << YAML::EndMap;
   }
   e << YAML::Key << "monte_carlo" << YAML::Value << mc;
@@ -176,7 +190,8 @@ std::string batchText(const TuneSpec& spec, const std::vector<double>* values, s
   return std::string(e.c_str()) + "\n";
 }
 
-BatchSpec batchAt(const TuneSpec& spec, const std::vector<double>* values, std::uint64_t seed, long runs) {
+BatchSpec batchAt(const TuneSpec& spec, const std::vector<double>* values, std::uint64_t seed,
+                  long runs) {
   std::vector<Warning> ignored;
   try {
     return loadBatchFromText(batchText(spec, values, seed, runs), spec.file, ignored);
@@ -188,8 +203,8 @@ BatchSpec batchAt(const TuneSpec& spec, const std::vector<double>* values, std::
       at += (k ? ", " : "") + spec.parameters[k].key + " = " + number((*values)[k]);
     const Place p = spec.parameters.front().place;
     throw InputError(spec.file, p.line, p.column,
-                     "parameters: the search reached " + at + ", which the scenario refuses: " + e.what() +
-                         " (narrow the range)");
+                     "parameters: the search reached " + at +
+                         ", which the scenario refuses: " + e.what() + " (narrow the range)");
   }
 }
 
@@ -202,7 +217,8 @@ double statisticOf(const TuneOutcome& o, const std::string& statistic) {
 
 /// Flies every run of `batch` (its one grid point) on `jobs` threads; the outcome from the
 /// metrics in run-id order (the same bits at any thread count).
-[[maybe_unused]] TuneOutcome fly(const TuneSpec& spec, const BatchSpec& batch, unsigned jobs, const std::atomic<bool>* stop) {
+[[maybe_unused]] TuneOutcome fly(const TuneSpec& spec, const BatchSpec& batch, unsigned jobs,
+                                 const std::atomic<bool>* stop) {
   const long runs = batch.totalRuns();
   std::vector<std::vector<Metrics>> metrics(static_cast<std::size_t>(runs));
   std::atomic<long> next{0};
@@ -219,14 +235,16 @@ double statisticOf(const TuneOutcome& o, const std::string& statistic) {
         RunOptions options;
         options.keep_traces = false;
         options.threads = 1;
-        for (const UavRun& r : runScenario(run.scenario, options)) metrics[static_cast<std::size_t>(id)].push_back(r.metrics);
+        for (const UavRun& r : runScenario(run.scenario, options))
+          metrics[static_cast<std::size_t>(id)].push_back(r.metrics);
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex);
       if (!error) error = std::current_exception();
     }
   };
-  const unsigned threads = static_cast<unsigned>(std::max<long>(1, std::min<long>(jobs ? jobs : availableCpus(), runs)));
+  const unsigned threads =
+      static_cast<unsigned>(std::max<long>(1, std::min<long>(jobs ? jobs : availableCpus(), runs)));
   std::vector<std::thread> pool;
   for (unsigned k = 1; k < threads; ++k) pool.emplace_back(worker);
   worker();
@@ -242,7 +260,9 @@ double statisticOf(const TuneOutcome& o, const std::string& statistic) {
     for (const Metrics& m : run) {
       ++o.pairs;
       const bool diverged = m.diverged_at == m.diverged_at;
-      double v = spec.metric == "rmse" ? m.rmse : spec.metric == "max_settled" ? m.max_settled : m.rmse_settled;
+      double v = spec.metric == "rmse"          ? m.rmse
+                 : spec.metric == "max_settled" ? m.max_settled
+                                                : m.rmse_settled;
       if (diverged) ++o.diverged;
       if (diverged || !std::isfinite(v)) v = spec.diverged;
       values.push_back(v);
@@ -254,7 +274,8 @@ double statisticOf(const TuneOutcome& o, const std::string& statistic) {
   o.median = st.median;
   o.p95 = st.p95;
   o.max = st.max;
-  o.saturated_fraction = steps > 0 ? static_cast<double>(std::min<long double>(1, limited / steps)) : 0;
+  o.saturated_fraction =
+      steps > 0 ? static_cast<double>(std::min<long double>(1, limited / steps)) : 0;
   o.objective = statisticOf(o, spec.statistic);
   if (spec.saturated_fraction && o.saturated_fraction > *spec.saturated_fraction) {
     // Infeasible: worse by at least `diverged` metres, more the further past the limit.
@@ -284,7 +305,8 @@ bool parseDouble(const std::string& s, double& v) {
 }
 
 /// The journal's evaluations, up to the first line that is not a whole row of this tune.
-[[maybe_unused]] std::vector<TuneEvaluation> readJournal(const TuneSpec& spec, const fs::path& path, std::size_t& good_bytes) {
+[[maybe_unused]] std::vector<TuneEvaluation> readJournal(const TuneSpec& spec, const fs::path& path,
+                                                         std::size_t& good_bytes) {
   std::vector<TuneEvaluation> out;
   good_bytes = 0;
   std::ifstream in(path, std::ios::binary);
@@ -308,7 +330,9 @@ bool parseDouble(const std::string& s, double& v) {
     for (std::size_t k = 0; ok && k < n; ++k) ok = parseDouble(f[2 + k], d), e.values.push_back(d);
     TuneOutcome& o = e.outcome;
     double pairs = 0, diverged = 0, feasible = 0;
-    double* fields[] = {&o.objective, &o.mean, &o.median, &o.p95, &o.max, &pairs, &diverged, &o.saturated_fraction, &feasible, &e.wall_time};
+    double* fields[] = {&o.objective, &o.mean,     &o.median, &o.p95,
+                        &o.max,       &pairs,      &diverged, &o.saturated_fraction,
+                        &feasible,    &e.wall_time};
     for (std::size_t k = 0; ok && k < 10; ++k) ok = parseDouble(f[2 + n + k], *fields[k]);
     if (!ok) break;
     o.pairs = static_cast<long>(pairs);
@@ -416,7 +440,10 @@ double TuneParameter::fromUnit(double u) const {
 
 double TuneParameter::toUnit(double v) const {
   if (!std::isfinite(v)) return 0.5;
-  if (log) return v <= 0 ? 0.0 : std::clamp((std::log(v) - std::log(min)) / (std::log(max) - std::log(min)), 0.0, 1.0);
+  if (log)
+    return v <= 0 ? 0.0
+                  : std::clamp((std::log(v) - std::log(min)) / (std::log(max) - std::log(min)), 0.0,
+                               1.0);
   return std::clamp((v - min) / (max - min), 0.0, 1.0);
 }
 
@@ -429,7 +456,8 @@ std::vector<std::string> tunableKeys(const std::string& controller) {
 // ---- the tune file ------------------------------------------------------------------------
 
 TuneSpec loadTune(const std::string& path, std::vector<Warning>& warnings) {
-  const std::string text = readInputFile(path, "tune file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
+  const std::string text = readInputFile(
+      path, "tune file", [&](const std::string& m) { throw InputError(path, 1, 1, m); });
   return loadTuneFromText(text, path, warnings);
 }
 
@@ -444,27 +472,33 @@ YAML::Node need(const YamlReader& r, const YAML::Node& map, const std::string& a
 }
 
 /// name (default: the file's stem, which must then be a valid name) and description.
-void readName(const YamlReader& r, const YAML::Node& root, const std::string& path, TuneSpec& spec) {
+void readName(const YamlReader& r, const YAML::Node& root, const std::string& path,
+              TuneSpec& spec) {
   spec.name = fs::path(path).stem().string();
   if (const YAML::Node n = root["name"]) {
     spec.name = r.plainName(n, "name");
   } else if (!isPlainName(spec.name) || spec.name.size() > kMaxNameLength) {
-    r.fail(root, "the file name '" + YamlReader::shortText(spec.name) + "' is not a valid tune name (letters, digits, "
-                 "'_', '-'); add a 'name:'");
+    r.fail(root, "the file name '" + YamlReader::shortText(spec.name) +
+                     "' is not a valid tune name (letters, digits, "
+                     "'_', '-'); add a 'name:'");
   }
   if (const YAML::Node n = root["description"]) spec.description = r.string(n, "description");
 }
 
 /// scenario (relative to the tune file) and controller: the scenario loaded, flying the
 /// controller alone. Returns the scenario file's text.
-std::string readScenario(const YamlReader& r, const YAML::Node& root, const std::string& path, TuneSpec& spec,
-                         std::vector<Warning>& warnings) {
-  const YAML::Node sc = need(r, root, "", "scenario", " (the scenario file, relative to the tune file)");
+std::string readScenario(const YamlReader& r, const YAML::Node& root, const std::string& path,
+                         TuneSpec& spec, std::vector<Warning>& warnings) {
+  const YAML::Node sc =
+      need(r, root, "", "scenario", " (the scenario file, relative to the tune file)");
   const std::string rel = r.string(sc, "scenario");
   if (rel.empty()) r.fail(sc, "scenario: expected the path of a scenario file");
-  spec.scenario_path = fs::path(rel).is_absolute() ? rel : (fs::path(path).parent_path() / rel).lexically_normal().string();
+  spec.scenario_path = fs::path(rel).is_absolute()
+                           ? rel
+                           : (fs::path(path).parent_path() / rel).lexically_normal().string();
   const std::string base_text =
-      readInputFile(spec.scenario_path, "scenario file", [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
+      readInputFile(spec.scenario_path, "scenario file",
+                    [&](const std::string& m) { r.fail(sc, "scenario: " + m); });
   spec.scenario = loadScenarioFromString(base_text, spec.scenario_path, warnings);
   const YAML::Node cn = need(r, root, "", "controller", " (the controller whose gains are tuned)");
   spec.controller = r.choice(cn, "controller", allControllers());
@@ -484,10 +518,11 @@ TuneParameter readParameter(const YamlReader& r, const YAML::Node& key_node, con
   p.key = key_node.Scalar();
   p.place = placeOf(key_node);
   const std::string at = "parameters." + YamlReader::shortText(p.key);
-  const auto k = std::find_if(keys.begin(), keys.end(), [&](const NumericKey& x) { return p.key == x.key; });
+  const auto k =
+      std::find_if(keys.begin(), keys.end(), [&](const NumericKey& x) { return p.key == x.key; });
   if (k == keys.end())
-    r.fail(key_node, at + ": not a numeric key of " + spec.controller + didYouMean(p.key, key_names) +
-                         "; expected one of: " + join(key_names));
+    r.fail(key_node, at + ": not a numeric key of " + spec.controller +
+                         didYouMean(p.key, key_names) + "; expected one of: " + join(key_names));
   for (const TuneParameter& q : spec.parameters)
     if (q.key == p.key) r.fail(key_node, "duplicate key '" + at + "'");
   r.checkMap(v, at, {"min", "max", "scale"});
@@ -495,11 +530,15 @@ TuneParameter readParameter(const YamlReader& r, const YAML::Node& key_node, con
   p.max = r.requiredNumber(v, at, "max");
   p.min_place = placeOf(v["min"]);
   p.max_place = placeOf(v["max"]);
-  if (const YAML::Node s = v["scale"]) p.log = r.choice(s, at + ".scale", {"linear", "log"}) == "log";
+  if (const YAML::Node s = v["scale"])
+    p.log = r.choice(s, at + ".scale", {"linear", "log"}) == "log";
   if (!(p.min < p.max))
-    r.fail(v["max"], at + ": expected min < max, got min " + number(p.min) + " and max " + number(p.max));
-  if (p.log && !(p.min > 0)) r.fail(v["min"], at + ": a log scale needs min > 0, got " + number(p.min));
-  for (const auto& [end, node] : {std::pair<double, YAML::Node>{p.min, v["min"]}, {p.max, v["max"]}}) {
+    r.fail(v["max"],
+           at + ": expected min < max, got min " + number(p.min) + " and max " + number(p.max));
+  if (p.log && !(p.min > 0))
+    r.fail(v["min"], at + ": a log scale needs min > 0, got " + number(p.min));
+  for (const auto& [end, node] :
+       {std::pair<double, YAML::Node>{p.min, v["min"]}, {p.max, v["max"]}}) {
     YAML::Node doc = YAML::Clone(base);
     const std::string path_error = setDotted(doc, p.key, YAML::Node(formatDouble(end)));
     if (!path_error.empty()) r.fail(key_node, at + ": not a key of the scenario: " + path_error);
@@ -515,20 +554,30 @@ TuneParameter readParameter(const YamlReader& r, const YAML::Node& key_node, con
 }
 
 /// parameters: dotted keys of the controller's gains, each {min, max, scale}.
-void readParameters(const YamlReader& r, const YAML::Node& root, const YAML::Node& base, TuneSpec& spec) {
-  const YAML::Node ps = need(r, root, "", "parameters", " (dotted keys of the controller's gains, each {min, max})");
+void readParameters(const YamlReader& r, const YAML::Node& root, const YAML::Node& base,
+                    TuneSpec& spec) {
+  const YAML::Node ps =
+      need(r, root, "", "parameters", " (dotted keys of the controller's gains, each {min, max})");
   if (!ps.IsMap() || ps.size() == 0)
-    r.fail(ps, "parameters: expected a mapping of dotted keys (e.g. gains.position.c1) to {min: A, max: B, scale: linear|log}");
-  for (auto it = ps.begin(); it != ps.end(); ++it) spec.parameters.push_back(readParameter(r, it->first, it->second, base, spec));
+    r.fail(ps,
+           "parameters: expected a mapping of dotted keys (e.g. gains.position.c1) to {min: A, "
+           "max: B, scale: linear|log}");
+  for (auto it = ps.begin(); it != ps.end(); ++it)
+    spec.parameters.push_back(readParameter(r, it->first, it->second, base, spec));
 }
 
 /// objective {metric, statistic, diverged} and constraints {saturated_fraction}.
 void readObjective(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
   if (const YAML::Node o = root["objective"]) {
     r.checkMap(o, "objective", {"metric", "statistic", "diverged"});
-    if (o["metric"]) spec.metric = r.choice(o["metric"], "objective.metric", {"rmse_settled", "rmse", "max_settled"});
-    if (o["statistic"]) spec.statistic = r.choice(o["statistic"], "objective.statistic", {"mean", "median", "p95", "max"});
-    spec.diverged = r.number(o, "objective", "diverged", spec.diverged, "> 0", [](double x) { return x > 0; });
+    if (o["metric"])
+      spec.metric =
+          r.choice(o["metric"], "objective.metric", {"rmse_settled", "rmse", "max_settled"});
+    if (o["statistic"])
+      spec.statistic =
+          r.choice(o["statistic"], "objective.statistic", {"mean", "median", "p95", "max"});
+    spec.diverged =
+        r.number(o, "objective", "diverged", spec.diverged, "> 0", [](double x) { return x > 0; });
   }
   if (const YAML::Node c = root["constraints"]) {
     r.checkMap(c, "constraints", {"saturated_fraction"});
@@ -541,13 +590,15 @@ void readObjective(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) 
 /// monte_carlo: its runs and seed; returns the block without its seed (the batch file's
 /// monte_carlo of each evaluation), also kept as YAML text in the spec.
 YAML::Node readMonteCarlo(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
-  const YAML::Node mc = need(r, root, "", "monte_carlo", " ({runs: N, seed: S, draws: ...}: the draws of each evaluation)");
+  const YAML::Node mc = need(r, root, "", "monte_carlo",
+                             " ({runs: N, seed: S, draws: ...}: the draws of each evaluation)");
   r.checkMap(mc, "monte_carlo", {"runs", "seed", "draws", "wind_scale", "initial_position_jitter"});
   const YAML::Node runs = need(r, mc, "monte_carlo", "runs", " (runs per evaluation)");
   spec.runs = r.checkedInteger<long>(runs, "monte_carlo.runs", 1, kMaxRuns);
   spec.runs_place = placeOf(runs);
   if (mc["seed"])
-    spec.seed = r.checkedInteger<std::uint64_t>(mc["seed"], "monte_carlo.seed", 0, std::numeric_limits<std::uint64_t>::max());
+    spec.seed = r.checkedInteger<std::uint64_t>(mc["seed"], "monte_carlo.seed", 0,
+                                                std::numeric_limits<std::uint64_t>::max());
   YAML::Node block(YAML::NodeType::Map);
   for (auto it = mc.begin(); it != mc.end(); ++it)
     if (it->first.Scalar() != "seed") block.force_insert(it->first, it->second);
@@ -559,39 +610,51 @@ YAML::Node readMonteCarlo(const YamlReader& r, const YAML::Node& root, TuneSpec&
 
 /// validation {runs, seed}: the held-out draws (their seed other than the search's).
 void readValidation(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
-  const YAML::Node va = need(r, root, "", "validation", " ({runs: N, seed: S}: the held-out draws)");
+  const YAML::Node va =
+      need(r, root, "", "validation", " ({runs: N, seed: S}: the held-out draws)");
   r.checkMap(va, "validation", {"runs", "seed"});
   const YAML::Node vruns = need(r, va, "validation", "runs", "");
   spec.validation_runs = r.checkedInteger<long>(vruns, "validation.runs", 1, kMaxRuns);
   spec.validation_runs_place = placeOf(vruns);
   spec.validation_seed = spec.seed + 1;
   if (va["seed"])
-    spec.validation_seed =
-        r.checkedInteger<std::uint64_t>(va["seed"], "validation.seed", 0, std::numeric_limits<std::uint64_t>::max());
+    spec.validation_seed = r.checkedInteger<std::uint64_t>(
+        va["seed"], "validation.seed", 0, std::numeric_limits<std::uint64_t>::max());
   if (spec.validation_seed == spec.seed)
-    r.fail(va["seed"] ? va["seed"] : va, "validation.seed: equal to monte_carlo.seed (" + std::to_string(spec.seed) +
-                                             "): the validation's draws would be the search's; give another seed");
+    r.fail(va["seed"] ? va["seed"] : va,
+           "validation.seed: equal to monte_carlo.seed (" + std::to_string(spec.seed) +
+               "): the validation's draws would be the search's; give another seed");
 }
 
 /// search {global, local, evaluations, local_evaluations, seed}.
 void readSearch(const YamlReader& r, const YAML::Node& root, TuneSpec& spec) {
-  const YAML::Node se = need(r, root, "", "search", " ({global: crs2, local: bobyqa, evaluations: N})");
+  const YAML::Node se =
+      need(r, root, "", "search", " ({global: crs2, local: bobyqa, evaluations: N})");
   r.checkMap(se, "search", {"global", "local", "evaluations", "local_evaluations", "seed"});
-  if (se["global"]) spec.global = r.choice(se["global"], "search.global", {"crs2", "isres", "esch", "direct", "none"});
-  if (se["local"]) spec.local = r.choice(se["local"], "search.local", {"bobyqa", "neldermead", "sbplx", "none"});
+  if (se["global"])
+    spec.global =
+        r.choice(se["global"], "search.global", {"crs2", "isres", "esch", "direct", "none"});
+  if (se["local"])
+    spec.local = r.choice(se["local"], "search.local", {"bobyqa", "neldermead", "sbplx", "none"});
   const YAML::Node ev = need(r, se, "search", "evaluations", " (the evaluations in all)");
   spec.evaluations = r.checkedInteger<long>(ev, "search.evaluations", 1, kMaxEvaluations);
   spec.evaluations_place = placeOf(ev);
   if (spec.local == "bobyqa" && spec.parameters.size() < 2)
-    r.fail(se["local"], "search.local: bobyqa needs at least 2 parameters; use neldermead or sbplx for one");
+    r.fail(se["local"],
+           "search.local: bobyqa needs at least 2 parameters; use neldermead or sbplx for one");
   const long after_start = spec.evaluations - 1;
-  spec.local_evaluations = spec.local == "none" ? 0 : spec.global == "none" ? after_start : after_start / 3;
+  spec.local_evaluations = spec.local == "none"    ? 0
+                           : spec.global == "none" ? after_start
+                                                   : after_start / 3;
   if (const YAML::Node le = se["local_evaluations"]) {
     if (spec.local == "none") r.fail(le, "search.local_evaluations: search.local is none");
-    spec.local_evaluations = r.checkedInteger<long>(le, "search.local_evaluations", 0, static_cast<std::uint64_t>(after_start));
+    spec.local_evaluations = r.checkedInteger<long>(le, "search.local_evaluations", 0,
+                                                    static_cast<std::uint64_t>(after_start));
     if (spec.global == "none" && spec.local_evaluations != after_start)
-      r.fail(le, "search.local_evaluations: with global none every evaluation after the start is the local's (" +
-                     std::to_string(after_start) + ")");
+      r.fail(le,
+             "search.local_evaluations: with global none every evaluation after the start is the "
+             "local's (" +
+                 std::to_string(after_start) + ")");
   }
   if (se["seed"])
     spec.search_seed = r.checkedInteger<std::uint64_t>(se["seed"], "search.seed", 0, 0xffffffffULL);
@@ -605,8 +668,10 @@ void checkNotDrawn(const YamlReader& r, const YAML::Node& root, const TuneSpec& 
     if (d.IsMap())
       for (auto it = d.begin(); it != d.end(); ++it)
         for (const auto& p : spec.parameters)
-          if (it->first.IsScalar() && (it->first.Scalar() == p.key || p.key.rfind(it->first.Scalar() + ".", 0) == 0))
-            r.fail(it->first, "monte_carlo.draws." + p.key + ": also a searched parameter (parameters." + p.key + ")");
+          if (it->first.IsScalar() &&
+              (it->first.Scalar() == p.key || p.key.rfind(it->first.Scalar() + ".", 0) == 0))
+            r.fail(it->first, "monte_carlo.draws." + p.key +
+                                  ": also a searched parameter (parameters." + p.key + ")");
 }
 
 /// The Monte Carlos (of the search and of the validation), checked by the batch loader (errors
@@ -634,17 +699,21 @@ void loadMonteCarlos(const YAML::Node& root, const YAML::Node& block, TuneSpec& 
 
 }  // namespace
 
-TuneSpec loadTuneFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings) {
+TuneSpec loadTuneFromText(const std::string& text, const std::string& path,
+                          std::vector<Warning>& warnings) {
   YamlReader r(path, "the tune file");
   TuneSpec spec;
   spec.file = path;
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) r.fail(YAML::Mark::null_mark(), "the file is empty; expected a tune mapping");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    r.fail(YAML::Mark::null_mark(), "the file is empty; expected a tune mapping");
   const YAML::Node root = parseYamlDocument(text, path, "a tune file");
   try {
-    if (!root || root.IsNull()) r.fail(YAML::Mark::null_mark(), "the file is empty; expected a tune mapping");
+    if (!root || root.IsNull())
+      r.fail(YAML::Mark::null_mark(), "the file is empty; expected a tune mapping");
     r.indexEmptyValues(root);
-    r.checkMap(root, "", {"name", "description", "scenario", "controller", "parameters", "objective", "constraints",
-                          "monte_carlo", "validation", "search"});
+    r.checkMap(root, "",
+               {"name", "description", "scenario", "controller", "parameters", "objective",
+                "constraints", "monte_carlo", "validation", "search"});
     readName(r, root, path, spec);
     const std::string base_text = readScenario(r, root, path, spec, warnings);
     readParameters(r, root, YAML::Load(base_text), spec);
@@ -669,8 +738,9 @@ long double tuneWork(const TuneSpec& spec) {
   Scenario s = spec.scenario;
   s.controllers = {spec.controller};
   const long double per_run = scenarioWork(s);
-  return per_run * (static_cast<long double>(spec.evaluations) * static_cast<long double>(spec.runs) +
-                    2.0L * static_cast<long double>(spec.validation_runs));
+  return per_run *
+         (static_cast<long double>(spec.evaluations) * static_cast<long double>(spec.runs) +
+          2.0L * static_cast<long double>(spec.validation_runs));
 }
 
 void checkTuneBudget(const TuneSpec& spec, long long max_steps) {
@@ -678,11 +748,13 @@ void checkTuneBudget(const TuneSpec& spec, long long max_steps) {
   if (work <= static_cast<long double>(max_steps)) return;
   char what[600];
   std::snprintf(what, sizeof what,
-                "search.evaluations: the tune takes %.3Lg steps (%ld evaluations x %ld runs + 2 x %ld validation runs, "
-                "each %ld steps x %zu UAV(s)), above the budget of %lld steps (--max-steps); use fewer evaluations or "
+                "search.evaluations: the tune takes %.3Lg steps (%ld evaluations x %ld runs + 2 x "
+                "%ld validation runs, "
+                "each %ld steps x %zu UAV(s)), above the budget of %lld steps (--max-steps); use "
+                "fewer evaluations or "
                 "runs, or raise it with --max-steps N",
-                work, spec.evaluations, spec.runs, spec.validation_runs, spec.scenario.steps(), spec.scenario.uavCount(),
-                max_steps);
+                work, spec.evaluations, spec.runs, spec.validation_runs, spec.scenario.steps(),
+                spec.scenario.uavCount(), max_steps);
   throw InputError(spec.file, spec.evaluations_place.line, spec.evaluations_place.column, what);
 }
 
@@ -704,8 +776,9 @@ std::vector<TuneEvaluation> openJournal(const TuneSpec& spec, const TuneOptions&
       while (!old.empty() && (old.back() == '\n' || old.back() == '\r')) old.pop_back();
       if (old != spec.hash)
         throw InputError(options.hash_file.string(), 1, 1,
-                         "the folder holds the evaluations of another tune (hash " + old + ", this tune " + spec.hash +
-                             "): remove " + options.journal.parent_path().string() + " or choose another --out");
+                         "the folder holds the evaluations of another tune (hash " + old +
+                             ", this tune " + spec.hash + "): remove " +
+                             options.journal.parent_path().string() + " or choose another --out");
     } else {
       writeFileAtomically(options.hash_file, spec.hash + "\n");
     }
@@ -723,9 +796,13 @@ std::vector<TuneEvaluation> openJournal(const TuneSpec& spec, const TuneOptions&
 class Search {
  public:
   Search(const TuneSpec& spec, const TuneOptions& options, TuneResult& result)
-      : spec_(spec), options_(options), result_(result), journal_(openJournal(spec, options)),
+      : spec_(spec),
+        options_(options),
+        result_(result),
+        journal_(openJournal(spec, options)),
         x0_(spec.parameters.size()) {
-    for (std::size_t k = 0; k < x0_.size(); ++k) x0_[k] = spec.parameters[k].toUnit(spec.parameters[k].start);
+    for (std::size_t k = 0; k < x0_.size(); ++k)
+      x0_[k] = spec.parameters[k].toUnit(spec.parameters[k].start);
   }
 
   /// The start point's coordinates (the scenario's values).
@@ -765,7 +842,8 @@ class Search {
       e.outcome = same->outcome;
       if (!options_.journal.empty()) appendLine(options_.journal, evaluationRow(spec_, e));
     } else {
-      if (k < journal_.size()) cutJournal(k);  // the journal parts from here: its rest is not this search's
+      if (k < journal_.size())
+        cutJournal(k);  // the journal parts from here: its rest is not this search's
       const auto start = std::chrono::steady_clock::now();
       const BatchSpec batch = batchAt(spec_, &e.values, spec_.seed, spec_.runs);
       e.outcome = fly(spec_, batch, options_.jobs, options_.stop);
@@ -775,7 +853,8 @@ class Search {
     result_.evaluations.push_back(e);
     const TuneEvaluation& best = result_.evaluations[result_.best];
     if (e.outcome.objective < best.outcome.objective) result_.best = result_.evaluations.size() - 1;
-    if (options_.on_evaluation) options_.on_evaluation(result_.evaluations.back(), result_.evaluations[result_.best]);
+    if (options_.on_evaluation)
+      options_.on_evaluation(result_.evaluations.back(), result_.evaluations[result_.best]);
     return e.outcome.objective;
   }
 
@@ -846,21 +925,26 @@ TuneResult runTune(const TuneSpec& spec, const TuneOptions& options) {
 #ifndef FORMATION_HAVE_NLOPT
   (void)spec;
   (void)options;
-  throw std::runtime_error("tune: this build has no NLopt (Debian's libnlopt-cxx-dev): install it and rebuild");
+  throw std::runtime_error(
+      "tune: this build has no NLopt (Debian's libnlopt-cxx-dev): install it and rebuild");
 #else
   const auto t0 = std::chrono::steady_clock::now();
   TuneResult result;
   Search search(spec, options, result);
   search.evaluate(search.start());
-  const long global_evaluations = spec.global == "none" ? 0 : spec.evaluations - 1 - spec.local_evaluations;
+  const long global_evaluations =
+      spec.global == "none" ? 0 : spec.evaluations - 1 - spec.local_evaluations;
   search.setPhase("global");
-  if (spec.global != "none") search.run(globalAlgorithm(spec.global), global_evaluations, search.start());
+  if (spec.global != "none")
+    search.run(globalAlgorithm(spec.global), global_evaluations, search.start());
   search.setPhase("local");
-  if (spec.local != "none") search.run(localAlgorithm(spec.local), spec.local_evaluations, search.best());
+  if (spec.local != "none")
+    search.run(localAlgorithm(spec.local), spec.local_evaluations, search.best());
 
   // The validation on the held-out draws: the starting values (the scenario as it is) and the best.
   result.validation_start = fly(spec, spec.validation_batch, options.jobs, options.stop);
-  const BatchSpec best = batchAt(spec, &result.evaluations[result.best].values, spec.validation_seed, spec.validation_runs);
+  const BatchSpec best = batchAt(spec, &result.evaluations[result.best].values,
+                                 spec.validation_seed, spec.validation_runs);
   result.validation_best = fly(spec, best, options.jobs, options.stop);
   result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
@@ -872,8 +956,8 @@ TuneResult runTune(const TuneSpec& spec, const TuneOptions& options) {
 std::string evaluationsHeader(const TuneSpec& spec) {
   std::string h = "evaluation,phase";
   for (const auto& p : spec.parameters) h += "," + p.key;
-  h += ",objective," + spec.metric + "_mean," + spec.metric + "_median," + spec.metric + "_p95," + spec.metric +
-       "_max,pairs,diverged,saturated_fraction,feasible,wall_time\n";
+  h += ",objective," + spec.metric + "_mean," + spec.metric + "_median," + spec.metric + "_p95," +
+       spec.metric + "_max,pairs,diverged,saturated_fraction,feasible,wall_time\n";
   return h;
 }
 
@@ -883,8 +967,8 @@ std::string evaluationRow(const TuneSpec& spec, const TuneEvaluation& e) {
   for (double v : e.values) l += "," + number(v);
   const TuneOutcome& o = e.outcome;
   for (double v : {o.objective, o.mean, o.median, o.p95, o.max}) l += "," + number(v);
-  l += "," + std::to_string(o.pairs) + "," + std::to_string(o.diverged) + "," + number(o.saturated_fraction) + "," +
-       (o.feasible ? "1" : "0");
+  l += "," + std::to_string(o.pairs) + "," + std::to_string(o.diverged) + "," +
+       number(o.saturated_fraction) + "," + (o.feasible ? "1" : "0");
   char wall[32];
   std::snprintf(wall, sizeof wall, ",%.3f\n", e.wall_time);
   return l + wall;
@@ -901,10 +985,13 @@ std::string validationCsv(const TuneSpec& spec, const TuneResult& r) {
   const TuneEvaluation& best = r.evaluations[r.best];
   for (std::size_t k = 0; k < spec.parameters.size(); ++k) {
     const double start = spec.parameters[k].start;
-    out += spec.parameters[k].key + "," + (std::isfinite(start) ? number(start) : "auto") + "," + number(best.values[k]) + "\n";
+    out += spec.parameters[k].key + "," + (std::isfinite(start) ? number(start) : "auto") + "," +
+           number(best.values[k]) + "\n";
   }
   const TuneOutcome &a = r.validation_start, &b = r.validation_best;
-  auto row = [&](const std::string& name, double x, double y) { out += name + "," + number(x) + "," + number(y) + "\n"; };
+  auto row = [&](const std::string& name, double x, double y) {
+    out += name + "," + number(x) + "," + number(y) + "\n";
+  };
   row("objective", a.objective, b.objective);
   row(spec.metric + "_mean", a.mean, b.mean);
   row(spec.metric + "_median", a.median, b.median);
@@ -913,7 +1000,8 @@ std::string validationCsv(const TuneSpec& spec, const TuneResult& r) {
   out += "pairs," + std::to_string(a.pairs) + "," + std::to_string(b.pairs) + "\n";
   out += "diverged," + std::to_string(a.diverged) + "," + std::to_string(b.diverged) + "\n";
   row("saturated_fraction", a.saturated_fraction, b.saturated_fraction);
-  out += std::string("feasible,") + (a.feasible ? "1" : "0") + "," + (b.feasible ? "1" : "0") + "\n";
+  out +=
+      std::string("feasible,") + (a.feasible ? "1" : "0") + "," + (b.feasible ? "1" : "0") + "\n";
   return out;
 }
 
@@ -923,36 +1011,43 @@ std::string tunedYaml(const TuneSpec& spec, const TuneResult& r) {
   Scenario s = b.grid_scenarios.front();
   s.controllers = {spec.controller};
   if (spec.name.size() + 6 <= kMaxNameLength) s.name = spec.name + "_tuned";
-  std::string head = "# Tuned by formation_sim tune " + printable(spec.file) + ": " + spec.controller + " on " +
-                     printable(spec.scenario_path) + "\n";
+  std::string head = "# Tuned by formation_sim tune " + printable(spec.file) + ": " +
+                     spec.controller + " on " + printable(spec.scenario_path) + "\n";
   for (std::size_t k = 0; k < spec.parameters.size(); ++k)
     head += "#   " + spec.parameters[k].key + ": " + number(best.values[k]) + "\n";
-  head += "# objective (" + spec.statistic + " of " + spec.metric + "): " + number(best.outcome.objective) +
+  head += "# objective (" + spec.statistic + " of " + spec.metric +
+          "): " + number(best.outcome.objective) +
           " on the search's draws; validation.csv has the held-out draws\n";
   return head + scenarioToYaml(s);
 }
 
 const std::vector<std::string>& tuneSetNames() {
-  static const std::vector<std::string> names = {"tuned.yaml", "evaluations.csv", "validation.csv", "convergence.png"};
+  static const std::vector<std::string> names = {"tuned.yaml", "evaluations.csv", "validation.csv",
+                                                 "convergence.png"};
   return names;
 }
 
-void writeTuneOutputs(OutputSet& set, const TuneSpec& spec, const TuneResult& r, std::string& note) {
+void writeTuneOutputs(OutputSet& set, const TuneSpec& spec, const TuneResult& r,
+                      std::string& note) {
   set.write("tuned.yaml", tunedYaml(spec, r));
   set.write("evaluations.csv", evaluationsCsv(spec, r));
   set.write("validation.csv", validationCsv(spec, r));
-  const int drawn = drawConvergence(set.staging() / "evaluations.csv", set.staging() / "convergence.png",
-                                    spec.name + ": " + spec.statistic + " of " + spec.metric + " (" + spec.controller + ")");
+  const int drawn = drawConvergence(
+      set.staging() / "evaluations.csv", set.staging() / "convergence.png",
+      spec.name + ": " + spec.statistic + " of " + spec.metric + " (" + spec.controller + ")");
   std::error_code ec;
   if (drawn == 0 && fs::exists(set.staging() / "convergence.png", ec)) return;
   fs::remove(set.staging() / "convergence.png", ec);
-  note = drawn == 3 ? "convergence.png not drawn: matplotlib is missing (Debian: apt-get install python3-matplotlib)"
-         : drawn == -1 ? "convergence.png not drawn: no python3 (Debian: apt-get install python3 python3-matplotlib)"
-                       : "convergence.png not drawn: the plot script failed (exit " + std::to_string(drawn) + ")";
+  note = drawn == 3 ? "convergence.png not drawn: matplotlib is missing (Debian: apt-get install "
+                      "python3-matplotlib)"
+         : drawn == -1 ? "convergence.png not drawn: no python3 (Debian: apt-get install python3 "
+                         "python3-matplotlib)"
+                       : "convergence.png not drawn: the plot script failed (exit " +
+                             std::to_string(drawn) + ")";
 }
 
-TuneResult tuneIntoFolder(const TuneSpec& spec, const fs::path& out, TuneOptions options, std::string& note,
-                          const std::function<void(const fs::path&)>& waiting) {
+TuneResult tuneIntoFolder(const TuneSpec& spec, const fs::path& out, TuneOptions options,
+                          std::string& note, const std::function<void(const fs::path&)>& waiting) {
   FileLock writer;  // one tune at a time in a folder (the journal is in it)
   lockOutputFolder(out, writer, waiting);
   OutputSet set(out, tuneSetNames());  // an unwritable folder is reported here, before any flight
@@ -964,7 +1059,8 @@ TuneResult tuneIntoFolder(const TuneSpec& spec, const fs::path& out, TuneOptions
   std::error_code ec;
   fs::create_directories(set.staging() / ".partial", ec);
   for (const fs::path& f : {options.journal, options.hash_file})
-    fs::copy_file(f, set.staging() / ".partial" / f.filename(), fs::copy_options::overwrite_existing);
+    fs::copy_file(f, set.staging() / ".partial" / f.filename(),
+                  fs::copy_options::overwrite_existing);
   set.commit();
   return result;
 }
@@ -982,7 +1078,8 @@ const std::vector<OptionSpec>& tuneOptions() {
        "the result does not depend on it)",
        "a value"},
       {"--quiet", "-q", "", "no progress lines on stderr, no table on stdout", ""},
-      {"--max-steps", "", "N", "refuse tunes of more than N position-loop steps in all (default 1e10)", "a value"},
+      {"--max-steps", "", "N",
+       "refuse tunes of more than N position-loop steps in all (default 1e10)", "a value"},
       {"--help", "-h", "", "this text", ""},
   };
   return options;
@@ -991,8 +1088,10 @@ const std::vector<OptionSpec>& tuneOptions() {
 void printTuneHelp(std::ostream& out) {
   out << "usage: formation_sim tune TUNE.yaml [--out DIR] [--jobs N] [--quiet] [--max-steps N]\n"
          "\n"
-         "Searches the gains of one controller (NLopt: a global algorithm, then a local one from the\n"
-         "best point) for the least objective over a Monte Carlo per evaluation, then flies the best\n"
+         "Searches the gains of one controller (NLopt: a global algorithm, then a local one from "
+         "the\n"
+         "best point) for the least objective over a Monte Carlo per evaluation, then flies the "
+         "best\n"
          "and the starting values on held-out draws. Writes tuned.yaml, evaluations.csv,\n"
          "validation.csv and convergence.png into DIR (default results/<tune name>/), as one set.\n"
          "A tune run again into its folder replays the evaluations it finished (DIR/.partial/).\n"
@@ -1009,8 +1108,10 @@ bool parseTuneArguments(const std::vector<std::string>& args, FolderArguments& a
                             [](const OptionSpec&, const std::string&) {}))
     return false;
   if (!tuneAvailable())
-    throw UsageError{"tune: this formation_sim was built without NLopt (Debian's libnlopt-cxx-dev): install it and "
-                     "rebuild"};
+    throw UsageError{
+        "tune: this formation_sim was built without NLopt (Debian's libnlopt-cxx-dev): install it "
+        "and "
+        "rebuild"};
   return true;
 }
 
@@ -1024,7 +1125,8 @@ std::string g4(double x) {
 
 int runTuneCommand(const std::vector<std::string>& args) {
   FolderArguments a;
-  if (const int status = readArguments([&] { return parseTuneArguments(args, a); }); status >= 0) return status;
+  if (const int status = readArguments([&] { return parseTuneArguments(args, a); }); status >= 0)
+    return status;
 
   TuneSpec spec;
   try {
@@ -1045,10 +1147,12 @@ int runTuneCommand(const std::vector<std::string>& args) {
   if (!a.quiet) {
     char line[600];
     std::snprintf(line, sizeof line,
-                  "formation_sim: tune %s: %s of %zu parameter(s), %ld evaluations x %ld runs x %ld steps x %zu UAV(s), "
+                  "formation_sim: tune %s: %s of %zu parameter(s), %ld evaluations x %ld runs x "
+                  "%ld steps x %zu UAV(s), "
                   "then 2 x %ld validation runs: %.3Lg steps on %u thread(s)\n",
-                  spec.name.c_str(), spec.controller.c_str(), spec.parameters.size(), spec.evaluations, spec.runs,
-                  spec.scenario.steps(), spec.scenario.uavCount(), spec.validation_runs, tuneWork(spec), threads);
+                  spec.name.c_str(), spec.controller.c_str(), spec.parameters.size(),
+                  spec.evaluations, spec.runs, spec.scenario.steps(), spec.scenario.uavCount(),
+                  spec.validation_runs, tuneWork(spec), threads);
     std::cerr << line;
   }
   try {
@@ -1061,15 +1165,18 @@ int runTuneCommand(const std::vector<std::string>& args) {
     options.on_evaluation = [&](const TuneEvaluation& e, const TuneEvaluation& best) {
       if (!e.replayed && ++flown == stop_after) std::raise(SIGKILL);
       if (a.quiet) return;
-      std::cerr << "formation_sim: tune " << spec.name << ": " << e.index << "/" << spec.evaluations << " (" << e.phase
-                << "): objective " << g4(e.outcome.objective) << " m" << (e.outcome.diverged ? ", " + std::to_string(e.outcome.diverged) + " diverged" : "")
-                << (e.outcome.feasible ? "" : ", saturated") << "; best " << g4(best.outcome.objective) << " m (evaluation "
-                << best.index << ")" << (e.replayed ? " [replayed]" : "") << "\n";
+      std::cerr << "formation_sim: tune " << spec.name << ": " << e.index << "/" << spec.evaluations
+                << " (" << e.phase << "): objective " << g4(e.outcome.objective) << " m"
+                << (e.outcome.diverged ? ", " + std::to_string(e.outcome.diverged) + " diverged"
+                                       : "")
+                << (e.outcome.feasible ? "" : ", saturated") << "; best "
+                << g4(best.outcome.objective) << " m (evaluation " << best.index << ")"
+                << (e.replayed ? " [replayed]" : "") << "\n";
     };
     std::string note;
     const TuneResult result = tuneIntoFolder(spec, out, options, note, [&](const fs::path& lock) {
-      std::cerr << "formation_sim: another tune is writing into " << printable(out.string()) << " (it holds "
-                << printable(lock.string()) << "): waiting for it to finish\n";
+      std::cerr << "formation_sim: another tune is writing into " << printable(out.string())
+                << " (it holds " << printable(lock.string()) << "): waiting for it to finish\n";
     });
     if (!note.empty() && !a.quiet) std::cerr << "formation_sim: note: " << note << "\n";
     if (!a.quiet) {
@@ -1077,13 +1184,16 @@ int runTuneCommand(const std::vector<std::string>& args) {
       if (result.replayed)
         std::cerr << "formation_sim: replayed " << result.replayed << " evaluations from "
                   << (out / ".partial" / "evaluations.csv").string() << "\n";
-      std::cout << "best of " << result.evaluations.size() << " evaluations (evaluation " << best.index << ", " << best.phase << "):\n";
+      std::cout << "best of " << result.evaluations.size() << " evaluations (evaluation "
+                << best.index << ", " << best.phase << "):\n";
       for (std::size_t k = 0; k < spec.parameters.size(); ++k)
         std::cout << "  " << spec.parameters[k].key << ": " << number(best.values[k]) << "\n";
-      std::cout << "validation (" << spec.validation_runs << " held-out runs, " << spec.statistic << " of " << spec.metric
-                << "): start " << g4(result.validation_start.objective) << " m (" << result.validation_start.diverged << " of "
-                << result.validation_start.pairs << " diverged), best " << g4(result.validation_best.objective) << " m ("
-                << result.validation_best.diverged << " of " << result.validation_best.pairs << " diverged)\n";
+      std::cout << "validation (" << spec.validation_runs << " held-out runs, " << spec.statistic
+                << " of " << spec.metric << "): start " << g4(result.validation_start.objective)
+                << " m (" << result.validation_start.diverged << " of "
+                << result.validation_start.pairs << " diverged), best "
+                << g4(result.validation_best.objective) << " m (" << result.validation_best.diverged
+                << " of " << result.validation_best.pairs << " diverged)\n";
       std::cout << "wrote " << (out / "tuned.yaml").string() << ", evaluations.csv, validation.csv"
                 << (note.empty() ? ", convergence.png" : "") << "\n";
     }

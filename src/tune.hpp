@@ -34,8 +34,8 @@ bool tuneAvailable();
 struct TuneParameter {
   std::string key;
   double min = 0, max = 1;
-  bool log = false;             ///< searched on log(value)
-  double start = 0;             ///< the scenario's value (NaN when it is derived, "auto")
+  bool log = false;  ///< searched on log(value)
+  double start = 0;  ///< the scenario's value (NaN when it is derived, "auto")
   Place place, min_place, max_place;
   double fromUnit(double u) const;  ///< [0, 1] -> the value (u clamped)
   double toUnit(double v) const;    ///< the value -> [0, 1] (clamped; NaN -> 0.5)
@@ -46,24 +46,25 @@ struct TuneSpec {
   std::string scenario_path;  ///< resolved against the tune file's folder
   std::string controller;
   std::vector<TuneParameter> parameters;
-  std::string metric = "rmse_settled";   ///< rmse_settled | rmse | max_settled
-  std::string statistic = "p95";         ///< mean | median | p95 | max
-  double diverged = 10.0;                ///< a diverged (run, UAV) pair counts as this many metres
-  std::optional<double> saturated_fraction;  ///< at most this fraction of steps tilt- or thrust-limited
-  long runs = 1;                         ///< monte_carlo.runs
-  std::uint64_t seed = 1;                ///< monte_carlo.seed
+  std::string metric = "rmse_settled";  ///< rmse_settled | rmse | max_settled
+  std::string statistic = "p95";        ///< mean | median | p95 | max
+  double diverged = 10.0;               ///< a diverged (run, UAV) pair counts as this many metres
+  std::optional<double>
+      saturated_fraction;  ///< at most this fraction of steps tilt- or thrust-limited
+  long runs = 1;           ///< monte_carlo.runs
+  std::uint64_t seed = 1;  ///< monte_carlo.seed
   long validation_runs = 1;
   std::uint64_t validation_seed = 2;
   std::string global = "crs2", local = "bobyqa";  ///< or "none"
-  long evaluations = 1;                  ///< in all: the start, the global's, the local's
-  long local_evaluations = 0;            ///< of those, the local algorithm's
-  std::uint64_t search_seed = 1;         ///< nlopt::srand
-  std::string hash;                      ///< 16 hex digits: the tune file, the scenario and its inputs
+  long evaluations = 1;                           ///< in all: the start, the global's, the local's
+  long local_evaluations = 0;                     ///< of those, the local algorithm's
+  std::uint64_t search_seed = 1;                  ///< nlopt::srand
+  std::string hash;  ///< 16 hex digits: the tune file, the scenario and its inputs
   Place evaluations_place, runs_place, validation_runs_place;
-  std::string monte_carlo_yaml;          ///< the monte_carlo block without its seed (YAML)
-  Scenario scenario;                     ///< the base scenario, controllers = {controller}
-  BatchSpec search_batch;                ///< the search's Monte Carlo at the starting values (checked)
-  BatchSpec validation_batch;            ///< the validation's, at the starting values (checked)
+  std::string monte_carlo_yaml;  ///< the monte_carlo block without its seed (YAML)
+  Scenario scenario;             ///< the base scenario, controllers = {controller}
+  BatchSpec search_batch;        ///< the search's Monte Carlo at the starting values (checked)
+  BatchSpec validation_batch;    ///< the validation's, at the starting values (checked)
 };
 
 /// Loads and checks a tune file: every key, the scenario, each parameter (a numeric key of the
@@ -71,7 +72,8 @@ struct TuneSpec {
 /// Monte Carlo's draws (the batch loader's checks, reported at the tune file's line). Throws
 /// InputError (`FILE:LINE:COLUMN: error: WHAT`); appends warnings.
 TuneSpec loadTune(const std::string& path, std::vector<Warning>& warnings);
-TuneSpec loadTuneFromText(const std::string& text, const std::string& path, std::vector<Warning>& warnings);
+TuneSpec loadTuneFromText(const std::string& text, const std::string& path,
+                          std::vector<Warning>& warnings);
 
 /// The numeric keys a tune of `controller` may search (its gains and the attitude loop's).
 std::vector<std::string> tunableKeys(const std::string& controller);
@@ -84,11 +86,11 @@ void checkTuneBudget(const TuneSpec& spec, long long max_steps);
 
 /// A Monte Carlo's statistics of the metric over its (run, UAV) pairs.
 struct TuneOutcome {
-  double objective = 0;                  ///< the statistic, plus the constraint's penalty
+  double objective = 0;                           ///< the statistic, plus the constraint's penalty
   double mean = 0, median = 0, p95 = 0, max = 0;  ///< of the metric, diverged pairs as `diverged`
   long pairs = 0, diverged = 0;
-  double saturated_fraction = 0;         ///< tilt- plus thrust-limited steps over all steps flown
-  bool feasible = true;                  ///< within constraints.saturated_fraction
+  double saturated_fraction = 0;  ///< tilt- plus thrust-limited steps over all steps flown
+  bool feasible = true;           ///< within constraints.saturated_fraction
 };
 
 struct TuneEvaluation {
@@ -96,16 +98,16 @@ struct TuneEvaluation {
   std::string phase;           ///< start | global | local
   std::vector<double> values;  ///< one per parameter
   TuneOutcome outcome;
-  double wall_time = 0;        ///< [s] (as recorded when replayed)
-  bool replayed = false;       ///< read back from the journal, not flown
+  double wall_time = 0;   ///< [s] (as recorded when replayed)
+  bool replayed = false;  ///< read back from the journal, not flown
 };
 
 struct TuneResult {
   std::vector<TuneEvaluation> evaluations;
-  std::size_t best = 0;                  ///< index into evaluations
+  std::size_t best = 0;  ///< index into evaluations
   TuneOutcome validation_start, validation_best;
-  long replayed = 0;                     ///< evaluations taken from the journal
-  double wall_time = 0;                  ///< [s] of this call
+  long replayed = 0;     ///< evaluations taken from the journal
+  double wall_time = 0;  ///< [s] of this call
 };
 
 struct TuneOptions {
@@ -136,7 +138,8 @@ void writeTuneOutputs(OutputSet& set, const TuneSpec& spec, const TuneResult& r,
 /// runTune with its journal in `out`/.partial/ (replayed when it is this tune's), then the
 /// outputs written into `out` as one set (writeTuneOutputs; the journal kept beside them).
 /// `waiting` is called when another writer holds the folder (lockOutputFolder).
-TuneResult tuneIntoFolder(const TuneSpec& spec, const std::filesystem::path& out, TuneOptions options, std::string& note,
+TuneResult tuneIntoFolder(const TuneSpec& spec, const std::filesystem::path& out,
+                          TuneOptions options, std::string& note,
                           const std::function<void(const std::filesystem::path&)>& waiting);
 
 /// The names of the tune folder's set.

@@ -18,9 +18,7 @@ namespace formation::sim {
 
 namespace {
 
-std::string sizeText(std::uintmax_t bytes) {
-  return std::to_string(bytes) + " bytes";
-}
+std::string sizeText(std::uintmax_t bytes) { return std::to_string(bytes) + " bytes"; }
 
 /// Closes a file descriptor on every path out.
 struct Fd {
@@ -37,8 +35,9 @@ std::string readInputFile(const std::string& path, const std::string& what,
   return readInputFile(path, what, InputLimits::max_file_bytes, "4 MiB", fail);
 }
 
-std::string readInputFile(const std::string& path, const std::string& what, std::uintmax_t max_bytes,
-                          const std::string& limit_name, const std::function<void(const std::string&)>& fail) {
+std::string readInputFile(const std::string& path, const std::string& what,
+                          std::uintmax_t max_bytes, const std::string& limit_name,
+                          const std::function<void(const std::string&)>& fail) {
   const std::string limit = "the limit of " + sizeText(max_bytes) + " (" + limit_name + ")";
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
@@ -48,9 +47,11 @@ std::string readInputFile(const std::string& path, const std::string& what, std:
   if (S_ISDIR(st.st_mode)) fail("the " + what + " is a directory, not a file");
   // A FIFO would block until a writer comes (or stream for ever), a device such as /dev/zero
   // never ends: only regular files are read. Checked before opening, since opening a FIFO blocks.
-  if (!S_ISREG(st.st_mode)) fail("the " + what + " is not a regular file (a FIFO, device or socket): refused");
+  if (!S_ISREG(st.st_mode))
+    fail("the " + what + " is not a regular file (a FIFO, device or socket): refused");
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
-    fail("the " + what + " is " + sizeText(static_cast<std::uintmax_t>(st.st_size)) + ", above " + limit);
+    fail("the " + what + " is " + sizeText(static_cast<std::uintmax_t>(st.st_size)) + ", above " +
+         limit);
   Fd f;
   f.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (f.fd < 0) {
@@ -62,7 +63,8 @@ std::string readInputFile(const std::string& path, const std::string& what, std:
     fail("the " + what + " is not a regular file (a FIFO, device or socket): refused");
   std::string text;
   // (the opened file's size, within the limit: it may not be the file stat() saw)
-  text.reserve(static_cast<std::size_t>(std::min(static_cast<std::uintmax_t>(st.st_size), max_bytes)));
+  text.reserve(
+      static_cast<std::size_t>(std::min(static_cast<std::uintmax_t>(st.st_size), max_bytes)));
   char buf[65536];
   for (;;) {
     const ssize_t n = ::read(f.fd, buf, sizeof buf);
@@ -94,11 +96,14 @@ class LimitsHandler : public YAML::EventHandler {
   void OnAlias(const YAML::Mark& m, YAML::anchor_t anchor) override {
     const auto it = sizes_.find(anchor);
     if (it == sizes_.end())  // yaml-cpp resolves an alias to an enclosing anchor into a cycle
-      fail(m, "YAML alias: refers to a node that contains it (a cycle); aliases must refer to a finished node");
+      fail(m,
+           "YAML alias: refers to a node that contains it (a cycle); aliases must refer to a "
+           "finished node");
     add(m, it->second);
     ++events_;
   }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
     leaf(m, anchor, false);
   }
   void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor,
@@ -106,7 +111,8 @@ class LimitsHandler : public YAML::EventHandler {
     open(m, anchor);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
     open(m, anchor);
   }
   void OnMapEnd() override { close(); }
@@ -129,7 +135,8 @@ class LimitsHandler : public YAML::EventHandler {
   void add(const YAML::Mark& m, std::size_t n) {
     if (n > InputLimits::max_nodes || total_ > InputLimits::max_nodes - n)
       fail(m, "YAML: more than " + std::to_string(InputLimits::max_nodes) +
-                  " nodes with every alias expanded, above the limit (nested aliases, 'billion laughs'?)");
+                  " nodes with every alias expanded, above the limit (nested aliases, 'billion "
+                  "laughs'?)");
     total_ += n;
     if (!stack_.empty()) stack_.back().size += n;
   }
@@ -145,8 +152,8 @@ class LimitsHandler : public YAML::EventHandler {
     only_null_ = false;
     ++events_;
     if (static_cast<int>(stack_.size()) >= InputLimits::max_depth)
-      fail(m, "YAML: lists and mappings nested more than " + std::to_string(InputLimits::max_depth) +
-                  " deep, above the limit");
+      fail(m, "YAML: lists and mappings nested more than " +
+                  std::to_string(InputLimits::max_depth) + " deep, above the limit");
     add(m, 1);
     stack_.push_back({anchor, 1});
   }
@@ -163,15 +170,17 @@ class LimitsHandler : public YAML::EventHandler {
   std::map<YAML::anchor_t, std::size_t> sizes_;
   std::size_t events_ = 0;
   bool only_null_ = true;
-  YAML::Mark start_ = YAML::Mark::null_mark(), null_at_ = YAML::Mark::null_mark(), first_ = YAML::Mark::null_mark();
+  YAML::Mark start_ = YAML::Mark::null_mark(), null_at_ = YAML::Mark::null_mark(),
+             first_ = YAML::Mark::null_mark();
 };
 
 }  // namespace
 
-YAML::Node parseYamlDocument(const std::string& text, const std::string& file, const std::string& document) {
+YAML::Node parseYamlDocument(const std::string& text, const std::string& file,
+                             const std::string& document) {
   auto syntax = [&](const YAML::Exception& e) {
-    return InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 1, e.mark.column >= 0 ? e.mark.column + 1 : 1,
-                      "YAML syntax: " + e.msg);
+    return InputError(file, e.mark.line >= 0 ? e.mark.line + 1 : 1,
+                      e.mark.column >= 0 ? e.mark.column + 1 : 1, "YAML syntax: " + e.msg);
   };
   try {
     std::istringstream in(text);
@@ -186,7 +195,8 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& file, c
         // returns the same empty document for ever (LoadAll then grows without bound).
         if (h.nullMark().pos == last_null_pos) {
           const auto at = static_cast<std::size_t>(h.nullMark().pos);
-          const std::string token = at < text.size() ? std::string(1, text[at]) : std::string("end of file");
+          const std::string token =
+              at < text.size() ? std::string(1, text[at]) : std::string("end of file");
           throw InputError(file, h.nullMark().line + 1, h.nullMark().column + 1,
                            "YAML syntax: unexpected '" + token + "' (not the start of a value)");
         }
@@ -201,7 +211,8 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& file, c
       }
       if (doc + 1 >= InputLimits::max_documents)
         throw InputError(file, h.start().line + 1, h.start().column + 1,
-                         "YAML: more than " + std::to_string(InputLimits::max_documents) + " documents, above the limit");
+                         "YAML: more than " + std::to_string(InputLimits::max_documents) +
+                             " documents, above the limit");
     }
     return YAML::Load(text);  // the first document; within the limits just checked
   } catch (const YAML::ParserException& e) {
@@ -212,7 +223,9 @@ YAML::Node parseYamlDocument(const std::string& text, const std::string& file, c
 }
 
 namespace {
-bool startsWith(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
 
 /// Whether `part` is a list index (an integer >= 0), into `i`.
 bool isIndex(const std::string& part, std::size_t& i) {
@@ -227,7 +240,8 @@ std::string setDotted(YAML::Node root, const std::string& key, const YAML::Node&
   return editDotted(root, key, &value, false);
 }
 
-std::string editDotted(YAML::Node root, const std::string& key, const YAML::Node* value, bool lists) {
+std::string editDotted(YAML::Node root, const std::string& key, const YAML::Node* value,
+                       bool lists) {
   const std::vector<std::string> parts = splitAt(key, '.');
   YAML::Node cur;
   cur.reset(root);
@@ -261,9 +275,12 @@ std::string editDotted(YAML::Node root, const std::string& key, const YAML::Node
   std::size_t i = 0;
   if (lists && cur.IsSequence()) {
     if (!isIndex(parts.back(), i) || i >= cur.size())
-      return "'" + key + "': a list of " + std::to_string(cur.size()) + " items; use an index from 0";
-    if (value) cur[i] = *value;
-    else cur.remove(i);
+      return "'" + key + "': a list of " + std::to_string(cur.size()) +
+             " items; use an index from 0";
+    if (value)
+      cur[i] = *value;
+    else
+      cur.remove(i);
   } else if (value) {
     cur[parts.back()] = *value;
   } else {

@@ -29,7 +29,7 @@ struct InputLimits {
   static constexpr std::uintmax_t max_file_bytes = 4u << 20;  ///< 4 MiB per input file
   static constexpr std::size_t max_nodes = 1000000;           ///< nodes with every alias expanded
   static constexpr int max_depth = 64;                        ///< nesting of lists and mappings
-  static constexpr std::size_t max_documents = 1000;          ///< '---' documents (all but one empty)
+  static constexpr std::size_t max_documents = 1000;  ///< '---' documents (all but one empty)
 };
 
 /// Reads a whole input file: regular files only (no FIFO, device or socket, so never a block
@@ -40,8 +40,9 @@ std::string readInputFile(const std::string& path, const std::string& what,
 
 /// The same with another size limit: at most `max_bytes`, named `limit_name` in messages
 /// ("64 MiB", for a series file).
-std::string readInputFile(const std::string& path, const std::string& what, std::uintmax_t max_bytes,
-                          const std::string& limit_name, const std::function<void(const std::string&)>& fail);
+std::string readInputFile(const std::string& path, const std::string& what,
+                          std::uintmax_t max_bytes, const std::string& limit_name,
+                          const std::function<void(const std::string&)>& fail);
 
 /// Parses YAML text that must hold one document (empty documents after it are allowed) and
 /// returns it (a null node for an empty text). Before anything is built, one pass over the
@@ -49,7 +50,8 @@ std::string readInputFile(const std::string& path, const std::string& what, std:
 /// "billion laughs" and cyclic aliases), the number of documents, and parser stalls (a lone
 /// ',' makes yaml-cpp 0.7's LoadAll loop for ever). Throws InputError naming `file`;
 /// `document` names the file's kind in the second-document message ("a scenario file").
-YAML::Node parseYamlDocument(const std::string& text, const std::string& file, const std::string& document);
+YAML::Node parseYamlDocument(const std::string& text, const std::string& file,
+                             const std::string& document);
 
 /// Sets `key` (dotted, e.g. gains.rbf.a) of `root` to `value`, creating mappings as needed (the
 /// batch runner's grid and draws, formation_sim's --set). Returns an error text when a part of
@@ -60,7 +62,8 @@ std::string setDotted(YAML::Node root, const std::string& key, const YAML::Node&
 /// as needed (a deletion creates nothing). With `lists`, a part that meets a list is an index
 /// into it (formation.offsets.1.0); without, a list on the way is an error as a single value is
 /// (setDotted). Returns an error text when the path cannot be walked, else "".
-std::string editDotted(YAML::Node root, const std::string& key, const YAML::Node* value, bool lists);
+std::string editDotted(YAML::Node root, const std::string& key, const YAML::Node* value,
+                       bool lists);
 
 /// The node at the dotted `key` of `root`, list items by index (formation.offsets.1), or an
 /// undefined node where the tree has no such key. Reading never inserts keys.
@@ -74,7 +77,9 @@ bool isKeyError(const std::string& message, const std::string& key);
 /// Whether a mark is a place in the parsed text: not the null mark (no node) nor the mark of a
 /// node built in memory (yaml-cpp gives those offset 0, line 0, column 0, which in a file only the
 /// document's very first node has). InputError::placed and Warning::placed.
-inline bool markPlaced(const YAML::Mark& m) { return m.line >= 0 && !(m.pos == 0 && m.line == 0 && m.column == 0); }
+inline bool markPlaced(const YAML::Mark& m) {
+  return m.line >= 0 && !(m.pos == 0 && m.line == 0 && m.column == 0);
+}
 
 /// Reads one YAML document with strict checks and positions for every message: each check
 /// throws InputError at the offending node (`FILE:LINE:COLUMN: error: KEY: WHAT`).
@@ -84,7 +89,9 @@ class YamlReader {
   explicit YamlReader(std::string file, std::string document = "the scenario")
       : file_(std::move(file)), document_(std::move(document)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const { fail(placeOf(at), what); }
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
+    fail(placeOf(at), what);
+  }
   [[noreturn]] void fail(const YAML::Mark& m, const std::string& what) const {
     InputError e(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what);
     e.placed = markPlaced(m);
@@ -92,7 +99,8 @@ class YamlReader {
   }
   void warn(const YAML::Node& at, const std::string& what, std::vector<Warning>& out) const {
     const YAML::Mark m = placeOf(at);
-    out.push_back({file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what, markPlaced(m)});
+    out.push_back({file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, what,
+                   markPlaced(m)});
   }
 
   /// Remembers the key of every empty value (`key:` with nothing after it) under `node`: the
@@ -120,7 +128,8 @@ class YamlReader {
   }
 
   /// Checks that `node` is a mapping whose keys are all in `allowed`, with no duplicates.
-  void checkMap(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
+  void checkMap(const YAML::Node& node, const std::string& path,
+                const std::vector<std::string>& allowed) const {
     if (!node.IsMap()) fail(node, (path.empty() ? document_ : path) + ": expected a mapping");
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
@@ -129,7 +138,8 @@ class YamlReader {
       const std::string key = it->first.Scalar();
       const std::string full = path.empty() ? key : path + "." + key;
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        fail(it->first, "unknown key '" + shortText(full) + "'" + didYouMean(key, allowed) + "; expected one of: " + join(allowed));
+        fail(it->first, "unknown key '" + shortText(full) + "'" + didYouMean(key, allowed) +
+                            "; expected one of: " + join(allowed));
       if (!seen.insert(key).second) fail(it->first, "duplicate key '" + shortText(full) + "'");
     }
   }
@@ -138,7 +148,8 @@ class YamlReader {
     return path.empty() ? key : path + "." + key;
   }
 
-  YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) const {
+  YAML::Node required(const YAML::Node& map, const std::string& path,
+                      const std::string& key) const {
     const YAML::Node n = map[key];
     if (!n) fail(map, "missing required key '" + keyPath(path, key) + "'");
     return n;
@@ -149,8 +160,10 @@ class YamlReader {
     if (!n.IsScalar()) fail(n, key + ": expected a number");
     double v = 0;
     const NumberText read = parseNumber(n.Scalar(), v);
-    if (read == NumberText::not_a_number) fail(n, key + ": expected a number, got '" + shortText(n.Scalar()) + "'");
-    if (read == NumberText::not_finite) fail(n, key + ": expected a finite number, got '" + shortText(n.Scalar()) + "'");
+    if (read == NumberText::not_a_number)
+      fail(n, key + ": expected a number, got '" + shortText(n.Scalar()) + "'");
+    if (read == NumberText::not_finite)
+      fail(n, key + ": expected a finite number, got '" + shortText(n.Scalar()) + "'");
     return v;
   }
 
@@ -168,16 +181,17 @@ class YamlReader {
     return number(n, key);
   }
 
-  double number(const YAML::Node& map, const std::string& path, const std::string& key, double fallback,
-                const char* range = nullptr, const std::function<bool(double)>& ok = {}) const {
+  double number(const YAML::Node& map, const std::string& path, const std::string& key,
+                double fallback, const char* range = nullptr,
+                const std::function<bool(double)>& ok = {}) const {
     const YAML::Node n = map[key];
     if (!n) return fallback;
     return checked(n, keyPath(path, key), number(n, keyPath(path, key)), range, ok);
   }
 
   /// map[key] (fallback when absent), finite and within a library rule (formation/validate.hpp).
-  double number(const YAML::Node& map, const std::string& path, const std::string& key, double fallback,
-                const NumberRule& rule) const {
+  double number(const YAML::Node& map, const std::string& path, const std::string& key,
+                double fallback, const NumberRule& rule) const {
     return number(map, path, key, fallback, rule.range, [&rule](double v) { return rule(v); });
   }
 
@@ -187,14 +201,16 @@ class YamlReader {
   }
 
   double requiredNumber(const YAML::Node& map, const std::string& path, const std::string& key,
-                        const char* range = nullptr, const std::function<bool(double)>& ok = {}) const {
+                        const char* range = nullptr,
+                        const std::function<bool(double)>& ok = {}) const {
     const YAML::Node n = required(map, path, key);
     return checked(n, keyPath(path, key), number(n, keyPath(path, key)), range, ok);
   }
 
   double checked(const YAML::Node& n, const std::string& key, double v, const char* range,
                  const std::function<bool(double)>& ok) const {
-    if (ok && !ok(v)) fail(n, key + ": expected a number " + range + ", got " + shortText(n.Scalar()));
+    if (ok && !ok(v))
+      fail(n, key + ": expected a number " + range + ", got " + shortText(n.Scalar()));
     return v;
   }
 
@@ -229,9 +245,11 @@ class YamlReader {
     bool in_range = r.ec == std::errc();
     if (in_range && v.negative) {
       // -magnitude >= min_value, computed without overflow (min_value may be INT64_MIN).
-      in_range = v.magnitude == 0 || (min_value < 0 && v.magnitude <= static_cast<std::uint64_t>(-(min_value + 1)) + 1);
+      in_range = v.magnitude == 0 ||
+                 (min_value < 0 && v.magnitude <= static_cast<std::uint64_t>(-(min_value + 1)) + 1);
     } else if (in_range) {
-      in_range = v.magnitude <= max_value && (min_value <= 0 || v.magnitude >= static_cast<std::uint64_t>(min_value));
+      in_range = v.magnitude <= max_value &&
+                 (min_value <= 0 || v.magnitude >= static_cast<std::uint64_t>(min_value));
     }
     if (!in_range) fail(n, key + ": expected an integer " + range + ", got " + shortText(text));
     if (v.magnitude == 0) v.negative = false;
@@ -239,8 +257,8 @@ class YamlReader {
   }
 
   /// checkedInteger64 narrowed to `Int`, whose range must hold [min_value, max_value].
-  template <class Int>
-  Int checkedInteger(const YAML::Node& n, const std::string& key, long long min_value, std::uint64_t max_value) const {
+  template <class Int> Int checkedInteger(const YAML::Node& n, const std::string& key,
+                                          long long min_value, std::uint64_t max_value) const {
     const Integer64 v = checkedInteger64(n, key, min_value, max_value);
     if (v.negative) return static_cast<Int>(-static_cast<long long>(v.magnitude - 1) - 1);
     return static_cast<Int>(v.magnitude);
@@ -253,7 +271,8 @@ class YamlReader {
     const YAML::Node n = map[key];
     if (!n) return fallback;
     static_assert(sizeof(int) >= 4, "int narrower than 32 bits");
-    return checkedInteger<int>(n, keyPath(path, key), rule.min, static_cast<std::uint64_t>(rule.max));
+    return checkedInteger<int>(n, keyPath(path, key), rule.min,
+                               static_cast<std::uint64_t>(rule.max));
   }
 
   /// "from MIN to MAX".
@@ -266,7 +285,8 @@ class YamlReader {
     return text.size() <= 60 ? text : text.substr(0, 57) + "...";
   }
 
-  bool boolean(const YAML::Node& map, const std::string& path, const std::string& key, bool fallback) const {
+  bool boolean(const YAML::Node& map, const std::string& path, const std::string& key,
+               bool fallback) const {
     const YAML::Node n = map[key];
     if (!n) return fallback;
     if (!n.IsScalar()) fail(n, keyPath(path, key) + ": expected true or false");
@@ -286,7 +306,8 @@ class YamlReader {
   /// never std::regex on user text (it recurses per character: a long value overflows the stack).
   std::string plainName(const YAML::Node& n, const std::string& key) const {
     const std::string v = string(n, key);
-    if (!isPlainName(v)) fail(n, key + ": expected letters, digits, '_' or '-' only, got '" + shortText(v) + "'");
+    if (!isPlainName(v))
+      fail(n, key + ": expected letters, digits, '_' or '-' only, got '" + shortText(v) + "'");
     checkNameLength(n, key, v);
     return v;
   }
@@ -295,30 +316,36 @@ class YamlReader {
   /// staging folder's `.NAME.staging-PID` within a file system's 255 bytes).
   void checkNameLength(const YAML::Node& n, const std::string& key, const std::string& v) const {
     if (v.size() > kMaxNameLength)
-      fail(n, key + ": at most " + std::to_string(kMaxNameLength) + " characters (it names a folder), got " +
-                  std::to_string(v.size()) + " ('" + shortText(v) + "')");
+      fail(n, key + ": at most " + std::to_string(kMaxNameLength) +
+                  " characters (it names a folder), got " + std::to_string(v.size()) + " ('" +
+                  shortText(v) + "')");
   }
 
-  std::string choice(const YAML::Node& n, const std::string& key, const std::vector<std::string>& options) const {
+  std::string choice(const YAML::Node& n, const std::string& key,
+                     const std::vector<std::string>& options) const {
     const std::string v = string(n, key);
     if (std::find(options.begin(), options.end(), v) == options.end())
-      fail(n, key + ": unknown value '" + shortText(v) + "'" + didYouMean(v, options) + "; expected one of: " + join(options));
+      fail(n, key + ": unknown value '" + shortText(v) + "'" + didYouMean(v, options) +
+                  "; expected one of: " + join(options));
     return v;
   }
 
   V3 vec3(const YAML::Node& n, const std::string& key) const {
     if (!n.IsSequence()) fail(n, key + ": expected a list of 3 numbers [x, y, z]");
     if (n.size() != 3)
-      fail(n, key + ": expected a list of 3 numbers [x, y, z], got " + std::to_string(n.size()) + " values");
+      fail(n, key + ": expected a list of 3 numbers [x, y, z], got " + std::to_string(n.size()) +
+                  " values");
     V3 v;
-    for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = number(n[i], key + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < 3; ++i)
+      v[static_cast<Eigen::Index>(i)] = number(n[i], key + "[" + std::to_string(i) + "]");
     return v;
   }
 
   std::vector<V3> vec3List(const YAML::Node& n, const std::string& key) const {
     if (!n.IsSequence()) fail(n, key + ": expected a list of [x, y, z] points");
     std::vector<V3> out;
-    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(vec3(n[i], key + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.push_back(vec3(n[i], key + "[" + std::to_string(i) + "]"));
     return out;
   }
 
@@ -347,8 +374,8 @@ std::vector<std::string> fieldKeys(std::vector<std::string> extra = {}, bool ext
 /// Reads one field of a table from `map` (left as it is when the key is absent): a number
 /// or an integer through the reader's checked readers with the field's rule, a 3-vector as
 /// [x, y, z] each within the rule (`KEY: expected EXPECTED`), a flag as true or false.
-template <class F, class M>
-void readField(const YamlReader& r, const YAML::Node& map, const std::string& path, const F& f, M& value) {
+template <class F, class M> void readField(const YamlReader& r, const YAML::Node& map,
+                                           const std::string& path, const F& f, M& value) {
   using Rule = typename F::RuleType;
   const YAML::Node n = f.required ? r.required(map, path, f.key) : map[f.key];
   if (!n) return;
@@ -362,7 +389,8 @@ void readField(const YamlReader& r, const YAML::Node& map, const std::string& pa
     value = v.cast<typename M::Scalar>();
   } else if constexpr (std::is_same_v<Rule, NumberRule>) {
     const double x = f.rule.infinite ? r.numberOrInfinity(n, key) : r.number(n, key);
-    value = static_cast<M>(r.checked(n, key, x, f.rule.range, [&f](double v) { return f.rule(v); }));
+    value =
+        static_cast<M>(r.checked(n, key, x, f.rule.range, [&f](double v) { return f.rule(v); }));
   } else if constexpr (std::is_same_v<M, bool>) {
     value = r.boolean(map, path, f.key, value);
   }
@@ -371,7 +399,8 @@ void readField(const YamlReader& r, const YAML::Node& map, const std::string& pa
 
 /// Reads every field of `s`'s table but those read by hand from the mapping `map` (whose keys
 /// the caller has checked, e.g. checkMap(map, path, fieldKeys<S>())).
-template <class S> void readFields(const YamlReader& r, const YAML::Node& map, const std::string& path, S& s) {
+template <class S>
+void readFields(const YamlReader& r, const YAML::Node& map, const std::string& path, S& s) {
   visitFields(s, [&](const auto& f, auto& value) {
     if (!f.by_hand) readField(r, map, path, f, value);
   });
@@ -379,8 +408,8 @@ template <class S> void readFields(const YamlReader& r, const YAML::Node& map, c
 
 /// Reads the one field `key` of `s`'s table (a section whose keys depend on each other reads
 /// them one at a time, in its own order).
-template <class S>
-void readNamedField(const YamlReader& r, const YAML::Node& map, const std::string& path, S& s, const std::string& key) {
+template <class S> void readNamedField(const YamlReader& r, const YAML::Node& map,
+                                       const std::string& path, S& s, const std::string& key) {
   visitFields(s, [&](const auto& f, auto& value) {
     if (key == f.key) readField(r, map, path, f, value);
   });
@@ -393,7 +422,8 @@ template <class M> std::string fieldText(const M& value) {
   if constexpr (std::is_same_v<M, bool>) {
     return value ? "true" : "false";
   } else if constexpr (IsFieldVector<M>::value) {
-    return "[" + formatDouble(static_cast<double>(value[0])) + ", " + formatDouble(static_cast<double>(value[1])) + ", " +
+    return "[" + formatDouble(static_cast<double>(value[0])) + ", " +
+           formatDouble(static_cast<double>(value[1])) + ", " +
            formatDouble(static_cast<double>(value[2])) + "]";
   } else if constexpr (std::is_integral_v<M>) {
     return std::to_string(value);
@@ -447,7 +477,8 @@ template <class S, class H = NoHandText> std::string flowFields(const S& s, H&& 
 /// The same as block mapping lines, each `indent` then `key: value` and a newline. A text
 /// written by hand that starts with a newline is a nested block (`key:` then the text: its
 /// lines, each with its own indent, the last without a newline).
-template <class S, class H = NoHandText> std::string blockFields(const S& s, const std::string& indent, H&& hand = {}) {
+template <class S, class H = NoHandText>
+std::string blockFields(const S& s, const std::string& indent, H&& hand = {}) {
   std::string out;
   echoFieldTexts(s, hand, [&](const char* key, const std::string& text) {
     out += indent;

@@ -156,8 +156,9 @@ inline constexpr double close_ranks_tie_break = 1e-9;
 /// i's slot, `total` the travel [m] either way. Allocates nothing (solver from
 /// AssignmentSolver(m) or larger).
 template <class Scalar>
-AssignmentResult closeRanks(AssignmentSolver& solver, const Vec3<Scalar>* uavs, int n, const Vec3<Scalar>* slots, int m,
-                            int* slot_of, AssignmentCost cost = AssignmentCost::distance) {
+AssignmentResult closeRanks(AssignmentSolver& solver, const Vec3<Scalar>* uavs, int n,
+                            const Vec3<Scalar>* slots, int m, int* slot_of,
+                            AssignmentCost cost = AssignmentCost::distance) {
   AssignmentResult r = solver.solve(
       n, m,
       [&](int i, int j) {
@@ -167,7 +168,8 @@ AssignmentResult closeRanks(AssignmentSolver& solver, const Vec3<Scalar>* uavs, 
       slot_of);
   if (!r.ok) return r;
   r.total = 0;
-  for (int i = 0; i < n; ++i) r.total += (uavs[i] - slots[slot_of[i]]).template cast<double>().norm();
+  for (int i = 0; i < n; ++i)
+    r.total += (uavs[i] - slots[slot_of[i]]).template cast<double>().norm();
   return r;
 }
 

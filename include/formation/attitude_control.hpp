@@ -37,12 +37,12 @@ enum class AttitudeDesign { paper, robust };
 /// Attitude gains, shared by roll, pitch and yaw. Defaults: paper Table 2; epsilon as the
 /// position loop's (authors' code); filter_frequency is this project's (see file comment).
 template <class Scalar> struct AttitudeGains {
-  Scalar lambda = 5;                       ///< eq. 21 [1/s]
-  Scalar gamma = 5;                        ///< eq. 24 [1/s]
-  Scalar c1 = 2;                           ///< switching gain [rad/s^2]
-  Scalar c2 = 2;                           ///< proportional reaching gain [1/s]
-  Scalar epsilon = Scalar(0.05);           ///< boundary layer of sg [rad/s]
-  Scalar filter_frequency = 50;            ///< wn of the command filter [rad/s]
+  Scalar lambda = 5;                              ///< eq. 21 [1/s]
+  Scalar gamma = 5;                               ///< eq. 24 [1/s]
+  Scalar c1 = 2;                                  ///< switching gain [rad/s^2]
+  Scalar c2 = 2;                                  ///< proportional reaching gain [1/s]
+  Scalar epsilon = Scalar(0.05);                  ///< boundary layer of sg [rad/s]
+  Scalar filter_frequency = 50;                   ///< wn of the command filter [rad/s]
   AttitudeDesign design = AttitudeDesign::paper;  ///< `gains.attitude.design`
   /// The robust design's w_att [rad/s] (`gains.attitude.bandwidth`); 0: derived from the substep,
   /// the motor lag and the sensor delay (robustAttitudeBandwidth, filled in by deriveDefaults).
@@ -53,17 +53,19 @@ template <class Scalar> struct AttitudeGains {
 /// (`auto`, and only with design: robust) are read and written by hand beside the table.
 template <class Scalar> constexpr auto fields(Tag<AttitudeGains<Scalar>>) {
   using S = AttitudeGains<Scalar>;
-  return std::make_tuple(field("lambda", &S::lambda, rules::positive, "1/s", "lambda, eq. 21"),
-                         field("gamma", &S::gamma, rules::positive, "1/s", "gamma, eq. 24"),
-                         field("c1", &S::c1, rules::positive, "rad/s^2", "switching gain"),
-                         field("c2", &S::c2, rules::positive, "1/s", "proportional reaching gain"),
-                         field("epsilon", &S::epsilon, rules::positive, "rad/s", "boundary layer of sg"),
-                         field("filter_frequency", &S::filter_frequency, rules::positive, "rad/s",
-                               "wn of the command filter"),
-                         field("design", &S::design, "", "paper or robust (the robust inner loop)").byHand(),
-                         field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s",
-                               "the robust design's w_att; auto: derived from the substep, the motor lag and the sensor delay")
-                             .byHand());
+  return std::make_tuple(
+      field("lambda", &S::lambda, rules::positive, "1/s", "lambda, eq. 21"),
+      field("gamma", &S::gamma, rules::positive, "1/s", "gamma, eq. 24"),
+      field("c1", &S::c1, rules::positive, "rad/s^2", "switching gain"),
+      field("c2", &S::c2, rules::positive, "1/s", "proportional reaching gain"),
+      field("epsilon", &S::epsilon, rules::positive, "rad/s", "boundary layer of sg"),
+      field("filter_frequency", &S::filter_frequency, rules::positive, "rad/s",
+            "wn of the command filter"),
+      field("design", &S::design, "", "paper or robust (the robust inner loop)").byHand(),
+      field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s",
+            "the robust design's w_att; auto: derived from the substep, the motor lag and the "
+            "sensor delay")
+          .byHand());
 }
 
 /// Desired angles with their first two derivatives.
@@ -74,15 +76,16 @@ template <class Scalar> struct AttitudeReference {
 };
 
 /// eqs. 20-29: body torques [N m] to track `ref`.
-template <class Scalar>
-Vec3<Scalar> bsmcAttitudeTorque(const AttitudeGains<Scalar>& g, const NonDeducedT<Vec3<Scalar>>& inertia,
-                                const NonDeducedT<Vec3<Scalar>>& euler, const NonDeducedT<Vec3<Scalar>>& euler_rate,
-                                const AttitudeReference<Scalar>& ref) {
+template <class Scalar> Vec3<Scalar> bsmcAttitudeTorque(const AttitudeGains<Scalar>& g,
+                                                        const NonDeducedT<Vec3<Scalar>>& inertia,
+                                                        const NonDeducedT<Vec3<Scalar>>& euler,
+                                                        const NonDeducedT<Vec3<Scalar>>& euler_rate,
+                                                        const AttitudeReference<Scalar>& ref) {
   Vec3<Scalar> e = euler - ref.angle;
   e.z() = wrapAngle(e.z());
   const Vec3<Scalar> e_dot = euler_rate - ref.rate;
-  const Vec3<Scalar> v = ref.rate - g.lambda * e;                  // eq. 21
-  const Vec3<Scalar> s = g.gamma * e + (euler_rate - v);           // eq. 24
+  const Vec3<Scalar> v = ref.rate - g.lambda * e;         // eq. 21
+  const Vec3<Scalar> s = g.gamma * e + (euler_rate - v);  // eq. 24
   const Vec3<Scalar> v_dot = ref.acceleration - g.lambda * e_dot;
   const Scalar Ix = inertia.x(), Iy = inertia.y(), Iz = inertia.z();
   const Scalar dphi = euler_rate.x(), dth = euler_rate.y(), dpsi = euler_rate.z();
@@ -118,9 +121,9 @@ template <class Scalar> struct CommandFilterState {
 
 /// Outputs the filtered value, rate and acceleration for the held input u, then advances
 /// the filter by one step. The first call starts the filter at rest on u.
-template <class Scalar>
-void commandFilterStep(const CommandFilterModel<Scalar>& m, CommandFilterState<Scalar>& st, Scalar u,
-                       Scalar& value, Scalar& rate, Scalar& acceleration) {
+template <class Scalar> void commandFilterStep(const CommandFilterModel<Scalar>& m,
+                                               CommandFilterState<Scalar>& st, Scalar u,
+                                               Scalar& value, Scalar& rate, Scalar& acceleration) {
   if (!st.started) {
     st.x1 = u;
     st.x2 = 0;

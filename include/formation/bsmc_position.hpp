@@ -22,21 +22,22 @@ namespace formation {
 
 /// Position-loop gains. Defaults: paper Table 2; epsilon from the authors' code.
 template <class Scalar> struct BsmcPositionGains {
-  Scalar lambda = 3;                ///< lambda_xi, eq. 6 [1/s]
-  Scalar gamma = 2;                 ///< gamma_xi, eq. 9 [1/s]
-  Scalar c1 = 2;                    ///< switching gain, eq. 13 [m/s^2]
-  Scalar c2 = 2;                    ///< proportional reaching gain, eq. 13 [1/s]
-  Scalar epsilon = Scalar(0.05);    ///< boundary layer of sg [m/s]
+  Scalar lambda = 3;              ///< lambda_xi, eq. 6 [1/s]
+  Scalar gamma = 2;               ///< gamma_xi, eq. 9 [1/s]
+  Scalar c1 = 2;                  ///< switching gain, eq. 13 [m/s^2]
+  Scalar c2 = 2;                  ///< proportional reaching gain, eq. 13 [1/s]
+  Scalar epsilon = Scalar(0.05);  ///< boundary layer of sg [m/s]
 };
 
 /// `gains.position`: the keys of BsmcPositionGains (fields.hpp).
 template <class Scalar> constexpr auto fields(Tag<BsmcPositionGains<Scalar>>) {
   using S = BsmcPositionGains<Scalar>;
-  return std::make_tuple(field("lambda", &S::lambda, rules::positive, "1/s", "lambda_xi, eq. 6"),
-                         field("gamma", &S::gamma, rules::positive, "1/s", "gamma_xi, eq. 9"),
-                         field("c1", &S::c1, rules::positive, "m/s^2", "switching gain, eq. 13"),
-                         field("c2", &S::c2, rules::positive, "1/s", "proportional reaching gain, eq. 13"),
-                         field("epsilon", &S::epsilon, rules::positive, "m/s", "boundary layer of sg"));
+  return std::make_tuple(
+      field("lambda", &S::lambda, rules::positive, "1/s", "lambda_xi, eq. 6"),
+      field("gamma", &S::gamma, rules::positive, "1/s", "gamma_xi, eq. 9"),
+      field("c1", &S::c1, rules::positive, "m/s^2", "switching gain, eq. 13"),
+      field("c2", &S::c2, rules::positive, "1/s", "proportional reaching gain, eq. 13"),
+      field("epsilon", &S::epsilon, rules::positive, "m/s", "boundary layer of sg"));
 }
 
 /// Sliding surface s (eq. 9) for the input's state and reference.
@@ -48,14 +49,15 @@ Vec3<Scalar> bsmcSurface(const BsmcPositionGains<Scalar>& g, const PositionLoopI
 }
 
 /// Control law U (eqs. 13-15) for the surface s and estimate D_hat [m/s^2].
-template <class Scalar>
-Vec3<Scalar> bsmcControl(const BsmcPositionGains<Scalar>& g, const PositionLoopInput<Scalar>& in,
-                         const NonDeducedT<Vec3<Scalar>>& s, const NonDeducedT<Vec3<Scalar>>& D_hat) {
+template <class Scalar> Vec3<Scalar> bsmcControl(const BsmcPositionGains<Scalar>& g,
+                                                 const PositionLoopInput<Scalar>& in,
+                                                 const NonDeducedT<Vec3<Scalar>>& s,
+                                                 const NonDeducedT<Vec3<Scalar>>& D_hat) {
   const Vec3<Scalar> e_dot = in.velocity - in.reference.velocity;
   const Vec3<Scalar> v_dot = in.reference.acceleration - g.lambda * e_dot;
-  const Vec3<Scalar> U_eq = v_dot - g.gamma * e_dot - D_hat;          // eq. 13, equivalent part
-  const Vec3<Scalar> U_sw = -(g.c1 * sg(s, g.epsilon) + g.c2 * s);     // eq. 13, switching part
-  return U_eq + U_sw;                                                  // eq. 15
+  const Vec3<Scalar> U_eq = v_dot - g.gamma * e_dot - D_hat;        // eq. 13, equivalent part
+  const Vec3<Scalar> U_sw = -(g.c1 * sg(s, g.epsilon) + g.c2 * s);  // eq. 13, switching part
+  return U_eq + U_sw;                                               // eq. 15
 }
 
 /// Where a BSMC-with-estimator controller finds its gains and its estimator's parameters:
@@ -66,9 +68,13 @@ template <class Scalar, class EstimatorParams> struct BsmcEstimatorParams {
   EstimatorParams estimator;
 };
 template <class P> const auto& bsmcGains(const P& p) { return p.position; }
-template <class Scalar> const BsmcPositionGains<Scalar>& bsmcGains(const BsmcPositionGains<Scalar>& p) { return p; }
+template <class Scalar>
+const BsmcPositionGains<Scalar>& bsmcGains(const BsmcPositionGains<Scalar>& p) {
+  return p;
+}
 template <class P> const auto& bsmcEstimatorParams(const P& p) { return p.estimator; }
-template <class Scalar> typename NoEstimator<Scalar>::Params bsmcEstimatorParams(const BsmcPositionGains<Scalar>&) {
+template <class Scalar>
+typename NoEstimator<Scalar>::Params bsmcEstimatorParams(const BsmcPositionGains<Scalar>&) {
   return {};
 }
 
@@ -86,7 +92,9 @@ struct BsmcWithEstimator {
   static constexpr bool has_estimator = Estimator::has_estimate;
   static constexpr const char* name = Estimator::controller_name;
 
-  static State init(const Params& p, std::uint64_t seed) { return Estimator::init(bsmcEstimatorParams(p), seed); }
+  static State init(const Params& p, std::uint64_t seed) {
+    return Estimator::init(bsmcEstimatorParams(p), seed);
+  }
 
   static void update(const Params& p, State& st, const PositionLoopInput<Scalar>& in,
                      PositionLoopOutput<Scalar>& out) {
@@ -98,7 +106,8 @@ struct BsmcWithEstimator {
     ei.position = in.position;
     ei.velocity = in.velocity;
     ei.s = out.s;
-    if (Estimator::has_estimate) ei.reaching = g.c1 * sg(out.s, g.epsilon) + g.c2 * out.s;  // eq. 13
+    if (Estimator::has_estimate)
+      ei.reaching = g.c1 * sg(out.s, g.epsilon) + g.c2 * out.s;  // eq. 13
     ei.applied_acceleration = in.applied_acceleration;
     ei.saturation = in.saturation;
     ei.applied_valid = in.applied_valid;

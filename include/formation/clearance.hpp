@@ -38,7 +38,8 @@ template <class Scalar> Scalar signedDistance(const AxisBox<Scalar>& box, const 
 /// The clearance of a sphere of radius r centred at p to the box [m]: signedDistance - r.
 /// Positive: the gap between the sphere and the box; zero: touching; negative: overlapping by
 /// that much.
-template <class Scalar> Scalar sphereClearance(const AxisBox<Scalar>& box, const Vec3<Scalar>& p, Scalar r) {
+template <class Scalar>
+Scalar sphereClearance(const AxisBox<Scalar>& box, const Vec3<Scalar>& p, Scalar r) {
   return signedDistance(box, p) - r;
 }
 

@@ -47,16 +47,16 @@ namespace formation {
 
 template <class Controller> struct UavModel {
   using Scalar = typename Controller::Scalar;
-  QuadrotorParams<Scalar> vehicle;            ///< defaults: paper Table 1
-  PlantOptions<Scalar> plant;                 ///< coupling, thrust limits, substeps, integrator
-  AttitudeGains<Scalar> attitude;             ///< defaults: paper Table 2
-  typename Controller::Params position;       ///< the position controller's parameters
-  GroundParams<Scalar> ground;                ///< ground contact (off by default), ground.hpp
-  Scalar dt = Scalar(0.01);                   ///< position-loop step [s]
-  SensorParams<Scalar> sensors;               ///< default: the exact state, no delay
-  Wind<Scalar> air;                           ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
-  bool has_safety = false;                    ///< the safety filter between the position law and the converter
-  SafetyModel<Scalar> safety;                 ///< its parameters (used when has_safety; controller.hpp)
+  QuadrotorParams<Scalar> vehicle;       ///< defaults: paper Table 1
+  PlantOptions<Scalar> plant;            ///< coupling, thrust limits, substeps, integrator
+  AttitudeGains<Scalar> attitude;        ///< defaults: paper Table 2
+  typename Controller::Params position;  ///< the position controller's parameters
+  GroundParams<Scalar> ground;           ///< ground contact (off by default), ground.hpp
+  Scalar dt = Scalar(0.01);              ///< position-loop step [s]
+  SensorParams<Scalar> sensors;          ///< default: the exact state, no delay
+  Wind<Scalar> air;            ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
+  bool has_safety = false;     ///< the safety filter between the position law and the converter
+  SafetyModel<Scalar> safety;  ///< its parameters (used when has_safety; controller.hpp)
 
   /// Whether the physical plant (rather than eq. 2 as is) is simulated (as VehicleModel's).
   bool physical() const { return detail::simulatesPhysicalPlant(*this); }
@@ -66,27 +66,30 @@ template <class Controller> struct UavModel {
 /// torques of the last substep) and the controller's (`controller`, e.g. the RBF weights, the
 /// command filters, `position_input`, `position_output`, `command`, `setpoint`,
 /// `attitude_reference`).
-template <class Controller>
-struct UavData : VehicleData<typename Controller::Scalar>, ControllerData<Controller> {
+template <class Controller> struct UavData : VehicleData<typename Controller::Scalar>,
+                                             ControllerData<Controller> {
   using Scalar = typename Controller::Scalar;
 };
 
 /// The two halves of a UavData.
 template <class C> VehicleData<typename C::Scalar>& vehicleData(UavData<C>& data) { return data; }
-template <class C> const VehicleData<typename C::Scalar>& vehicleData(const UavData<C>& data) { return data; }
+template <class C> const VehicleData<typename C::Scalar>& vehicleData(const UavData<C>& data) {
+  return data;
+}
 template <class C> ControllerData<C>& controllerData(UavData<C>& data) { return data; }
 template <class C> const ControllerData<C>& controllerData(const UavData<C>& data) { return data; }
 
 /// Result of one closed-loop step.
 struct StepReport {
-  bool finite = true;  ///< the state and every signal of the step (U, D_hat, thrust, torques) are finite
+  bool finite =
+      true;  ///< the state and every signal of the step (U, D_hat, thrust, torques) are finite
   ConverterStatus converter = ConverterStatus::ok;
   ControlStatus control = ControlStatus::ok;
-  bool thrust_limited = false;                           ///< thrust was clamped at some substep
-  bool tilt_limited = false;                             ///< the converter's tilt limit changed the demand
-  bool rotor_saturated = false;                          ///< a rotor saturated at some substep
-  bool ground_crash = false;   ///< reached the ground faster than model.ground.crash_speed
-  double impact_speed = 0;     ///< [m/s] the crash's touch-down speed (when ground_crash)
+  bool thrust_limited = false;   ///< thrust was clamped at some substep
+  bool tilt_limited = false;     ///< the converter's tilt limit changed the demand
+  bool rotor_saturated = false;  ///< a rotor saturated at some substep
+  bool ground_crash = false;     ///< reached the ground faster than model.ground.crash_speed
+  double impact_speed = 0;       ///< [m/s] the crash's touch-down speed (when ground_crash)
 };
 
 namespace detail {
@@ -100,7 +103,9 @@ template <class C> struct ControllerModelTraits<UavModel<C>> {
   static AttitudeSource positionAttitude(const UavModel<C>& m) {
     return m.sensors.enabled() ? AttitudeSource::attitude_loop : AttitudeSource::measured;
   }
-  static const SafetyModel<Scalar>* safety(const UavModel<C>& m) { return m.has_safety ? &m.safety : nullptr; }
+  static const SafetyModel<Scalar>* safety(const UavModel<C>& m) {
+    return m.has_safety ? &m.safety : nullptr;
+  }
   static Scalar lag(const UavModel<C>& m) {
     Scalar lag = 0;
     if (m.plant.has_rotors) lag += m.plant.rotors.time_constant;
@@ -117,12 +122,14 @@ template <class Controller> typename Controller::Scalar substep(const UavModel<C
 
 /// The lag around the attitude loop [s]: the rotors' time constant (when modelled) plus the
 /// sensor delay (when set); robustAttitudeBandwidth's `lag`.
-template <class Controller> typename Controller::Scalar attitudeLag(const UavModel<Controller>& model) {
+template <class Controller>
+typename Controller::Scalar attitudeLag(const UavModel<Controller>& model) {
   return detail::ControllerModelTraits<UavModel<Controller>>::lag(model);
 }
 
 /// What an estimator derives its defaults from, for this model (estimator.hpp).
-template <class Controller> LoopContext<typename Controller::Scalar> loopContext(const UavModel<Controller>& model) {
+template <class Controller>
+LoopContext<typename Controller::Scalar> loopContext(const UavModel<Controller>& model) {
   return detail::loopContext(model);
 }
 
@@ -132,13 +139,16 @@ template <class Controller> LoopContext<typename Controller::Scalar> loopContext
 /// left at its "derive" default; an estimator's `boundary_layer` replaces the position loop's
 /// epsilon). A no-op for controllers that derive nothing. Call it after setting
 /// the vehicle, plant, attitude gains and dt, before makeUavData.
-template <class Controller> void deriveDefaults(UavModel<Controller>& model) { detail::deriveDefaults(model); }
+template <class Controller> void deriveDefaults(UavModel<Controller>& model) {
+  detail::deriveDefaults(model);
+}
 
 /// The controller's half of the model: the nominal vehicle, the gains, the rates and what the
 /// controller knows of the plant (its thrust limits and rotors, the motors' lag, the sensors'
 /// delay; the closed loop's attitude timing). positionControl and attitudeControl on it, with
 /// makeControllerData(cm, seed, initial), do what `step` does.
-template <class Controller> ControllerModel<Controller> controllerModel(const UavModel<Controller>& model) {
+template <class Controller>
+ControllerModel<Controller> controllerModel(const UavModel<Controller>& model) {
   using T = detail::ControllerModelTraits<UavModel<Controller>>;
   ControllerModel<Controller> c;
   c.vehicle = model.vehicle;
@@ -162,7 +172,8 @@ template <class Controller> ControllerModel<Controller> controllerModel(const Ua
 
 /// The vehicle's half of the model: the true vehicle (`vehicle` with `plant.mass` and
 /// `plant.inertia`), the plant, the air, the ground, the sensors and the substep.
-template <class Controller> VehicleModel<typename Controller::Scalar> vehicleModel(const UavModel<Controller>& model) {
+template <class Controller>
+VehicleModel<typename Controller::Scalar> vehicleModel(const UavModel<Controller>& model) {
   VehicleModel<typename Controller::Scalar> v;
   v.vehicle = model.plant.trueVehicle(model.vehicle);
   v.plant = model.plant;
@@ -179,14 +190,15 @@ template <class Controller> VehicleModel<typename Controller::Scalar> vehicleMod
 /// the UAV's seed for both, so every controller meets the same gusts and noise).
 template <class Controller>
 UavData<Controller> makeUavData(const UavModel<Controller>& model,
-                                const QuadrotorState<typename Controller::Scalar>& initial, std::uint64_t seed) {
+                                const QuadrotorState<typename Controller::Scalar>& initial,
+                                std::uint64_t seed) {
   return makeUavData(model, initial, seed, seed);
 }
 
 template <class Controller>
 UavData<Controller> makeUavData(const UavModel<Controller>& model,
-                                const QuadrotorState<typename Controller::Scalar>& initial, std::uint64_t seed,
-                                std::uint64_t plant_seed) {
+                                const QuadrotorState<typename Controller::Scalar>& initial,
+                                std::uint64_t seed, std::uint64_t plant_seed) {
   UavData<Controller> data;
   const typename Controller::Scalar h = substep(model);
   detail::initControllerData(model, controllerData(data), seed, h);
@@ -206,10 +218,11 @@ namespace detail {
 /// the vehicle's (a UavModel or a VehicleModel). The state's finiteness is checked once per
 /// step, by the caller.
 template <class C, class CM, class VM, class WindFn>
-void closedLoopSubstep(const CM& cm, const VM& vm, VehicleData<typename C::Scalar>& vd, ControllerData<C>& cd,
-                       const QuadrotorState<typename C::Scalar>& measured,
-                       const Vec3<typename C::Scalar>& commanded_euler, const WindFn& wind, typename C::Scalar t,
-                       typename C::Scalar h, int k, int n, StepReport& report) {
+void closedLoopSubstep(const CM& cm, const VM& vm, VehicleData<typename C::Scalar>& vd,
+                       ControllerData<C>& cd, const QuadrotorState<typename C::Scalar>& measured,
+                       const Vec3<typename C::Scalar>& commanded_euler, const WindFn& wind,
+                       typename C::Scalar t, typename C::Scalar h, int k, int n,
+                       StepReport& report) {
   using Scalar = typename C::Scalar;
   const QuadrotorState<Scalar>& seen = k == 0 ? measured : detail::measure(vm, vd, n);
   const QuadrotorInput<Scalar>& u = detail::attitudeControl(cm, cd, seen, h);
@@ -249,11 +262,13 @@ StepReport step(const UavModel<Controller>& model, UavData<Controller>& data,
   const Vec3<Scalar> commanded_euler = sp.commandedEuler();
   for (int k = 0; k < n; ++k) {
     const Scalar tau = h * Scalar(k);
-    detail::closedLoopSubstep(model, model, vd, cd, measured, commanded_euler, wind, t + tau, h, k, n, report);
+    detail::closedLoopSubstep(model, model, vd, cd, measured, commanded_euler, wind, t + tau, h, k,
+                              n, report);
     after_substep(static_cast<const VehicleData<Scalar>&>(vd), t + h * Scalar(k + 1));
   }
-  report.finite = vd.state.allFinite() && cd.position_output.U.allFinite() && cd.position_output.D_hat.allFinite() &&
-                  std::isfinite(vd.input.thrust) && vd.input.torque.allFinite();
+  report.finite = vd.state.allFinite() && cd.position_output.U.allFinite() &&
+                  cd.position_output.D_hat.allFinite() && std::isfinite(vd.input.thrust) &&
+                  vd.input.torque.allFinite();
   return report;
 }
 

@@ -34,7 +34,8 @@ template <class Scalar> struct AttitudeCommand {
 /// theta_d and phi_d take their limits (+-pi/2 towards the horizontal demand, 0 where there
 /// is none) and ft = 0, and the status says so.
 template <class Scalar>
-AttitudeCommand<Scalar> convertToAttitude(Scalar mass, NonDeducedT<Scalar> gravity, const NonDeducedT<Vec3<Scalar>>& U,
+AttitudeCommand<Scalar> convertToAttitude(Scalar mass, NonDeducedT<Scalar> gravity,
+                                          const NonDeducedT<Vec3<Scalar>>& U,
                                           NonDeducedT<Scalar> psi_d,
                                           NonDeducedT<Scalar> singular_threshold = Scalar(1e-9)) {
   AttitudeCommand<Scalar> cmd;
@@ -69,11 +70,10 @@ AttitudeCommand<Scalar> convertToAttitude(Scalar mass, NonDeducedT<Scalar> gravi
 /// never points its thrust down), and its horizontal part is scaled down to at most
 /// Fz tan(max_tilt) and at most sqrt(thrust_max^2 - Fz^2), then eq. 19 runs on the result.
 /// `limited` says whether the demand was changed. thrust_max = infinity: no thrust cap.
-template <class Scalar>
-AttitudeCommand<Scalar> convertToAttitudeTiltLimited(Scalar mass, NonDeducedT<Scalar> gravity,
-                                                     const NonDeducedT<Vec3<Scalar>>& U, NonDeducedT<Scalar> psi_d,
-                                                     NonDeducedT<Scalar> max_tilt, NonDeducedT<Scalar> thrust_max,
-                                                     bool& limited) {
+template <class Scalar> AttitudeCommand<Scalar> convertToAttitudeTiltLimited(
+    Scalar mass, NonDeducedT<Scalar> gravity, const NonDeducedT<Vec3<Scalar>>& U,
+    NonDeducedT<Scalar> psi_d, NonDeducedT<Scalar> max_tilt, NonDeducedT<Scalar> thrust_max,
+    bool& limited) {
   limited = false;
   if (!U.allFinite() || !std::isfinite(psi_d)) return convertToAttitude(mass, gravity, U, psi_d);
   Scalar fz = mass * (U.z() + gravity);

@@ -60,27 +60,32 @@ enum class NearestBy {
 /// The graph as a scenario names it.
 struct GraphSpec {
   GraphKind kind = GraphKind::complete;
-  int nearest = 1;                         ///< K (kind nearest)
-  NearestBy by = NearestBy::offsets;       ///< (kind nearest)
-  std::vector<std::array<int, 2>> edges;   ///< (kind edges) undirected, 0-based
+  int nearest = 1;                        ///< K (kind nearest)
+  NearestBy by = NearestBy::offsets;      ///< (kind nearest)
+  std::vector<std::array<int, 2>> edges;  ///< (kind edges) undirected, 0-based
 };
 
 /// The law's gains. Defaults: no correction.
 template <class Scalar> struct CouplingParams {
-  Scalar gain = 0;           ///< k: the position correction is k x the summed offset error [m]
-  Scalar velocity_gain = 0;  ///< k_v: the velocity correction is k_v x the summed velocity error [m/s]
-  Scalar max_correction = std::numeric_limits<Scalar>::infinity();           ///< [m] the position correction's norm
-  Scalar max_velocity_correction = std::numeric_limits<Scalar>::infinity();  ///< [m/s] the velocity correction's norm
+  Scalar gain = 0;  ///< k: the position correction is k x the summed offset error [m]
+  Scalar velocity_gain =
+      0;  ///< k_v: the velocity correction is k_v x the summed velocity error [m/s]
+  Scalar max_correction =
+      std::numeric_limits<Scalar>::infinity();  ///< [m] the position correction's norm
+  Scalar max_velocity_correction =
+      std::numeric_limits<Scalar>::infinity();  ///< [m/s] the velocity correction's norm
 };
 
 /// `formation.coupling`: the keys of CouplingParams (fields.hpp); `graph` beside them (a GraphSpec).
 template <class Scalar> constexpr auto fields(Tag<CouplingParams<Scalar>>) {
   using S = CouplingParams<Scalar>;
   return std::make_tuple(
-      field("gain", &S::gain, rules::nonnegative, "", "k: the position correction is k x the summed offset error"),
+      field("gain", &S::gain, rules::nonnegative, "",
+            "k: the position correction is k x the summed offset error"),
       field("velocity_gain", &S::velocity_gain, rules::nonnegative, "",
             "k_v: the velocity correction is k_v x the summed velocity error"),
-      field("max_correction", &S::max_correction, rules::positive_or_none, "m", "the position correction's norm at most"),
+      field("max_correction", &S::max_correction, rules::positive_or_none, "m",
+            "the position correction's norm at most"),
       field("max_velocity_correction", &S::max_velocity_correction, rules::positive_or_none, "m/s",
             "the velocity correction's norm at most"));
 }
@@ -93,9 +98,9 @@ struct Adjacency {
   std::size_t entries = 0;      ///< entries in use
   // work space of buildNearest (sized by makeAdjacency for kind nearest)
   int k = 0;
-  std::vector<int> directed;    ///< n K: each UAV's K nearest
-  std::vector<double> best;     ///< K: their squared distances (one row at a time)
-  std::vector<int> cursor;      ///< n
+  std::vector<int> directed;  ///< n K: each UAV's K nearest
+  std::vector<double> best;   ///< K: their squared distances (one row at a time)
+  std::vector<int> cursor;    ///< n
 
   int degree(int i) const { return offsets[i + 1] - offsets[i]; }
   const int* begin(int i) const { return neighbours.data() + offsets[i]; }
@@ -131,15 +136,17 @@ inline ParamError validateGraph(const GraphSpec& g, int n) {
   if (n < 1 || n > max_coupled_uavs)
     return detail::paramError(s, "graph", "a formation of 1 to 4096 UAVs", n, true);
   if (g.kind == GraphKind::nearest && (g.nearest < 1 || g.nearest > n - 1))
-    return detail::paramError("formation.coupling.graph", "nearest", "an integer from 1 to the number of UAVs - 1",
-                              g.nearest, true);
+    return detail::paramError("formation.coupling.graph", "nearest",
+                              "an integer from 1 to the number of UAVs - 1", g.nearest, true);
   if (g.kind == GraphKind::edges)
     for (const auto& e : g.edges) {
       for (int v : e)
         if (v < 0 || v >= n)
-          return detail::paramError("formation.coupling.graph", "edges", "UAV indices of the formation (0 to n - 1)", v, true);
+          return detail::paramError("formation.coupling.graph", "edges",
+                                    "UAV indices of the formation (0 to n - 1)", v, true);
       if (e[0] == e[1])
-        return detail::paramError("formation.coupling.graph", "edges", "two different UAVs per edge", e[0], true);
+        return detail::paramError("formation.coupling.graph", "edges",
+                                  "two different UAVs per edge", e[0], true);
     }
   return {};
 }
@@ -218,14 +225,16 @@ template <class Scalar> void buildNearest(Adjacency& a, const Vec3<Scalar>* poin
 /// The graph of n UAVs (validateGraph first). `offsets`: the desired offsets (n of them), used by
 /// `nearest` by offsets; by positions, the first graph is built from them too, and buildNearest
 /// rebuilds it from the positions. Allocates its storage once.
-template <class Scalar> Adjacency makeAdjacency(const GraphSpec& g, int n, const Vec3<Scalar>* offsets = nullptr) {
+template <class Scalar>
+Adjacency makeAdjacency(const GraphSpec& g, int n, const Vec3<Scalar>* offsets = nullptr) {
   Adjacency a;
   a.n = n;
   a.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
   a.cursor.assign(static_cast<std::size_t>(n), 0);
   switch (g.kind) {
     case GraphKind::complete:
-      a.neighbours.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n > 0 ? n - 1 : 0), 0);
+      a.neighbours.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n > 0 ? n - 1 : 0),
+                          0);
       detail::fillRows(a, [&](auto&& emit) {
         for (int i = 0; i < n; ++i)
           for (int j = i + 1; j < n; ++j) emit(i, j);
@@ -279,8 +288,9 @@ template <class Scalar> Vec3<Scalar> clipNorm(const Vec3<Scalar>& x, Scalar c, b
 /// pointer to what i last heard of j (a NeighbourState-like struct with position and velocity),
 /// or nullptr when it has heard nothing yet. Allocates nothing.
 template <class Scalar, class Heard, class State>
-CouplingCorrection<Scalar> couplingCorrection(const CouplingParams<Scalar>& p, const Adjacency& a, int i, const State& own,
-                                              const Vec3<Scalar>* offset, const Vec3<Scalar>* offset_velocity, Heard&& heard) {
+CouplingCorrection<Scalar> couplingCorrection(const CouplingParams<Scalar>& p, const Adjacency& a,
+                                              int i, const State& own, const Vec3<Scalar>* offset,
+                                              const Vec3<Scalar>* offset_velocity, Heard&& heard) {
   CouplingCorrection<Scalar> c;
   Vec3<Scalar> ep = Vec3<Scalar>::Zero(), ev = Vec3<Scalar>::Zero();
   const Vec3<Scalar> own_p = own.position - offset[i];
@@ -293,18 +303,22 @@ CouplingCorrection<Scalar> couplingCorrection(const CouplingParams<Scalar>& p, c
     ev += (h->velocity - offset_velocity[*j]) - own_v;
   }
   c.position = clipNorm<Scalar>(Vec3<Scalar>(p.gain * ep), p.max_correction, c.clipped);
-  c.velocity = clipNorm<Scalar>(Vec3<Scalar>(p.velocity_gain * ev), p.max_velocity_correction, c.clipped);
+  c.velocity =
+      clipNorm<Scalar>(Vec3<Scalar>(p.velocity_gain * ev), p.max_velocity_correction, c.clipped);
   return c;
 }
 
 /// The law's gains checked: gains >= 0, the clips > 0 (infinity: none).
 template <class Scalar> ParamError validateCoupling(const CouplingParams<Scalar>& p) {
   const char* s = "formation.coupling";
-  if (!rules::isNonnegative(static_cast<double>(p.gain))) return detail::paramError(s, "gain", "a number >= 0", static_cast<double>(p.gain));
+  if (!rules::isNonnegative(static_cast<double>(p.gain)))
+    return detail::paramError(s, "gain", "a number >= 0", static_cast<double>(p.gain));
   if (!rules::isNonnegative(static_cast<double>(p.velocity_gain)))
-    return detail::paramError(s, "velocity_gain", "a number >= 0", static_cast<double>(p.velocity_gain));
+    return detail::paramError(s, "velocity_gain", "a number >= 0",
+                              static_cast<double>(p.velocity_gain));
   if (!(p.max_correction > 0))
-    return detail::paramError(s, "max_correction", "a number > 0 (m; infinity: none)", static_cast<double>(p.max_correction));
+    return detail::paramError(s, "max_correction", "a number > 0 (m; infinity: none)",
+                              static_cast<double>(p.max_correction));
   if (!(p.max_velocity_correction > 0))
     return detail::paramError(s, "max_velocity_correction", "a number > 0 (m/s; infinity: none)",
                               static_cast<double>(p.max_velocity_correction));

@@ -31,11 +31,12 @@
 namespace formation {
 
 template <class Scalar> struct ObserverParams {
-  Scalar bandwidth = 0;                              ///< [rad/s]; 0: the rule of estimator.hpp
-  Vec3<Scalar> bound = Vec3<Scalar>::Constant(-1);   ///< [m/s^2] per axis; < 0: rejectable disturbance
+  Scalar bandwidth = 0;  ///< [rad/s]; 0: the rule of estimator.hpp
+  Vec3<Scalar> bound =
+      Vec3<Scalar>::Constant(-1);  ///< [m/s^2] per axis; < 0: rejectable disturbance
   bool use_bound = true;
-  Scalar boundary_layer = 0;                         ///< the position loop's epsilon [m/s]; 0: the rule
-                                                     ///< (estimator.hpp), as rbf_bsmc_robust's
+  Scalar boundary_layer = 0;  ///< the position loop's epsilon [m/s]; 0: the rule
+                              ///< (estimator.hpp), as rbf_bsmc_robust's
 
   void derive(const LoopContext<Scalar>& c) {
     if (!(bandwidth > 0)) bandwidth = estimatorBandwidthRule(c);
@@ -51,7 +52,9 @@ template <class Scalar> struct ObserverParams {
 template <class Scalar> constexpr auto fields(Tag<ObserverParams<Scalar>>) {
   using S = ObserverParams<Scalar>;
   return std::make_tuple(
-      field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s", "auto: min(attitude bandwidth / 5, 0.1 / dt)").byHand(),
+      field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s",
+            "auto: min(attitude bandwidth / 5, 0.1 / dt)")
+          .byHand(),
       field("bound", &S::bound, rules::positive, "m/s^2",
             "per axis (one number: every axis); auto: the disturbance the vehicle can reject")
           .byHand(),
@@ -98,7 +101,8 @@ template <class Scalar_> struct ExtendedStateObserver {
 };
 
 /// bsmc_dob: the paper's BSMC position loop with the extended-state observer's estimate.
-template <class Scalar> using BsmcDobController = BsmcWithEstimator<Scalar, ExtendedStateObserver<Scalar>>;
+template <class Scalar> using BsmcDobController =
+    BsmcWithEstimator<Scalar, ExtendedStateObserver<Scalar>>;
 
 using BsmcDobd = BsmcDobController<double>;
 using BsmcDobf = BsmcDobController<float>;

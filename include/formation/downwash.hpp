@@ -46,13 +46,13 @@ namespace formation {
 /// (2000, sec. 5.2), the wake's half-width at the rotor plane equal to the Hummingbird's
 /// arm plus rotor radius (0.17 + 0.1 m), momentum theory's thrust loss at constant power.
 template <class Scalar> struct DownwashParams {
-  Scalar rotor_radius = Scalar(0.1);     ///< R [m]: the disk area is 4 pi R^2
-  Scalar air_density = Scalar(1.225);    ///< rho [kg/m^3]
-  Scalar decay = Scalar(5.8);            ///< B: the jet's centre-line decay constant
-  Scalar spread = Scalar(0.094);         ///< S: the half-width's growth per metre below the rotors
-  Scalar wake_radius = Scalar(0.27);     ///< b0 [m]: the half-width at the rotor plane
-  Scalar thrust_loss = Scalar(1) / 3;    ///< kappa: dT / T per (w / v) of the vehicle below
-  Scalar range = Scalar(10);             ///< [m]: no wake further than this below the rotors
+  Scalar rotor_radius = Scalar(0.1);   ///< R [m]: the disk area is 4 pi R^2
+  Scalar air_density = Scalar(1.225);  ///< rho [kg/m^3]
+  Scalar decay = Scalar(5.8);          ///< B: the jet's centre-line decay constant
+  Scalar spread = Scalar(0.094);       ///< S: the half-width's growth per metre below the rotors
+  Scalar wake_radius = Scalar(0.27);   ///< b0 [m]: the half-width at the rotor plane
+  Scalar thrust_loss = Scalar(1) / 3;  ///< kappa: dT / T per (w / v) of the vehicle below
+  Scalar range = Scalar(10);           ///< [m]: no wake further than this below the rotors
 
   static constexpr int rotors = 4;                    ///< rotors per vehicle
   static constexpr Scalar radial_cutoff = Scalar(3);  ///< the wake ends at this many half-widths
@@ -71,7 +71,9 @@ template <class Scalar> struct DownwashParams {
   Scalar halfWidth(Scalar dz) const { return wake_radius + spread * dz; }
 
   /// B S d_w [m]: the centre-line speed is 2 v_i min(1, this / b).
-  Scalar jetScale() const { return decay * spread * std::sqrt(Scalar(2) * diskArea() / Scalar(M_PI)); }
+  Scalar jetScale() const {
+    return decay * spread * std::sqrt(Scalar(2) * diskArea() / Scalar(M_PI));
+  }
 
   /// The centre-line speed dz > 0 below a vehicle of thrust T [m/s] (range not applied).
   Scalar centreSpeed(Scalar thrust, Scalar dz) const {
@@ -95,7 +97,8 @@ template <class Scalar> struct DownwashParams {
   /// at most T; 0 when T is not positive.
   Scalar thrustLost(Scalar w, Scalar thrust) const {
     if (!(thrust > 0) || !std::isfinite(thrust) || !(w > 0)) return 0;
-    return std::min(thrust, thrust_loss * w * std::sqrt(Scalar(2) * air_density * diskArea() * thrust));
+    return std::min(thrust,
+                    thrust_loss * w * std::sqrt(Scalar(2) * air_density * diskArea() * thrust));
   }
 };
 
@@ -108,7 +111,8 @@ inline bool isWakeRadius(double v) { return v > 0 && v <= 100; }
 inline bool isThrustLoss(double v) { return v > 0 && v <= 1; }
 inline bool isWakeRange(double v) { return v > 0 && v <= 1e6; }
 inline constexpr NumberRule rotor_radius{"in (0, 10] m", &isRotorRadius, "a number in (0, 10] m"};
-inline constexpr NumberRule air_density{"in (0, 100] kg/m^3", &isAirDensity, "a number in (0, 100] kg/m^3"};
+inline constexpr NumberRule air_density{"in (0, 100] kg/m^3", &isAirDensity,
+                                        "a number in (0, 100] kg/m^3"};
 inline constexpr NumberRule jet_decay{"in (0, 100]", &isJetDecay, "a number in (0, 100]"};
 inline constexpr NumberRule jet_spread{"in (0, 10]", &isJetSpread, "a number in (0, 10]"};
 inline constexpr NumberRule wake_radius{"in (0, 100] m", &isWakeRadius, "a number in (0, 100] m"};
@@ -121,13 +125,18 @@ inline constexpr NumberRule wake_range{"in (0, 1e6] m", &isWakeRange, "a number 
 template <class Scalar> constexpr auto fields(Tag<DownwashParams<Scalar>>) {
   using S = DownwashParams<Scalar>;
   return std::make_tuple(
-      field("rotor_radius", &S::rotor_radius, rules::rotor_radius, "m", "R: the disk area is 4 pi R^2"),
+      field("rotor_radius", &S::rotor_radius, rules::rotor_radius, "m",
+            "R: the disk area is 4 pi R^2"),
       field("air_density", &S::air_density, rules::air_density, "kg/m^3", "rho"),
       field("decay", &S::decay, rules::jet_decay, "", "B: the jet's centre-line decay constant"),
-      field("spread", &S::spread, rules::jet_spread, "", "S: the half-width's growth per metre below the rotors"),
-      field("wake_radius", &S::wake_radius, rules::wake_radius, "m", "b0: the half-width at the rotor plane"),
-      field("thrust_loss", &S::thrust_loss, rules::thrust_loss, "", "kappa: dT / T per (w / v) of the vehicle below"),
-      field("range", &S::range, rules::wake_range, "m", "no wake further than this below the rotors"));
+      field("spread", &S::spread, rules::jet_spread, "",
+            "S: the half-width's growth per metre below the rotors"),
+      field("wake_radius", &S::wake_radius, rules::wake_radius, "m",
+            "b0: the half-width at the rotor plane"),
+      field("thrust_loss", &S::thrust_loss, rules::thrust_loss, "",
+            "kappa: dT / T per (w / v) of the vehicle below"),
+      field("range", &S::range, rules::wake_range, "m",
+            "no wake further than this below the rotors"));
 }
 
 /// The field of n vehicles at one instant: set position, euler (ZYX, for the thrust axis),
@@ -209,7 +218,8 @@ template <class Scalar> struct DownwashField {
   bool computeGrid(const DownwashParams<Scalar>& p) {
     const std::size_t n = size();
     const double range = static_cast<double>(p.range);
-    const double reach = static_cast<double>(p.radial_cutoff * std::max(p.halfWidth(Scalar(0)), p.halfWidth(p.range)));
+    const double reach = static_cast<double>(
+        p.radial_cutoff * std::max(p.halfWidth(Scalar(0)), p.halfWidth(p.range)));
     if (!(range > 0 && reach > 0 && std::isfinite(range) && std::isfinite(reach))) return false;
     const double half = range / 2;
     const Scalar scale = p.jetScale();
@@ -271,7 +281,8 @@ template <class Scalar> struct DownwashField {
     }
   }
   // Whether i's wake is at j: dz below i's rotors, r off its axis.
-  bool reaches(const DownwashParams<Scalar>& p, std::size_t i, std::size_t j, Scalar& dz, Scalar& r) const {
+  bool reaches(const DownwashParams<Scalar>& p, std::size_t i, std::size_t j, Scalar& dz,
+               Scalar& r) const {
     if (i == j || !(slipstream[i] > 0)) return false;
     dz = position[i].z() - position[j].z();
     const Scalar dx = position[i].x() - position[j].x(), dy = position[i].y() - position[j].y();
@@ -279,11 +290,13 @@ template <class Scalar> struct DownwashField {
     return p.inWake(dz, r);
   }
   // i's wake speed at j added to w (nothing when j is not in it).
-  void addWake(const DownwashParams<Scalar>& p, Scalar scale, std::size_t i, std::size_t j, Scalar& w) const {
+  void addWake(const DownwashParams<Scalar>& p, Scalar scale, std::size_t i, std::size_t j,
+               Scalar& w) const {
     Scalar dz = 0, r = 0;
     if (!reaches(p, i, j, dz, r)) return;
     const Scalar b = p.halfWidth(dz);
-    w += slipstream[i] * std::min(Scalar(1), scale / b) * std::exp(-Scalar(M_LN2) * (r * r) / (b * b));
+    w += slipstream[i] * std::min(Scalar(1), scale / b) *
+         std::exp(-Scalar(M_LN2) * (r * r) / (b * b));
   }
   void finish(const DownwashParams<Scalar>& p, std::size_t j, Scalar w) {
     speed[j] = w;
@@ -292,8 +305,8 @@ template <class Scalar> struct DownwashField {
   }
 
   SpatialGrid<double> grid_;
-  std::vector<Vec3<double>> scaled_;    // the casting vehicles in the grid's coordinates
-  std::vector<std::size_t> caster_;     // grid point -> vehicle (increasing)
+  std::vector<Vec3<double>> scaled_;     // the casting vehicles in the grid's coordinates
+  std::vector<std::size_t> caster_;      // grid point -> vehicle (increasing)
   std::vector<std::size_t> candidates_;  // one vehicle's grid points within the grid's range
   bool columns_ = false;
 };

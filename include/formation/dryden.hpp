@@ -46,26 +46,30 @@ enum class TurbulenceIntensity { light, moderate, severe };
 
 /// Dryden parameters of one turbulence component.
 template <class Scalar> struct DrydenParams {
-  Vec3<Scalar> sigma = Vec3<Scalar>::Ones();                 ///< [su, sv, sw] [m/s]
-  Vec3<Scalar> length_scale = Vec3<Scalar>::Constant(100);   ///< [Lu, Lv, Lw] [m]
-  Scalar airspeed = 5;                                       ///< V [m/s]
+  Vec3<Scalar> sigma = Vec3<Scalar>::Ones();                ///< [su, sv, sw] [m/s]
+  Vec3<Scalar> length_scale = Vec3<Scalar>::Constant(100);  ///< [Lu, Lv, Lw] [m]
+  Scalar airspeed = 5;                                      ///< V [m/s]
 };
 
 /// A Dryden wind component's keys (`wind[i]`, type: dryden; fields.hpp).
 template <class Scalar> constexpr auto fields(Tag<DrydenParams<Scalar>>) {
   using S = DrydenParams<Scalar>;
-  return std::make_tuple(
-      field("sigma", &S::sigma, rules::nonnegative, "m/s", "su, sv, sw").expecting("3 numbers >= 0 (m/s)"),
-      field("length_scale", &S::length_scale, rules::positive, "m", "Lu, Lv, Lw").expecting("3 numbers > 0 (m)"),
-      field("airspeed", &S::airspeed, rules::positive, "m/s", "V"));
+  return std::make_tuple(field("sigma", &S::sigma, rules::nonnegative, "m/s", "su, sv, sw")
+                             .expecting("3 numbers >= 0 (m/s)"),
+                         field("length_scale", &S::length_scale, rules::positive, "m", "Lu, Lv, Lw")
+                             .expecting("3 numbers > 0 (m)"),
+                         field("airspeed", &S::airspeed, rules::positive, "m/s", "V"));
 }
 
 /// MIL-F-8785C low-altitude sigma and length scales at `altitude` [m] (clipped to [10, 1000] ft).
-template <class Scalar>
-void drydenLowAltitude(TurbulenceIntensity intensity, Scalar altitude, Vec3<Scalar>& sigma, Vec3<Scalar>& length_scale) {
+template <class Scalar> void drydenLowAltitude(TurbulenceIntensity intensity, Scalar altitude,
+                                               Vec3<Scalar>& sigma, Vec3<Scalar>& length_scale) {
   const double ft = 0.3048, knot = 1852.0 / 3600.0;
   const double h = std::min(1000.0, std::max(10.0, static_cast<double>(altitude) / ft));
-  const double w20 = (intensity == TurbulenceIntensity::light ? 15 : intensity == TurbulenceIntensity::moderate ? 30 : 45) * knot;
+  const double w20 = (intensity == TurbulenceIntensity::light      ? 15
+                      : intensity == TurbulenceIntensity::moderate ? 30
+                                                                   : 45) *
+                     knot;
   const double k = 0.177 + 0.000823 * h;
   const double Lu = h / std::pow(k, 1.2) * ft, Lw = h * ft;
   const double sw = 0.1 * w20, su = sw / std::pow(k, 0.4);
@@ -99,9 +103,9 @@ inline double gammaIntegral(int n, double s, double h) {
 
 /// The discretised filters of one component for the substep h (constant once built).
 template <class Scalar> struct DrydenModel {
-  Scalar a_u = 0, b_u = 0, sigma_u = 0;                   ///< u: x' = a x + b n, stationary sigma
-  Mat2<Scalar> phi[2], chol_q[2], chol_p[2];              ///< v, w: e^{Ah}, chol(Qd), chol(P)
-  Vec2<Scalar> c[2];                                      ///< v, w output rows
+  Scalar a_u = 0, b_u = 0, sigma_u = 0;       ///< u: x' = a x + b n, stationary sigma
+  Mat2<Scalar> phi[2], chol_q[2], chol_p[2];  ///< v, w: e^{Ah}, chol(Qd), chol(P)
+  Vec2<Scalar> c[2];                          ///< v, w output rows
 
   static DrydenModel make(const DrydenParams<Scalar>& p, Scalar h) {
     DrydenModel m;
@@ -120,7 +124,8 @@ template <class Scalar> struct DrydenModel {
                    I2 = detail::gammaIntegral(2, s, dh);
       // e^{A t} B = e^{-bt} [t, 1 - b t]
       const double q11 = I2, q12 = I1 - b * I2, q22 = I0 - 2 * b * I1 + b * b * I2;
-      const double l11 = std::sqrt(q11), l21 = q12 / l11, l22 = std::sqrt(std::max(0.0, q22 - l21 * l21));
+      const double l11 = std::sqrt(q11), l21 = q12 / l11,
+                   l22 = std::sqrt(std::max(0.0, q22 - l21 * l21));
       Eigen::Matrix2d cq;
       cq << l11, 0, l21, l22;
       Eigen::Matrix2d cp;  // stationary covariance diag(1/(4 b^3), 1/(4 b))
@@ -156,7 +161,9 @@ template <class Scalar> struct DrydenState {
   }
 
   /// Gust velocity now [m/s], world frame.
-  Vec3<Scalar> output(const DrydenModel<Scalar>& m) const { return Vec3<Scalar>(u, m.c[0].dot(x[0]), m.c[1].dot(x[1])); }
+  Vec3<Scalar> output(const DrydenModel<Scalar>& m) const {
+    return Vec3<Scalar>(u, m.c[0].dot(x[0]), m.c[1].dot(x[1]));
+  }
 
   /// One substep.
   void advance(const DrydenModel<Scalar>& m) {

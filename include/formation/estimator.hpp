@@ -28,11 +28,11 @@ namespace formation {
 
 /// What an estimator sees at one position-loop step.
 template <class Scalar> struct EstimatorInput {
-  Scalar dt = 0;                                            ///< position-loop step [s]
-  Vec3<Scalar> position = Vec3<Scalar>::Zero();             ///< xi [m]
-  Vec3<Scalar> velocity = Vec3<Scalar>::Zero();             ///< xi_dot [m/s]
-  Vec3<Scalar> s = Vec3<Scalar>::Zero();                    ///< sliding variable (eq. 9) [m/s]
-  Vec3<Scalar> reaching = Vec3<Scalar>::Zero();             ///< c1 sg(s) + c2 s (eq. 13) [m/s^2]
+  Scalar dt = 0;                                 ///< position-loop step [s]
+  Vec3<Scalar> position = Vec3<Scalar>::Zero();  ///< xi [m]
+  Vec3<Scalar> velocity = Vec3<Scalar>::Zero();  ///< xi_dot [m/s]
+  Vec3<Scalar> s = Vec3<Scalar>::Zero();         ///< sliding variable (eq. 9) [m/s]
+  Vec3<Scalar> reaching = Vec3<Scalar>::Zero();  ///< c1 sg(s) + c2 s (eq. 13) [m/s^2]
   /// The acceleration the vehicle was given over the last step (valid when `applied_valid`),
   /// and by how much the last U exceeded what the vehicle could give (PositionLoopInput).
   Vec3<Scalar> applied_acceleration = Vec3<Scalar>::Zero();
@@ -48,21 +48,24 @@ template <class Scalar_> struct NoEstimator {
   static constexpr bool has_estimate = false;
   static constexpr const char* controller_name = "bsmc";
   static State init(const Params&, std::uint64_t) { return {}; }
-  static Vec3<Scalar> update(const Params&, State&, const EstimatorInput<Scalar>&) { return Vec3<Scalar>::Zero(); }
+  static Vec3<Scalar> update(const Params&, State&, const EstimatorInput<Scalar>&) {
+    return Vec3<Scalar>::Zero();
+  }
   static void commit(const Params&, State&, const Vec3<Scalar>&) {}
 };
 
 /// What an estimator may derive its defaults from: the loops it sits in and the vehicle
 /// (filled by `loopContext(model)` in closed_loop.hpp).
 template <class Scalar> struct LoopContext {
-  Scalar dt = Scalar(0.01);                ///< position-loop step [s]
-  Scalar attitude_bandwidth = 2;           ///< slowest pole of the attitude loop [rad/s]
-  Scalar gravity = Scalar(9.81);           ///< [m/s^2]
-  Scalar mass = Scalar(0.68);              ///< nominal mass [kg]
+  Scalar dt = Scalar(0.01);       ///< position-loop step [s]
+  Scalar attitude_bandwidth = 2;  ///< slowest pole of the attitude loop [rad/s]
+  Scalar gravity = Scalar(9.81);  ///< [m/s^2]
+  Scalar mass = Scalar(0.68);     ///< nominal mass [kg]
   bool limit_thrust = false;
-  Scalar thrust_min = 0, thrust_max = 0;   ///< [N] when limit_thrust
-  Scalar max_tilt = std::numeric_limits<Scalar>::infinity();  ///< [rad]; infinity: none (as QuadrotorParams)
-  Scalar c1 = 2, c2 = 2;                   ///< the position loop's reaching gains (eq. 13)
+  Scalar thrust_min = 0, thrust_max = 0;  ///< [N] when limit_thrust
+  Scalar max_tilt =
+      std::numeric_limits<Scalar>::infinity();  ///< [rad]; infinity: none (as QuadrotorParams)
+  Scalar c1 = 2, c2 = 2;                        ///< the position loop's reaching gains (eq. 13)
 };
 
 /// The bandwidth rule shared by every estimator (docs/robustness.md): a fifth of the
@@ -100,7 +103,8 @@ template <class Scalar> Vec3<Scalar> rejectableDisturbance(const LoopContext<Sca
     xy = spare > 0 ? std::min(xy, sqrt(spare)) : Scalar(0);
     z = std::min(z, std::max(a_max - c.gravity, c.gravity - c.thrust_min / c.mass));
   }
-  if (c.max_tilt < std::numeric_limits<Scalar>::infinity()) xy = std::min(xy, c.gravity * std::tan(c.max_tilt));
+  if (c.max_tilt < std::numeric_limits<Scalar>::infinity())
+    xy = std::min(xy, c.gravity * std::tan(c.max_tilt));
   return Vec3<Scalar>(xy, xy, z);
 }
 

@@ -45,7 +45,8 @@ struct NumberRule {
   const char* range;
   bool (*test)(double);
   const char* expected = nullptr;
-  bool infinite = false;  ///< the loader also reads +infinity (.inf in a file: no limit) and the echo writes it
+  bool infinite =
+      false;  ///< the loader also reads +infinity (.inf in a file: no limit) and the echo writes it
   bool operator()(double v) const { return test(v); }
 };
 
@@ -71,23 +72,26 @@ inline bool isPositiveOrInfinite(double v) { return v > 0; }  // NaN: false
 inline constexpr NumberRule positive{"> 0", &isPositive, "a number > 0"};
 inline constexpr NumberRule nonnegative{">= 0", &isNonnegative, "a number >= 0"};
 inline constexpr NumberRule finite{"", &isFinite, "a finite number"};
-inline constexpr NumberRule momentum{"in [0, 1)", &isMomentum, "a number in [0, 1)"};  ///< gains.rbf.beta
-inline constexpr NumberRule tilt{"in (0, pi/2) rad", &isTilt, "a number in (0, pi/2) rad"};  ///< vehicle.max_tilt
-inline constexpr NumberRule dryden_altitude{"in (0, 304.8] m (the low-altitude model, h <= 1000 ft)", &isAltitude,
-                                            "a number in (0, 304.8] m"};
+inline constexpr NumberRule momentum{"in [0, 1)", &isMomentum,
+                                     "a number in [0, 1)"};  ///< gains.rbf.beta
+inline constexpr NumberRule tilt{"in (0, pi/2) rad", &isTilt,
+                                 "a number in (0, pi/2) rad"};  ///< vehicle.max_tilt
+inline constexpr NumberRule dryden_altitude{
+    "in (0, 304.8] m (the low-altitude model, h <= 1000 ft)", &isAltitude,
+    "a number in (0, 304.8] m"};
 /// A limit that may be none: > 0, or +infinity (.inf in a file: no limit).
-inline constexpr NumberRule positive_or_none{"> 0 (.inf: none)", &isPositiveOrInfinite, "a number > 0 (.inf: none)", true};
+inline constexpr NumberRule positive_or_none{"> 0 (.inf: none)", &isPositiveOrInfinite,
+                                             "a number > 0 (.inf: none)", true};
 
 inline constexpr IntegerRule attitude_substeps{1, 10000, "an integer from 1 to 10000"};
-inline constexpr IntegerRule rbf_neurons{1, 100000, "an integer from 1 to 100000"};  ///< gains.rbf(_robust).neurons
+inline constexpr IntegerRule rbf_neurons{
+    1, 100000, "an integer from 1 to 100000"};  ///< gains.rbf(_robust).neurons
 inline constexpr IntegerRule mpc_horizon{1, 1000, "an integer from 1 to 1000"};
 inline constexpr IntegerRule mpc_max_iterations{1, 1000000, "an integer from 1 to 1000000"};
 }  // namespace rules
 
 /// Names a parameter struct for overload lookup: `fields(Tag<BsmcPositionGains<double>>{})`.
-template <class S> struct Tag {
-  using type = S;
-};
+template <class S> struct Tag { using type = S; };
 
 /// One key of a parameter struct: `Struct::*member` read from and written to `key`.
 template <class S, class M, class Rule> struct Field {
@@ -99,14 +103,18 @@ template <class S, class M, class Rule> struct Field {
   Rule rule;                ///< what a value must be
   const char* unit;         ///< "m/s^2"; "" when it has none
   const char* description;  ///< one line: "switching gain, eq. 13"
-  const char* expected;     ///< validate.hpp's text when it differs from the rule's ("3 numbers > 0")
-  bool by_hand;             ///< read, written and checked by hand beside the table (file comment)
-  bool required = false;    ///< the loader refuses a section without it
-  bool per_axis = false;    ///< a 3-vector that may also be given as one number for all three axes
-  bool echo_when_set = false;  ///< the echo writes it only when it differs from the struct's default
-  const char* attribute = nullptr;   ///< the C++ member's and Python attribute's name when it is not the key
-  const char* echo_after = nullptr;  ///< the echo writes it right after this key rather than in table order
-  bool unset_default = false;  ///< the struct's default means "not set": validate.hpp passes it, the echo leaves it out
+  const char* expected;   ///< validate.hpp's text when it differs from the rule's ("3 numbers > 0")
+  bool by_hand;           ///< read, written and checked by hand beside the table (file comment)
+  bool required = false;  ///< the loader refuses a section without it
+  bool per_axis = false;  ///< a 3-vector that may also be given as one number for all three axes
+  bool echo_when_set =
+      false;  ///< the echo writes it only when it differs from the struct's default
+  const char* attribute =
+      nullptr;  ///< the C++ member's and Python attribute's name when it is not the key
+  const char* echo_after =
+      nullptr;  ///< the echo writes it right after this key rather than in table order
+  bool unset_default =
+      false;  ///< the struct's default means "not set": validate.hpp passes it, the echo leaves it out
 
   /// The same field with validate.hpp's text for a bad value ("3 numbers >= 0 (N s/m)").
   constexpr Field expecting(const char* text) const {
@@ -168,26 +176,29 @@ template <class S, class M, class Rule> struct Field {
   /// validate.hpp's text for a bad value.
   constexpr const char* expectedText() const {
     if (expected) return expected;
-    if constexpr (std::is_same_v<Rule, NoRule>) return "";
-    else return rule.expected;
+    if constexpr (std::is_same_v<Rule, NoRule>)
+      return "";
+    else
+      return rule.expected;
   }
 };
 
 /// A number or 3-vector field with a NumberRule.
 template <class S, class M>
-constexpr Field<S, M, NumberRule> field(const char* key, M S::*member, NumberRule rule, const char* unit,
-                                        const char* description) {
+constexpr Field<S, M, NumberRule> field(const char* key, M S::*member, NumberRule rule,
+                                        const char* unit, const char* description) {
   return {key, member, rule, unit, description, nullptr, false};
 }
 /// An integer field with an IntegerRule.
 template <class S, class M>
-constexpr Field<S, M, IntegerRule> field(const char* key, M S::*member, IntegerRule rule, const char* unit,
-                                         const char* description) {
+constexpr Field<S, M, IntegerRule> field(const char* key, M S::*member, IntegerRule rule,
+                                         const char* unit, const char* description) {
   return {key, member, rule, unit, description, nullptr, false};
 }
 /// A field without a rule of its own: a flag, or a choice (an enum) read by hand.
-template <class S, class M>
-constexpr Field<S, M, NoRule> field(const char* key, M S::*member, const char* unit, const char* description) {
+template <class S, class M> constexpr Field<S, M, NoRule> field(const char* key, M S::*member,
+                                                                const char* unit,
+                                                                const char* description) {
   return {key, member, NoRule{}, unit, description, nullptr, false};
 }
 
@@ -210,11 +221,12 @@ template <class S, class V> void visitFields(S& s, V&& visit) {
 /// Whether a member type is a 3-vector (an Eigen fixed-size vector of 3: .size() == 3 and [k]).
 template <class M, class = void> struct IsFieldVector : std::false_type {};
 template <class M>
-struct IsFieldVector<M, std::enable_if_t<M::RowsAtCompileTime == 3 && M::ColsAtCompileTime == 1>> : std::true_type {};
+struct IsFieldVector<M, std::enable_if_t<M::RowsAtCompileTime == 3 && M::ColsAtCompileTime == 1>>
+    : std::true_type {};
 
 /// Whether a member is a value the glue compares with its default (a number, a flag, a choice or
 /// a 3-vector); a list or a struct (a field written by hand) is not.
-template <class M>
-inline constexpr bool kComparableField = std::is_arithmetic_v<M> || std::is_enum_v<M> || IsFieldVector<M>::value;
+template <class M> inline constexpr bool kComparableField =
+    std::is_arithmetic_v<M> || std::is_enum_v<M> || IsFieldVector<M>::value;
 
 }  // namespace formation

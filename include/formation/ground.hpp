@@ -15,8 +15,8 @@
 namespace formation {
 
 template <class Scalar> struct GroundParams {
-  bool enabled = false;             ///< off: no ground, as in the paper's model
-  Scalar crash_speed = Scalar(1);   ///< [m/s] a touch-down faster than this is a crash
+  bool enabled = false;            ///< off: no ground, as in the paper's model
+  Scalar crash_speed = Scalar(1);  ///< [m/s] a touch-down faster than this is a crash
 };
 
 /// `plant.ground` and `plant.ground_crash_speed`: the keys of GroundParams (fields.hpp), in the
@@ -25,7 +25,8 @@ template <class Scalar> struct GroundParams {
 template <class Scalar> constexpr auto fields(Tag<GroundParams<Scalar>>) {
   using S = GroundParams<Scalar>;
   return std::make_tuple(
-      field("ground", &S::enabled, "", "the plane z = 0 stops a UAV; off: no ground, as in the paper's model")
+      field("ground", &S::enabled, "",
+            "the plane z = 0 stops a UAV; off: no ground, as in the paper's model")
           .named("enabled"),
       field("ground_crash_speed", &S::crash_speed, rules::positive, "m/s",
             "a touch-down faster than this is a crash (only with ground: true)")
@@ -34,14 +35,15 @@ template <class Scalar> constexpr auto fields(Tag<GroundParams<Scalar>>) {
 
 /// What the ground did in one substep.
 template <class Scalar> struct GroundContact {
-  bool contact = false;      ///< the vehicle is on the ground after the substep
-  bool crash = false;        ///< it reached the ground faster than crash_speed
-  Scalar impact_speed = 0;   ///< downward speed when it reached the ground [m/s]
+  bool contact = false;     ///< the vehicle is on the ground after the substep
+  bool crash = false;       ///< it reached the ground faster than crash_speed
+  Scalar impact_speed = 0;  ///< downward speed when it reached the ground [m/s]
 };
 
 /// Enforces z >= 0 on `position`/`velocity` (world frame, z up). Returns what happened.
-template <class Scalar>
-GroundContact<Scalar> applyGround(const GroundParams<Scalar>& ground, Vec3<Scalar>& position, Vec3<Scalar>& velocity) {
+template <class Scalar> GroundContact<Scalar> applyGround(const GroundParams<Scalar>& ground,
+                                                          Vec3<Scalar>& position,
+                                                          Vec3<Scalar>& velocity) {
   GroundContact<Scalar> out;
   if (!ground.enabled || position.z() > Scalar(0)) return out;
   out.contact = true;

@@ -114,7 +114,7 @@ template <class Scalar_> struct MpcPositionController {
 
   /// Tuning. See the file comment for the defaults' justification.
   struct Params {
-    int horizon = 20;                  ///< N, prediction steps (>= 1)
+    int horizon = 20;                    ///< N, prediction steps (>= 1)
     Scalar prediction_dt = Scalar(0.1);  ///< h, prediction step [s] (> 0); look-ahead N h = 2 s
     /// Weight on the squared position error [(m/s^2)^2 / m^2 = 1/s^4, relative to r_input] (>= 0).
     Scalar q_position = Scalar(100);
@@ -129,9 +129,9 @@ template <class Scalar_> struct MpcPositionController {
     Vec3<Scalar> u_min = Vec3<Scalar>(-horizontalLimit(), -horizontalLimit(), Scalar(-0.8 * 9.81));
     /// Upper bound on each component of U [m/s^2] (may be +inf).
     Vec3<Scalar> u_max = Vec3<Scalar>(horizontalLimit(), horizontalLimit(), Scalar(1.0 * 9.81));
-    int max_iterations = 50;           ///< BoxQp iteration cap per axis and step (>= 0)
-    Scalar tolerance = Scalar(1e-9);   ///< BoxQp KKT tolerance [units of the QP gradient] (> 0)
-    bool warm_start = true;            ///< start each QP from the shifted previous plan
+    int max_iterations = 50;          ///< BoxQp iteration cap per axis and step (>= 0)
+    Scalar tolerance = Scalar(1e-9);  ///< BoxQp KKT tolerance [units of the QP gradient] (> 0)
+    bool warm_start = true;           ///< start each QP from the shifted previous plan
 
     /// `gains.mpc`: the keys (fields.hpp); u_min and u_max (u_min below u_max on every axis)
     /// are read and checked by hand.
@@ -140,13 +140,20 @@ template <class Scalar_> struct MpcPositionController {
       return std::make_tuple(
           field("horizon", &S::horizon, rules::mpc_horizon, "", "N, prediction steps"),
           field("prediction_dt", &S::prediction_dt, rules::positive, "s", "h, prediction step"),
-          field("q_position", &S::q_position, rules::nonnegative, "1/s^4", "weight on the squared position error"),
-          field("q_velocity", &S::q_velocity, rules::nonnegative, "1/s^2", "weight on the squared velocity error"),
-          field("r_input", &S::r_input, rules::positive, "", "weight on the squared input deviation"),
-          field("terminal_weight", &S::terminal_weight, rules::nonnegative, "", "P = terminal_weight * P_inf"),
-          field("u_min", &S::u_min, rules::finite, "m/s^2", "lower bound on each component of U").byHand(),
-          field("u_max", &S::u_max, rules::finite, "m/s^2", "upper bound on each component of U").byHand(),
-          field("max_iterations", &S::max_iterations, rules::mpc_max_iterations, "", "QP iteration cap per axis and step"),
+          field("q_position", &S::q_position, rules::nonnegative, "1/s^4",
+                "weight on the squared position error"),
+          field("q_velocity", &S::q_velocity, rules::nonnegative, "1/s^2",
+                "weight on the squared velocity error"),
+          field("r_input", &S::r_input, rules::positive, "",
+                "weight on the squared input deviation"),
+          field("terminal_weight", &S::terminal_weight, rules::nonnegative, "",
+                "P = terminal_weight * P_inf"),
+          field("u_min", &S::u_min, rules::finite, "m/s^2", "lower bound on each component of U")
+              .byHand(),
+          field("u_max", &S::u_max, rules::finite, "m/s^2", "upper bound on each component of U")
+              .byHand(),
+          field("max_iterations", &S::max_iterations, rules::mpc_max_iterations, "",
+                "QP iteration cap per axis and step"),
           field("tolerance", &S::tolerance, rules::positive, "", "QP KKT tolerance"),
           field("warm_start", &S::warm_start, "", "start each QP from the shifted previous plan"));
     }
@@ -154,24 +161,25 @@ template <class Scalar_> struct MpcPositionController {
 
   /// Precomputed matrices, workspace and warm start. Everything is sized in `init`.
   struct State {
-    int horizon = 0;               ///< N
-    Scalar prediction_dt = 0;      ///< h [s]
-    Mat2 A = Mat2::Identity();     ///< ZOH transition
-    Vec2 B = Vec2::Zero();         ///< ZOH input
-    Mat2 Q = Mat2::Zero();         ///< stage weight on [e_p; e_v]
-    Mat2 P = Mat2::Zero();         ///< terminal weight (terminal_weight * P_inf)
-    MatrixX H;                     ///< N x N condensed Hessian (all axes)
+    int horizon = 0;                             ///< N
+    Scalar prediction_dt = 0;                    ///< h [s]
+    Mat2 A = Mat2::Identity();                   ///< ZOH transition
+    Vec2 B = Vec2::Zero();                       ///< ZOH input
+    Mat2 Q = Mat2::Zero();                       ///< stage weight on [e_p; e_v]
+    Mat2 P = Mat2::Zero();                       ///< terminal weight (terminal_weight * P_inf)
+    MatrixX H;                                   ///< N x N condensed Hessian (all axes)
     Eigen::Matrix<Scalar, Eigen::Dynamic, 2> G;  ///< g = G [e_p; e_v] - a_d H 1
-    VectorX H_ones;                ///< H 1
-    Scalar k_position = 0;         ///< unconstrained law u_0 = a_d - k_position e_p - k_velocity e_v [1/s^2]
-    Scalar k_velocity = 0;         ///< [1/s]
+    VectorX H_ones;                              ///< H 1
+    Scalar k_position =
+        0;  ///< unconstrained law u_0 = a_d - k_position e_p - k_velocity e_v [1/s^2]
+    Scalar k_velocity = 0;            ///< [1/s]
     std::array<VectorX, 3> plan;      ///< current input plan per axis [m/s^2] (the warm start)
     std::array<VectorX, 3> gradient;  ///< linear term g of the last QP per axis
     std::array<VectorX, 3> lower;     ///< box of each axis' QP (constant u_min(a))
     std::array<VectorX, 3> upper;     ///< (constant u_max(a))
     std::array<BoxQpInfo<Scalar>, 3> qp_info;  ///< diagnostics of the last QP per axis
-    BoxQp<Scalar> qp;              ///< solver workspace (shared by the axes)
-    bool has_plan = false;         ///< a previous plan exists (false until the first update)
+    BoxQp<Scalar> qp;                          ///< solver workspace (shared by the axes)
+    bool has_plan = false;  ///< a previous plan exists (false until the first update)
   };
 
   /// Builds the condensed QP. Throws std::invalid_argument on invalid parameters. Allocates.

@@ -77,12 +77,12 @@ struct BurstChannel {
 
 /// One link's parameters. Defaults: 50 Hz, no delay, nothing lost, no range limit.
 struct LinkModel {
-  double rate = 50;      ///< [Hz] messages sent per second
-  double latency = 0;    ///< [s] the fixed part of the delay
-  double jitter = 0;     ///< [s] extra delay, uniform in [0, jitter)
-  double loss = 0;       ///< the probability that a message is lost (independently); unused with burst
+  double rate = 50;    ///< [Hz] messages sent per second
+  double latency = 0;  ///< [s] the fixed part of the delay
+  double jitter = 0;   ///< [s] extra delay, uniform in [0, jitter)
+  double loss = 0;  ///< the probability that a message is lost (independently); unused with burst
   bool has_burst = false;
-  BurstChannel burst;    ///< the Gilbert-Elliott channel, used instead of `loss` when has_burst
+  BurstChannel burst;  ///< the Gilbert-Elliott channel, used instead of `loss` when has_burst
   double range = std::numeric_limits<double>::infinity();  ///< [m] nothing arrives beyond it
   Vec3<double> origin = Vec3<double>::Zero();              ///< [m] the ground station (leader link)
 
@@ -107,7 +107,8 @@ inline std::size_t linkCapacity(const LinkModel& m, double step) {
 /// The link's stream: a documented, stable hash of (scenario seed, kind, sender, receiver)
 /// through deriveSeed (random.hpp): deriveSeed(deriveSeed(deriveSeed(seed ^ "network", kind),
 /// sender), receiver), "network" the 7 bytes' ASCII codes 0x6E6574776F726B.
-constexpr std::uint64_t linkSeed(std::uint64_t seed, LinkKind kind, std::uint64_t sender, std::uint64_t receiver) {
+constexpr std::uint64_t linkSeed(std::uint64_t seed, LinkKind kind, std::uint64_t sender,
+                                 std::uint64_t receiver) {
   std::uint64_t s = deriveSeed(seed ^ 0x6E6574776F726Bull, static_cast<std::uint64_t>(kind));
   s = deriveSeed(s, sender);
   return deriveSeed(s, receiver);
@@ -121,10 +122,10 @@ template <class Scalar> struct NeighbourState {
 
 /// The receiver's side: the last message taken, its send and arrival times.
 template <class Msg> struct Received {
-  bool valid = false;   ///< a message has been received
+  bool valid = false;  ///< a message has been received
   Msg msg{};
-  double sent = 0;      ///< [s] its send time
-  double arrived = 0;   ///< [s] the time it arrived
+  double sent = 0;     ///< [s] its send time
+  double arrived = 0;  ///< [s] the time it arrived
   /// The age of the information at t: t - its send time [s] (valid only).
   double age(double t) const { return t - sent; }
 };
@@ -158,11 +159,11 @@ template <class Msg> struct InFlight {
 /// The link's mutable state.
 template <class Msg> struct LinkData {
   Random rng{1};
-  bool bad = false;                  ///< the Gilbert-Elliott channel's state
-  long next_slot = 0;                ///< k of the next send time k / rate
-  std::vector<InFlight<Msg>> ring;   ///< fixed capacity, sized by makeLinkData
-  std::size_t head = 0, count = 0;   ///< the ring's oldest slot and its number of slots in use
-  Received<Msg> rx;                  ///< the receiver's last message
+  bool bad = false;                 ///< the Gilbert-Elliott channel's state
+  long next_slot = 0;               ///< k of the next send time k / rate
+  std::vector<InFlight<Msg>> ring;  ///< fixed capacity, sized by makeLinkData
+  std::size_t head = 0, count = 0;  ///< the ring's oldest slot and its number of slots in use
+  Received<Msg> rx;                 ///< the receiver's last message
   LinkCounters counters;
 
   std::size_t capacity() const { return ring.size(); }
@@ -178,7 +179,8 @@ template <class Msg> struct LinkData {
 /// A link's data for a link advanced every `step` seconds, its stream seeded with `seed` (use
 /// linkSeed). `capacity` 0: linkCapacity(m, step); another value sizes the ring to it.
 /// Allocates (the ring); nothing does afterwards.
-template <class Msg> LinkData<Msg> makeLinkData(const LinkModel& m, double step, std::uint64_t seed, std::size_t capacity = 0) {
+template <class Msg> LinkData<Msg> makeLinkData(const LinkModel& m, double step, std::uint64_t seed,
+                                                std::size_t capacity = 0) {
   LinkData<Msg> d;
   d.rng = Random(seed);
   d.ring.assign(capacity > 0 ? capacity : linkCapacity(m, step), InFlight<Msg>{});
@@ -198,7 +200,7 @@ enum class SendResult {
   queued,        ///< in flight: it arrives at its arrival time
   lost,          ///< lost by the channel
   out_of_range,  ///< sent beyond range
-  full,          ///< the ring was full: a capacity error (the ring smaller than linkCapacity); not queued, nothing overwritten
+  full,  ///< the ring was full: a capacity error (the ring smaller than linkCapacity); not queued, nothing overwritten
 };
 
 /// The distance of the leader link: the receiver's from the ground station [m].
@@ -208,7 +210,8 @@ template <class Scalar> double leaderDistance(const LinkModel& m, const Vec3<Sca
 
 /// Sends `msg` at t, `distance` [m] between sender and receiver (leaderDistance for the leader
 /// link); the caller calls it when sendDue. Three draws from the link's stream whatever happens.
-template <class Msg> SendResult send(const LinkModel& m, LinkData<Msg>& d, double t, const Msg& msg, double distance) {
+template <class Msg>
+SendResult send(const LinkModel& m, LinkData<Msg>& d, double t, const Msg& msg, double distance) {
   const double u_state = d.rng.uniform(), u_loss = d.rng.uniform(), u_jitter = d.rng.uniform();
   d.next_slot = static_cast<long>(std::floor((t + link_time_tolerance) * m.rate)) + 1;
   LinkCounters& c = d.counters;
@@ -300,8 +303,8 @@ template <class Msg> bool recordUse(LinkData<Msg>& d, double t) {
 /// The leader's state `dt` [s] after the sample, by `p`: hold gives it as it is; extrapolate at
 /// constant acceleration, p + v dt + a dt^2 / 2, v + a dt (and the yaw likewise at constant
 /// yaw acceleration).
-template <class Scalar>
-LeaderSample<Scalar> predictLeader(const LeaderSample<Scalar>& s, NonDeducedT<Scalar> dt, Prediction p) {
+template <class Scalar> LeaderSample<Scalar> predictLeader(const LeaderSample<Scalar>& s,
+                                                           NonDeducedT<Scalar> dt, Prediction p) {
   if (p == Prediction::hold) return s;
   LeaderSample<Scalar> out = s;
   const Scalar h2 = dt * dt / Scalar(2);
@@ -313,8 +316,9 @@ LeaderSample<Scalar> predictLeader(const LeaderSample<Scalar>& s, NonDeducedT<Sc
 }
 
 /// A neighbour's state `dt` [s] after its message, by `p`: hold, or at constant velocity p + v dt.
-template <class Scalar>
-NeighbourState<Scalar> predictNeighbour(const NeighbourState<Scalar>& s, NonDeducedT<Scalar> dt, Prediction p) {
+template <class Scalar> NeighbourState<Scalar> predictNeighbour(const NeighbourState<Scalar>& s,
+                                                                NonDeducedT<Scalar> dt,
+                                                                Prediction p) {
   if (p == Prediction::hold) return s;
   NeighbourState<Scalar> out = s;
   out.position = s.position + dt * s.velocity;
@@ -323,10 +327,12 @@ NeighbourState<Scalar> predictNeighbour(const NeighbourState<Scalar>& s, NonDedu
 
 /// What the receiver makes of its last message at t (valid only): predictLeader / predictNeighbour
 /// over the message's age.
-template <class Scalar> LeaderSample<Scalar> heard(const Received<LeaderSample<Scalar>>& rx, double t, Prediction p) {
+template <class Scalar>
+LeaderSample<Scalar> heard(const Received<LeaderSample<Scalar>>& rx, double t, Prediction p) {
   return predictLeader(rx.msg, static_cast<Scalar>(rx.age(t)), p);
 }
-template <class Scalar> NeighbourState<Scalar> heard(const Received<NeighbourState<Scalar>>& rx, double t, Prediction p) {
+template <class Scalar>
+NeighbourState<Scalar> heard(const Received<NeighbourState<Scalar>>& rx, double t, Prediction p) {
   return predictNeighbour(rx.msg, static_cast<Scalar>(rx.age(t)), p);
 }
 
@@ -342,7 +348,8 @@ constexpr auto fields(Tag<BurstChannel>) {
   return std::make_tuple(
       field("p_enter", &S::p_enter, rules::probability, "", "good -> bad, per message sent"),
       field("p_leave", &S::p_leave, rules::probability, "", "bad -> good, per message sent"),
-      field("loss", &S::loss, rules::probability, "", "the probability that a message sent in the bad state is lost"));
+      field("loss", &S::loss, rules::probability, "",
+            "the probability that a message sent in the bad state is lost"));
 }
 
 /// `network.leader`, `network.neighbours`: the keys of LinkModel (fields.hpp), and `burst` (a
@@ -351,14 +358,17 @@ constexpr auto fields(Tag<BurstChannel>) {
 constexpr auto fields(Tag<LinkModel>) {
   using S = LinkModel;
   return std::make_tuple(
-      field("rate", &S::rate, rules::positive, "Hz", "messages sent per second (at most one a step)"),
+      field("rate", &S::rate, rules::positive, "Hz",
+            "messages sent per second (at most one a step)"),
       field("latency", &S::latency, rules::nonnegative, "s", "the fixed part of the delay"),
       field("jitter", &S::jitter, rules::nonnegative, "s", "extra delay, uniform in [0, jitter)"),
-      field("loss", &S::loss, rules::probability, "", "the probability that a message is lost, independently (or burst)")
+      field("loss", &S::loss, rules::probability, "",
+            "the probability that a message is lost, independently (or burst)")
           .byHand(),
       field("range", &S::range, rules::positive_or_none, "m",
             "nothing arrives beyond it (leader: from origin; neighbours: between the two UAVs)"),
-      field("origin", &S::origin, rules::finite, "m", "the ground station the leader link's range is from (leader only)")
+      field("origin", &S::origin, rules::finite, "m",
+            "the ground station the leader link's range is from (leader only)")
           .byHand());
 }
 
@@ -366,23 +376,34 @@ constexpr auto fields(Tag<LinkModel>) {
 /// latency and jitter >= 0, probabilities in [0, 1], range > 0 (infinity: none), origin finite,
 /// and at most max_link_capacity messages in flight at the step `step`.
 inline ParamError validateLink(const LinkModel& m, const char* section, double step) {
-  if (!rules::isPositive(m.rate)) return detail::paramError(section, "rate", "a number > 0 (Hz)", m.rate);
-  if (!rules::isNonnegative(m.latency)) return detail::paramError(section, "latency", "a number >= 0 (s)", m.latency);
-  if (!rules::isNonnegative(m.jitter)) return detail::paramError(section, "jitter", "a number >= 0 (s)", m.jitter);
-  if (!rules::isProbability(m.loss)) return detail::paramError(section, "loss", "a probability in [0, 1]", m.loss);
+  if (!rules::isPositive(m.rate))
+    return detail::paramError(section, "rate", "a number > 0 (Hz)", m.rate);
+  if (!rules::isNonnegative(m.latency))
+    return detail::paramError(section, "latency", "a number >= 0 (s)", m.latency);
+  if (!rules::isNonnegative(m.jitter))
+    return detail::paramError(section, "jitter", "a number >= 0 (s)", m.jitter);
+  if (!rules::isProbability(m.loss))
+    return detail::paramError(section, "loss", "a probability in [0, 1]", m.loss);
   if (m.has_burst) {
     if (!rules::isProbability(m.burst.p_enter))
-      return detail::paramError(section, "burst.p_enter", "a probability in [0, 1]", m.burst.p_enter);
+      return detail::paramError(section, "burst.p_enter", "a probability in [0, 1]",
+                                m.burst.p_enter);
     if (!rules::isProbability(m.burst.p_leave))
-      return detail::paramError(section, "burst.p_leave", "a probability in [0, 1]", m.burst.p_leave);
-    if (!rules::isProbability(m.burst.loss)) return detail::paramError(section, "burst.loss", "a probability in [0, 1]", m.burst.loss);
+      return detail::paramError(section, "burst.p_leave", "a probability in [0, 1]",
+                                m.burst.p_leave);
+    if (!rules::isProbability(m.burst.loss))
+      return detail::paramError(section, "burst.loss", "a probability in [0, 1]", m.burst.loss);
   }
-  if (!rules::isRange(m.range)) return detail::paramError(section, "range", "a number > 0 (m)", m.range);
+  if (!rules::isRange(m.range))
+    return detail::paramError(section, "range", "a number > 0 (m)", m.range);
   for (int k = 0; k < 3; ++k)
-    if (!rules::isFinite(m.origin[k])) return detail::paramError(section, "origin", "3 finite numbers (m)", m.origin[k]);
+    if (!rules::isFinite(m.origin[k]))
+      return detail::paramError(section, "origin", "3 finite numbers (m)", m.origin[k]);
   if (!(linkCapacity(m, step) <= max_link_capacity))
     return detail::paramError(section, "rate",
-                              "a rate whose messages in flight, rate x (latency + jitter + 2 steps) + 2, are at most 65536", m.rate);
+                              "a rate whose messages in flight, rate x (latency + jitter + 2 "
+                              "steps) + 2, are at most 65536",
+                              m.rate);
   return {};
 }
 

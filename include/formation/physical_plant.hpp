@@ -38,30 +38,34 @@ namespace formation {
 
 /// Mutable state of the physical plant of one UAV (sized once by resetPlantData).
 template <class Scalar> struct PlantData {
-  Quat<Scalar> q = Quat<Scalar>::Identity();      ///< attitude, body to world (rigid_body)
-  Vec3<Scalar> omega = Vec3<Scalar>::Zero();      ///< body rates [rad/s] (rigid_body)
+  Quat<Scalar> q = Quat<Scalar>::Identity();         ///< attitude, body to world (rigid_body)
+  Vec3<Scalar> omega = Vec3<Scalar>::Zero();         ///< body rates [rad/s] (rigid_body)
   Vec4<Scalar> rotor_thrust = Vec4<Scalar>::Zero();  ///< lagged rotor thrusts [N]
-  Scalar rotor_lag = 1;                            ///< exact lag factor for the substep
-  std::vector<DrydenModel<Scalar>> dryden_models;  ///< one per Dryden component (for the substep)
+  Scalar rotor_lag = 1;                              ///< exact lag factor for the substep
+  std::vector<DrydenModel<Scalar>> dryden_models;    ///< one per Dryden component (for the substep)
   std::vector<DrydenState<Scalar>> dryden;
   SensorData<Scalar> sensors;
-  QuadrotorInput<Scalar> commanded;                ///< thrust and torques asked of the rotors, last substep
-  Vec3<Scalar> gust = Vec3<Scalar>::Zero();        ///< Dryden air velocity of the last substep [m/s]
-  Vec3<Scalar> disturbance = Vec3<Scalar>::Zero(); ///< force wind + aerodynamic force at the step's start [N]
+  QuadrotorInput<Scalar> commanded;  ///< thrust and torques asked of the rotors, last substep
+  Vec3<Scalar> gust = Vec3<Scalar>::Zero();  ///< Dryden air velocity of the last substep [m/s]
+  Vec3<Scalar> disturbance =
+      Vec3<Scalar>::Zero();  ///< force wind + aerodynamic force at the step's start [N]
 };
 
 /// Seeds for a UAV's random streams, from the UAV's seed (every controller gets the same).
 constexpr std::uint64_t turbulenceSeed(std::uint64_t uav_seed, int component) {
   return deriveSeed(uav_seed ^ 0x7475726275ull, static_cast<std::uint64_t>(component));
 }
-constexpr std::uint64_t sensorSeed(std::uint64_t uav_seed) { return deriveSeed(uav_seed ^ 0x73656e736full, 0); }
+constexpr std::uint64_t sensorSeed(std::uint64_t uav_seed) {
+  return deriveSeed(uav_seed ^ 0x73656e736full, 0);
+}
 
 /// Sets the physical plant's data up for `initial` at substep h: attitude from the initial
 /// angles, rotors at the true vehicle's hover thrust, turbulence at its stationary state,
 /// an empty sensor history. `uav_seed` is the UAV's own seed (not the controller's).
 template <class Scalar>
-void resetPlantData(PlantData<Scalar>& pd, const QuadrotorParams<Scalar>& vehicle, const PlantOptions<Scalar>& options,
-                    const Wind<Scalar>& air, const SensorParams<Scalar>& sensors, Scalar h,
+void resetPlantData(PlantData<Scalar>& pd, const QuadrotorParams<Scalar>& vehicle,
+                    const PlantOptions<Scalar>& options, const Wind<Scalar>& air,
+                    const SensorParams<Scalar>& sensors, Scalar h,
                     const QuadrotorState<Scalar>& initial, std::uint64_t uav_seed) {
   const QuadrotorParams<Scalar> truth = options.trueVehicle(vehicle);
   pd.q = quaternionFromEuler(initial.euler);
@@ -85,9 +89,9 @@ void resetPlantData(PlantData<Scalar>& pd, const QuadrotorParams<Scalar>& vehicl
 namespace detail {
 /// One RK4 (or explicit Euler) step of y' = f(y, t), the first stage's derivative `k1` = f(y, t)
 /// already computed by the caller.
-template <int N, class Scalar, class F>
-void rk4Step(Eigen::Matrix<Scalar, N, 1>& y, const F& f, const Eigen::Matrix<Scalar, N, 1>& k1, Scalar t, Scalar h,
-             Integrator integrator) {
+template <int N, class Scalar, class F> void rk4Step(Eigen::Matrix<Scalar, N, 1>& y, const F& f,
+                                                     const Eigen::Matrix<Scalar, N, 1>& k1,
+                                                     Scalar t, Scalar h, Integrator integrator) {
   using V = Eigen::Matrix<Scalar, N, 1>;
   if (integrator == Integrator::euler) {
     y += h * k1;
@@ -122,8 +126,8 @@ template <class Scalar> struct PhysicalDataRef {
 /// ones on return; `data.disturbance` receives the force felt at the substep's start (force wind +
 /// aerodynamic force at t) [N], which is also the first integrator stage's.
 template <class Scalar, class M, class D, class WindFn>
-bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t,
-                     Scalar h) {
+bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_euler,
+                     const WindFn& wind, Scalar t, Scalar h) {
   const QuadrotorParams<Scalar>& vehicle = model.vehicle;
   const PlantOptions<Scalar>& options = model.plant;
   const Wind<Scalar>& air = model.air;
@@ -142,20 +146,23 @@ bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_eule
     u.torque = w.template tail<3>();
   }
   Vec3<Scalar> gust = Vec3<Scalar>::Zero();
-  for (std::size_t j = 0; j < pd.dryden.size(); ++j) gust += pd.dryden[j].output(pd.dryden_models[j]);
+  for (std::size_t j = 0; j < pd.dryden.size(); ++j)
+    gust += pd.dryden[j].output(pd.dryden_models[j]);
   pd.gust = gust;
   const bool has_air = !air.components.empty();
   auto force = [&](const Vec3<Scalar>& v, Scalar ts) -> Vec3<Scalar> {
     Vec3<Scalar> f = Vec3<Scalar>(wind(ts));
     if (options.drag.any()) {
-      const Vec3<Scalar> v_air = has_air ? Vec3<Scalar>(air.airVelocity(ts) + gust) : Vec3<Scalar>::Zero();
+      const Vec3<Scalar> v_air =
+          has_air ? Vec3<Scalar>(air.airVelocity(ts) + gust) : Vec3<Scalar>::Zero();
       f += options.drag.cwiseProduct(v_air - v);
     }
     return f;
   };
   disturbance = force(x.velocity, t);
   const bool commanded = options.attitude_coupling == AttitudeCoupling::commanded;
-  const Vec3<Scalar> commanded_dir = commanded ? thrustDirection(Vec3<Scalar>(commanded_euler)) : Vec3<Scalar>::UnitZ();
+  const Vec3<Scalar> commanded_dir =
+      commanded ? thrustDirection(Vec3<Scalar>(commanded_euler)) : Vec3<Scalar>::UnitZ();
   const Scalar thrust = u.thrust;
   const Vec3<Scalar> torque = u.torque;
 
@@ -165,7 +172,8 @@ bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_eule
     y << x.position, x.velocity, x.euler, x.euler_rate;
     auto derivative = [&](const V& s, const Vec3<Scalar>& f_ext) {
       V d;
-      const Vec3<Scalar> vel = s.template segment<3>(3), eul = s.template segment<3>(6), rate = s.template segment<3>(9);
+      const Vec3<Scalar> vel = s.template segment<3>(3), eul = s.template segment<3>(6),
+                         rate = s.template segment<3>(9);
       const Vec3<Scalar> dir = commanded ? commanded_dir : thrustDirection(eul);
       Vec3<Scalar> a = dir * (thrust / truth.mass) + f_ext / truth.mass;
       a.z() -= truth.gravity;
@@ -177,7 +185,9 @@ bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_eule
       d.template segment<3>(9) = rotationalAcceleration(truth, rate, torque);
       return d;
     };
-    auto f = [&](const V& s, Scalar ts) { return derivative(s, force(Vec3<Scalar>(s.template segment<3>(3)), ts)); };
+    auto f = [&](const V& s, Scalar ts) {
+      return derivative(s, force(Vec3<Scalar>(s.template segment<3>(3)), ts));
+    };
     detail::rk4Step<12>(y, f, derivative(y, disturbance), t, h, options.integrator);
     x.position = y.template segment<3>(0);
     x.velocity = y.template segment<3>(3);
@@ -201,7 +211,9 @@ bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_eule
       d.template segment<3>(10) = rigidBodyAngularAcceleration(truth.inertia, w, torque);
       return d;
     };
-    auto f = [&](const V& s, Scalar ts) { return derivative(s, force(Vec3<Scalar>(s.template segment<3>(3)), ts)); };
+    auto f = [&](const V& s, Scalar ts) {
+      return derivative(s, force(Vec3<Scalar>(s.template segment<3>(3)), ts));
+    };
     detail::rk4Step<13>(y, f, derivative(y, disturbance), t, h, options.integrator);
     x.position = y.template segment<3>(0);
     x.velocity = y.template segment<3>(3);
@@ -223,13 +235,16 @@ bool physicalSubstep(const M& model, D& data, const Vec3<Scalar>& commanded_eule
 /// torques on entry and the realised ones on return. Returns whether a rotor saturated.
 /// `first` marks the step's first substep (then pd.disturbance is recorded at time t).
 template <class Scalar, class WindFn>
-bool physicalPlantSubstep(const QuadrotorParams<Scalar>& vehicle, const PlantOptions<Scalar>& options,
-                          const Wind<Scalar>& air, PlantData<Scalar>& pd, QuadrotorState<Scalar>& x,
-                          QuadrotorInput<Scalar>& u, const NonDeducedT<Vec3<Scalar>>& commanded_euler,
-                          const WindFn& wind, NonDeducedT<Scalar> t, NonDeducedT<Scalar> h, bool first) {
+bool physicalPlantSubstep(const QuadrotorParams<Scalar>& vehicle,
+                          const PlantOptions<Scalar>& options, const Wind<Scalar>& air,
+                          PlantData<Scalar>& pd, QuadrotorState<Scalar>& x,
+                          QuadrotorInput<Scalar>& u,
+                          const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
+                          NonDeducedT<Scalar> t, NonDeducedT<Scalar> h, bool first) {
   const detail::PhysicalModelRef<Scalar> m{vehicle, options, air};
   detail::PhysicalDataRef<Scalar> d{pd, x, u, Vec3<Scalar>::Zero()};
-  const bool saturated = detail::physicalSubstep(m, d, Vec3<Scalar>(commanded_euler), wind, Scalar(t), Scalar(h));
+  const bool saturated =
+      detail::physicalSubstep(m, d, Vec3<Scalar>(commanded_euler), wind, Scalar(t), Scalar(h));
   if (first) pd.disturbance = d.disturbance;
   return saturated;
 }

@@ -27,10 +27,10 @@ template <class Scalar> struct TranslationalReference {
 
 /// What a position loop sees at one control step.
 template <class Scalar> struct PositionLoopInput {
-  Scalar t = 0;                                   ///< time [s]
-  Scalar dt = 0;                                  ///< position-loop step [s]
-  Vec3<Scalar> position = Vec3<Scalar>::Zero();   ///< xi [m]
-  Vec3<Scalar> velocity = Vec3<Scalar>::Zero();   ///< xi_dot [m/s]
+  Scalar t = 0;                                  ///< time [s]
+  Scalar dt = 0;                                 ///< position-loop step [s]
+  Vec3<Scalar> position = Vec3<Scalar>::Zero();  ///< xi [m]
+  Vec3<Scalar> velocity = Vec3<Scalar>::Zero();  ///< xi_dot [m/s]
   TranslationalReference<Scalar> reference;
   /// Feedback from the plant side, for estimators that need it (estimator.hpp); the closed
   /// loop fills it, a user calling update() by hand may leave it (then applied_valid = false):
@@ -54,7 +54,7 @@ template <class Scalar> struct PositionLoopOutput {
   Vec3<Scalar> D_hat = Vec3<Scalar>::Zero();  ///< disturbance estimate as acceleration [m/s^2]
   Vec3<Scalar> s = Vec3<Scalar>::Zero();      ///< sliding variable (or zero) for logging
   ControlStatus status = ControlStatus::ok;
-  int iterations = 0;                         ///< solver iterations (0 for closed-form laws)
+  int iterations = 0;  ///< solver iterations (0 for closed-form laws)
 };
 
 }  // namespace formation

@@ -115,16 +115,20 @@ enum class QpStatus {
   solved = 0,      ///< KKT residual <= tolerance
   max_iterations,  ///< stopped before the tolerance (iteration cap or no further progress); x feasible
   not_convex,      ///< H is not (numerically) positive definite
-  invalid_input,   ///< sizes, non-finite data, lb > ub, H not symmetric, bad settings
+  invalid_input,  ///< sizes, non-finite data, lb > ub, H not symmetric, bad settings
 };
 
 /// Human-readable name of a QpStatus.
 inline const char* toString(QpStatus s) {
   switch (s) {
-    case QpStatus::solved: return "solved";
-    case QpStatus::max_iterations: return "max_iterations";
-    case QpStatus::not_convex: return "not_convex";
-    case QpStatus::invalid_input: return "invalid_input";
+    case QpStatus::solved:
+      return "solved";
+    case QpStatus::max_iterations:
+      return "max_iterations";
+    case QpStatus::not_convex:
+      return "not_convex";
+    case QpStatus::invalid_input:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -160,11 +164,11 @@ template <class Scalar> struct BoxQpInfo {
   /// Newton systems solved: projected-Newton directions plus active-set refinement rounds (each
   /// minimises f on one face); 0 if the warm start was already optimal. Capped by max_iterations.
   int iterations = 0;
-  int factorizations = 0;  ///< Cholesky factorisations (of the full H or of free blocks)
+  int factorizations = 0;     ///< Cholesky factorisations (of the full H or of free blocks)
   int line_search_steps = 0;  ///< total Armijo step reductions
   int refined_steps = 0;      ///< steps that took the active-set refinement (4a)
   Scalar kkt_residual = std::numeric_limits<Scalar>::infinity();  ///< max_i r_i at the returned x
-  Scalar objective = std::numeric_limits<Scalar>::quiet_NaN();     ///< f(x) at the returned x
+  Scalar objective = std::numeric_limits<Scalar>::quiet_NaN();    ///< f(x) at the returned x
   int active_lower = 0;  ///< components with x_i == lb_i < ub_i at the returned x
   int active_upper = 0;  ///< components with lb_i < x_i == ub_i at the returned x
 };
@@ -311,8 +315,7 @@ template <class Scalar_> class BoxQp {
       }
 
       // Step 4a: active-set refinement of the unit step, accepted on sufficient decrease.
-      if (overshoot && settings.max_refinements > 0 &&
-          info_.iterations < settings.max_iterations) {
+      if (overshoot && settings.max_refinements > 0 && info_.iterations < settings.max_iterations) {
         const int found = refine(H, g, lb, ub, x);
         if (found > 0) {
           for (Index i = 0; i < n; ++i) step_(i) = trial_(i) - x(i);
@@ -391,7 +394,8 @@ template <class Scalar_> class BoxQp {
   /// Upper Cholesky factor U (U'U = H_FF) of the free block selected by `mask`, in the top-left
   /// corner of factor_, its index list in free_idx_ and its size in nfree_. Re-uses the factor
   /// when the mask is the one already factorised (same H). Returns false on a non-positive pivot.
-  bool factorFree(const Eigen::Ref<const Matrix>& H, const Eigen::Matrix<int, Eigen::Dynamic, 1>& mask) {
+  bool factorFree(const Eigen::Ref<const Matrix>& H,
+                  const Eigen::Matrix<int, Eigen::Dynamic, 1>& mask) {
     Index nf = 0;
     for (Index i = 0; i < n_; ++i)
       if (mask(i)) free_idx_(nf++) = i;
@@ -456,7 +460,8 @@ template <class Scalar_> class BoxQp {
             sub_mask_(i) = 0, trial_(i) = lb(i), changed = true;
           else if (trial_(i) > ub(i))
             sub_mask_(i) = 0, trial_(i) = ub(i), changed = true;
-        } else if ((trial_(i) == lb(i) && h_step_(i) < 0) || (trial_(i) == ub(i) && h_step_(i) > 0)) {
+        } else if ((trial_(i) == lb(i) && h_step_(i) < 0) ||
+                   (trial_(i) == ub(i) && h_step_(i) > 0)) {
           sub_mask_(i) = 1, changed = true;
         }
       }

@@ -82,10 +82,14 @@ enum class DenseQpStatus {
 /// Human-readable name of a DenseQpStatus.
 inline const char* toString(DenseQpStatus s) {
   switch (s) {
-    case DenseQpStatus::solved: return "solved";
-    case DenseQpStatus::infeasible: return "infeasible";
-    case DenseQpStatus::iteration_limit: return "iteration_limit";
-    case DenseQpStatus::invalid_input: return "invalid_input";
+    case DenseQpStatus::solved:
+      return "solved";
+    case DenseQpStatus::infeasible:
+      return "infeasible";
+    case DenseQpStatus::iteration_limit:
+      return "iteration_limit";
+    case DenseQpStatus::invalid_input:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -192,7 +196,8 @@ template <class Scalar_, int MaxConstraints> class DenseQp {
  private:
   bool prepare(const Vec& u_nom) {
     const auto& s = settings;
-    if (s.max_iterations < 1 || !(s.tolerance >= 0) || !std::isfinite(s.tolerance) || s.bisection_steps < 0)
+    if (s.max_iterations < 1 || !(s.tolerance >= 0) || !std::isfinite(s.tolerance) ||
+        s.bisection_steps < 0)
       return false;
     if (!u_nom.allFinite()) return false;
     nrows_ = 0;
@@ -216,7 +221,8 @@ template <class Scalar_, int MaxConstraints> class DenseQp {
     for (int i = 0; i < 3; ++i) {
       lower_row_[i] = upper_row_[i] = -1;
       if (std::isnan(lb_(i)) || std::isnan(ub_(i)) || lb_(i) > ub_(i) ||
-          lb_(i) == std::numeric_limits<Scalar>::infinity() || ub_(i) == -std::numeric_limits<Scalar>::infinity())
+          lb_(i) == std::numeric_limits<Scalar>::infinity() ||
+          ub_(i) == -std::numeric_limits<Scalar>::infinity())
         return false;
       if (std::isfinite(ub_(i))) {
         a_[nrows_] = Vec::Unit(i);
@@ -354,7 +360,8 @@ template <class Scalar_, int MaxConstraints> class DenseQp {
   // unit rows (the general ones, then the bounds)
   Vec a_[kMaxRows];
   Scalar b_[kMaxRows] = {};
-  bool is_bound_[kMaxRows] = {};  // value-initialised: a copy of a workspace never reads an indeterminate bool
+  bool is_bound_[kMaxRows] =
+      {};  // value-initialised: a copy of a workspace never reads an indeterminate bool
   int nrows_ = 0;
   int lower_row_[3] = {-1, -1, -1}, upper_row_[3] = {-1, -1, -1};
   bool zero_infeasible_ = false;

@@ -22,7 +22,8 @@ namespace formation {
 template <class Scalar> struct QuadrotorParams {
   Scalar mass = Scalar(0.68);     ///< m [kg]
   Scalar gravity = Scalar(9.81);  ///< g [m/s^2]
-  Vec3<Scalar> inertia = Vec3<Scalar>(Scalar(0.007), Scalar(0.007), Scalar(0.012));  ///< Ix, Iy, Iz [kg m^2]
+  Vec3<Scalar> inertia =
+      Vec3<Scalar>(Scalar(0.007), Scalar(0.007), Scalar(0.012));  ///< Ix, Iy, Iz [kg m^2]
   Scalar arm_length = Scalar(0.17);  ///< l [m] (not used by eq. 2; the rotors' arm, plant.rotors)
   /// Tilt limit [rad] every converter keeps the commanded attitude within (converter.hpp,
   /// convertToAttitudeTiltLimited); infinity: none.
@@ -35,13 +36,16 @@ template <class Scalar> struct QuadrotorParams {
 /// read, written and checked by hand; `vehicle.radius` is the scenario's, not this struct's.
 template <class Scalar> constexpr auto fields(Tag<QuadrotorParams<Scalar>>) {
   using S = QuadrotorParams<Scalar>;
-  return std::make_tuple(field("mass", &S::mass, rules::positive, "kg", "m"),
-                         field("gravity", &S::gravity, rules::positive, "m/s^2", "g"),
-                         field("inertia", &S::inertia, rules::positive, "kg m^2", "Ix, Iy, Iz").expecting("3 numbers > 0"),
-                         field("arm_length", &S::arm_length, rules::positive, "m", "l (not used by eq. 2; the rotors' arm)"),
-                         field("max_tilt", &S::max_tilt, rules::tilt, "rad",
-                               "the tilt every converter keeps the commanded attitude within; absent: none")
-                             .byHand());
+  return std::make_tuple(
+      field("mass", &S::mass, rules::positive, "kg", "m"),
+      field("gravity", &S::gravity, rules::positive, "m/s^2", "g"),
+      field("inertia", &S::inertia, rules::positive, "kg m^2", "Ix, Iy, Iz")
+          .expecting("3 numbers > 0"),
+      field("arm_length", &S::arm_length, rules::positive, "m",
+            "l (not used by eq. 2; the rotors' arm)"),
+      field("max_tilt", &S::max_tilt, rules::tilt, "rad",
+            "the tilt every converter keeps the commanded attitude within; absent: none")
+          .byHand());
 }
 
 /// State of one vehicle: position, velocity, Euler angles (roll, pitch, yaw) and their rates.
@@ -52,7 +56,8 @@ template <class Scalar> struct QuadrotorState {
   Vec3<Scalar> euler_rate = Vec3<Scalar>::Zero();  ///< Xi_dot [rad/s]
 
   bool allFinite() const {
-    return position.allFinite() && velocity.allFinite() && euler.allFinite() && euler_rate.allFinite();
+    return position.allFinite() && velocity.allFinite() && euler.allFinite() &&
+           euler_rate.allFinite();
   }
 };
 
@@ -72,10 +77,9 @@ template <class Scalar> Vec3<Scalar> thrustDirection(const Vec3<Scalar>& euler) 
 
 /// Translational acceleration of eq. 2 from the thrust term R e3 ft/m already computed
 /// (`thrust_acceleration`) [m/s^2].
-template <class Scalar>
-Vec3<Scalar> translationalAccelerationFromThrust(const QuadrotorParams<Scalar>& p,
-                                                 const NonDeducedT<Vec3<Scalar>>& thrust_acceleration,
-                                                 const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
+template <class Scalar> Vec3<Scalar> translationalAccelerationFromThrust(
+    const QuadrotorParams<Scalar>& p, const NonDeducedT<Vec3<Scalar>>& thrust_acceleration,
+    const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
   Vec3<Scalar> a = thrust_acceleration + disturbance_force / p.mass;
   a.z() -= p.gravity;
   return a;
@@ -83,26 +87,29 @@ Vec3<Scalar> translationalAccelerationFromThrust(const QuadrotorParams<Scalar>& 
 
 /// Translational acceleration of eq. 2 for thrust direction given by `euler` [m/s^2].
 template <class Scalar>
-Vec3<Scalar> translationalAcceleration(const QuadrotorParams<Scalar>& p, const NonDeducedT<Vec3<Scalar>>& euler,
+Vec3<Scalar> translationalAcceleration(const QuadrotorParams<Scalar>& p,
+                                       const NonDeducedT<Vec3<Scalar>>& euler,
                                        NonDeducedT<Scalar> thrust,
                                        const NonDeducedT<Vec3<Scalar>>& disturbance_force) {
-  return translationalAccelerationFromThrust(p, Vec3<Scalar>(thrustDirection(euler) * (thrust / p.mass)),
-                                             disturbance_force);
+  return translationalAccelerationFromThrust(
+      p, Vec3<Scalar>(thrustDirection(euler) * (thrust / p.mass)), disturbance_force);
 }
 
 /// Rotational acceleration of eq. 2 [rad/s^2].
 template <class Scalar>
-Vec3<Scalar> rotationalAcceleration(const QuadrotorParams<Scalar>& p, const NonDeducedT<Vec3<Scalar>>& euler_rate,
+Vec3<Scalar> rotationalAcceleration(const QuadrotorParams<Scalar>& p,
+                                    const NonDeducedT<Vec3<Scalar>>& euler_rate,
                                     const NonDeducedT<Vec3<Scalar>>& torque) {
   const Scalar Ix = p.inertia.x(), Iy = p.inertia.y(), Iz = p.inertia.z();
   const Scalar dphi = euler_rate.x(), dth = euler_rate.y(), dpsi = euler_rate.z();
-  return Vec3<Scalar>((dth * dpsi * (Iy - Iz) + torque.x()) / Ix, (dphi * dpsi * (Iz - Ix) + torque.y()) / Iy,
+  return Vec3<Scalar>((dth * dpsi * (Iy - Iz) + torque.x()) / Ix,
+                      (dphi * dpsi * (Iz - Ix) + torque.y()) / Iy,
                       (dphi * dth * (Ix - Iy) + torque.z()) / Iz);
 }
 
 /// How the simulated vehicle is closed around the controller (INTERFACES.md `plant`).
 enum class AttitudeCoupling {
-  actual,     ///< eq. 2 as is: the translational dynamics see the simulated attitude
+  actual,  ///< eq. 2 as is: the translational dynamics see the simulated attitude
   commanded,  ///< translational dynamics driven by the converter's commanded angles (ideal inner loop),
               ///< as the authors' Simulink model that produced the paper's figures is wired
 };
@@ -129,28 +136,31 @@ template <class Scalar, class Limits> Scalar thrustCeilingOf(const Limits& p) {
 /// The attitude substep h = dt / attitude_substeps [s], NaN when the count is below 1: the one
 /// place it is computed (the closed loop, the controller, the vehicle, the checks, the program).
 template <class Scalar> Scalar substepOf(Scalar dt, int attitude_substeps) {
-  return attitude_substeps >= 1 ? dt / Scalar(attitude_substeps) : std::numeric_limits<Scalar>::quiet_NaN();
+  return attitude_substeps >= 1 ? dt / Scalar(attitude_substeps)
+                                : std::numeric_limits<Scalar>::quiet_NaN();
 }
 
 /// Plant options. Thrust limits are off unless `limit_thrust`.
 template <class Scalar> struct PlantOptions {
   AttitudeCoupling attitude_coupling = AttitudeCoupling::actual;
   bool limit_thrust = false;
-  Scalar thrust_min = 0;                   ///< [N], used when limit_thrust
-  Scalar thrust_max = Scalar(20);          ///< [N], used when limit_thrust
-  int attitude_substeps = 1;               ///< attitude loop + plant run at dt / attitude_substeps
+  Scalar thrust_min = 0;           ///< [N], used when limit_thrust
+  Scalar thrust_max = Scalar(20);  ///< [N], used when limit_thrust
+  int attitude_substeps = 1;       ///< attitude loop + plant run at dt / attitude_substeps
   Integrator integrator = Integrator::rk4;
   // The physical plant (physical_plant.hpp); every member's default keeps eq. 2 as today.
   RotationalModel rotational = RotationalModel::euler;
-  bool has_rotors = false;                 ///< rotors with limits and lag (plant.rotors)
-  RotorParams<Scalar> rotors;              ///< used when has_rotors
-  Vec3<Scalar> drag = Vec3<Scalar>::Zero();  ///< linear drag [N s/m], world frame: F = drag * (v_air - v)
-  Scalar mass = 0;                          ///< true mass [kg] when it differs from the vehicle's; 0: the same
+  bool has_rotors = false;     ///< rotors with limits and lag (plant.rotors)
+  RotorParams<Scalar> rotors;  ///< used when has_rotors
+  Vec3<Scalar> drag =
+      Vec3<Scalar>::Zero();  ///< linear drag [N s/m], world frame: F = drag * (v_air - v)
+  Scalar mass = 0;           ///< true mass [kg] when it differs from the vehicle's; 0: the same
   Vec3<Scalar> inertia = Vec3<Scalar>::Zero();  ///< true Ix, Iy, Iz [kg m^2]; 0: the vehicle's
 
   /// Whether any physical-plant feature is set (otherwise the plant is eq. 2 as printed).
   bool physical() const {
-    return rotational != RotationalModel::euler || has_rotors || drag.any() || mass > 0 || inertia.any();
+    return rotational != RotationalModel::euler || has_rotors || drag.any() || mass > 0 ||
+           inertia.any();
   }
   /// The simulated vehicle: `vehicle` with the true mass and inertia where they are set.
   QuadrotorParams<Scalar> trueVehicle(const QuadrotorParams<Scalar>& vehicle) const {
@@ -162,7 +172,9 @@ template <class Scalar> struct PlantOptions {
   /// The largest total thrust the plant can give [N] (thrust limits, rotors), infinity if none.
   Scalar thrustCeiling() const { return detail::thrustCeilingOf<Scalar>(*this); }
 
-  Scalar clampThrust(Scalar ft) const { return limit_thrust ? std::clamp(ft, thrust_min, thrust_max) : ft; }
+  Scalar clampThrust(Scalar ft) const {
+    return limit_thrust ? std::clamp(ft, thrust_min, thrust_max) : ft;
+  }
 };
 
 /// `plant`: the keys of PlantOptions in that section (fields.hpp; attitude_substeps and
@@ -173,17 +185,23 @@ template <class Scalar> struct PlantOptions {
 template <class Scalar> constexpr auto fields(Tag<PlantOptions<Scalar>>) {
   using S = PlantOptions<Scalar>;
   return std::make_tuple(
-      field("attitude_coupling", &S::attitude_coupling, "", "actual or commanded (the converter's angles drive the translation)")
+      field("attitude_coupling", &S::attitude_coupling, "",
+            "actual or commanded (the converter's angles drive the translation)")
           .byHand(),
-      field("thrust_limits", &S::limit_thrust, "N", "[min, max]: the collective thrust clamped to it; absent: no limits")
+      field("thrust_limits", &S::limit_thrust, "N",
+            "[min, max]: the collective thrust clamped to it; absent: no limits")
           .expecting("[min, max] finite, min < max (N)")
           .byHand(),
       field("rotational", &S::rotational, "", "euler (eq. 2 as printed) or rigid_body").byHand(),
-      field("rotors", &S::has_rotors, "", "the rotors (plant.rotors); absent: none").expecting("a mapping").byHand(),
-      field("drag", &S::drag, rules::nonnegative, "N s/m", "linear drag, world frame: F = drag * (v_air - v); 0: none")
+      field("rotors", &S::has_rotors, "", "the rotors (plant.rotors); absent: none")
+          .expecting("a mapping")
+          .byHand(),
+      field("drag", &S::drag, rules::nonnegative, "N s/m",
+            "linear drag, world frame: F = drag * (v_air - v); 0: none")
           .expecting("3 numbers >= 0 (N s/m)")
           .unsetByDefault(),
-      field("mass", &S::mass, rules::positive, "kg", "true mass when it differs from the vehicle's; 0: the same")
+      field("mass", &S::mass, rules::positive, "kg",
+            "true mass when it differs from the vehicle's; 0: the same")
           .expecting("a number > 0 (0: the vehicle's)")
           .unsetByDefault(),
       field("inertia", &S::inertia, rules::positive, "kg m^2", "true Ix, Iy, Iz; 0: the vehicle's")
@@ -194,8 +212,10 @@ template <class Scalar> constexpr auto fields(Tag<PlantOptions<Scalar>>) {
 /// Time derivative of the state. `translational_euler` is the attitude that drives the
 /// translational dynamics: the state's own angles (actual coupling) or the commanded ones.
 template <class Scalar>
-QuadrotorState<Scalar> stateDerivative(const QuadrotorParams<Scalar>& p, const QuadrotorState<Scalar>& x,
-                                       const QuadrotorInput<Scalar>& u, const Vec3<Scalar>& translational_euler,
+QuadrotorState<Scalar> stateDerivative(const QuadrotorParams<Scalar>& p,
+                                       const QuadrotorState<Scalar>& x,
+                                       const QuadrotorInput<Scalar>& u,
+                                       const Vec3<Scalar>& translational_euler,
                                        const Vec3<Scalar>& disturbance_force) {
   QuadrotorState<Scalar> dx;
   dx.position = x.velocity;
@@ -206,8 +226,8 @@ QuadrotorState<Scalar> stateDerivative(const QuadrotorParams<Scalar>& p, const Q
 }
 
 /// x + h * dx, component by component.
-template <class Scalar>
-QuadrotorState<Scalar> addScaled(const QuadrotorState<Scalar>& x, Scalar h, const QuadrotorState<Scalar>& dx) {
+template <class Scalar> QuadrotorState<Scalar> addScaled(const QuadrotorState<Scalar>& x, Scalar h,
+                                                         const QuadrotorState<Scalar>& dx) {
   QuadrotorState<Scalar> y;
   y.position = x.position + h * dx.position;
   y.velocity = x.velocity + h * dx.velocity;
@@ -241,14 +261,15 @@ template <class Scalar> struct PlantDataRef {
 /// `plant`) and `data` (a VehicleData: its `state` advanced under its `input`), with the wind
 /// at t, `data.disturbance` = wind(t), already evaluated by the caller.
 template <class Scalar, class M, class D, class WindFn>
-void integratePlantFrom(const M& model, D& data, const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t,
-                        Scalar h) {
+void integratePlantFrom(const M& model, D& data, const Vec3<Scalar>& commanded_euler,
+                        const WindFn& wind, Scalar t, Scalar h) {
   const QuadrotorParams<Scalar>& p = model.vehicle;
   QuadrotorState<Scalar>& x = data.state;
   const QuadrotorInput<Scalar>& u = data.input;
   const bool commanded = model.plant.attitude_coupling == AttitudeCoupling::commanded;
-  const Vec3<Scalar> commanded_thrust = commanded ? Vec3<Scalar>(thrustDirection(commanded_euler) * (u.thrust / p.mass))
-                                                  : Vec3<Scalar>::Zero();
+  const Vec3<Scalar> commanded_thrust =
+      commanded ? Vec3<Scalar>(thrustDirection(commanded_euler) * (u.thrust / p.mass))
+                : Vec3<Scalar>::Zero();
   auto f = [&](const QuadrotorState<Scalar>& s, const Vec3<Scalar>& force) {
     QuadrotorState<Scalar> dx;
     dx.position = s.velocity;
@@ -278,8 +299,9 @@ void integratePlantFrom(const M& model, D& data, const Vec3<Scalar>& commanded_e
 
 /// Advances the plant by h (see above).
 template <class Scalar, class WindFn>
-void integratePlant(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>& options, QuadrotorState<Scalar>& x,
-                    const QuadrotorInput<Scalar>& u, const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
+void integratePlant(const QuadrotorParams<Scalar>& p, const PlantOptions<Scalar>& options,
+                    QuadrotorState<Scalar>& x, const QuadrotorInput<Scalar>& u,
+                    const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
                     NonDeducedT<Scalar> t, NonDeducedT<Scalar> h) {
   const detail::PlantModelRef<Scalar> m{p, options};
   detail::PlantDataRef<Scalar> d{x, u, Vec3<Scalar>(wind(t))};

@@ -25,18 +25,23 @@ template <class Scalar_, int Neurons = Eigen::Dynamic> struct PaperRbfEstimator 
   static constexpr const char* controller_name = "rbf_bsmc";
 
   /// Draws the initial weights from `seed` (uniform mode).
-  static State init(const Params& p, std::uint64_t seed) { return rbfInit<Scalar, Neurons>(p, seed); }
+  static State init(const Params& p, std::uint64_t seed) {
+    return rbfInit<Scalar, Neurons>(p, seed);
+  }
   static Vec3<Scalar> update(const Params& p, State& st, const EstimatorInput<Scalar>& in) {
     return rbfUpdate(p, st, in.position, in.velocity, in.s);
   }
   static void commit(const Params&, State&, const Vec3<Scalar>&) {}
 };
 
-template <class Scalar> const RbfParams<Scalar>& bsmcEstimatorParams(const RbfBsmcParams<Scalar>& p) { return p.rbf; }
+template <class Scalar>
+const RbfParams<Scalar>& bsmcEstimatorParams(const RbfBsmcParams<Scalar>& p) {
+  return p.rbf;
+}
 
 /// RBF-BSMC: BSMC with the paper's RBF estimate.
-template <class Scalar, int Neurons = Eigen::Dynamic>
-using RbfBsmcController = BsmcWithEstimator<Scalar, PaperRbfEstimator<Scalar, Neurons>, RbfBsmcParams<Scalar>>;
+template <class Scalar, int Neurons = Eigen::Dynamic> using RbfBsmcController =
+    BsmcWithEstimator<Scalar, PaperRbfEstimator<Scalar, Neurons>, RbfBsmcParams<Scalar>>;
 
 using RbfBsmcd = RbfBsmcController<double>;
 using RbfBsmcf = RbfBsmcController<float>;

@@ -54,14 +54,16 @@ enum class RbfUpdate { per_step, per_stage };
 /// RBF parameters. Defaults: the authors' code, the values behind the published figures
 /// (Table 2 prints a = 0.1 and b = 10; see config/as_printed/).
 template <class Scalar> struct RbfParams {
-  int neurons = 50;                                 ///< m, hidden neurons
-  Scalar a = Scalar(0.2);                           ///< learning rate (Table 2: 0.1)
-  Scalar b = Scalar(28.284271247461902);            ///< width, paper form exp(-(..)/b^2); code: 2*20^2 = b^2
-  Scalar eta = Scalar(0.2);                         ///< leakage (e-modification) gain
-  Scalar beta = Scalar(0.3);                        ///< momentum factor (code; not given in the paper)
-  Scalar center_range = 15;                         ///< r: centres linspace(-r, r, m) [m and m/s]
-  RbfInitialWeights initial_weights = RbfInitialWeights::uniform;  ///< uniform in [0, 1), as the code
-  RbfUpdate update = RbfUpdate::per_step;           ///< updates per step: Algorithm 1's one, or one per solver stage
+  int neurons = 50;                       ///< m, hidden neurons
+  Scalar a = Scalar(0.2);                 ///< learning rate (Table 2: 0.1)
+  Scalar b = Scalar(28.284271247461902);  ///< width, paper form exp(-(..)/b^2); code: 2*20^2 = b^2
+  Scalar eta = Scalar(0.2);               ///< leakage (e-modification) gain
+  Scalar beta = Scalar(0.3);              ///< momentum factor (code; not given in the paper)
+  Scalar center_range = 15;               ///< r: centres linspace(-r, r, m) [m and m/s]
+  RbfInitialWeights initial_weights =
+      RbfInitialWeights::uniform;  ///< uniform in [0, 1), as the code
+  RbfUpdate update =
+      RbfUpdate::per_step;  ///< updates per step: Algorithm 1's one, or one per solver stage
 };
 
 /// `gains.rbf`: the keys of RbfParams (fields.hpp); the choices initial_weights and update are
@@ -71,12 +73,19 @@ template <class Scalar> constexpr auto fields(Tag<RbfParams<Scalar>>) {
   return std::make_tuple(
       field("neurons", &S::neurons, rules::rbf_neurons, "", "m, hidden neurons"),
       field("a", &S::a, rules::positive, "", "learning rate, eq. 14 (Table 2: 0.1)"),
-      field("b", &S::b, rules::positive, "", "width, eq. 11 exp(-(..)/b^2) (the authors' code: 20 sqrt 2)"),
+      field("b", &S::b, rules::positive, "",
+            "width, eq. 11 exp(-(..)/b^2) (the authors' code: 20 sqrt 2)"),
       field("eta", &S::eta, rules::nonnegative, "", "leakage (e-modification) gain, eq. 14"),
-      field("beta", &S::beta, rules::momentum, "", "momentum factor, Algorithm 1 (the authors' code; not in the paper)"),
-      field("center_range", &S::center_range, rules::positive, "m and m/s", "r: centres linspace(-r, r, m)"),
-      field("initial_weights", &S::initial_weights, "", "uniform (in [0, 1), as the authors' code) or zero").byHand(),
-      field("update", &S::update, "", "per_step (Algorithm 1) or per_stage (one update per solver stage)").byHand());
+      field("beta", &S::beta, rules::momentum, "",
+            "momentum factor, Algorithm 1 (the authors' code; not in the paper)"),
+      field("center_range", &S::center_range, rules::positive, "m and m/s",
+            "r: centres linspace(-r, r, m)"),
+      field("initial_weights", &S::initial_weights, "",
+            "uniform (in [0, 1), as the authors' code) or zero")
+          .byHand(),
+      field("update", &S::update, "",
+            "per_step (Algorithm 1) or per_stage (one update per solver stage)")
+          .byHand());
 }
 
 template <class Scalar, int Neurons = Eigen::Dynamic> struct RbfState {
@@ -97,7 +106,9 @@ RbfState<Scalar, Neurons> rbfInit(const RbfParams<Scalar>& p, std::uint64_t seed
   st.h.setZero(m);
   st.centers.resize(m);
   for (Eigen::Index j = 0; j < m; ++j)
-    st.centers[j] = m == 1 ? Scalar(0) : -p.center_range + Scalar(2) * p.center_range * Scalar(j) / Scalar(m - 1);
+    st.centers[j] = m == 1
+                        ? Scalar(0)
+                        : -p.center_range + Scalar(2) * p.center_range * Scalar(j) / Scalar(m - 1);
   if (p.initial_weights == RbfInitialWeights::zero) {
     st.W1.setZero();
   } else {
@@ -114,9 +125,9 @@ namespace detail {
 /// The order in which Eigen sums a 3-vector, `v.sum()`, for this scalar type and build: with a
 /// two-wide packet (double on SSE2 or AVX) it adds (v0 + v1) + v2, otherwise (float, or no
 /// vectorisation) v0 + (v1 + v2). The vectorised hidden layer follows the same order.
-template <class Scalar>
-constexpr bool kSum3PairFirst =
-    Eigen::internal::unpacket_traits<typename Eigen::internal::find_best_packet<Scalar, 3>::type>::size == 2;
+template <class Scalar> constexpr bool kSum3PairFirst =
+    Eigen::internal::unpacket_traits<
+        typename Eigen::internal::find_best_packet<Scalar, 3>::type>::size == 2;
 }  // namespace detail
 
 /// Hidden layer, eq. 11, written into st.h.
@@ -130,18 +141,20 @@ constexpr bool kSum3PairFirst =
 /// reference). The exponentials stay the C library's: a vectorised exp (Eigen's, libmvec)
 /// rounds differently, which would move every published number.
 template <class Scalar, int Neurons>
-void rbfHiddenLayer(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, const NonDeducedT<Vec3<Scalar>>& xi,
-                    const NonDeducedT<Vec3<Scalar>>& xi_dot) {
+void rbfHiddenLayer(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st,
+                    const NonDeducedT<Vec3<Scalar>>& xi, const NonDeducedT<Vec3<Scalar>>& xi_dot) {
   const Scalar inv_b2 = Scalar(1) / (p.b * p.b);
   const auto c = st.centers.array();
   if constexpr (detail::kSum3PairFirst<Scalar>) {
-    st.h.array() = -((((xi.x() - c).square() + (xi.y() - c).square()) + (xi.z() - c).square()) +
-                     (((xi_dot.x() - c).square() + (xi_dot.y() - c).square()) + (xi_dot.z() - c).square())) *
-                   inv_b2;
+    st.h.array() =
+        -((((xi.x() - c).square() + (xi.y() - c).square()) + (xi.z() - c).square()) +
+          (((xi_dot.x() - c).square() + (xi_dot.y() - c).square()) + (xi_dot.z() - c).square())) *
+        inv_b2;
   } else {
-    st.h.array() = -(((xi.x() - c).square() + ((xi.y() - c).square() + (xi.z() - c).square())) +
-                     ((xi_dot.x() - c).square() + ((xi_dot.y() - c).square() + (xi_dot.z() - c).square()))) *
-                   inv_b2;
+    st.h.array() =
+        -(((xi.x() - c).square() + ((xi.y() - c).square() + (xi.z() - c).square())) +
+          ((xi_dot.x() - c).square() + ((xi_dot.y() - c).square() + (xi_dot.z() - c).square()))) *
+        inv_b2;
   }
   Scalar* h = st.h.data();
   for (Eigen::Index j = 0, m = st.h.size(); j < m; ++j) h[j] = std::exp(h[j]);
@@ -168,8 +181,9 @@ namespace detail {
 /// Eq. 14 and the momentum step, once, on the hidden layer already in st.h. One pass over the 3m
 /// weights, which the compiler turns into packed arithmetic (no dependence between weights):
 ///   W_new = W1 + a (h s_c - eta |s| W1) + beta (W1 - W2),  W2 = W1,  W1 = W_new.
-template <class Scalar, int Neurons>
-void rbfWeightStep(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, const Vec3<Scalar>& s, Scalar leak) {
+template <class Scalar, int Neurons> void rbfWeightStep(const RbfParams<Scalar>& p,
+                                                        RbfState<Scalar, Neurons>& st,
+                                                        const Vec3<Scalar>& s, Scalar leak) {
   const Scalar a = p.a, beta = p.beta;
   const Eigen::Index m = st.h.size();
   const Scalar* h = st.h.data();
@@ -180,7 +194,7 @@ void rbfWeightStep(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, co
     for (Eigen::Index j = 0; j < m; ++j) {
       const Scalar w = w1[j];
       const Scalar w_dot = a * (h[j] * sc - leak * w);  // eq. 14
-      w1[j] = w + w_dot + beta * (w - w2[j]);          // momentum step
+      w1[j] = w + w_dot + beta * (w - w2[j]);           // momentum step
       w2[j] = w;
     }
   }
@@ -194,8 +208,9 @@ void rbfWeightStep(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, co
 /// hidden layer and s, and the estimate is the ode3 solver's weighted mean of the estimates
 /// after each (2/9, 1/3, 4/9; RbfUpdate). Nothing is allocated in either mode.
 template <class Scalar, int Neurons>
-Vec3<Scalar> rbfUpdate(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st, const NonDeducedT<Vec3<Scalar>>& xi,
-                       const NonDeducedT<Vec3<Scalar>>& xi_dot, const NonDeducedT<Vec3<Scalar>>& s) {
+Vec3<Scalar> rbfUpdate(const RbfParams<Scalar>& p, RbfState<Scalar, Neurons>& st,
+                       const NonDeducedT<Vec3<Scalar>>& xi, const NonDeducedT<Vec3<Scalar>>& xi_dot,
+                       const NonDeducedT<Vec3<Scalar>>& s) {
   rbfHiddenLayer(p, st, xi, xi_dot);
   const Scalar leak = p.eta * s.norm();
   detail::rbfWeightStep(p, st, Vec3<Scalar>(s), leak);

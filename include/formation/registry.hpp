@@ -47,25 +47,20 @@
 namespace formation {
 
 /// A list of controller types.
-template <class... Cs> struct ControllerList {
-  static constexpr std::size_t size = sizeof...(Cs);
-};
+template <class... Cs> struct ControllerList { static constexpr std::size_t size = sizeof...(Cs); };
 
 /// A controller type passed by value to a visitor.
-template <class C> struct ControllerTag {
-  using type = C;
-};
+template <class C> struct ControllerTag { using type = C; };
 
 namespace detail {
 template <class C, class = void> struct StepWeightOf {
   static long double of(const typename C::Params&) { return 1; }
 };
-template <class C> struct StepWeightOf<C, std::void_t<decltype(C::stepWeight(std::declval<const typename C::Params&>()))>> {
+template <class C> struct StepWeightOf<
+    C, std::void_t<decltype(C::stepWeight(std::declval<const typename C::Params&>()))>> {
   static long double of(const typename C::Params& p) { return C::stepWeight(p); }
 };
-template <class C, class = void> struct PilotBudgetOf {
-  static constexpr long double value = 1;
-};
+template <class C, class = void> struct PilotBudgetOf { static constexpr long double value = 1; };
 template <class C> struct PilotBudgetOf<C, std::void_t<decltype(C::pilot_budget)>> {
   static constexpr long double value = C::pilot_budget;
 };
@@ -77,7 +72,9 @@ template <class C> struct ControllerTraits {
   static constexpr auto gains = C::gains;
   template <class Gains> static typename C::Params params(const Gains& g) { return C::params(g); }
   static constexpr bool has_estimator = C::has_estimator;
-  static long double stepWeight(const typename C::Params& p) { return detail::StepWeightOf<C>::of(p); }
+  static long double stepWeight(const typename C::Params& p) {
+    return detail::StepWeightOf<C>::of(p);
+  }
   static constexpr long double pilot_budget = detail::PilotBudgetOf<C>::value;
 };
 
@@ -89,25 +86,28 @@ template <class C> struct ClosedFormTraits {
 };
 
 /// rbf_bsmc: gains.position and gains.rbf.
-template <class Scalar> struct ControllerTraits<RbfBsmcController<Scalar>> : ClosedFormTraits<RbfBsmcController<Scalar>> {
+template <class Scalar> struct ControllerTraits<RbfBsmcController<Scalar>>
+    : ClosedFormTraits<RbfBsmcController<Scalar>> {
   static constexpr std::array<const char*, 2> gains{"position", "rbf"};
   template <class G> static typename RbfBsmcController<Scalar>::Params params(const G& g) {
     return {g.position_gains, g.rbf};
   }
 };
 /// bsmc: gains.position.
-template <class Scalar>
-struct ControllerTraits<BsmcPositionController<Scalar>> : ClosedFormTraits<BsmcPositionController<Scalar>> {
+template <class Scalar> struct ControllerTraits<BsmcPositionController<Scalar>>
+    : ClosedFormTraits<BsmcPositionController<Scalar>> {
   static constexpr std::array<const char*, 1> gains{"position"};
   template <class G> static typename BsmcPositionController<Scalar>::Params params(const G& g) {
     return g.position_gains;
   }
 };
 /// smc: gains.smc.
-template <class Scalar>
-struct ControllerTraits<SmcPositionController<Scalar>> : ClosedFormTraits<SmcPositionController<Scalar>> {
+template <class Scalar> struct ControllerTraits<SmcPositionController<Scalar>>
+    : ClosedFormTraits<SmcPositionController<Scalar>> {
   static constexpr std::array<const char*, 1> gains{"smc"};
-  template <class G> static typename SmcPositionController<Scalar>::Params params(const G& g) { return g.smc; }
+  template <class G> static typename SmcPositionController<Scalar>::Params params(const G& g) {
+    return g.smc;
+  }
 };
 /// mpc: gains.mpc. A step counted at its QP's worst case: 1 + 3 axes x max_iterations x
 /// (horizon^3 / 3 + 4 horizon^2) / 2000 closed-form steps (a box-QP iteration is a Cholesky of
@@ -116,24 +116,28 @@ struct ControllerTraits<SmcPositionController<Scalar>> : ClosedFormTraits<SmcPos
 /// of that: its pilot may take 64 shares.
 template <class Scalar> struct ControllerTraits<MpcPositionController<Scalar>> {
   static constexpr std::array<const char*, 1> gains{"mpc"};
-  template <class G> static typename MpcPositionController<Scalar>::Params params(const G& g) { return g.mpc; }
+  template <class G> static typename MpcPositionController<Scalar>::Params params(const G& g) {
+    return g.mpc;
+  }
   static constexpr bool has_estimator = MpcPositionController<Scalar>::has_estimator;
   static long double stepWeight(const typename MpcPositionController<Scalar>::Params& p) {
     const long double n = p.horizon;
-    return 1 + 3.0L * static_cast<long double>(p.max_iterations) * (n * n * n / 3 + 4 * n * n) / 2000;
+    return 1 +
+           3.0L * static_cast<long double>(p.max_iterations) * (n * n * n / 3 + 4 * n * n) / 2000;
   }
   static constexpr long double pilot_budget = 64;
 };
 /// rbf_bsmc_robust: gains.position and gains.rbf_robust.
-template <class Scalar>
-struct ControllerTraits<RbfBsmcRobustController<Scalar>> : ClosedFormTraits<RbfBsmcRobustController<Scalar>> {
+template <class Scalar> struct ControllerTraits<RbfBsmcRobustController<Scalar>>
+    : ClosedFormTraits<RbfBsmcRobustController<Scalar>> {
   static constexpr std::array<const char*, 2> gains{"position", "rbf_robust"};
   template <class G> static typename RbfBsmcRobustController<Scalar>::Params params(const G& g) {
     return {g.position_gains, g.rbf_robust};
   }
 };
 /// bsmc_dob: gains.position and gains.dob.
-template <class Scalar> struct ControllerTraits<BsmcDobController<Scalar>> : ClosedFormTraits<BsmcDobController<Scalar>> {
+template <class Scalar> struct ControllerTraits<BsmcDobController<Scalar>>
+    : ClosedFormTraits<BsmcDobController<Scalar>> {
   static constexpr std::array<const char*, 2> gains{"position", "dob"};
   template <class G> static typename BsmcDobController<Scalar>::Params params(const G& g) {
     return {g.position_gains, g.dob};
@@ -141,15 +145,15 @@ template <class Scalar> struct ControllerTraits<BsmcDobController<Scalar>> : Clo
 };
 
 /// The paper's four, in the order of its comparison: the default set.
-template <class Scalar>
-using PaperControllers = ControllerList<RbfBsmcController<Scalar>, BsmcPositionController<Scalar>,
-                                        SmcPositionController<Scalar>, MpcPositionController<Scalar>>;
+template <class Scalar> using PaperControllers =
+    ControllerList<RbfBsmcController<Scalar>, BsmcPositionController<Scalar>,
+                   SmcPositionController<Scalar>, MpcPositionController<Scalar>>;
 
 /// The library's controllers: the paper's four, then the robust ones.
-template <class Scalar>
-using LibraryControllers = ControllerList<RbfBsmcController<Scalar>, BsmcPositionController<Scalar>,
-                                          SmcPositionController<Scalar>, MpcPositionController<Scalar>,
-                                          RbfBsmcRobustController<Scalar>, BsmcDobController<Scalar>>;
+template <class Scalar> using LibraryControllers =
+    ControllerList<RbfBsmcController<Scalar>, BsmcPositionController<Scalar>,
+                   SmcPositionController<Scalar>, MpcPositionController<Scalar>,
+                   RbfBsmcRobustController<Scalar>, BsmcDobController<Scalar>>;
 
 }  // namespace formation
 
@@ -172,8 +176,8 @@ template <class... As, class... Bs> struct JoinLists<ControllerList<As...>, Cont
 }  // namespace detail
 
 /// Every controller of this build: the library's, then a test build's (file comment).
-template <class Scalar>
-using AllControllers = typename detail::JoinLists<LibraryControllers<Scalar>, TestControllers<Scalar>>::type;
+template <class Scalar> using AllControllers =
+    typename detail::JoinLists<LibraryControllers<Scalar>, TestControllers<Scalar>>::type;
 
 namespace detail {
 template <class F, class... Cs> void forEach(ControllerList<Cs...>, F& f) {
@@ -185,12 +189,14 @@ template <class F, class... Cs> bool visit(ControllerList<Cs...>, const char* na
 }  // namespace detail
 
 /// Calls f(ControllerTag<C>{}) for every controller C of `List`, in order.
-template <class Scalar, class List = AllControllers<Scalar>, class F> void forEachController(F&& f) {
+template <class Scalar, class List = AllControllers<Scalar>, class F>
+void forEachController(F&& f) {
   detail::forEach(List{}, f);
 }
 
 /// Calls f(ControllerTag<C>{}) for the controller of `List` named `name`; false when none is.
-template <class Scalar, class List = AllControllers<Scalar>, class F> bool visitController(const char* name, F&& f) {
+template <class Scalar, class List = AllControllers<Scalar>, class F>
+bool visitController(const char* name, F&& f) {
   return detail::visit(List{}, name, f);
 }
 

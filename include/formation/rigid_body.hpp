@@ -37,7 +37,8 @@ template <class Scalar> Vec3<Scalar> eulerFromQuaternion(const Quat<Scalar>& q) 
 }
 
 /// Body rates from Euler-angle rates.
-template <class Scalar> Vec3<Scalar> bodyRatesFromEulerRates(const Vec3<Scalar>& euler, const Vec3<Scalar>& rate) {
+template <class Scalar>
+Vec3<Scalar> bodyRatesFromEulerRates(const Vec3<Scalar>& euler, const Vec3<Scalar>& rate) {
   const Scalar cp = std::cos(euler.x()), sp = std::sin(euler.x());
   const Scalar ct = std::cos(euler.y()), st = std::sin(euler.y());
   return Vec3<Scalar>(rate.x() - rate.z() * st, rate.y() * cp + rate.z() * sp * ct,
@@ -45,7 +46,8 @@ template <class Scalar> Vec3<Scalar> bodyRatesFromEulerRates(const Vec3<Scalar>&
 }
 
 /// Euler-angle rates from body rates (the inverse of bodyRatesFromEulerRates).
-template <class Scalar> Vec3<Scalar> eulerRatesFromBodyRates(const Vec3<Scalar>& euler, const Vec3<Scalar>& w) {
+template <class Scalar>
+Vec3<Scalar> eulerRatesFromBodyRates(const Vec3<Scalar>& euler, const Vec3<Scalar>& w) {
   const Scalar cp = std::cos(euler.x()), sp = std::sin(euler.x());
   Scalar ct = std::cos(euler.y());
   const Scalar st = std::sin(euler.y());
@@ -58,12 +60,13 @@ template <class Scalar> Vec3<Scalar> eulerRatesFromBodyRates(const Vec3<Scalar>&
 /// ZYX angles of q and their rates for body rates w in one pass, the sines and cosines taken
 /// from the rotation matrix (what eulerFromQuaternion and eulerRatesFromBodyRates give, with
 /// four trigonometric calls fewer; |cos theta| floored at 1e-9 likewise).
-template <class Scalar>
-void eulerAndRatesFromAttitude(const Quat<Scalar>& q, const Vec3<Scalar>& w, Vec3<Scalar>& euler, Vec3<Scalar>& rate) {
+template <class Scalar> void eulerAndRatesFromAttitude(const Quat<Scalar>& q, const Vec3<Scalar>& w,
+                                                       Vec3<Scalar>& euler, Vec3<Scalar>& rate) {
   const Mat3<Scalar> R = q.toRotationMatrix();
   const Scalar st = std::max(Scalar(-1), std::min(Scalar(1), -R(2, 0)));
   Scalar ct = std::sqrt(R(2, 1) * R(2, 1) + R(2, 2) * R(2, 2));  // >= 0: theta in [-pi/2, pi/2]
-  euler = Vec3<Scalar>(std::atan2(R(2, 1), R(2, 2)), std::atan2(st, ct), std::atan2(R(1, 0), R(0, 0)));
+  euler =
+      Vec3<Scalar>(std::atan2(R(2, 1), R(2, 2)), std::atan2(st, ct), std::atan2(R(1, 0), R(0, 0)));
   Scalar sp, cp;
   if (ct > Scalar(1e-6)) {
     sp = R(2, 1) / ct;
@@ -79,25 +82,30 @@ void eulerAndRatesFromAttitude(const Quat<Scalar>& q, const Vec3<Scalar>& w, Vec
 }
 
 /// Euler's equations: w_dot = I^-1 (tau - w x I w), I = diag(inertia).
-template <class Scalar>
-Vec3<Scalar> rigidBodyAngularAcceleration(const Vec3<Scalar>& inertia, const Vec3<Scalar>& w, const Vec3<Scalar>& tau) {
+template <class Scalar> Vec3<Scalar> rigidBodyAngularAcceleration(const Vec3<Scalar>& inertia,
+                                                                  const Vec3<Scalar>& w,
+                                                                  const Vec3<Scalar>& tau) {
   const Vec3<Scalar> Iw = inertia.cwiseProduct(w);
   return (tau - w.cross(Iw)).cwiseQuotient(inertia);
 }
 
 /// q_dot = q (x) (0, w) / 2 as 4 coefficients (x, y, z, w: Eigen's storage order).
-template <class Scalar> Eigen::Matrix<Scalar, 4, 1> quaternionDerivative(const Quat<Scalar>& q, const Vec3<Scalar>& w) {
+template <class Scalar>
+Eigen::Matrix<Scalar, 4, 1> quaternionDerivative(const Quat<Scalar>& q, const Vec3<Scalar>& w) {
   const Quat<Scalar> d = q * Quat<Scalar>(Scalar(0), w.x(), w.y(), w.z());
   return Scalar(0.5) * d.coeffs();
 }
 
 /// Rotational kinetic energy w . I w / 2 [J].
-template <class Scalar> Scalar rotationalEnergy(const Vec3<Scalar>& inertia, const Vec3<Scalar>& w) {
+template <class Scalar>
+Scalar rotationalEnergy(const Vec3<Scalar>& inertia, const Vec3<Scalar>& w) {
   return Scalar(0.5) * w.dot(inertia.cwiseProduct(w));
 }
 
 /// Angular momentum in the world frame, R(q) I w [N m s].
-template <class Scalar> Vec3<Scalar> worldAngularMomentum(const Quat<Scalar>& q, const Vec3<Scalar>& inertia, const Vec3<Scalar>& w) {
+template <class Scalar> Vec3<Scalar> worldAngularMomentum(const Quat<Scalar>& q,
+                                                          const Vec3<Scalar>& inertia,
+                                                          const Vec3<Scalar>& w) {
   return q * Vec3<Scalar>(inertia.cwiseProduct(w));
 }
 

@@ -65,48 +65,54 @@ template <class Scalar> constexpr Scalar kDefaultYawTorqueRatio = Scalar(0.016);
 /// `p` is the plant's options (PlantOptions) or what a controller knows of them (ActuatorLimits,
 /// controller.hpp): `has_rotors`, `rotors`, `limit_thrust`, `thrust_min`, `thrust_max`.
 template <class Scalar, class Limits>
-TorqueAuthority<Scalar> torqueAuthority(const QuadrotorParams<Scalar>& v, const Limits& p, NonDeducedT<Scalar> thrust) {
+TorqueAuthority<Scalar> torqueAuthority(const QuadrotorParams<Scalar>& v, const Limits& p,
+                                        NonDeducedT<Scalar> thrust) {
   TorqueAuthority<Scalar> a;
   if (p.has_rotors) {  // the rotors' own geometry and limits (rotors.hpp), with the same floor
-    a.max = p.rotors.torqueAuthority(thrust).cwiseMax(p.rotors.torqueAuthority(p.rotors.max_thrust));
+    a.max =
+        p.rotors.torqueAuthority(thrust).cwiseMax(p.rotors.torqueAuthority(p.rotors.max_thrust));
     return a;
   }
   if (!p.limit_thrust) return a;
   const Scalar f_max = p.thrust_max / 4, f_min = std::max(p.thrust_min, Scalar(0)) / 4;
   const Scalar f0 = std::clamp(thrust / 4, f_min, f_max);
   const Scalar d = std::max(std::min(f0 - f_min, f_max - f0), (f_max - f_min) / 4);
-  a.max = Vec3<Scalar>(2 * v.arm_length * d, 2 * v.arm_length * d, 4 * kDefaultYawTorqueRatio<Scalar> * d);
+  a.max = Vec3<Scalar>(2 * v.arm_length * d, 2 * v.arm_length * d,
+                       4 * kDefaultYawTorqueRatio<Scalar> * d);
   return a;
 }
 
 /// w_att of the robust design [rad/s] for the attitude substep h [s] and the lag around the loop
 /// [s] (motor time constant plus sensor delay; file comment): min(30, 0.1 / h, 0.35 / (lag + h / 2)).
 /// Without lag the last term (0.7 / h) never binds.
-template <class Scalar> Scalar robustAttitudeBandwidth(Scalar h, NonDeducedT<Scalar> lag = Scalar(0)) {
+template <class Scalar>
+Scalar robustAttitudeBandwidth(Scalar h, NonDeducedT<Scalar> lag = Scalar(0)) {
   const Scalar by_rate = std::min(Scalar(30), Scalar(0.1) / h);
   const Scalar by_lag = Scalar(0.35) / (lag + h / 2);
   return std::min(by_rate, by_lag);
 }
 
 /// The robust design's w_att: `g.bandwidth` when set (> 0), else the rule for h and lag.
-template <class Scalar>
-Scalar robustAttitudeBandwidth(const AttitudeGains<Scalar>& g, NonDeducedT<Scalar> h, NonDeducedT<Scalar> lag = Scalar(0)) {
+template <class Scalar> Scalar robustAttitudeBandwidth(const AttitudeGains<Scalar>& g,
+                                                       NonDeducedT<Scalar> h,
+                                                       NonDeducedT<Scalar> lag = Scalar(0)) {
   return g.bandwidth > 0 ? g.bandwidth : robustAttitudeBandwidth(h, lag);
 }
 
 /// The slowest pole of the attitude loop [rad/s]: min(c2, lambda + gamma) for the paper's law
 /// (its error dynamics s_dot = -c2 s, e_dot = -(lambda + gamma) e + s), w_att for the robust one.
-template <class Scalar>
-Scalar attitudeBandwidth(const AttitudeGains<Scalar>& g, NonDeducedT<Scalar> h, NonDeducedT<Scalar> lag = Scalar(0)) {
-  return g.design == AttitudeDesign::robust ? robustAttitudeBandwidth(g, h, lag) : std::min(g.c2, g.lambda + g.gamma);
+template <class Scalar> Scalar attitudeBandwidth(const AttitudeGains<Scalar>& g,
+                                                 NonDeducedT<Scalar> h,
+                                                 NonDeducedT<Scalar> lag = Scalar(0)) {
+  return g.design == AttitudeDesign::robust ? robustAttitudeBandwidth(g, h, lag)
+                                            : std::min(g.c2, g.lambda + g.gamma);
 }
 
 /// The robust law (file comment): body torques [N m] for substep h.
-template <class Scalar>
-Vec3<Scalar> robustAttitudeTorque(const AttitudeGains<Scalar>& g, const TorqueAuthority<Scalar>& authority,
-                                  NonDeducedT<Scalar> h, const NonDeducedT<Vec3<Scalar>>& inertia,
-                                  const NonDeducedT<Vec3<Scalar>>& euler, const NonDeducedT<Vec3<Scalar>>& euler_rate,
-                                  const AttitudeReference<Scalar>& ref) {
+template <class Scalar> Vec3<Scalar> robustAttitudeTorque(
+    const AttitudeGains<Scalar>& g, const TorqueAuthority<Scalar>& authority, NonDeducedT<Scalar> h,
+    const NonDeducedT<Vec3<Scalar>>& inertia, const NonDeducedT<Vec3<Scalar>>& euler,
+    const NonDeducedT<Vec3<Scalar>>& euler_rate, const AttitudeReference<Scalar>& ref) {
   const Scalar w = robustAttitudeBandwidth(g, h);  // g.bandwidth once deriveDefaults has run
   const Scalar rho = Scalar(0.5);
   Vec3<Scalar> e = euler - ref.angle;

@@ -58,19 +58,20 @@ enum class RbfLearning { prediction, tracking, composite };
 /// Parameters of the robust RBF estimator. A value <= 0 for `bandwidth`, `leakage` or a
 /// negative `bound` means "derive it" (robustRbfDerive / deriveDefaults).
 template <class Scalar> struct RobustRbfParams {
-  int neurons = 50;                                   ///< m, as the paper
-  Scalar b = Scalar(28.284271247461902);              ///< width, as the paper's code
-  Scalar center_range = 15;                           ///< centres linspace(-r, r, m), as the paper
-  Scalar bandwidth = 0;                               ///< [rad/s]; 0: the rule
-  Scalar leakage = -1;                                ///< [1/s]; < 0: bandwidth / 100; 0: none
-  Scalar dead_zone = 0;                               ///< on |s| [m/s]; 0: none
-  Vec3<Scalar> bound = Vec3<Scalar>::Constant(-1);    ///< [m/s^2] per axis; < 0: rejectable disturbance
+  int neurons = 50;                       ///< m, as the paper
+  Scalar b = Scalar(28.284271247461902);  ///< width, as the paper's code
+  Scalar center_range = 15;               ///< centres linspace(-r, r, m), as the paper
+  Scalar bandwidth = 0;                   ///< [rad/s]; 0: the rule
+  Scalar leakage = -1;                    ///< [1/s]; < 0: bandwidth / 100; 0: none
+  Scalar dead_zone = 0;                   ///< on |s| [m/s]; 0: none
+  Vec3<Scalar> bound =
+      Vec3<Scalar>::Constant(-1);  ///< [m/s^2] per axis; < 0: rejectable disturbance
   bool use_bound = true;
   bool anti_windup = true;
   RbfInitialWeights initial_weights = RbfInitialWeights::zero;
   RbfLearning learning = RbfLearning::prediction;
-  Scalar boundary_layer = 0;                          ///< the position loop's epsilon [m/s]; 0: the rule
-  Scalar delta = Scalar(1e-6);                        ///< keeps the normalisation finite far from every centre
+  Scalar boundary_layer = 0;    ///< the position loop's epsilon [m/s]; 0: the rule
+  Scalar delta = Scalar(1e-6);  ///< keeps the normalisation finite far from every centre
 
   /// Fills every derived value from the loops and the vehicle.
   void derive(const LoopContext<Scalar>& c) {
@@ -91,9 +92,13 @@ template <class Scalar> constexpr auto fields(Tag<RobustRbfParams<Scalar>>) {
   return std::make_tuple(
       field("neurons", &S::neurons, rules::rbf_neurons, "", "m, hidden neurons"),
       field("b", &S::b, rules::positive, "", "width, eq. 11 (as the paper's code)"),
-      field("center_range", &S::center_range, rules::positive, "m and m/s", "r: centres linspace(-r, r, m)"),
-      field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s", "auto: min(attitude bandwidth / 5, 0.1 / dt)").byHand(),
-      field("leakage", &S::leakage, rules::finite, "1/s", "auto: bandwidth / 100; 0: none").byHand(),
+      field("center_range", &S::center_range, rules::positive, "m and m/s",
+            "r: centres linspace(-r, r, m)"),
+      field("bandwidth", &S::bandwidth, rules::nonnegative, "rad/s",
+            "auto: min(attitude bandwidth / 5, 0.1 / dt)")
+          .byHand(),
+      field("leakage", &S::leakage, rules::finite, "1/s", "auto: bandwidth / 100; 0: none")
+          .byHand(),
       field("dead_zone", &S::dead_zone, rules::nonnegative, "m/s", "dead zone on |s|; 0: none"),
       field("bound", &S::bound, rules::positive, "m/s^2",
             "per axis (one number: every axis); auto: the disturbance the vehicle can reject")
@@ -110,7 +115,7 @@ template <class Scalar> constexpr auto fields(Tag<RobustRbfParams<Scalar>>) {
 
 template <class Scalar, int Neurons = Eigen::Dynamic> struct RobustRbfState {
   RbfState<Scalar, Neurons> net;  ///< weights (net.W1; W2 unused), hidden layer, centres
-  Vec3<Scalar> D_hat = Vec3<Scalar>::Zero();   ///< the last estimate [m/s^2]
+  Vec3<Scalar> D_hat = Vec3<Scalar>::Zero();  ///< the last estimate [m/s^2]
   Vec3<Scalar> last_velocity = Vec3<Scalar>::Zero();
   Vec3<Scalar> last_U = Vec3<Scalar>::Zero();  ///< used when the applied acceleration is not given
   bool started = false;                        ///< a previous velocity exists
@@ -193,8 +198,8 @@ template <class Scalar_, int Neurons = Eigen::Dynamic> struct RobustRbfEstimator
 };
 
 /// rbf_bsmc_robust: the paper's BSMC position loop with the robust RBF estimate.
-template <class Scalar, int Neurons = Eigen::Dynamic>
-using RbfBsmcRobustController = BsmcWithEstimator<Scalar, RobustRbfEstimator<Scalar, Neurons>>;
+template <class Scalar, int Neurons = Eigen::Dynamic> using RbfBsmcRobustController =
+    BsmcWithEstimator<Scalar, RobustRbfEstimator<Scalar, Neurons>>;
 
 using RbfBsmcRobustd = RbfBsmcRobustController<double>;
 using RbfBsmcRobustf = RbfBsmcRobustController<float>;

@@ -56,11 +56,11 @@ enum class RotorConfiguration { x, plus };
 /// time_constant_up 0.0125 s; arm 0.17 m, paper Table 1).
 template <class Scalar> struct RotorParams {
   RotorConfiguration configuration = RotorConfiguration::plus;
-  Scalar thrust_coefficient = Scalar(8.54858e-6);           ///< k_f [N / (rad/s)^2]
-  Scalar torque_coefficient = Scalar(8.54858e-6 * 0.016);   ///< k_m [N m / (rad/s)^2]
-  Scalar max_thrust = Scalar(8.54858e-6 * 838.0 * 838.0);   ///< per rotor [N] (k_f max_speed^2)
-  Scalar time_constant = 0;                                 ///< first-order lag [s]; 0: none
-  Scalar arm_length = Scalar(0.17);                         ///< l [m]: set it to the vehicle's
+  Scalar thrust_coefficient = Scalar(8.54858e-6);          ///< k_f [N / (rad/s)^2]
+  Scalar torque_coefficient = Scalar(8.54858e-6 * 0.016);  ///< k_m [N m / (rad/s)^2]
+  Scalar max_thrust = Scalar(8.54858e-6 * 838.0 * 838.0);  ///< per rotor [N] (k_f max_speed^2)
+  Scalar time_constant = 0;                                ///< first-order lag [s]; 0: none
+  Scalar arm_length = Scalar(0.17);                        ///< l [m]: set it to the vehicle's
   /// Each rotor's efficiency: the fraction of its thrust it gives, in [0, 1] (1: healthy).
   Vec4<Scalar> efficiency = Vec4<Scalar>::Ones();
 
@@ -69,12 +69,18 @@ template <class Scalar> struct RotorParams {
   friend constexpr auto fields(Tag<RotorParams>) {
     using S = RotorParams;
     return std::make_tuple(
-        field("configuration", &S::configuration, "", "x or plus: the rotors on the diagonals or on the axes").byHand(),
-        field("thrust_coefficient", &S::thrust_coefficient, rules::positive, "N/(rad/s)^2", "k_f").requiredKey(),
-        field("torque_coefficient", &S::torque_coefficient, rules::positive, "N m/(rad/s)^2", "k_m").requiredKey(),
-        field("max_thrust", &S::max_thrust, rules::positive, "N", "per rotor (or max_speed [rad/s]: k_f max_speed^2)")
+        field("configuration", &S::configuration, "",
+              "x or plus: the rotors on the diagonals or on the axes")
             .byHand(),
-        field("time_constant", &S::time_constant, rules::nonnegative, "s", "first-order lag; 0: none"));
+        field("thrust_coefficient", &S::thrust_coefficient, rules::positive, "N/(rad/s)^2", "k_f")
+            .requiredKey(),
+        field("torque_coefficient", &S::torque_coefficient, rules::positive, "N m/(rad/s)^2", "k_m")
+            .requiredKey(),
+        field("max_thrust", &S::max_thrust, rules::positive, "N",
+              "per rotor (or max_speed [rad/s]: k_f max_speed^2)")
+            .byHand(),
+        field("time_constant", &S::time_constant, rules::nonnegative, "s",
+              "first-order lag; 0: none"));
   }
 
   /// c = k_m / k_f [m]: reaction torque per newton of thrust.
@@ -84,7 +90,7 @@ template <class Scalar> struct RotorParams {
   void rotor(int i, Scalar& x, Scalar& y, Scalar& s) const {
     const Scalar l = arm_length;
     const Scalar a = l / std::sqrt(Scalar(2));
-    static constexpr int px[4] = {1, 0, -1, 0}, py[4] = {0, 1, 0, -1};  // plus
+    static constexpr int px[4] = {1, 0, -1, 0}, py[4] = {0, 1, 0, -1};    // plus
     static constexpr int qx[4] = {1, -1, -1, 1}, qy[4] = {1, 1, -1, -1};  // x
     if (configuration == RotorConfiguration::plus) {
       x = l * Scalar(px[i]);
@@ -106,7 +112,8 @@ template <class Scalar> struct RotorParams {
   Vec3<Scalar> torqueAuthority(Scalar thrust) const {
     const Scalar base = thrust / 4;
     const Scalar margin = std::max(Scalar(0), std::min(base, max_thrust - base));  // per rotor
-    return Vec3<Scalar>(rollPitchPerRotor() * margin, rollPitchPerRotor() * margin, 4 * yawCoefficient() * margin);
+    return Vec3<Scalar>(rollPitchPerRotor() * margin, rollPitchPerRotor() * margin,
+                        4 * yawCoefficient() * margin);
   }
 
   /// Largest torque per axis over every collective (the collective at half range) [N m].
@@ -189,12 +196,15 @@ template <class Scalar> struct RotorParams {
   }
 
   /// Exact lag factor for a step h: f += lagFactor(h) (f_cmd - f).
-  Scalar lagFactor(Scalar h) const { return time_constant > 0 ? -std::expm1(-h / time_constant) : Scalar(1); }
+  Scalar lagFactor(Scalar h) const {
+    return time_constant > 0 ? -std::expm1(-h / time_constant) : Scalar(1);
+  }
 
  private:
   /// Roll (= pitch) torque per newton of per-rotor margin: 2 l (plus), 2 sqrt(2) l (x).
   Scalar rollPitchPerRotor() const {
-    return configuration == RotorConfiguration::plus ? 2 * arm_length : 2 * std::sqrt(Scalar(2)) * arm_length;
+    return configuration == RotorConfiguration::plus ? 2 * arm_length
+                                                     : 2 * std::sqrt(Scalar(2)) * arm_length;
   }
 };
 

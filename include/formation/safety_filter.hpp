@@ -114,8 +114,8 @@ template <class Scalar> struct SafetyModel {
   Scalar min_separation = Scalar(0.6);   ///< m between vehicle centres (>= 2 vehicle_radius)
   Scalar obstacle_margin = Scalar(0.2);  ///< m between the vehicle's sphere and a box (> 0)
   std::array<Scalar, 2> alpha{{Scalar(4), Scalar(4)}};  ///< alpha_1, alpha_2 (1/s, > 0)
-  Scalar max_acceleration = Scalar(8);   ///< m/s^2 per axis (> 0)
-  Scalar horizon = Scalar(3);            ///< m: nearer neighbours and boxes make a row (> min_separation)
+  Scalar max_acceleration = Scalar(8);                  ///< m/s^2 per axis (> 0)
+  Scalar horizon = Scalar(3);  ///< m: nearer neighbours and boxes make a row (> min_separation)
   Scalar vehicle_radius = Scalar(0.15);  ///< m, the vehicle's bounding sphere (> 0)
   Scalar tie_break_angle = Scalar(0);    ///< rad, rotation of the pairwise rows about z; |.| < pi/4
   /// The share of each pairwise condition this vehicle takes, in (0, 1]: 1 (the default) the
@@ -125,10 +125,14 @@ template <class Scalar> struct SafetyModel {
 };
 
 namespace rules {
-inline bool isTieBreakAngle(double v) { return std::isfinite(v) && std::abs(v) < 0.7853981633974483; }
+inline bool isTieBreakAngle(double v) {
+  return std::isfinite(v) && std::abs(v) < 0.7853981633974483;
+}
 inline bool isShare(double v) { return std::isfinite(v) && v > 0 && v <= 1; }
-inline constexpr NumberRule tie_break_angle{"in (-pi/4, pi/4) rad", &isTieBreakAngle, "a number in (-pi/4, pi/4) rad"};
-inline constexpr NumberRule share{"in (0, 1]", &isShare, "a number in (0, 1]"};  ///< safety.filter.responsibility
+inline constexpr NumberRule tie_break_angle{"in (-pi/4, pi/4) rad", &isTieBreakAngle,
+                                            "a number in (-pi/4, pi/4) rad"};
+inline constexpr NumberRule share{"in (0, 1]", &isShare,
+                                  "a number in (0, 1]"};  ///< safety.filter.responsibility
 }  // namespace rules
 
 /// The scenario keys of SafetyModel (`safety.filter`, fields.hpp). Not in the table:
@@ -138,25 +142,32 @@ inline constexpr NumberRule share{"in (0, 1]", &isShare, "a number in (0, 1]"}; 
 template <class Scalar> constexpr auto fields(Tag<SafetyModel<Scalar>>) {
   using S = SafetyModel<Scalar>;
   return std::make_tuple(
-      field("min_separation", &S::min_separation, rules::positive, "m", "between vehicle centres, at least 2 vehicle.radius"),
-      field("obstacle_margin", &S::obstacle_margin, rules::positive, "m", "between the vehicle's sphere and a box"),
-      field("max_acceleration", &S::max_acceleration, rules::positive, "m/s^2", "per axis, the box the corrected command stays in"),
-      field("horizon", &S::horizon, rules::positive, "m", "nearer neighbours and boxes make a constraint; above min_separation"),
+      field("min_separation", &S::min_separation, rules::positive, "m",
+            "between vehicle centres, at least 2 vehicle.radius"),
+      field("obstacle_margin", &S::obstacle_margin, rules::positive, "m",
+            "between the vehicle's sphere and a box"),
+      field("max_acceleration", &S::max_acceleration, rules::positive, "m/s^2",
+            "per axis, the box the corrected command stays in"),
+      field("horizon", &S::horizon, rules::positive, "m",
+            "nearer neighbours and boxes make a constraint; above min_separation"),
       field("tie_break_angle", &S::tie_break_angle, rules::tie_break_angle, "rad",
             "rotation of the pairwise constraints about z (the deadlock tie-break)"),
-      field("responsibility", &S::responsibility, rules::share, "", "the share of each pair's condition a vehicle takes"));
+      field("responsibility", &S::responsibility, rules::share, "",
+            "the share of each pair's condition a vehicle takes"));
 }
 
 /// nullptr if the model is valid, else the name of the first invalid parameter.
 template <class Scalar> const char* safetyModelError(const SafetyModel<Scalar>& m) {
   auto positive = [](Scalar v) { return std::isfinite(v) && v > 0; };
   if (!positive(m.vehicle_radius)) return "vehicle_radius";
-  if (!positive(m.min_separation) || m.min_separation < Scalar(2) * m.vehicle_radius) return "min_separation";
+  if (!positive(m.min_separation) || m.min_separation < Scalar(2) * m.vehicle_radius)
+    return "min_separation";
   if (!positive(m.obstacle_margin)) return "obstacle_margin";
   if (!positive(m.alpha[0]) || !positive(m.alpha[1])) return "alpha";
   if (!positive(m.max_acceleration)) return "max_acceleration";
   if (!std::isfinite(m.horizon) || !(m.horizon > m.min_separation)) return "horizon";
-  if (!std::isfinite(m.tie_break_angle) || !(std::abs(m.tie_break_angle) < Scalar(0.7853981633974483)))
+  if (!std::isfinite(m.tie_break_angle) ||
+      !(std::abs(m.tie_break_angle) < Scalar(0.7853981633974483)))
     return "tie_break_angle";
   if (!(m.responsibility > 0 && m.responsibility <= 1)) return "responsibility";
   return nullptr;
@@ -173,11 +184,12 @@ template <class Scalar> struct SafetyAgent {
 /// The outcome of one call.
 template <class Scalar> struct SafetyResult {
   Vec3<Scalar> U = Vec3<Scalar>::Zero();  ///< the corrected command
-  bool active = false;      ///< U differs from U_nom
-  bool infeasible = false;  ///< no U satisfied every row (least-violating U), a centre inside a box, or the QP failed
-  int constraints = 0;      ///< rows in the QP (neighbours and boxes within the horizon)
-  int dropped = 0;          ///< rows due but beyond the workspace's capacity
-  int inside = 0;           ///< boxes containing the vehicle's centre
+  bool active = false;                    ///< U differs from U_nom
+  bool infeasible =
+      false;  ///< no U satisfied every row (least-violating U), a centre inside a box, or the QP failed
+  int constraints = 0;  ///< rows in the QP (neighbours and boxes within the horizon)
+  int dropped = 0;      ///< rows due but beyond the workspace's capacity
+  int inside = 0;       ///< boxes containing the vehicle's centre
   DenseQpStatus status = DenseQpStatus::solved;  ///< the QP's status
 };
 
@@ -194,8 +206,8 @@ template <class Scalar, int MaxConstraints = 32> struct SafetyData {
 /// The pairwise row (see the file comment) of `self` against neighbour `other`, the normal
 /// rotated by the model's tie-break angle. Returns false when the neighbour is beyond the horizon.
 template <class Scalar>
-bool neighbourRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self, const SafetyAgent<Scalar>& other,
-                  Vec3<Scalar>& a, Scalar& b) {
+bool neighbourRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self,
+                  const SafetyAgent<Scalar>& other, Vec3<Scalar>& a, Scalar& b) {
   const Vec3<Scalar> p = self.position - other.position;
   const Vec3<Scalar> v = self.velocity - other.velocity;
   const Scalar dist2 = p.squaredNorm();
@@ -221,9 +233,8 @@ bool neighbourRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self,
 
 /// The row of a box (see the file comment). Returns 0 beyond the horizon, 1 with a row,
 /// -1 when the centre is inside the box (no row).
-template <class Scalar>
-int boxRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self, const AxisBox<Scalar>& box, Vec3<Scalar>& a,
-           Scalar& b) {
+template <class Scalar> int boxRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self,
+                                   const AxisBox<Scalar>& box, Vec3<Scalar>& a, Scalar& b) {
   const Vec3<Scalar>& p = self.position;
   const Vec3<Scalar> c = p.cwiseMax(box.min).cwiseMin(box.max);
   const Vec3<Scalar> n = p - c;
@@ -242,14 +253,15 @@ int boxRow(const SafetyModel<Scalar>& m, const SafetyAgent<Scalar>& self, const 
 }
 
 /// The filtered command for `self` (see the file comment); updates data's counters.
-template <class Scalar, int MaxConstraints>
-SafetyResult<Scalar> safetyFilter(const SafetyModel<Scalar>& model, SafetyData<Scalar, MaxConstraints>& data,
-                                  const SafetyAgent<Scalar>& self, ConstSpan<SafetyAgent<Scalar>> neighbours,
-                                  ConstSpan<AxisBox<Scalar>> obstacles, const NonDeducedT<Vec3<Scalar>>& U_nom) {
+template <class Scalar, int MaxConstraints> SafetyResult<Scalar> safetyFilter(
+    const SafetyModel<Scalar>& model, SafetyData<Scalar, MaxConstraints>& data,
+    const SafetyAgent<Scalar>& self, ConstSpan<SafetyAgent<Scalar>> neighbours,
+    ConstSpan<AxisBox<Scalar>> obstacles, const NonDeducedT<Vec3<Scalar>>& U_nom) {
   SafetyResult<Scalar> r;
   auto& qp = data.qp;
   qp.clear();
-  qp.setBounds(Vec3<Scalar>::Constant(-model.max_acceleration), Vec3<Scalar>::Constant(model.max_acceleration));
+  qp.setBounds(Vec3<Scalar>::Constant(-model.max_acceleration),
+               Vec3<Scalar>::Constant(model.max_acceleration));
   Vec3<Scalar> a;
   Scalar b = 0;
   for (int j = 0; j < neighbours.size; ++j) {
@@ -271,8 +283,9 @@ SafetyResult<Scalar> safetyFilter(const SafetyModel<Scalar>& model, SafetyData<S
   r.status = qp.solve(U_nom);
   if (r.status == DenseQpStatus::invalid_input) {
     for (int i = 0; i < 3; ++i)
-      r.U(i) = std::isfinite(U_nom(i)) ? std::min(std::max(U_nom(i), -model.max_acceleration), model.max_acceleration)
-                                       : Scalar(0);
+      r.U(i) = std::isfinite(U_nom(i))
+                   ? std::min(std::max(U_nom(i), -model.max_acceleration), model.max_acceleration)
+                   : Scalar(0);
   } else {
     r.U = qp.solution();
   }

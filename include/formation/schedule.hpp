@@ -19,9 +19,7 @@
 namespace formation {
 
 /// The 7th-order smoothstep and its first three derivatives with respect to u.
-template <class Scalar> struct Blend {
-  Scalar s = 0, ds = 0, dds = 0, ddds = 0;
-};
+template <class Scalar> struct Blend { Scalar s = 0, ds = 0, dds = 0, ddds = 0; };
 
 /// s(u) = 35 u^4 - 84 u^5 + 70 u^6 - 20 u^7 for u in [0, 1] (clamped outside).
 template <class Scalar> Blend<Scalar> smoothstep7(Scalar u) {
@@ -33,9 +31,10 @@ template <class Scalar> Blend<Scalar> smoothstep7(Scalar u) {
   }
   const Scalar u2 = u * u, u3 = u2 * u, v = Scalar(1) - u, v2 = v * v, v3 = v2 * v;
   b.s = u2 * u2 * (Scalar(35) - Scalar(84) * u + Scalar(70) * u2 - Scalar(20) * u3);
-  b.ds = Scalar(140) * u3 * v3;                                   // 140 u^3 (1-u)^3
-  b.dds = Scalar(420) * u2 * v2 * (Scalar(1) - Scalar(2) * u);    // 420 u^2 (1-u)^2 (1-2u)
-  b.ddds = Scalar(840) * u * v * (Scalar(1) - Scalar(5) * u + Scalar(5) * u2);  // 840 u (1-u) (5u^2-5u+1)
+  b.ds = Scalar(140) * u3 * v3;                                 // 140 u^3 (1-u)^3
+  b.dds = Scalar(420) * u2 * v2 * (Scalar(1) - Scalar(2) * u);  // 420 u^2 (1-u)^2 (1-2u)
+  b.ddds = Scalar(840) * u * v *
+           (Scalar(1) - Scalar(5) * u + Scalar(5) * u2);  // 840 u (1-u) (5u^2-5u+1)
   return b;
 }
 
@@ -50,15 +49,15 @@ template <class Scalar> struct OffsetSample {
 
 /// One formation change.
 template <class Scalar> struct FormationChange {
-  Scalar start = 0;                    ///< [s]
-  Scalar transition = 1;               ///< [s], > 0
-  std::vector<Vec3<Scalar>> offsets;   ///< the new Delta_i, one per UAV [m]
+  Scalar start = 0;                   ///< [s]
+  Scalar transition = 1;              ///< [s], > 0
+  std::vector<Vec3<Scalar>> offsets;  ///< the new Delta_i, one per UAV [m]
 };
 
 /// The offsets over time. Valid when the changes' starts increase, each transition is > 0 and
 /// ends no later than the next start, and every set has one offset per UAV (see valid()).
 template <class Scalar> struct FormationSchedule {
-  std::vector<Vec3<Scalar>> initial;           ///< offsets before the first change
+  std::vector<Vec3<Scalar>> initial;  ///< offsets before the first change
   std::vector<FormationChange<Scalar>> changes;
 
   std::size_t uavCount() const { return initial.size(); }
@@ -73,7 +72,9 @@ template <class Scalar> struct FormationSchedule {
   }
 
   /// The offsets in force from change k (k = 0: the initial set; k = j + 1: change j's).
-  const std::vector<Vec3<Scalar>>& set(std::size_t k) const { return k == 0 ? initial : changes[k - 1].offsets; }
+  const std::vector<Vec3<Scalar>>& set(std::size_t k) const {
+    return k == 0 ? initial : changes[k - 1].offsets;
+  }
 
   /// Offset of UAV `uav` (0-based) at time t, with its derivatives.
   OffsetSample<Scalar> offset(std::size_t uav, Scalar t) const {
@@ -105,7 +106,8 @@ template <class Scalar> struct FormationSchedule {
 /// derivatives (product rule on Rot_z(psi_L(t)) Delta(t)). A held offset (`moving` false) gives
 /// exactly followerReference(leader, delta), bit for bit.
 template <class Scalar>
-FollowerReference<Scalar> followerReference(const LeaderSample<Scalar>& leader, const OffsetSample<Scalar>& offset) {
+FollowerReference<Scalar> followerReference(const LeaderSample<Scalar>& leader,
+                                            const OffsetSample<Scalar>& offset) {
   FollowerReference<Scalar> out = followerReference(leader, offset.delta);
   if (!offset.moving) return out;
   const Scalar c = std::cos(leader.yaw), s = std::sin(leader.yaw);

@@ -24,10 +24,11 @@ template <class Scalar> struct SensorParams {
   Vec3<Scalar> velocity_noise = Vec3<Scalar>::Zero();  ///< [m/s]
   Vec3<Scalar> euler_noise = Vec3<Scalar>::Zero();     ///< [rad]
   Vec3<Scalar> rate_noise = Vec3<Scalar>::Zero();      ///< [rad/s]
-  Scalar delay = 0;                                     ///< [s], a multiple of the substep
+  Scalar delay = 0;                                    ///< [s], a multiple of the substep
 
   bool enabled() const {
-    return delay > 0 || position_noise.any() || velocity_noise.any() || euler_noise.any() || rate_noise.any();
+    return delay > 0 || position_noise.any() || velocity_noise.any() || euler_noise.any() ||
+           rate_noise.any();
   }
 };
 
@@ -37,11 +38,20 @@ template <class Scalar> constexpr auto fields(Tag<SensorParams<Scalar>>) {
   using S = SensorParams<Scalar>;
   constexpr const char* sigma = "standard deviations >= 0";
   return std::make_tuple(
-      field("position_noise", &S::position_noise, rules::nonnegative, "m", "standard deviation").expecting(sigma).perAxis(),
-      field("velocity_noise", &S::velocity_noise, rules::nonnegative, "m/s", "standard deviation").expecting(sigma).perAxis(),
-      field("euler_noise", &S::euler_noise, rules::nonnegative, "rad", "standard deviation").expecting(sigma).perAxis(),
-      field("rate_noise", &S::rate_noise, rules::nonnegative, "rad/s", "standard deviation").expecting(sigma).perAxis(),
-      field("delay", &S::delay, rules::nonnegative, "s", "measurement delay, a whole multiple of dt / attitude_substeps"));
+      field("position_noise", &S::position_noise, rules::nonnegative, "m", "standard deviation")
+          .expecting(sigma)
+          .perAxis(),
+      field("velocity_noise", &S::velocity_noise, rules::nonnegative, "m/s", "standard deviation")
+          .expecting(sigma)
+          .perAxis(),
+      field("euler_noise", &S::euler_noise, rules::nonnegative, "rad", "standard deviation")
+          .expecting(sigma)
+          .perAxis(),
+      field("rate_noise", &S::rate_noise, rules::nonnegative, "rad/s", "standard deviation")
+          .expecting(sigma)
+          .perAxis(),
+      field("delay", &S::delay, rules::nonnegative, "s",
+            "measurement delay, a whole multiple of dt / attitude_substeps"));
 }
 
 template <class Scalar> struct SensorData {
@@ -49,7 +59,7 @@ template <class Scalar> struct SensorData {
   int head = 0;                                 ///< index of the newest entry
   int count = 0;                                ///< entries pushed so far (up to history.size())
   NormalStream rng;
-  QuadrotorState<Scalar> measured;              ///< what the controllers saw last
+  QuadrotorState<Scalar> measured;  ///< what the controllers saw last
 
   /// Sizes the ring for `delay` at substep h and seeds the noise.
   void reset(const SensorParams<Scalar>& p, Scalar h, std::uint64_t seed) {

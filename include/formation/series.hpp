@@ -38,15 +38,16 @@ enum class SeriesOutside { hold, zero, repeat };
 
 /// Samples of a 3-vector over time. `t` strictly increasing, `t.size() == value.size() >= 2`.
 template <class Scalar> struct Series3 {
-  std::vector<Scalar> t;              ///< [s]
+  std::vector<Scalar> t;  ///< [s]
   std::vector<Vec3<Scalar>> value;
-  std::string source;                 ///< where the samples came from (a file path), for messages and echoes
+  std::string source;  ///< where the samples came from (a file path), for messages and echoes
 
   Scalar firstTime() const { return t.front(); }
   Scalar lastTime() const { return t.back(); }
 
   /// The value at time `time` (the series' own time axis).
-  Vec3<Scalar> operator()(Scalar time, SeriesInterpolation interpolation, SeriesOutside outside) const {
+  Vec3<Scalar> operator()(Scalar time, SeriesInterpolation interpolation,
+                          SeriesOutside outside) const {
     const Scalar t0 = t.front(), t1 = t.back();
     if (!(time >= t0 && time <= t1)) {
       if (outside == SeriesOutside::zero || !(time == time)) return Vec3<Scalar>::Zero();
@@ -72,13 +73,15 @@ template <class Scalar> struct Series3 {
 /// The C2 cubic spline through (t_k, y_k), y_k of `dims` coordinates, not-a-knot ends (file
 /// comment). Piece k on [t_k, t_{k+1}]: y = c0 + c1 u + c2 u^2 + c3 u^3, u = t - t_k.
 template <class Scalar> struct CubicSpline {
-  std::vector<Scalar> t;      ///< knots [s], strictly increasing, at least 2
-  int dims = 0;               ///< coordinates per sample
-  std::vector<Scalar> coef;   ///< (t.size() - 1) x dims x 4: c0, c1, c2, c3 of each piece and coordinate
+  std::vector<Scalar> t;  ///< knots [s], strictly increasing, at least 2
+  int dims = 0;           ///< coordinates per sample
+  std::vector<Scalar>
+      coef;  ///< (t.size() - 1) x dims x 4: c0, c1, c2, c3 of each piece and coordinate
 
   /// Builds the spline. `y` holds the samples row by row (t.size() x dims). Requires
   /// t.size() >= 2, t strictly increasing, dims >= 1, y.size() == t.size() * dims.
-  static CubicSpline notAKnot(const std::vector<Scalar>& t, const std::vector<Scalar>& y, int dims) {
+  static CubicSpline notAKnot(const std::vector<Scalar>& t, const std::vector<Scalar>& y,
+                              int dims) {
     CubicSpline s;
     s.t = t;
     s.dims = dims;
@@ -156,7 +159,9 @@ template <class Scalar> struct CubicSpline {
       k = n - 2;
       time = t.back();
     } else if (!before) {
-      k = std::min(n - 2, static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin()) - 1);
+      k = std::min(
+          n - 2,
+          static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin()) - 1);
     }
     const Scalar* c = &coef[(k * D + static_cast<std::size_t>(d)) * 4];
     if (before) {

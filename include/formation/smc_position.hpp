@@ -63,10 +63,12 @@ template <class Scalar_> struct SmcPositionController {
 
     /// `gains.smc`: the keys (fields.hpp).
     friend constexpr auto fields(Tag<Params>) {
-      return std::make_tuple(field("lambda", &Params::lambda, rules::positive, "1/s", "sliding-surface slope"),
-                             field("k_p", &Params::k_p, rules::nonnegative, "1/s", "proportional reaching gain"),
-                             field("k_s", &Params::k_s, rules::nonnegative, "m/s^2", "switching gain"),
-                             field("epsilon", &Params::epsilon, rules::positive, "m/s", "boundary-layer half-width of sg"));
+      return std::make_tuple(
+          field("lambda", &Params::lambda, rules::positive, "1/s", "sliding-surface slope"),
+          field("k_p", &Params::k_p, rules::nonnegative, "1/s", "proportional reaching gain"),
+          field("k_s", &Params::k_s, rules::nonnegative, "m/s^2", "switching gain"),
+          field("epsilon", &Params::epsilon, rules::positive, "m/s",
+                "boundary-layer half-width of sg"));
     }
   };
 

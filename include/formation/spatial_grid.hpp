@@ -159,7 +159,8 @@ template <class Scalar> class SpatialGrid {
   // A cell's bucket: its index in the bounding box (dense; the cell inside it), or its hash.
   std::size_t bucketOf(const std::int64_t* c) const {
     if (dense_)
-      return static_cast<std::size_t>(((c[0] - lo_[0]) * extent_[1] + (c[1] - lo_[1])) * extent_[2] + (c[2] - lo_[2]));
+      return static_cast<std::size_t>(
+          ((c[0] - lo_[0]) * extent_[1] + (c[1] - lo_[1])) * extent_[2] + (c[2] - lo_[2]));
     std::uint64_t h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull;
     h ^= static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
     h ^= static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
@@ -209,7 +210,9 @@ template <class Scalar> class SpatialGrid {
 
 /// The same neighbour test over all pairs (the reference the grid is checked against, and the
 /// better choice for a handful of points): f(j) for every j != i with |p_j - p_i|^2 <= r^2.
-template <class Scalar, class F> void forEachNeighbourAllPairs(const Vec3<Scalar>* points, std::size_t n, std::size_t i, double r, F&& f) {
+template <class Scalar, class F> void forEachNeighbourAllPairs(const Vec3<Scalar>* points,
+                                                               std::size_t n, std::size_t i,
+                                                               double r, F&& f) {
   const double r2 = r * r;
   const Vec3<double> pi = points[i].template cast<double>();
   for (std::size_t j = 0; j < n; ++j)

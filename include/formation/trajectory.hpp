@@ -53,14 +53,17 @@ template <class Scalar> struct SpiralTrajectory {
 /// `leader` (type: spiral): the keys of SpiralTrajectory (fields.hpp).
 template <class Scalar> constexpr auto fields(Tag<SpiralTrajectory<Scalar>>) {
   using S = SpiralTrajectory<Scalar>;
-  return std::make_tuple(field("center", &S::center, rules::finite, "m", "c: the spiral's axis at t = 0")
-                             .expecting("3 finite numbers")
-                             .requiredKey(),
-                         field("radius", &S::radius, rules::nonnegative, "m", "r").requiredKey(),
-                         field("period", &S::period, rules::positive, "s", "one turn: w = 2 pi / period").requiredKey(),
-                         field("climb_rate", &S::climb_rate, rules::finite, "m/s", "z = cz + climb_rate t").requiredKey(),
-                         field("phase", &S::phase, rules::finite, "rad", "the angle at t = 0"),
-                         field("yaw_offset", &S::yaw_offset, rules::finite, "rad", "psi = w t + phase + yaw_offset"));
+  return std::make_tuple(
+      field("center", &S::center, rules::finite, "m", "c: the spiral's axis at t = 0")
+          .expecting("3 finite numbers")
+          .requiredKey(),
+      field("radius", &S::radius, rules::nonnegative, "m", "r").requiredKey(),
+      field("period", &S::period, rules::positive, "s", "one turn: w = 2 pi / period")
+          .requiredKey(),
+      field("climb_rate", &S::climb_rate, rules::finite, "m/s", "z = cz + climb_rate t")
+          .requiredKey(),
+      field("phase", &S::phase, rules::finite, "rad", "the angle at t = 0"),
+      field("yaw_offset", &S::yaw_offset, rules::finite, "rad", "psi = w t + phase + yaw_offset"));
 }
 
 /// One term `amplitude * sin(angular_frequency * t + phase)`.
@@ -73,9 +76,10 @@ template <class Scalar> struct HarmonicTerm {
 /// `leader.x[i]` (and y, z) of a harmonic leader: the keys of HarmonicTerm (fields.hpp).
 template <class Scalar> constexpr auto fields(Tag<HarmonicTerm<Scalar>>) {
   using S = HarmonicTerm<Scalar>;
-  return std::make_tuple(field("amplitude", &S::amplitude, rules::finite, "m", "A").requiredKey(),
-                         field("angular_frequency", &S::angular_frequency, rules::finite, "rad/s", "w").requiredKey(),
-                         field("phase", &S::phase, rules::finite, "rad", "A sin(w t + phase)"));
+  return std::make_tuple(
+      field("amplitude", &S::amplitude, rules::finite, "m", "A").requiredKey(),
+      field("angular_frequency", &S::angular_frequency, rules::finite, "rad/s", "w").requiredKey(),
+      field("phase", &S::phase, rules::finite, "rad", "A sin(w t + phase)"));
 }
 
 /// Yaw of the leader: the heading of the horizontal velocity, or a fixed angle.
@@ -87,17 +91,17 @@ template <class Scalar> struct YawMode {
 namespace detail {
 /// psi = atan2(vy, vx) with its first two time derivatives from velocity, acceleration, jerk.
 /// Below a horizontal speed of 1e-9 m/s the rate terms are zero.
-template <class Scalar>
-void headingFromMotion(const Vec3<Scalar>& v, const Vec3<Scalar>& a, const Vec3<Scalar>& j, Scalar& psi,
-                       Scalar& psi_d, Scalar& psi_dd) {
+template <class Scalar> void headingFromMotion(const Vec3<Scalar>& v, const Vec3<Scalar>& a,
+                                               const Vec3<Scalar>& j, Scalar& psi, Scalar& psi_d,
+                                               Scalar& psi_dd) {
   const Scalar q = v.x() * v.x() + v.y() * v.y();
   psi = std::atan2(v.y(), v.x());
   if (q < Scalar(1e-18)) {
     psi_d = psi_dd = 0;
     return;
   }
-  const Scalar n = v.x() * a.y() - v.y() * a.x();        // numerator of psi_dot
-  const Scalar n_dot = v.x() * j.y() - v.y() * j.x();    // d/dt of n
+  const Scalar n = v.x() * a.y() - v.y() * a.x();      // numerator of psi_dot
+  const Scalar n_dot = v.x() * j.y() - v.y() * j.x();  // d/dt of n
   const Scalar q_dot = 2 * (v.x() * a.x() + v.y() * a.y());
   psi_d = n / q;
   psi_dd = (n_dot * q - n * q_dot) / (q * q);
@@ -137,7 +141,8 @@ template <class Scalar> struct HarmonicTrajectory {
       jerk[k] = d[3];
     }
     if (yaw.heading) {
-      detail::headingFromMotion(out.velocity, out.acceleration, jerk, out.yaw, out.yaw_rate, out.yaw_acceleration);
+      detail::headingFromMotion(out.velocity, out.acceleration, jerk, out.yaw, out.yaw_rate,
+                                out.yaw_acceleration);
     } else {
       out.yaw = yaw.fixed;
     }
@@ -163,15 +168,16 @@ template <class Scalar> struct HarmonicTrajectory {
 /// and checked by hand beside the table.
 template <class Scalar> constexpr auto fields(Tag<HarmonicTrajectory<Scalar>>) {
   using S = HarmonicTrajectory<Scalar>;
-  return std::make_tuple(field("offset", &S::offset, rules::finite, "m", "each axis is offset + its terms")
-                             .expecting("3 finite numbers")
-                             .requiredKey(),
-                         field("x", &S::axis, "", "the terms of x").expecting("a list of terms").byHand(),
-                         field("y", &S::axis, "", "the terms of y").expecting("a list of terms").byHand(),
-                         field("z", &S::axis, "", "the terms of z").expecting("a list of terms").byHand(),
-                         field("yaw", &S::yaw, "rad", "heading: of the horizontal velocity; a number: that angle")
-                             .expecting("heading or a number")
-                             .byHand());
+  return std::make_tuple(
+      field("offset", &S::offset, rules::finite, "m", "each axis is offset + its terms")
+          .expecting("3 finite numbers")
+          .requiredKey(),
+      field("x", &S::axis, "", "the terms of x").expecting("a list of terms").byHand(),
+      field("y", &S::axis, "", "the terms of y").expecting("a list of terms").byHand(),
+      field("z", &S::axis, "", "the terms of z").expecting("a list of terms").byHand(),
+      field("yaw", &S::yaw, "rad", "heading: of the horizontal velocity; a number: that angle")
+          .expecting("heading or a number")
+          .byHand());
 }
 
 /// Piecewise path through points. Each leg moves from one point to the next along the straight
@@ -195,8 +201,8 @@ template <class Scalar> struct WaypointTrajectory {
   std::vector<Scalar> arrivals;
 
   /// Builds the phases. Requires at least 2 points, speed > 0, turn_rate > 0.
-  static WaypointTrajectory make(const std::vector<Vec3<Scalar>>& points, Scalar speed, YawMode<Scalar> yaw,
-                                 Scalar turn_rate = 1) {
+  static WaypointTrajectory make(const std::vector<Vec3<Scalar>>& points, Scalar speed,
+                                 YawMode<Scalar> yaw, Scalar turn_rate = 1) {
     WaypointTrajectory w;
     // Heading of each leg (unwrapped so that each turn is the short way round).
     std::vector<Scalar> heading(points.size() > 1 ? points.size() - 1 : 0, yaw.fixed);
@@ -209,7 +215,8 @@ template <class Scalar> struct WaypointTrajectory {
           const Scalar h = std::atan2(d.y(), d.x());
           heading[i] = have ? prev + wrapAngle(h - prev) : h;
           if (!have) {
-            for (std::size_t k = 0; k < i; ++k) heading[k] = heading[i];  // vertical legs before the first
+            for (std::size_t k = 0; k < i; ++k)
+              heading[k] = heading[i];  // vertical legs before the first
             have = true;
           }
         } else {
@@ -346,7 +353,8 @@ template <class Scalar> struct SeriesTrajectory {
       out.yaw_rate = d[1];
       out.yaw_acceleration = d[2];
     } else if (yaw.heading) {
-      detail::headingFromMotion(out.velocity, out.acceleration, jerk, out.yaw, out.yaw_rate, out.yaw_acceleration);
+      detail::headingFromMotion(out.velocity, out.acceleration, jerk, out.yaw, out.yaw_rate,
+                                out.yaw_acceleration);
     } else {
       out.yaw = yaw.fixed;
     }
@@ -355,11 +363,12 @@ template <class Scalar> struct SeriesTrajectory {
 };
 
 /// Any of the leader trajectories.
-template <class Scalar>
-using LeaderTrajectory = std::variant<SpiralTrajectory<Scalar>, HarmonicTrajectory<Scalar>,
-                                      WaypointTrajectory<Scalar>, HoverTrajectory<Scalar>, SeriesTrajectory<Scalar>>;
+template <class Scalar> using LeaderTrajectory =
+    std::variant<SpiralTrajectory<Scalar>, HarmonicTrajectory<Scalar>, WaypointTrajectory<Scalar>,
+                 HoverTrajectory<Scalar>, SeriesTrajectory<Scalar>>;
 
-template <class Scalar> LeaderSample<Scalar> evaluate(const LeaderTrajectory<Scalar>& leader, Scalar t) {
+template <class Scalar>
+LeaderSample<Scalar> evaluate(const LeaderTrajectory<Scalar>& leader, Scalar t) {
   return std::visit([t](const auto& traj) { return traj(t); }, leader);
 }
 

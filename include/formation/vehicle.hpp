@@ -36,7 +36,9 @@ namespace formation {
 namespace detail {
 /// Whether a model (a VehicleModel or a UavModel) asks for the physical plant rather than eq. 2
 /// as is: a physical-plant feature of `plant`, or wind of its own in `air`.
-template <class M> bool simulatesPhysicalPlant(const M& m) { return m.plant.physical() || !m.air.components.empty(); }
+template <class M> bool simulatesPhysicalPlant(const M& m) {
+  return m.plant.physical() || !m.air.components.empty();
+}
 }  // namespace detail
 
 /// The vehicle's constant parameters. Defaults: those of `UavModel` (paper Table 1, eq. 2 as
@@ -45,11 +47,12 @@ template <class Scalar> struct VehicleModel {
   /// The true vehicle. `plant.mass` and `plant.inertia`, when set, override its mass and
   /// inertia (as in UavModel, where `vehicle` is the controllers' nominal model).
   QuadrotorParams<Scalar> vehicle;
-  PlantOptions<Scalar> plant;   ///< coupling, thrust limits, integrator, rotors, drag, rotational model
-  Wind<Scalar> air;             ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
-  GroundParams<Scalar> ground;  ///< ground contact (off by default)
-  SensorParams<Scalar> sensors; ///< default: the exact state, no delay
-  Scalar h = Scalar(0.01);      ///< the substep [s]: one vehicleStep
+  PlantOptions<Scalar>
+      plant;         ///< coupling, thrust limits, integrator, rotors, drag, rotational model
+  Wind<Scalar> air;  ///< air-velocity wind and turbulence (`kind: velocity`, dryden)
+  GroundParams<Scalar> ground;   ///< ground contact (off by default)
+  SensorParams<Scalar> sensors;  ///< default: the exact state, no delay
+  Scalar h = Scalar(0.01);       ///< the substep [s]: one vehicleStep
   /// Position and velocity are sampled every this many substeps (the position loop's period, in
   /// substeps), the attitude and its rates at every one (sensors.hpp). `plant.attitude_substeps`
   /// is not used here: this is its place on the vehicle's side.
@@ -61,16 +64,16 @@ template <class Scalar> struct VehicleModel {
 
 /// The vehicle's mutable state.
 template <class Scalar> struct VehicleData {
-  QuadrotorState<Scalar> state;           ///< the true state
-  PlantData<Scalar> plant;                ///< rotors, turbulence, sensors (unused when none is set)
+  QuadrotorState<Scalar> state;  ///< the true state
+  PlantData<Scalar> plant;       ///< rotors, turbulence, sensors (unused when none is set)
   /// The thrust (after the limits) and torques the vehicle realised over the last substep (with
   /// rotors: the lagged, clipped rotors' wrench).
   QuadrotorInput<Scalar> input;
   /// The force felt at the last substep's start [N, world frame]: the force wind and, with drag,
   /// drag * (v_air - v).
   Vec3<Scalar> disturbance = Vec3<Scalar>::Zero();
-  long substep = 0;                       ///< substeps taken since makeVehicleData
-  long measured_substep = -1;             ///< the substep of the last measurement (measure())
+  long substep = 0;            ///< substeps taken since makeVehicleData
+  long measured_substep = -1;  ///< the substep of the last measurement (measure())
 };
 
 /// What one vehicleStep did.
@@ -85,9 +88,9 @@ struct VehicleReport {
 
 namespace detail {
 
-template <class M, class Scalar>
-void resetVehicleData(const M& m, VehicleData<Scalar>& d, const QuadrotorState<Scalar>& initial, std::uint64_t seed,
-                      Scalar h) {
+template <class M, class Scalar> void resetVehicleData(const M& m, VehicleData<Scalar>& d,
+                                                       const QuadrotorState<Scalar>& initial,
+                                                       std::uint64_t seed, Scalar h) {
   d.state = initial;
   d.input = QuadrotorInput<Scalar>{};
   d.disturbance.setZero();
@@ -113,7 +116,8 @@ const QuadrotorState<Scalar>& measure(const M& m, VehicleData<Scalar>& d, int po
 /// closed loop's step checks the state once per step instead, and saves the per-substep check).
 template <bool report_finite = true, class M, class Scalar, class WindFn>
 VehicleReport vehicleStep(const M& m, VehicleData<Scalar>& d, const QuadrotorInput<Scalar>& input,
-                          const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t, Scalar h) {
+                          const Vec3<Scalar>& commanded_euler, const WindFn& wind, Scalar t,
+                          Scalar h) {
   VehicleReport r;
   d.input.thrust = m.plant.clampThrust(input.thrust);
   d.input.torque = input.torque;
@@ -138,9 +142,9 @@ VehicleReport vehicleStep(const M& m, VehicleData<Scalar>& d, const QuadrotorInp
 
 /// Sets the vehicle up at `initial`; `seed` feeds its random streams (turbulence, sensor noise).
 /// Allocates (the turbulence filters, the sensors' delay line); nothing after it does.
-template <class Scalar>
-VehicleData<Scalar> makeVehicleData(const VehicleModel<Scalar>& model, const QuadrotorState<Scalar>& initial,
-                                    std::uint64_t seed) {
+template <class Scalar> VehicleData<Scalar> makeVehicleData(const VehicleModel<Scalar>& model,
+                                                            const QuadrotorState<Scalar>& initial,
+                                                            std::uint64_t seed) {
   VehicleData<Scalar> data;
   detail::resetVehicleData(model, data, initial, seed, model.h);
   return data;
@@ -151,8 +155,8 @@ VehicleData<Scalar> makeVehicleData(const VehicleModel<Scalar>& model, const Qua
 /// it records the true state in the delay line and draws the substep's noise (position and
 /// velocity every `position_sample_substeps` substeps, counted from the first, the attitude and
 /// rates at every one); a second call within the same substep returns the same measurement.
-template <class Scalar>
-const QuadrotorState<Scalar>& measure(const VehicleModel<Scalar>& model, VehicleData<Scalar>& data) {
+template <class Scalar> const QuadrotorState<Scalar>& measure(const VehicleModel<Scalar>& model,
+                                                              VehicleData<Scalar>& data) {
   return detail::measure(model, data, model.position_sample_substeps);
 }
 
@@ -161,17 +165,21 @@ const QuadrotorState<Scalar>& measure(const VehicleModel<Scalar>& model, Vehicle
 /// (file comment). `wind(t)` gives the force wind [N, world frame].
 template <class Scalar, class WindFn>
 VehicleReport vehicleStep(const VehicleModel<Scalar>& model, VehicleData<Scalar>& data,
-                          const QuadrotorInput<Scalar>& input, const NonDeducedT<Vec3<Scalar>>& commanded_euler,
-                          const WindFn& wind, NonDeducedT<Scalar> t) {
-  return detail::vehicleStep(model, data, input, Vec3<Scalar>(commanded_euler), wind, Scalar(t), model.h);
+                          const QuadrotorInput<Scalar>& input,
+                          const NonDeducedT<Vec3<Scalar>>& commanded_euler, const WindFn& wind,
+                          NonDeducedT<Scalar> t) {
+  return detail::vehicleStep(model, data, input, Vec3<Scalar>(commanded_euler), wind, Scalar(t),
+                             model.h);
 }
 
 /// As above; under `commanded` coupling the vehicle's own attitude at the substep's start stands
 /// for the commanded one.
 template <class Scalar, class WindFn>
 VehicleReport vehicleStep(const VehicleModel<Scalar>& model, VehicleData<Scalar>& data,
-                          const QuadrotorInput<Scalar>& input, const WindFn& wind, NonDeducedT<Scalar> t) {
-  return detail::vehicleStep(model, data, input, Vec3<Scalar>(data.state.euler), wind, Scalar(t), model.h);
+                          const QuadrotorInput<Scalar>& input, const WindFn& wind,
+                          NonDeducedT<Scalar> t) {
+  return detail::vehicleStep(model, data, input, Vec3<Scalar>(data.state.euler), wind, Scalar(t),
+                             model.h);
 }
 
 using VehicleModeld = VehicleModel<double>;

@@ -19,7 +19,8 @@ template <class Scalar> struct FollowerReference {
 
 /// eq. 3 and its first two time derivatives, for offset `delta` (Delta_i, leader frame) [m].
 template <class Scalar>
-FollowerReference<Scalar> followerReference(const LeaderSample<Scalar>& leader, const NonDeducedT<Vec3<Scalar>>& delta) {
+FollowerReference<Scalar> followerReference(const LeaderSample<Scalar>& leader,
+                                            const NonDeducedT<Vec3<Scalar>>& delta) {
   const Scalar c = std::cos(leader.yaw), s = std::sin(leader.yaw);
   const Scalar w = leader.yaw_rate, dw = leader.yaw_acceleration;
   // Rot_z(psi) delta, and its derivatives d/dpsi (r1) and d^2/dpsi^2 (r2); z is unchanged.

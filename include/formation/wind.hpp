@@ -47,17 +47,20 @@ template <class Scalar> struct WindComponent {
   Scalar start = 0;                               ///< [s]
   Scalar duration = 0;                            ///< [s], rectangle and 1-cosine
   GustWavelength wavelength = GustWavelength::full;
-  Scalar angular_frequency = 0;                   ///< [rad/s], sine
-  Scalar phase = 0;                               ///< [rad], sine
-  WindKind kind = WindKind::force;                ///< force [N], air velocity [m/s] or acceleration [m/s^2] (A's unit)
-  DrydenParams<Scalar> dryden;                    ///< dryden
-  std::shared_ptr<const Series3<Scalar>> series;  ///< series: the samples (shared, never copied); null = 0
-  Scalar scale = 1;                               ///< series: multiplies the samples
-  Scalar time_offset = 0;                         ///< [s] series: the samples' time axis is shifted by it
+  Scalar angular_frequency = 0;  ///< [rad/s], sine
+  Scalar phase = 0;              ///< [rad], sine
+  WindKind kind =
+      WindKind::force;  ///< force [N], air velocity [m/s] or acceleration [m/s^2] (A's unit)
+  DrydenParams<Scalar> dryden;  ///< dryden
+  std::shared_ptr<const Series3<Scalar>>
+      series;              ///< series: the samples (shared, never copied); null = 0
+  Scalar scale = 1;        ///< series: multiplies the samples
+  Scalar time_offset = 0;  ///< [s] series: the samples' time axis is shifted by it
   SeriesInterpolation interpolation = SeriesInterpolation::linear;  ///< series
   SeriesOutside outside = SeriesOutside::hold;                      ///< series
-  Scalar mass = 0;                  ///< [kg] kind acceleration: the force is the value times this mass
-  std::vector<std::size_t> uavs;    ///< the UAVs (0-based) it acts on; empty: every UAV (Wind::forUav)
+  Scalar mass = 0;  ///< [kg] kind acceleration: the force is the value times this mass
+  std::vector<std::size_t>
+      uavs;  ///< the UAVs (0-based) it acts on; empty: every UAV (Wind::forUav)
 
   /// Whether it acts on UAV `i` (0-based).
   bool actsOn(std::size_t i) const {
@@ -79,7 +82,8 @@ template <class Scalar> struct WindComponent {
       case WindType::one_minus_cosine: {
         const Scalar tau = t - start;
         if (tau < 0) return Vec3<Scalar>::Zero();
-        if (tau > duration) return wavelength == GustWavelength::half ? amplitude : Vec3<Scalar>::Zero();
+        if (tau > duration)
+          return wavelength == GustWavelength::half ? amplitude : Vec3<Scalar>::Zero();
         const Scalar k = wavelength == GustWavelength::full ? Scalar(2 * M_PI) : Scalar(M_PI);
         return amplitude * (Scalar(0.5) * (Scalar(1) - std::cos(k * tau / duration)));
       }
@@ -88,7 +92,8 @@ template <class Scalar> struct WindComponent {
       case WindType::dryden:
         return Vec3<Scalar>::Zero();
       case WindType::series:
-        return series ? Vec3<Scalar>((*series)(t - time_offset, interpolation, outside) * scale) : Vec3<Scalar>::Zero();
+        return series ? Vec3<Scalar>((*series)(t - time_offset, interpolation, outside) * scale)
+                      : Vec3<Scalar>::Zero();
     }
     return Vec3<Scalar>::Zero();
   }
