@@ -4,7 +4,8 @@
 #   scenario (the in-memory scenario, its loader scenario.cpp and echo scenario_echo.cpp, the models it describes;
 #   scenario_safety: the safety filter's keys; scenario_network: the network's, coupling's and faults' keys),
 #   clearance, run (a run's samples and metrics), separation, run_recorder, formation_network (what each UAV
-#   of a formation flown together knows: the network, coupling and faults in a run),
+#   of a formation flown together knows: the network, coupling and faults in a run), safety_neighbours (what
+#   the safety filter of each UAV flown together avoids),
 #   simulation (the runner), output (the writers), flight_view (--view's page), budget (the estimate and the budget),
 #   options (what the commands share), batch (batch.cpp, batch_folder.cpp, batch_run.cpp, batch_merge.cpp), tune (the
 #   NLopt gain search over batch Monte Carlos), cli. tests/scripts/test_layers.sh checks it.

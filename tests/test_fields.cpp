@@ -234,7 +234,7 @@ TEST_CASE("fields: the top-level, plant, ground and leader tables' rules refuse 
       {"divergence_limit: 0\n", "", "",
        "t.yaml:4:19: error: divergence_limit: expected a number > 0, got 0"},
       {"durations: 3\n", "", "",
-       "t.yaml:4:1: error: unknown key 'durations' (did you mean 'duration'?); expected one of: name, description, duration, dt, attitude_substeps, output_dt, seed, settle_time, divergence_limit, integrator, vehicle, plant, leader, formation, wind, controllers, gains, safety, sensors, scene"},
+       "t.yaml:4:1: error: unknown key 'durations' (did you mean 'duration'?); expected one of: name, description, duration, dt, attitude_substeps, output_dt, seed, settle_time, divergence_limit, integrator, vehicle, plant, leader, formation, wind, controllers, gains, safety, sensors, scene, network, faults"},
       {"", "  drag: [0, -1, 0]\n", "",
        "t.yaml:7:9: error: plant.drag: expected 3 numbers >= 0 (N s/m)"},
       {"", "  mass: 0\n", "",

@@ -50,6 +50,10 @@ def test_fly_equals_run_on_every_config_file(rel):
         with pytest.raises(ValueError, match="safety.filter"):
             formation.fly(sc, formation.Controller(sc, sc.controllers[0], uav=1), uav=1)
         return
+    if "\n  coupling:" in sc.yaml:  # formation.coupling: each UAV's reference depends on the others'
+        with pytest.raises(ValueError, match="formation.coupling"):
+            formation.fly(sc, formation.Controller(sc, sc.controllers[0], uav=1), uav=1)
+        return
     result = formation.run(sc, threads=2)
     for name in sc.controllers:
         for u in range(1, sc.uav_count + 1):

@@ -80,6 +80,8 @@ def test_bad_files_raise_the_cli_error(sim, path):
     # "# args: --controllers LIST" in the file's leading comments: the error is in that option.
     header = [l for l in path.read_text().splitlines() if l.startswith("#")]
     args = next((shlex.split(l[len("# args:"):]) for l in header if l.startswith("# args:")), [])
+    if args[:1] == ["--max-steps"]:  # the program's budget option: formation.run has the default budget only
+        pytest.skip("--max-steps is a command-line option, not an argument of formation.run")
     p = run_sim(sim, path, "--out", "/nonexistent/never_written", "--quiet", *args, expect=(2,))
     line = p.stderr.strip().splitlines()[0]
     with pytest.raises(formation.ScenarioError) as info:

@@ -5,6 +5,7 @@
 set -u
 src=${1:?usage: test_layers.sh SRC_DIR}
 order=(text diagnostics npy yaml_reader series_file scenario clearance run separation run_recorder formation_network
+       safety_neighbours
        simulation output flight_view budget options batch tune cli)
 rank() {
   local m=$1 i
