@@ -64,7 +64,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import formation_py  # noqa: E402
-from formation_py import InputError, ensure_modules  # noqa: E402
+from formation_py import InputError, ensure_modules, importable  # noqa: E402
 
 PROG = "analyze_reproduction.py"
 REEXEC_GUARD = "FORMATION_ANALYZE_REPRODUCTION_REEXEC"
@@ -81,14 +81,7 @@ def fail(msg, status=2):
 
 
 def ensure_numpy():
-    def try_import():
-        try:
-            import numpy  # noqa: F401
-            return True
-        except ImportError:
-            return False
-
-    ensure_modules(PROG, __file__, try_import, "numpy", REEXEC_GUARD)
+    ensure_modules(PROG, __file__, importable("numpy"), "numpy", REEXEC_GUARD)
 
 
 # ----------------------------------------------------------------------------------------

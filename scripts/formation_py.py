@@ -6,6 +6,7 @@ set of files. Standard library only."""
 import argparse
 import csv
 import ctypes
+import importlib
 import os
 import stat
 import sys
@@ -155,6 +156,18 @@ def fail(prog, msg, status=2):
     """Prints `PROG: error: MSG` as one line on stderr and exits with `status`."""
     print(f"{prog}: error: {' '.join(str(msg).split())}", file=sys.stderr)
     sys.exit(status)
+
+
+def importable(*modules):
+    """A try_import for ensure_modules: True when every one of `modules` imports."""
+    def try_import():
+        try:
+            for m in modules:
+                importlib.import_module(m)
+            return True
+        except ImportError:
+            return False
+    return try_import
 
 
 def ensure_modules(prog, script, try_import, what, guard):

@@ -31,7 +31,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import formation_py  # noqa: E402
-from formation_py import InputError, ensure_modules, read_csv, write_atomically  # noqa: E402
+from formation_py import InputError, ensure_modules, importable, read_csv, write_atomically  # noqa: E402
 
 PROG = "plot_network.py"
 REEXEC_GUARD = "FORMATION_PLOT_NETWORK_REEXEC"
@@ -161,15 +161,7 @@ def main():
     except InputError as e:
         fail(e)
 
-    def try_import():
-        try:
-            import matplotlib  # noqa: F401
-            import numpy  # noqa: F401
-            return True
-        except ImportError:
-            return False
-
-    ensure_modules(PROG, __file__, try_import, "matplotlib and numpy", REEXEC_GUARD)
+    ensure_modules(PROG, __file__, importable("matplotlib", "numpy"), "matplotlib and numpy", REEXEC_GUARD)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
